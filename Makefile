@@ -1,0 +1,38 @@
+# Two commands on a fresh clone: `make test` and `make report`.
+# Every target depends on the virtual environment, which this file makes.
+
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+GENERATED := $(wildcard generated/*.c generated/*.h)
+
+.PHONY: venv derive test bench lint clean
+
+venv: $(STAMP)
+
+# (Re)install when the project definition or the generated C changes: the
+# install compiles generated/*.c into runner/_quartercar*.so.
+$(STAMP): pyproject.toml setup.py constraints.txt $(GENERATED)
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --disable-pip-version-check -c constraints.txt setuptools
+	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation \
+		-c constraints.txt -e '.[test]'
+	touch $(STAMP)
+
+# The only writer of generated/; then rebuild the compiled library from it.
+derive: venv
+	$(PY) -m derive generated
+	$(MAKE) venv
+
+test: venv
+	$(PY) -m pytest -q
+
+bench: venv
+	$(PY) bench/run.py
+
+lint: venv
+	$(PY) -m ruff check .
+
+clean:
+	rm -rf $(VENV) build runner/_quartercar*.so *.egg-info

@@ -1,0 +1,121 @@
+"""The quarter-car models as free-body definitions, and their outputs.
+
+Every model has the same two bodies (sprung and unsprung mass), the tyre
+spring to the road and the suspension spring between the masses; they differ
+in their dampers. No equation of motion is written here: :func:`derived`
+obtains them from :func:`derive.freebody.derive`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cache
+
+import sympy as sp
+
+from .freebody import Body, DerivedModel, Frame, FreeBodyModel, LinearDamper, LinearSpring, force_on
+from .freebody import derive as derive_model
+from .parameters import symbol
+
+# States (x = (xs, xu, vs, vu)) and input (u = (xr,)); upward positive.
+xs, xu, vs, vu = sp.symbols("x_s x_u v_s v_u", real=True)
+xr = sp.Symbol("x_r", real=True)
+
+Ms, Mu, Ks, Cs, Kt, Csky, alpha = map(symbol, ("Ms", "Mu", "Ks", "Cs", "Kt", "Csky", "alpha"))
+
+SPRUNG = Body("sprung mass", Ms, xs, vs)
+UNSPRUNG = Body("unsprung mass", Mu, xu, vu)
+ROAD = Frame("road", xr, None)
+SKY = Frame("sky", sp.Integer(0), sp.Integer(0))
+
+STATE_NAMES = ("xs", "xu", "vs", "vu")
+STATE_UNITS = ("m", "m", "m/s", "m/s")
+INPUT_NAMES = ("xr",)
+INPUT_UNITS = ("m",)
+
+
+def _quarter_car(name: str, description: str, dampers: tuple[LinearDamper, ...],
+                 parameters: tuple[sp.Symbol, ...]) -> FreeBodyModel:
+    springs = (
+        LinearSpring("suspension spring", Ks, SPRUNG, UNSPRUNG),
+        LinearSpring("tyre", Kt, UNSPRUNG, ROAD),
+    )
+    return FreeBodyModel(
+        name=name,
+        description=description,
+        bodies=(SPRUNG, UNSPRUNG),
+        frames=(ROAD, SKY),
+        elements=springs + dampers,
+        inputs=(xr,),
+        parameters=parameters,
+    )
+
+
+PASSIVE = _quarter_car(
+    "passive",
+    "passive suspension: spring and damper between the masses (paper eqs. 1-2)",
+    (LinearDamper("suspension damper", Cs, SPRUNG, UNSPRUNG),),
+    (Ms, Mu, Ks, Cs, Kt),
+)
+
+SKYHOOK = _quarter_car(
+    "skyhook",
+    "ideal sky-hook: (1-alpha) Csky to the sky, alpha Csky between the masses (paper eqs. 3-4)",
+    (
+        LinearDamper("sky-hook damper", (1 - alpha) * Csky, SPRUNG, SKY),
+        LinearDamper("suspension damper", alpha * Csky, SPRUNG, UNSPRUNG),
+    ),
+    (Ms, Mu, Ks, Kt, Csky, alpha),
+)
+
+MODELS: tuple[FreeBodyModel, ...] = (PASSIVE, SKYHOOK)
+BY_NAME: dict[str, FreeBodyModel] = {m.name: m for m in MODELS}
+
+
+@dataclass(frozen=True)
+class Output:
+    """An output quantity computed from the derived model.
+
+    ``expression(derived)`` returns its SymPy expression in the states,
+    inputs and parameters.
+    """
+
+    name: str
+    unit: str
+    description: str
+    expression: Callable[[DerivedModel], sp.Expr]
+
+
+OUTPUTS: tuple[Output, ...] = (
+    Output("body_acc", "m/s^2", "sprung-mass acceleration",
+           lambda d: d.accelerations[SPRUNG]),
+    Output("deflection", "m", "suspension deflection xs - xu",
+           lambda d: SPRUNG.position - UNSPRUNG.position),
+    Output("tire_deflection", "m", "tyre deflection xu - xr",
+           lambda d: UNSPRUNG.position - ROAD.position),
+    Output("damper_force", "N",
+           "force of the suspension damper (between the masses) on the sprung mass, positive up",
+           lambda d: force_on(d.model.element("suspension damper"), SPRUNG)),
+    Output("tire_force", "N",
+           "dynamic tyre force on the unsprung mass, positive up (static load excluded)",
+           lambda d: force_on(d.model.element("tyre"), UNSPRUNG)),
+)
+
+
+@cache
+def derived(name: str) -> DerivedModel:
+    """The derived equations of motion of the model called ``name``."""
+    return derive_model(BY_NAME[name])
+
+
+def outputs(name: str) -> sp.Matrix:
+    """The output expressions of model ``name``, in the order of :data:`OUTPUTS`."""
+    d = derived(name)
+    return sp.Matrix([o.expression(d) for o in OUTPUTS])
+
+
+def jacobian(name: str) -> sp.Matrix:
+    """``d xdot / d x`` of model ``name``, shape (4, 4)."""
+    d = derived(name)
+    return d.rhs.jacobian(sp.Matrix(d.model.states))

@@ -1,0 +1,150 @@
+"""SymPy expressions to CasADi SX, and the CasADi functions of each model.
+
+The conversion walks the expression tree. Besides arithmetic it maps the
+non-smooth pieces the semi-active laws need: ``Piecewise`` to nested
+``if_else``, ``Max``/``Min`` to ``fmax``/``fmin``, ``sign``, ``Abs``,
+relations and boolean connectives.
+"""
+
+from __future__ import annotations
+
+import operator
+from functools import reduce
+
+import casadi as ca
+import sympy as sp
+
+from . import models
+
+_RELATIONS = {
+    sp.StrictGreaterThan: operator.gt,
+    sp.GreaterThan: operator.ge,
+    sp.StrictLessThan: operator.lt,
+    sp.LessThan: operator.le,
+    sp.Equality: operator.eq,
+    sp.Unequality: operator.ne,
+}
+
+_FUNCTIONS = {
+    sp.sign: ca.sign,
+    sp.Abs: ca.fabs,
+    sp.sqrt: ca.sqrt,
+    sp.exp: ca.exp,
+    sp.log: ca.log,
+    sp.sin: ca.sin,
+    sp.cos: ca.cos,
+    sp.tanh: ca.tanh,
+}
+
+
+def to_casadi(expr: sp.Basic, symbols: dict[sp.Symbol, ca.SX]) -> ca.SX:
+    """Convert a SymPy expression to a CasADi SX scalar.
+
+    Parameters
+    ----------
+    expr : sympy.Basic
+        Scalar expression (or boolean/relational inside a ``Piecewise``).
+    symbols : dict
+        Every free symbol of ``expr`` -> the SX it stands for.
+
+    Returns
+    -------
+    casadi.SX
+    """
+    memo: dict[sp.Basic, ca.SX] = {}
+
+    def walk(e: sp.Basic) -> ca.SX:
+        if e in memo:
+            return memo[e]
+        memo[e] = out = convert(e)
+        return out
+
+    def convert(e: sp.Basic) -> ca.SX:
+        if isinstance(e, sp.Symbol):
+            if e not in symbols:
+                raise ValueError(f"symbol {e} has no CasADi counterpart")
+            return symbols[e]
+        if e is sp.true:
+            return ca.SX(1)
+        if e is sp.false:
+            return ca.SX(0)
+        if e.is_Number:
+            return ca.SX(float(e))
+        if isinstance(e, sp.Add):
+            return reduce(operator.add, (walk(a) for a in e.args))
+        if isinstance(e, sp.Mul):
+            return reduce(operator.mul, (walk(a) for a in e.args))
+        if isinstance(e, sp.Pow):
+            base, exponent = e.args
+            if exponent == -1:
+                return 1 / walk(base)
+            if exponent.is_Integer and exponent > 0:
+                return ca.constpow(walk(base), int(exponent))
+            return ca.power(walk(base), walk(exponent))
+        if isinstance(e, sp.Piecewise):
+            (*pieces, (last, last_cond)) = e.args
+            if last_cond is not sp.true:
+                raise ValueError(f"Piecewise without an otherwise branch: {e}")
+            out = walk(last)
+            for value, condition in reversed(pieces):
+                out = ca.if_else(walk(condition), walk(value), out)
+            return out
+        if isinstance(e, sp.Max):
+            return reduce(ca.fmax, (walk(a) for a in e.args))
+        if isinstance(e, sp.Min):
+            return reduce(ca.fmin, (walk(a) for a in e.args))
+        if isinstance(e, sp.And):
+            return reduce(ca.logic_and, (walk(a) for a in e.args))
+        if isinstance(e, sp.Or):
+            return reduce(ca.logic_or, (walk(a) for a in e.args))
+        if isinstance(e, sp.Not):
+            return ca.logic_not(walk(e.args[0]))
+        if type(e) in _RELATIONS:
+            return _RELATIONS[type(e)](walk(e.lhs), walk(e.rhs))
+        if type(e) in _FUNCTIONS:
+            return _FUNCTIONS[type(e)](*(walk(a) for a in e.args))
+        raise ValueError(f"no CasADi conversion for {type(e).__name__}: {e}")
+
+    return walk(sp.sympify(expr))
+
+
+def _matrix(exprs: sp.Matrix, symbols: dict[sp.Symbol, ca.SX]) -> ca.SX:
+    rows, cols = exprs.shape
+    out = ca.SX(rows, cols)
+    for i in range(rows):
+        for j in range(cols):
+            out[i, j] = to_casadi(exprs[i, j], symbols)
+    return ca.densify(out)
+
+
+def casadi_functions(name: str) -> dict[str, ca.Function]:
+    """The CasADi functions of model ``name``.
+
+    Returns
+    -------
+    dict
+        ``"rhs"``: ``M_rhs(x[4], u[1], p[n_p]) -> xdot[4]``;
+        ``"outputs"``: ``M_outputs(x, u, p) -> (body_acc, deflection,
+        tire_deflection, damper_force, tire_force)``, each a scalar;
+        ``"jac"``: ``M_jac(x, u, p) -> jac[4x4]`` (dense, d xdot / d x).
+    """
+    d = models.derived(name)
+    m = d.model
+    x = ca.SX.sym("x", len(m.states))
+    u = ca.SX.sym("u", len(m.inputs))
+    p = ca.SX.sym("p", len(m.parameters))
+    symbols = {s: x[i] for i, s in enumerate(m.states)}
+    symbols |= {s: u[i] for i, s in enumerate(m.inputs)}
+    symbols |= {s: p[i] for i, s in enumerate(m.parameters)}
+    args, names_in = [x, u, p], ["x", "u", "p"]
+    xdot = _matrix(d.rhs, symbols)
+    outputs = _matrix(models.outputs(name), symbols)
+    jac = _matrix(models.jacobian(name), symbols)
+    return {
+        "rhs": ca.Function(f"{name}_rhs", args, [xdot], names_in, ["xdot"]),
+        "outputs": ca.Function(
+            f"{name}_outputs", args, ca.vertsplit(outputs), names_in,
+            [o.name for o in models.OUTPUTS],
+        ),
+        "jac": ca.Function(f"{name}_jac", args, [jac], names_in, ["jac"]),
+    }

@@ -1,0 +1,132 @@
+"""Numpy front-ends of the generated C functions: right-hand side, outputs, Jacobian.
+
+Each evaluates the model's compiled batched function over lanes. Arrays that
+are already C-contiguous float64 are passed to C without a copy; anything
+else is converted once, or rejected with a ValueError naming the argument.
+"""
+
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+
+from ._library import (
+    INPUT_NAMES,
+    MODEL_INFO,
+    OUTPUT_NAMES,
+    STATE_NAMES,
+    STATUS_NONFINITE,
+    c_function,
+)
+
+_N_X = len(STATE_NAMES)
+_N_U = len(INPUT_NAMES)
+_F64 = np.dtype(np.float64)
+_byref = ctypes.byref
+_from_buffer = ctypes.c_char.from_buffer
+
+
+def check_model(model: str) -> dict:
+    """The manifest entry of ``model``; ValueError listing the models if unknown."""
+    try:
+        return MODEL_INFO[model]
+    except (KeyError, TypeError):
+        raise ValueError(
+            f"model: expected one of {', '.join(MODEL_INFO)}, got {model!r}"
+        ) from None
+
+
+def _lanes(name: str, value: object, width: int) -> np.ndarray:
+    """``value`` as a C-contiguous float64 array of shape (width,) or (L, width)."""
+    a = value if type(value) is np.ndarray else np.asarray(value)
+    if a.dtype is not _F64 and a.dtype != _F64:
+        if a.dtype.kind not in "iuf":
+            raise ValueError(f"{name}: expected an array of real numbers, got dtype {a.dtype}")
+        a = a.astype(np.float64)
+    if a.ndim not in (1, 2) or a.shape[-1] != width or a.size == 0:
+        raise ValueError(
+            f"{name}: expected shape ({width},) or (L, {width}) with L >= 1, got {a.shape}"
+        )
+    flags = a.flags
+    if not (flags.c_contiguous and flags.writeable):
+        a = np.array(a, dtype=np.float64, order="C")
+    return a
+
+
+def _common_lanes(*arrays: np.ndarray) -> tuple:
+    """Repeat the 1-D arrays over the lane count L of the 2-D ones: (*arrays, L)."""
+    lanes = {a.shape[0] for a in arrays if a.ndim == 2}
+    if len(lanes) > 1:
+        shapes = ", ".join(str(a.shape) for a in arrays)
+        raise ValueError(f"x, u, p: expected the same number of lanes L, got shapes {shapes}")
+    (n,) = lanes
+    return (*(a if a.ndim == 2 else np.tile(a, (n, 1)) for a in arrays), n)
+
+
+class CompiledFunction:
+    """One generated function of one model, evaluated lane by lane in C.
+
+    Call it as ``f(x, u, p)`` with ``x`` of shape (L, 4) or (4,), ``u`` (L, 1)
+    or (1,), ``p`` (L, n_params) or (n_params,), float64 (other real dtypes
+    are converted). One-dimensional arguments are shared by all lanes; the
+    result has shape (L, *width) or (*width) when every argument is 1-D.
+
+    Attributes
+    ----------
+    model : str
+    parameter_names : tuple of str
+        Order of the columns of ``p``.
+    shape : tuple of int
+        Shape of one lane's result.
+    """
+
+    def __init__(self, model: str, kind: str, shape: tuple[int, ...]) -> None:
+        info = check_model(model)
+        self.model = model
+        self.kind = kind
+        self.parameter_names: tuple[str, ...] = tuple(info["parameters"])
+        self.shape = shape
+        self._n_p = len(self.parameter_names)
+        self._function = c_function(info["c_batch"][kind])
+
+    def __repr__(self) -> str:
+        return f"<compiled {self.model}_{self.kind}(x, u, p[{', '.join(self.parameter_names)}])>"
+
+    def __call__(self, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> np.ndarray:
+        x = _lanes("x", x, _N_X)
+        u = _lanes("u", u, _N_U)
+        p = _lanes("p", p, self._n_p)
+        if x.ndim == u.ndim == p.ndim == 1:
+            n = 1
+            out = np.empty(self.shape)
+        else:
+            x, u, p, n = _common_lanes(x, u, p)
+            out = np.empty((n, *self.shape))
+        status = self._function(
+            n,
+            _byref(_from_buffer(x)),
+            _byref(_from_buffer(u)),
+            _byref(_from_buffer(p)),
+            _byref(_from_buffer(out)),
+        )
+        if status:
+            if status in STATUS_NONFINITE:
+                raise ValueError(f"{STATUS_NONFINITE[status]}: expected finite values")
+            raise RuntimeError(f"{self.model}_{self.kind}: generated code failed ({status})")
+        return out
+
+
+def rhs(model: str) -> CompiledFunction:
+    """The compiled right-hand side ``xdot = f(x, u, p)`` of ``model``, (L, 4) -> (L, 4)."""
+    return CompiledFunction(model, "rhs", (_N_X,))
+
+
+def outputs(model: str) -> CompiledFunction:
+    """The compiled outputs of ``model``: (L, 5) columns in ``runner.OUTPUT_NAMES`` order."""
+    return CompiledFunction(model, "outputs", (len(OUTPUT_NAMES),))
+
+
+def jacobian(model: str) -> CompiledFunction:
+    """The compiled Jacobian ``d xdot / d x`` of ``model``: (L, 4, 4), row i = d xdot_i."""
+    return CompiledFunction(model, "jac", (_N_X, _N_X))

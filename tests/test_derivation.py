@@ -1,0 +1,168 @@
+"""The derived equations of motion against the paper, an independent
+derivation with sympy.physics.mechanics, and physical identities."""
+
+import numpy as np
+import pytest
+import sympy as sp
+from sympy.physics import mechanics as me
+
+from derive import models
+from derive.freebody import FreeBodyModel, LinearDamper, LinearSpring, derive
+from derive.models import (
+    ROAD,
+    SKY,
+    SPRUNG,
+    UNSPRUNG,
+    Cs,
+    Csky,
+    Ks,
+    Kt,
+    Ms,
+    Mu,
+    alpha,
+    vs,
+    vu,
+    xr,
+    xs,
+    xu,
+)
+
+# The paper's equations, as printed (eqs. 1-4), solved for the accelerations.
+PAPER = {
+    "passive": (
+        (-Ks * (xs - xu) - Cs * (vs - vu)) / Ms,
+        (Ks * (xs - xu) + Cs * (vs - vu) - Kt * (xu - xr)) / Mu,
+    ),
+    "skyhook": (
+        (-(1 - alpha) * Csky * vs - Ks * (xs - xu) - alpha * Csky * (vs - vu)) / Ms,
+        (alpha * Csky * (vs - vu) + Ks * (xs - xu) + Kt * (xr - xu)) / Mu,
+    ),
+}
+
+
+@pytest.mark.parametrize("name", ["passive", "skyhook"])
+def test_derived_equations_equal_the_papers(name):
+    rhs = models.derived(name).rhs
+    assert rhs[0] == vs and rhs[1] == vu
+    for derived, paper in zip(rhs[2:], PAPER[name]):
+        assert sp.simplify(derived - paper) == 0
+
+
+@pytest.mark.parametrize("name", ["passive", "skyhook"])
+def test_dalembert_equations_hold_at_the_solution(name):
+    d = models.derived(name)
+    at_solution = {b.acceleration: a for b, a in d.accelerations.items()}
+    for equation in d.equilibrium:
+        assert sp.simplify(equation.subs(at_solution)) == 0
+
+
+def _mechanics_accelerations(name):
+    """Accelerations of the model from sympy.physics.mechanics (Kane's method),
+    with the elements as mechanics actuators on linear pathways."""
+    q1, q2, u1, u2 = me.dynamicsymbols("q1 q2 u1 u2")
+    frame = me.ReferenceFrame("N")
+    origin = me.Point("O")
+    origin.set_vel(frame, 0)
+    sprung = origin.locatenew("S", q1 * frame.y)
+    sprung.set_vel(frame, u1 * frame.y)
+    unsprung = origin.locatenew("U", q2 * frame.y)
+    unsprung.set_vel(frame, u2 * frame.y)
+    road = origin.locatenew("R", xr * frame.y)
+    road.set_vel(frame, 0)
+    sky = origin.locatenew("H", -1 * frame.y)  # any fixed point: only velocity matters
+    sky.set_vel(frame, 0)
+    actuators = [
+        me.LinearSpring(Ks, me.LinearPathway(unsprung, sprung)),
+        me.LinearSpring(Kt, me.LinearPathway(road, unsprung)),
+    ]
+    if name == "passive":
+        actuators.append(me.LinearDamper(Cs, me.LinearPathway(unsprung, sprung)))
+    else:
+        actuators.append(me.LinearDamper(alpha * Csky, me.LinearPathway(unsprung, sprung)))
+        actuators.append(me.LinearDamper((1 - alpha) * Csky, me.LinearPathway(sky, sprung)))
+    loads = [load for a in actuators for load in a.to_loads()]
+    particles = [me.Particle("Ps", sprung, Ms), me.Particle("Pu", unsprung, Mu)]
+    kane = me.KanesMethod(frame, q_ind=[q1, q2], u_ind=[u1, u2],
+                          kd_eqs=[q1.diff() - u1, q2.diff() - u2])
+    kane.kanes_equations(particles, loads)
+    accelerations = kane.rhs()[2:, 0]
+    ours = {q1: xs, q2: xu, u1: vs, u2: vu}
+    return [sp.sympify(a).subs(ours) for a in accelerations]
+
+
+@pytest.mark.parametrize("name", ["passive", "skyhook"])
+def test_independent_derivation_with_sympy_mechanics(name):
+    theirs = _mechanics_accelerations(name)
+    ours = list(models.derived(name).rhs[2:])
+    symbols = [xs, xu, vs, vu, xr, Ms, Mu, Ks, Cs, Kt, Csky, alpha]
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        # the pathway lengths are |xs - xu| etc.: keep every element stretched
+        # the same way in each sample, both signs covered across samples
+        values = dict(zip(symbols, [
+            *rng.uniform(-0.2, 0.2, 5), *rng.uniform(10, 1000, 2), *rng.uniform(1e3, 3e5, 3),
+            rng.uniform(100, 1e4), rng.uniform(0, 1),
+        ]))
+        for a, b in zip(ours, theirs):
+            expected = float(a.subs(values))
+            assert float(b.subs(values)) == pytest.approx(expected, rel=1e-12, abs=1e-9)
+
+
+@pytest.mark.parametrize("name", ["passive", "skyhook"])
+def test_static_equilibrium_under_a_constant_road(name):
+    h = sp.Symbol("h", real=True)
+    rhs = models.derived(name).rhs.subs({xs: h, xu: h, vs: 0, vu: 0, xr: h})
+    assert sp.simplify(rhs) == sp.zeros(4, 1)
+
+
+def test_undamped_passive_model_conserves_energy():
+    d = models.derived("passive")
+    energy = (Ms * vs**2 + Mu * vu**2 + Ks * (xs - xu) ** 2 + Kt * (xu - xr) ** 2) / 2
+    state = sp.Matrix([xs, xu, vs, vu])
+    rate = (sp.Matrix([energy]).jacobian(state) * d.rhs)[0]  # xr constant
+    assert sp.simplify(rate.subs(Cs, 0)) == 0
+    # and with damping it dissipates exactly the damper power
+    assert sp.simplify(rate + Cs * (vs - vu) ** 2) == 0
+
+
+def test_undamped_skyhook_model_conserves_energy():
+    d = models.derived("skyhook")
+    energy = (Ms * vs**2 + Mu * vu**2 + Ks * (xs - xu) ** 2 + Kt * (xu - xr) ** 2) / 2
+    rate = (sp.Matrix([energy]).jacobian(sp.Matrix([xs, xu, vs, vu])) * d.rhs)[0]
+    expected = -(1 - alpha) * Csky * vs**2 - alpha * Csky * (vs - vu) ** 2
+    assert sp.simplify(rate - expected) == 0
+
+
+def test_outputs_are_the_element_forces_and_deflections():
+    out = models.outputs("skyhook")
+    names = [o.name for o in models.OUTPUTS]
+    assert names == ["body_acc", "deflection", "tire_deflection", "damper_force", "tire_force"]
+    assert sp.simplify(out[0] - models.derived("skyhook").rhs[2]) == 0
+    assert out[1] == xs - xu and out[2] == xu - xr
+    assert sp.simplify(out[3] + alpha * Csky * (vs - vu)) == 0  # between the masses only
+    assert sp.simplify(out[4] - Kt * (xr - xu)) == 0
+
+
+def test_a_damper_to_the_road_is_refused_because_its_velocity_is_unknown():
+    with pytest.raises(ValueError, match="frame 'road' has no known velocity"):
+        FreeBodyModel(
+            "bad", "damper to the road", (SPRUNG, UNSPRUNG), (ROAD, SKY),
+            (LinearDamper("tyre damper", Cs, UNSPRUNG, ROAD),), (xr,), (Ms, Mu, Cs),
+        )
+
+
+def test_elements_must_attach_to_declared_nodes_and_symbols():
+    with pytest.raises(ValueError, match="neither a body nor a frame"):
+        FreeBodyModel("bad", "", (SPRUNG,), (SKY,),
+                      (LinearSpring("s", Ks, SPRUNG, UNSPRUNG),), (), (Ms, Ks))
+    with pytest.raises(ValueError, match=r"undeclared symbols \['Ks'\]"):
+        FreeBodyModel("bad", "", (SPRUNG, UNSPRUNG), (SKY,),
+                      (LinearSpring("s", Ks, SPRUNG, UNSPRUNG),), (), (Ms, Mu))
+
+
+def test_derivation_of_a_one_body_oscillator():
+    model = FreeBodyModel("mass_spring", "", (SPRUNG,), (SKY,),
+                          (LinearSpring("k", Ks, SPRUNG, SKY), LinearDamper("c", Cs, SPRUNG, SKY)),
+                          (), (Ms, Ks, Cs))
+    d = derive(model)
+    assert sp.simplify(d.rhs[1] - (-Ks * xs - Cs * vs) / Ms) == 0

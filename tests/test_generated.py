@@ -1,0 +1,224 @@
+"""The generated C: equal to the SymPy expressions, usable from plain C,
+reproducible, and guarded against bad input from Python."""
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+import sympy as sp
+
+import runner
+from derive import codegen, models
+from derive.to_casadi import casadi_functions, to_casadi
+
+ROOT = Path(__file__).resolve().parents[1]
+GENERATED = ROOT / "generated"
+MODEL_NAMES = [m.name for m in models.MODELS]
+
+
+def _random_points(name, n, seed):
+    """n random (x, u, p) lanes in physically sensible ranges."""
+    rng = np.random.default_rng(seed)
+    x = np.column_stack([rng.uniform(-0.3, 0.3, (n, 2)), rng.uniform(-3, 3, (n, 2))])
+    u = rng.uniform(-0.3, 0.3, (n, 1))
+    ranges = {"Ms": (100, 600), "Mu": (20, 80), "Ks": (1e4, 1e5), "Cs": (0, 1e4),
+              "Kt": (1e5, 4e5), "Csky": (0, 1e4), "alpha": (0, 1)}
+    names = runner.rhs(name).parameter_names
+    p = np.column_stack([rng.uniform(*ranges[k], n) for k in names])
+    return x, u, p
+
+
+def _lambdified(name, exprs):
+    m = models.BY_NAME[name]
+    return sp.lambdify([m.states, m.inputs, m.parameters], exprs, "numpy")
+
+
+def _reference(name, matrix, x, u, p):
+    f = _lambdified(name, matrix)
+    return np.array([np.array(f(xi, ui, pi), dtype=float) for xi, ui, pi in zip(x, u, p)])
+
+
+@pytest.mark.parametrize("name", MODEL_NAMES)
+def test_compiled_rhs_outputs_and_jacobian_equal_sympy(name):
+    x, u, p = _random_points(name, 300, seed=2)
+    cases = [
+        (runner.rhs(name), models.derived(name).rhs),
+        (runner.outputs(name), models.outputs(name)),
+        (runner.jacobian(name), models.jacobian(name)),
+    ]
+    for compiled, exprs in cases:
+        got = compiled(x, u, p)
+        expected = _reference(name, exprs, x, u, p).reshape(got.shape)
+        scale = np.maximum(np.abs(expected), 1e-300)
+        assert np.max(np.abs(got - expected) / scale * (expected != 0)) <= 1e-12
+        assert np.max(np.abs(got - expected)) <= 1e-12 * np.max(np.abs(expected))
+
+
+@pytest.mark.parametrize("name", MODEL_NAMES)
+def test_jacobian_matches_central_differences(name):
+    x, u, p = _random_points(name, 50, seed=3)
+    f, jac = runner.rhs(name), runner.jacobian(name)
+    J = jac(x, u, p)
+    for j in range(4):
+        h = 1e-6 * np.maximum(1.0, np.abs(x[:, j]))
+        dx = np.zeros_like(x)
+        dx[:, j] = h
+        fd = (f(x + dx, u, p) - f(x - dx, u, p)) / (2 * h[:, None])
+        # the models are linear: central differences are exact up to rounding
+        np.testing.assert_allclose(J[:, :, j], fd, rtol=1e-6, atol=1e-6 * np.abs(J).max())
+
+
+@pytest.mark.parametrize("name", MODEL_NAMES)
+def test_compiled_c_equals_casadi_python_function(name):
+    x, u, p = _random_points(name, 20, seed=4)
+    function = casadi_functions(name)["rhs"]
+    expected = np.array([np.array(function(xi, ui, pi)).ravel() for xi, ui, pi in zip(x, u, p)])
+    np.testing.assert_allclose(runner.rhs(name)(x, u, p), expected, rtol=1e-14, atol=0)
+
+
+def test_sympy_to_casadi_handles_the_nonsmooth_pieces():
+    a, b = sp.symbols("a b", real=True)
+    expr = (sp.Piecewise((sp.Max(a, 2 * b), a * b > 0), (sp.Min(a, -b), a < -1), (3, True))
+            + sp.sign(a) * sp.Abs(b) + sp.sqrt(b**2 + 1) + a**3 / (1 + b**2))
+    sa, sb = ca.SX.sym("a"), ca.SX.sym("b")
+    f = ca.Function("f", [sa, sb], [to_casadi(expr, {a: sa, b: sb})])
+    g = sp.lambdify([a, b], expr)
+    rng = np.random.default_rng(5)
+    for va, vb in rng.uniform(-3, 3, (200, 2)):
+        assert float(f(va, vb)) == pytest.approx(g(va, vb), rel=1e-14, abs=1e-14)
+    with pytest.raises(ValueError, match="no CasADi counterpart"):
+        to_casadi(a + sp.Symbol("c"), {a: sa})
+
+
+def test_generated_folder_is_reproducible(tmp_path):
+    codegen.write(tmp_path)
+    written = sorted(p.name for p in tmp_path.iterdir())
+    committed = sorted(p.name for p in GENERATED.iterdir())
+    assert written == committed
+    for name in written:
+        assert (tmp_path / name).read_bytes() == (GENERATED / name).read_bytes(), name
+    # a second run over the same folder changes nothing
+    assert codegen.write(tmp_path) == []
+
+
+def test_compiled_library_is_built_from_the_committed_generated_folder():
+    committed = json.loads((GENERATED / "manifest.json").read_text())
+    assert committed == runner.MANIFEST
+    assert committed["tools"] == {"sympy": "1.14.0", "casadi": "3.8.2"}
+    assert committed["inputs_sha256"] == codegen.inputs_sha256()
+
+
+def test_interface_names_orders_and_paper_values():
+    assert runner.MODELS == ("passive", "skyhook")
+    assert runner.STATE_NAMES == ("xs", "xu", "vs", "vu")
+    assert runner.rhs("passive").parameter_names == ("Ms", "Mu", "Ks", "Cs", "Kt")
+    assert runner.rhs("skyhook").parameter_names == ("Ms", "Mu", "Ks", "Kt", "Csky", "alpha")
+    assert runner.PAPER_PARAMS == {"Ms": 315.0, "Mu": 37.5, "Ks": 29500.0, "Cs": 1500.0,
+                                   "Kt": 210000.0, "Csky": 1500.0, "alpha": 0.5,
+                                   "x_def_max": 0.1}
+
+
+C_PROGRAM = r"""
+#include <stdio.h>
+#include "quartercar.h"
+
+int main(void) {
+    const double x[4] = {0.01, -0.02, 0.3, -0.4}, u[1] = {0.1};
+    const double pp[PASSIVE_N_PARAMS] = {315, 37.5, 29500, 1500, 210000};
+    const double ps[SKYHOOK_N_PARAMS] = {315, 37.5, 29500, 210000, 1500, 0.5};
+    double a[4], b[4], c[4], y[5];
+    const casadi_real *arg[skyhook_rhs_SZ_ARG];
+    casadi_real *res[skyhook_rhs_SZ_RES];
+    casadi_int iw[skyhook_rhs_SZ_IW + 1];
+    casadi_real w[skyhook_rhs_SZ_W + 1];
+    double bad[4] = {0, 0, 0, 0};
+    if (passive_rhs_eval(x, u, pp, a)) return 1;
+    if (skyhook_rhs_eval(x, u, ps, b)) return 2;
+    arg[0] = x; arg[1] = u; arg[2] = ps; res[0] = c;
+    if (skyhook_rhs_n_in() != 3 || skyhook_rhs(arg, res, iw, w, 0)) return 3;
+    if (passive_outputs_eval(x, u, pp, y)) return 4;
+    bad[0] = 1.0 / 0.0;
+    if (passive_rhs_eval(bad, u, pp, a + 0) != QUARTERCAR_NONFINITE_X) return 5;
+    if (passive_rhs_eval(x, u, pp, a)) return 1;
+    printf("%.17g %.17g %.17g %.17g\n", a[0], a[1], a[2], a[3]);
+    printf("%.17g %.17g %.17g %.17g\n", b[0], b[1], b[2], b[3]);
+    printf("%.17g %.17g %.17g %.17g\n", c[0], c[1], c[2], c[3]);
+    printf("%.17g %.17g %.17g %.17g %.17g\n", y[0], y[1], y[2], y[3], y[4]);
+    return 0;
+}
+"""
+
+
+def test_plain_c99_program_uses_generated_folder_alone(tmp_path):
+    compiler = shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        pytest.skip("no C compiler on this machine")
+    sources = tmp_path / "src"
+    shutil.copytree(GENERATED, sources)  # the folder alone: no Python, no CasADi headers
+    (tmp_path / "main.c").write_text(C_PROGRAM)
+    exe = tmp_path / "main"
+    subprocess.run(
+        [compiler, "-std=c99", "-Wall", "-Werror", "-pedantic", "-O2", f"-I{sources}",
+         str(tmp_path / "main.c"), *map(str, sorted(sources.glob("*.c"))), "-lm", "-o", str(exe)],
+        check=True, capture_output=True, text=True,
+    )
+    run = subprocess.run([str(exe)], check=True, capture_output=True, text=True)
+    lines = run.stdout.split("\n")
+    a, b, c, y = (np.array(line.split(), dtype=float) for line in lines[:4])
+    xs, xu, vs, vu, xr = 0.01, -0.02, 0.3, -0.4, 0.1
+    Ms, Mu, Ks, Cs, Kt, Csky, alpha = 315, 37.5, 29500, 1500, 210000, 1500, 0.5
+    # paper eqs. 1-2 and 3-4
+    passive = [vs, vu, (-Ks * (xs - xu) - Cs * (vs - vu)) / Ms,
+               (Ks * (xs - xu) + Cs * (vs - vu) - Kt * (xu - xr)) / Mu]
+    skyhook = [vs, vu,
+               (-(1 - alpha) * Csky * vs - Ks * (xs - xu) - alpha * Csky * (vs - vu)) / Ms,
+               (alpha * Csky * (vs - vu) + Ks * (xs - xu) + Kt * (xr - xu)) / Mu]
+    np.testing.assert_allclose(a, passive, rtol=1e-14)
+    np.testing.assert_allclose(b, skyhook, rtol=1e-14)
+    np.testing.assert_allclose(c, skyhook, rtol=1e-14)
+    np.testing.assert_allclose(y, [passive[2], xs - xu, xu - xr, -Cs * (vs - vu), Kt * (xr - xu)],
+                               rtol=1e-14)
+
+
+# ---- bad input from Python ----
+
+def test_unknown_model_lists_the_models():
+    with pytest.raises(ValueError, match=r"model: expected one of passive, skyhook, got 'nosuch'"):
+        runner.rhs("nosuch")
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        ((np.zeros(3), np.zeros(1), np.ones(5)), r"x: expected shape \(4,\) or \(L, 4\)"),
+        ((np.zeros((2, 4)), np.zeros((2, 2)), np.ones(5)), r"u: expected shape \(1,\)"),
+        ((np.zeros(4), np.zeros(1), np.ones(6)), r"p: expected shape \(5,\)"),
+        ((np.zeros((2, 4)), np.zeros((3, 1)), np.ones(5)), "expected the same number of lanes"),
+        ((np.zeros((0, 4)), np.zeros(1), np.ones(5)), "with L >= 1"),
+        ((np.zeros(4, dtype=complex), np.zeros(1), np.ones(5)), "x: expected an array of real"),
+        ((np.array(["a"] * 4), np.zeros(1), np.ones(5)), "x: expected an array of real"),
+        ((np.array([0, np.nan, 0, 0]), np.zeros(1), np.ones(5)), "x: expected finite values"),
+        ((np.zeros((3, 4)), np.array([[0], [np.inf], [0]]), np.ones(5)), "u: expected finite"),
+        ((np.zeros(4), np.zeros(1), np.array([1, 1, 1, -np.inf, 1])), "p: expected finite"),
+    ],
+)
+def test_bad_arrays_are_refused_with_the_argument_named(args, message):
+    with pytest.raises(ValueError, match=message):
+        runner.rhs("passive")(*args)
+
+
+def test_arrays_are_converted_or_shared_as_documented():
+    f = runner.rhs("passive")
+    p = [315, 37.5, 29500, 1500, 210000]  # a list of ints
+    x = np.arange(8.0).reshape(2, 4)
+    lanes = f(x, [0.1], p)  # 1-D u and p are shared by the lanes
+    assert lanes.shape == (2, 4)
+    np.testing.assert_array_equal(lanes[1], f(x[1], np.array([0.1]), np.array(p, float)))
+    strided = np.arange(16.0).reshape(2, 8)[:, ::2]  # non-contiguous: copied
+    np.testing.assert_array_equal(f(strided, [0.1], p), f(np.ascontiguousarray(strided), [0.1], p))
+    readonly = np.broadcast_to(x[0], (2, 4))
+    np.testing.assert_array_equal(f(readonly, [0.1], p)[1], lanes[0])
