@@ -18,7 +18,8 @@ import casadi as ca
 import jinja2
 import sympy as sp
 
-from . import models, parameters
+from . import kernels, models, parameters
+from .tableau import DOPRI5, HAIRER
 from .to_casadi import casadi_functions
 
 #: The tool versions that write ``generated/``; ``make derive`` refuses others.
@@ -27,6 +28,7 @@ PINNED_TOOLS = {"sympy": "1.14.0", "casadi": "3.8.2"}
 CASADI_BASENAME = "quartercar_casadi"
 HEADER = "quartercar.h"
 WRAPPERS = "quartercar_wrappers.c"
+KERNELS = "quartercar_dopri5.c"
 MANIFEST = "manifest.json"
 
 _HERE = Path(__file__).resolve().parent
@@ -123,10 +125,19 @@ def render_sources() -> dict[str, str]:
         "n_inputs": len(models.INPUT_NAMES),
         "n_outputs": len(models.OUTPUTS),
         "manifest_bytes": _byte_rows(manifest_text),
+        "stages": DOPRI5.stages,
+        "c": [repr(float(v)) for v in DOPRI5.c],
+        "a": [[repr(float(v)) for v in row] for row in DOPRI5.a],
+        "e": [repr(float(v)) for v in DOPRI5.e],
+        "d": [repr(float(v)) for v in DOPRI5.d],
+        "ctl": HAIRER,
+        "lanes_fields": kernels.LANES_FIELDS,
+        "events": kernels.EVENTS,
     }
     files = {
         HEADER: env.get_template(HEADER + ".j2").render(context),
         WRAPPERS: env.get_template(WRAPPERS + ".j2").render(context),
+        KERNELS: env.get_template(KERNELS + ".j2").render(context),
         MANIFEST: manifest_text,
     }
     generator = ca.CodeGenerator(CASADI_BASENAME + ".c", {"with_header": True})

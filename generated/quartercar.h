@@ -32,6 +32,69 @@ extern "C" {
 
 /* The manifest (models, names, units, orders, tool versions) as JSON. */
 const char *quartercar_manifest(void);
+/* ---- Dormand-Prince 5(4) lane kernels (quartercar_dopri5.c) ---- */
+
+/* Lane events. */
+#define QC_DP5_NONE (0)
+#define QC_DP5_REACHED_STOP (1)
+#define QC_DP5_STEP_TOO_SMALL (-1)
+#define QC_DP5_MAX_STEPS (-2)
+#define QC_DP5_NONFINITE (-3)
+
+/* The state of L lanes integrated together; arrays are row-major. */
+typedef struct {
+    int64_t n_lanes;  /* number of active lanes L */
+    int64_t n_states;  /* state dimension n */
+    double rtol;  /* relative tolerance */
+    double atol;  /* absolute tolerance */
+    double hmax;  /* largest step magnitude */
+    double direction;  /* +1 forward, -1 backward */
+    int64_t max_steps;  /* largest number of attempted steps per lane */
+    double *t;  /* (L,) current time */
+    double *h;  /* (L,) next step to attempt, signed */
+    double *t_stop;  /* (L,) end of the current segment (next stop) */
+    double *y;  /* (L, n) current state */
+    double *k;  /* (L, 7, n) stages; k[:, 0] is f(t, y) (FSAL) */
+    double *y_new;  /* (L, n) fifth-order solution of the attempted step */
+    double *facold;  /* (L,) controller memory FACOLD */
+    int32_t *flags;  /* (L,) bit 0: last step rejected, bit 1: step lands on t_stop */
+    int32_t *event;  /* (L,) out: 0 none, 1 reached t_stop, <0 failure */
+    int32_t *accepted;  /* (L,) out: 1 when the last attempt was accepted */
+    double *t_old;  /* (L,) out: start of the last accepted step */
+    double *h_old;  /* (L,) out: length of the last accepted step */
+    double *dense;  /* (L, 5, n) out: CONTD5 coefficients of the last accepted step */
+    int64_t *nstep;  /* (L,) attempted steps */
+    int64_t *naccept;  /* (L,) accepted steps */
+    int64_t *nreject;  /* (L,) rejected steps after the first accepted one */
+    int64_t *nfev;  /* (L,) right-hand-side evaluations, Hairer's count */
+    int64_t n_peaks;  /* number P of peak quantities */
+    double *peak_weights;  /* (P, n) peak quantity k is |peak_weights[k] . y(t)| */
+    double *peaks;  /* (L, P) running maxima over the dense output */
+    int64_t n_eval;  /* number E of output times */
+    double *t_eval;  /* (E,) output times, ordered in the direction of integration */
+    int64_t *next_eval;  /* (L,) index of the next output time of each lane */
+    int64_t *lane_id;  /* (L,) original index of each lane (row of y_eval) */
+    double *y_eval;  /* (L_all, n, E) states at the output times */
+    int64_t hist_capacity;  /* rows of hist (0: no history kept) */
+    int64_t hist_count;  /* rows of hist written */
+    double *hist;  /* (capacity, 3 + 6 n) accepted steps of lane 0: t, t_old, h, y, dense */
+    int64_t n_params;  /* model parameters per lane (generated models) */
+    double *p;  /* (L, n_params) model parameters */
+    int64_t n_road_terms;  /* cosine terms K of the road on the current segment */
+    double *road_offset;  /* (L,) road: xr(t) = offset + sum_k amp_k cos(omega_k t + phase_k) */
+    double *road_amp;  /* (L, K) amplitudes [m] */
+    double *road_omega;  /* (L, K) angular frequencies [rad/s] */
+    double *road_phase;  /* (L, K) phases [rad] */
+} qc_dp5_lanes;
+
+/* sizeof(qc_dp5_lanes), for callers that mirror the struct (Python's ctypes). */
+int64_t quartercar_dp5_lanes_size(void);
+/* The checks before a step (max steps, step too small, landing on t_stop)
+ * for every lane without an event; returns the number of lanes with one. */
+int64_t quartercar_dp5_prepare(qc_dp5_lanes *s);
+/* Error, controller, acceptance and outputs of every lane whose stages k and
+ * y_new the caller computed; returns the number of lanes with an event. */
+int64_t quartercar_dp5_finish(qc_dp5_lanes *s);
 
 /* Model passive: passive suspension: spring and damper between the masses (paper eqs. 1-2).
  * p = (Ms, Mu, Ks, Cs, Kt), 5 values. */
@@ -46,6 +109,8 @@ int passive_jac_eval(const double *x, const double *u, const double *p, double *
 int passive_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
 int passive_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
 int passive_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* One Dormand-Prince attempt of every lane of the struct (its p and road). */
+int64_t passive_dp5_step(qc_dp5_lanes *s);
 
 /* Model skyhook: ideal sky-hook: (1-alpha) Csky to the sky, alpha Csky between the masses (paper eqs. 3-4).
  * p = (Ms, Mu, Ks, Kt, Csky, alpha), 6 values. */
@@ -60,6 +125,8 @@ int skyhook_jac_eval(const double *x, const double *u, const double *p, double *
 int skyhook_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
 int skyhook_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
 int skyhook_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* One Dormand-Prince attempt of every lane of the struct (its p and road). */
+int64_t skyhook_dp5_step(qc_dp5_lanes *s);
 
 #ifdef __cplusplus
 } /* extern "C" */

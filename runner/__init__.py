@@ -1,15 +1,19 @@
 """Quarter-car suspension models: compiled right-hand sides and simulation.
 
 ``runner.MODELS`` names the models, ``runner.PAPER_PARAMS`` holds the paper's
-parameter values, and ``runner.rhs(model)`` evaluates a model's generated C
-right-hand side over many lanes at once.
+parameter values, ``runner.rhs(model)`` evaluates a model's generated C
+right-hand side over many lanes at once, ``runner.simulate`` and
+``runner.sweep`` integrate them with the Dormand-Prince runner
+(:mod:`runner.dopri5`) over the roads of :mod:`runner.roads`.
 """
 
-from ._library import MANIFEST, OUTPUT_NAMES, PARAMETER_INFO, STATE_NAMES
+from . import dopri5, roads
+from ._library import MANIFEST, OUTPUT_NAMES, STATE_NAMES
 from .compiled import jacobian, outputs, rhs
+from .params import PAPER_PARAMS
+from .simulation import Solution, SweepResult, simulate, sweep
 
 MODELS: tuple[str, ...] = tuple(m["name"] for m in MANIFEST["models"])
-PAPER_PARAMS: dict[str, float] = {n: p["paper_value"] for n, p in PARAMETER_INFO.items()}
 
 __all__ = [
     "MANIFEST",
@@ -17,7 +21,13 @@ __all__ = [
     "OUTPUT_NAMES",
     "PAPER_PARAMS",
     "STATE_NAMES",
+    "Solution",
+    "SweepResult",
+    "dopri5",
     "jacobian",
     "outputs",
     "rhs",
+    "roads",
+    "simulate",
+    "sweep",
 ]

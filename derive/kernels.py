@@ -1,0 +1,68 @@
+"""The C Dormand-Prince step kernels: the lane-state struct shared with Python.
+
+``make derive`` renders ``quartercar_dopri5.c`` from
+``templates/quartercar_dopri5.c.j2``: one model-independent part (error norm,
+controller, dense output, peaks, output at ``t_eval``) and, per model, a step
+kernel that computes the seven stages with the model's CasADi right-hand
+side and the road of the lane's current segment (a constant plus a sum of
+cosines, see :mod:`runner.roads`), so a step needs no Python arithmetic.
+Python (:mod:`runner.dopri5`) builds a ``ctypes.Structure`` from
+:data:`LANES_FIELDS`, the same list the template declares the C struct from.
+"""
+
+from __future__ import annotations
+
+#: (name, C type, meaning). Arrays are per active lane, row-major.
+LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
+    ("n_lanes", "int64_t", "number of active lanes L"),
+    ("n_states", "int64_t", "state dimension n"),
+    ("rtol", "double", "relative tolerance"),
+    ("atol", "double", "absolute tolerance"),
+    ("hmax", "double", "largest step magnitude"),
+    ("direction", "double", "+1 forward, -1 backward"),
+    ("max_steps", "int64_t", "largest number of attempted steps per lane"),
+    ("t", "double *", "(L,) current time"),
+    ("h", "double *", "(L,) next step to attempt, signed"),
+    ("t_stop", "double *", "(L,) end of the current segment (next stop)"),
+    ("y", "double *", "(L, n) current state"),
+    ("k", "double *", "(L, 7, n) stages; k[:, 0] is f(t, y) (FSAL)"),
+    ("y_new", "double *", "(L, n) fifth-order solution of the attempted step"),
+    ("facold", "double *", "(L,) controller memory FACOLD"),
+    ("flags", "int32_t *", "(L,) bit 0: last step rejected, bit 1: step lands on t_stop"),
+    ("event", "int32_t *", "(L,) out: 0 none, 1 reached t_stop, <0 failure"),
+    ("accepted", "int32_t *", "(L,) out: 1 when the last attempt was accepted"),
+    ("t_old", "double *", "(L,) out: start of the last accepted step"),
+    ("h_old", "double *", "(L,) out: length of the last accepted step"),
+    ("dense", "double *", "(L, 5, n) out: CONTD5 coefficients of the last accepted step"),
+    ("nstep", "int64_t *", "(L,) attempted steps"),
+    ("naccept", "int64_t *", "(L,) accepted steps"),
+    ("nreject", "int64_t *", "(L,) rejected steps after the first accepted one"),
+    ("nfev", "int64_t *", "(L,) right-hand-side evaluations, Hairer's count"),
+    ("n_peaks", "int64_t", "number P of peak quantities"),
+    ("peak_weights", "double *", "(P, n) peak quantity k is |peak_weights[k] . y(t)|"),
+    ("peaks", "double *", "(L, P) running maxima over the dense output"),
+    ("n_eval", "int64_t", "number E of output times"),
+    ("t_eval", "double *", "(E,) output times, ordered in the direction of integration"),
+    ("next_eval", "int64_t *", "(L,) index of the next output time of each lane"),
+    ("lane_id", "int64_t *", "(L,) original index of each lane (row of y_eval)"),
+    ("y_eval", "double *", "(L_all, n, E) states at the output times"),
+    ("hist_capacity", "int64_t", "rows of hist (0: no history kept)"),
+    ("hist_count", "int64_t", "rows of hist written"),
+    ("hist", "double *", "(capacity, 3 + 6 n) accepted steps of lane 0: t, t_old, h, y, dense"),
+    ("n_params", "int64_t", "model parameters per lane (generated models)"),
+    ("p", "double *", "(L, n_params) model parameters"),
+    ("n_road_terms", "int64_t", "cosine terms K of the road on the current segment"),
+    ("road_offset", "double *", "(L,) road: xr(t) = offset + sum_k amp_k cos(omega_k t + phase_k)"),
+    ("road_amp", "double *", "(L, K) amplitudes [m]"),
+    ("road_omega", "double *", "(L, K) angular frequencies [rad/s]"),
+    ("road_phase", "double *", "(L, K) phases [rad]"),
+)
+
+#: Lane events reported by the kernels (``event`` field).
+EVENTS: dict[str, int] = {
+    "NONE": 0,
+    "REACHED_STOP": 1,
+    "STEP_TOO_SMALL": -1,
+    "MAX_STEPS": -2,
+    "NONFINITE": -3,
+}

@@ -1,0 +1,287 @@
+/* quartercar_dopri5.c: Dormand-Prince 5(4) step kernels over lanes.
+ *
+ * Written by `make derive` (sympy 1.14.0, casadi 3.8.2); do not edit.
+ * The tableau and controller constants come from derive/tableau.py; the
+ * controller is that of Hairer's dopri5.f (DOPCOR). Python (runner/dopri5.py)
+ * drives the integration: it chooses the lanes, their stops, output times
+ * and road segments, and handles the events that these kernels report. One
+ * call advances every active lane by one attempt.
+ */
+#include <math.h>
+
+#include "quartercar.h"
+
+/* tableau */
+static const double C[7] = { 0.0, 0.2, 0.3, 0.8, 0.8888888888888888, 1.0, 1.0 };
+static const double A[7][7] = {
+    { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 },
+    { 0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 },
+    { 0.075, 0.225, 0.0, 0.0, 0.0, 0.0, 0.0 },
+    { 0.9777777777777777, -3.7333333333333334, 3.5555555555555554, 0.0, 0.0, 0.0, 0.0 },
+    { 2.9525986892242035, -11.595793324188385, 9.822892851699436, -0.2908093278463649, 0.0, 0.0, 0.0 },
+    { 2.8462752525252526, -10.757575757575758, 8.906422717743473, 0.2784090909090909, -0.2735313036020583, 0.0, 0.0 },
+    { 0.09114583333333333, 0.0, 0.44923629829290207, 0.6510416666666666, -0.322376179245283, 0.13095238095238096, 0.0 },
+};
+static const double E[7] = { 0.0012326388888888888, 0.0, -0.0042527702905061394, 0.03697916666666667, -0.05086379716981132, 0.0419047619047619, -0.025 };
+static const double D[7] = { -1.1270175653862835, 0.0, 2.675424484351598, -5.685526961588504, 3.5219323679207912, -1.7672812570757455, 2.382468931778144 };
+
+/* controller */
+static const double SAFE = 0.9;
+static const double FACC1 = 1.0 / 0.2;
+static const double FACC2 = 1.0 / 10.0;
+static const double BETA = 0.04;
+static const double EXPO1 = 0.17;
+static const double FACOLD_MIN = 0.0001;
+static const double UROUND = 2.3e-16;
+static const double STRETCH = 1.01;
+
+int64_t quartercar_dp5_lanes_size(void) { return (int64_t)sizeof(qc_dp5_lanes); }
+
+#define FLAG_REJECTED 1
+#define FLAG_LAST 2
+
+/* The checks at the top of DOPCOR's step loop, for lane i. */
+static void top_of_step(qc_dp5_lanes *s, int64_t i) {
+    double t = s->t[i], h = s->h[i];
+    if (s->nstep[i] >= s->max_steps) {
+        s->event[i] = QC_DP5_MAX_STEPS;
+        return;
+    }
+    if (0.1 * fabs(h) <= fabs(t) * UROUND) {
+        s->event[i] = QC_DP5_STEP_TOO_SMALL;
+        return;
+    }
+    if ((t + STRETCH * h - s->t_stop[i]) * s->direction > 0.0) {
+        s->h[i] = s->t_stop[i] - t;
+        s->flags[i] |= FLAG_LAST;
+    }
+}
+
+int64_t quartercar_dp5_prepare(qc_dp5_lanes *s) {
+    int64_t i, events = 0;
+    for (i = 0; i < s->n_lanes; ++i) {
+        if (s->event[i] == QC_DP5_NONE) top_of_step(s, i);
+        events += s->event[i] != QC_DP5_NONE;
+    }
+    return events;
+}
+
+/* CONTD5 as a polynomial in theta: power-basis coefficients of one quantity. */
+static void power_basis(const double r[5], double q[5]) {
+    q[0] = r[0];
+    q[1] = r[1] + r[2];
+    q[2] = r[3] + r[4] - r[2];
+    q[3] = -(r[3] + 2.0 * r[4]);
+    q[4] = r[4];
+}
+
+static double poly(const double q[5], double x) {
+    return q[0] + x * (q[1] + x * (q[2] + x * (q[3] + x * q[4])));
+}
+
+static double dpoly(const double q[5], double x) {
+    return q[1] + x * (2.0 * q[2] + x * (3.0 * q[3] + x * 4.0 * q[4]));
+}
+
+/* max |p(theta)| over theta in (0, 1]: the end point and the interior critical
+ * points, bracketed on 8 sub-intervals and bisected to 2^-40. */
+static double abs_max(const double q[5]) {
+    double best = fabs(poly(q, 1.0)), lo, hi, flo, mid, fmid;
+    int j, it;
+    for (j = 0; j < 8; ++j) {
+        lo = j / 8.0;
+        hi = (j + 1) / 8.0;
+        flo = dpoly(q, lo);
+        if (flo * dpoly(q, hi) > 0.0) continue;
+        for (it = 0; it < 40; ++it) {
+            mid = 0.5 * (lo + hi);
+            fmid = dpoly(q, mid);
+            if (flo * fmid <= 0.0) {
+                hi = mid;
+            } else {
+                lo = mid;
+                flo = fmid;
+            }
+        }
+        mid = fabs(poly(q, 0.5 * (lo + hi)));
+        if (mid > best) best = mid;
+    }
+    return best;
+}
+
+/* Error estimate, controller, acceptance and outputs of lane i, once its seven
+ * stages k[i] and y_new[i] are computed. */
+static void finish_step(qc_dp5_lanes *s, int64_t i) {
+    const int64_t n = s->n_states;
+    double *y = s->y + i * n, *y_new = s->y_new + i * n, *k = s->k + i * 7 * n;
+    double *dense = s->dense + i * 5 * n;
+    const double h = s->h[i];
+    double err = 0.0, sk, ei, fac11, fac, hnew, t_new;
+    int64_t m, j, e;
+    s->nstep[i] += 1;
+    s->nfev[i] += 6;
+    for (m = 0; m < n; ++m) {
+        ei = 0.0;
+        for (j = 0; j < 7; ++j) ei += E[j] * k[j * n + m];
+        sk = s->atol + s->rtol * fmax(fabs(y[m]), fabs(y_new[m]));
+        ei = h * ei / sk;
+        err += ei * ei;
+    }
+    err = sqrt(err / (double)n);
+    if (!isfinite(err)) {
+        s->event[i] = QC_DP5_NONFINITE;
+        s->accepted[i] = 0;
+        return;
+    }
+    fac11 = pow(err, EXPO1);
+    fac = fac11 / pow(s->facold[i], BETA);
+    fac = fmax(FACC2, fmin(FACC1, fac / SAFE));
+    hnew = h / fac;
+    if (err <= 1.0) {
+        s->facold[i] = fmax(err, FACOLD_MIN);
+        s->naccept[i] += 1;
+        s->accepted[i] = 1;
+        for (m = 0; m < n; ++m) {
+            double ydiff = y_new[m] - y[m], bspl = h * k[m] - ydiff, d5 = 0.0;
+            for (j = 0; j < 7; ++j) d5 += D[j] * k[j * n + m];
+            dense[m] = y[m];
+            dense[n + m] = ydiff;
+            dense[2 * n + m] = bspl;
+            dense[3 * n + m] = -h * k[6 * n + m] + ydiff - bspl;
+            dense[4 * n + m] = h * d5;
+        }
+        t_new = (s->flags[i] & FLAG_LAST) ? s->t_stop[i] : s->t[i] + h;
+        s->t_old[i] = s->t[i];
+        s->h_old[i] = h;
+        /* peaks of |w . y(t)| over the step */
+        for (e = 0; e < s->n_peaks; ++e) {
+            double r[5] = {0, 0, 0, 0, 0}, q[5], v;
+            const double *w = s->peak_weights + e * n;
+            for (j = 0; j < 5; ++j)
+                for (m = 0; m < n; ++m) r[j] += w[m] * dense[j * n + m];
+            power_basis(r, q);
+            v = abs_max(q);
+            if (v > s->peaks[i * s->n_peaks + e]) s->peaks[i * s->n_peaks + e] = v;
+        }
+        /* states at the output times in (t_old, t_new] */
+        for (e = s->next_eval[i];
+             e < s->n_eval && (s->t_eval[e] - t_new) * s->direction <= 0.0; ++e) {
+            double theta = (s->t_eval[e] - s->t_old[i]) / h, theta1 = 1.0 - theta;
+            double *out = s->y_eval + s->lane_id[i] * n * s->n_eval + e;
+            for (m = 0; m < n; ++m)
+                out[m * s->n_eval] = dense[m] + theta * (dense[n + m] + theta1 * (dense[2 * n + m]
+                    + theta * (dense[3 * n + m] + theta1 * dense[4 * n + m])));
+        }
+        s->next_eval[i] = e;
+        for (m = 0; m < n; ++m) {
+            y[m] = y_new[m];
+            k[m] = k[6 * n + m];
+        }
+        s->t[i] = t_new;
+        /* the history of a single trajectory (the caller keeps room for a row) */
+        if (i == 0 && s->hist_count < s->hist_capacity) {
+            double *row = s->hist + s->hist_count * (3 + 6 * n);
+            row[0] = t_new;
+            row[1] = s->t_old[i];
+            row[2] = h;
+            for (m = 0; m < n; ++m) row[3 + m] = y[m];
+            for (m = 0; m < 5 * n; ++m) row[3 + n + m] = dense[m];
+            s->hist_count += 1;
+        }
+        if (fabs(hnew) > s->hmax) hnew = s->direction * s->hmax;
+        if (s->flags[i] & FLAG_REJECTED) hnew = s->direction * fmin(fabs(hnew), fabs(h));
+        if (s->flags[i] & FLAG_LAST) s->event[i] = QC_DP5_REACHED_STOP;
+        s->flags[i] = 0;
+    } else {
+        hnew = h / fmin(FACC1, fac11 / SAFE);
+        s->accepted[i] = 0;
+        s->flags[i] = FLAG_REJECTED;
+        if (s->naccept[i] >= 1) s->nreject[i] += 1;
+    }
+    s->h[i] = hnew;
+    if (s->event[i] == QC_DP5_NONE) top_of_step(s, i);
+}
+
+int64_t quartercar_dp5_finish(qc_dp5_lanes *s) {
+    int64_t i, events = 0;
+    for (i = 0; i < s->n_lanes; ++i) {
+        finish_step(s, i);
+        events += s->event[i] != QC_DP5_NONE;
+    }
+    return events;
+}
+/* Road displacement of lane i at time t: its current segment's constant plus cosines. */
+static double road(const qc_dp5_lanes *s, int64_t i, double t) {
+    const int64_t K = s->n_road_terms;
+    double xr = s->road_offset[i];
+    int64_t j;
+    for (j = 0; j < K; ++j)
+        xr += s->road_amp[i * K + j] * cos(s->road_omega[i * K + j] * t + s->road_phase[i * K + j]);
+    return xr;
+}
+
+/* One attempted step of every active lane of model passive (p has 5
+ * columns). Returns the number of lanes with an event. */
+int64_t passive_dp5_step(qc_dp5_lanes *s) {
+    const casadi_real *arg[passive_rhs_SZ_ARG + 1] = {0};
+    casadi_real *res[passive_rhs_SZ_RES + 1] = {0};
+    casadi_int iw[passive_rhs_SZ_IW + 1];
+    casadi_real w[passive_rhs_SZ_W + 1];
+    double ystage[4], u;
+    int64_t i, events = 0;
+    int j, l, m;
+    for (i = 0; i < s->n_lanes; ++i) {
+        double *y = s->y + i * 4, *k = s->k + i * 28;
+        const double h = s->h[i];
+        arg[2] = s->p + i * 5;
+        arg[1] = &u;
+        for (j = 1; j < 7; ++j) {
+            double *target = j == 6 ? s->y_new + i * 4 : ystage;
+            for (m = 0; m < 4; ++m) {
+                double acc = 0.0;
+                for (l = 0; l < j; ++l) acc += A[j][l] * k[l * 4 + m];
+                target[m] = y[m] + h * acc;
+            }
+            arg[0] = target;
+            u = road(s, i, s->t[i] + C[j] * h);
+            res[0] = k + j * 4;
+            passive_rhs(arg, res, iw, w, 0);
+        }
+        finish_step(s, i);
+        events += s->event[i] != QC_DP5_NONE;
+    }
+    return events;
+}
+
+/* One attempted step of every active lane of model skyhook (p has 6
+ * columns). Returns the number of lanes with an event. */
+int64_t skyhook_dp5_step(qc_dp5_lanes *s) {
+    const casadi_real *arg[skyhook_rhs_SZ_ARG + 1] = {0};
+    casadi_real *res[skyhook_rhs_SZ_RES + 1] = {0};
+    casadi_int iw[skyhook_rhs_SZ_IW + 1];
+    casadi_real w[skyhook_rhs_SZ_W + 1];
+    double ystage[4], u;
+    int64_t i, events = 0;
+    int j, l, m;
+    for (i = 0; i < s->n_lanes; ++i) {
+        double *y = s->y + i * 4, *k = s->k + i * 28;
+        const double h = s->h[i];
+        arg[2] = s->p + i * 6;
+        arg[1] = &u;
+        for (j = 1; j < 7; ++j) {
+            double *target = j == 6 ? s->y_new + i * 4 : ystage;
+            for (m = 0; m < 4; ++m) {
+                double acc = 0.0;
+                for (l = 0; l < j; ++l) acc += A[j][l] * k[l * 4 + m];
+                target[m] = y[m] + h * acc;
+            }
+            arg[0] = target;
+            u = road(s, i, s->t[i] + C[j] * h);
+            res[0] = k + j * 4;
+            skyhook_rhs(arg, res, iw, w, 0);
+        }
+        finish_step(s, i);
+        events += s->event[i] != QC_DP5_NONE;
+    }
+    return events;
+}

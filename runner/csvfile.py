@@ -1,0 +1,28 @@
+"""Atomic CSV output: written to a temporary file beside the target, then renamed."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+
+def write_csv(path: str | os.PathLike, header: Sequence[str], rows: np.ndarray) -> None:
+    """Write ``rows`` (n, len(header)) with ``header`` to ``path``, atomically.
+
+    Numbers are written with 17 significant digits (round-trip exact). A
+    failure leaves no partial file behind.
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", newline="") as handle:
+            handle.write(",".join(header) + "\n")
+            np.savetxt(handle, np.atleast_2d(rows), delimiter=",", fmt="%.17g")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

@@ -1,0 +1,578 @@
+"""Dormand-Prince 5(4) over one trajectory or many lanes, as Hairer's DOPRI5.
+
+Python drives the integration: it sets up the lanes (initial step by
+Hairer's HINIT), decides which lanes are active, the stop each lane must land
+on (``tstops``, then the end of the interval), re-evaluates the derivative
+after each stop (the input may jump there), records the accepted steps of a
+single trajectory and retires finished lanes so they cost nothing. Each
+attempted step of all active lanes is one call into compiled C
+(``generated/quartercar_dopri5.c``): the stages (for the generated models),
+the error norm, Hairer's controller, the dense-output coefficients, the
+output at ``t_eval`` and the running peaks. For an arbitrary Python
+right-hand side the stages are computed here with numpy and the same
+compiled code finishes the step.
+
+Conventions follow ``dopri5.f``: ``nfev = 2 + 6 * nstep`` (HINIT's extra
+evaluation is counted even when ``first_step`` is given, and the
+re-evaluation after a stop is not, as for IRTRN >= 2), ``nreject`` counts
+rejections after the first accepted step, ``hmax`` defaults to the length of
+the interval, the error norm is the RMS of ``err_i / (atol + rtol *
+max(|y_i|, |y_new_i|))``.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from derive.kernels import EVENTS, LANES_FIELDS
+from derive.tableau import DOPRI5
+
+from ._library import LIB
+
+_CTYPES = {
+    "int64_t": ctypes.c_int64,
+    "double": ctypes.c_double,
+    "double *": ctypes.c_void_p,
+    "int32_t *": ctypes.c_void_p,
+    "int64_t *": ctypes.c_void_p,
+}
+_ARRAY_DTYPES = {"double *": np.float64, "int32_t *": np.int32, "int64_t *": np.int64}
+
+
+class _LanesStruct(ctypes.Structure):
+    """ctypes mirror of ``qc_dp5_lanes`` (same field list as the C template)."""
+
+    _fields_ = [(name, _CTYPES[ctype]) for name, ctype, _ in LANES_FIELDS]
+
+
+LIB.quartercar_dp5_lanes_size.restype = ctypes.c_int64
+if LIB.quartercar_dp5_lanes_size() != ctypes.sizeof(_LanesStruct):
+    raise ImportError(
+        "the compiled library does not match derive/kernels.py: run make derive (or reinstall)"
+    )
+
+for _name in ("quartercar_dp5_prepare", "quartercar_dp5_finish"):
+    getattr(LIB, _name).argtypes = [ctypes.c_void_p]
+    getattr(LIB, _name).restype = ctypes.c_int64
+
+STATUS_SUCCESS = 0
+_MESSAGES = {
+    STATUS_SUCCESS: "The solver successfully reached the end of the integration interval.",
+    EVENTS["STEP_TOO_SMALL"]: "Step size fell below machine precision (0.1|h| <= |t| uround).",
+    EVENTS["MAX_STEPS"]: "Reached max_steps attempted steps before the end of the interval.",
+    EVENTS["NONFINITE"]: "The right-hand side returned a non-finite value.",
+}
+
+# Lane arrays that follow their lane through compaction (name -> per-lane shape suffix).
+_PER_LANE = ("t", "h", "t_stop", "y", "k", "y_new", "facold", "flags", "event", "accepted",
+             "t_old", "h_old", "dense", "nstep", "naccept", "nreject", "nfev", "peaks",
+             "next_eval", "lane_id", "stop_index", "p", "road_offset", "road_amp", "road_omega",
+             "road_phase")
+
+
+class _Lanes:
+    """The active lanes: numpy arrays and the C struct that points at them."""
+
+    def __init__(self, n_lanes: int, n_states: int, n_peaks: int, n_params: int = 0,
+                 n_road_terms: int = 0) -> None:
+        stages = DOPRI5.stages
+        shapes = {"y": (n_states,), "k": (stages, n_states), "y_new": (n_states,),
+                  "dense": (5, n_states), "peaks": (n_peaks,), "p": (n_params,),
+                  "road_amp": (n_road_terms,), "road_omega": (n_road_terms,),
+                  "road_phase": (n_road_terms,)}
+        kinds = dict((name, ctype) for name, ctype, _ in LANES_FIELDS)
+        for name in _PER_LANE:
+            dtype = _ARRAY_DTYPES.get(kinds.get(name, "int64_t *"))
+            setattr(self, name, np.zeros((n_lanes, *shapes.get(name, ())), dtype=dtype))
+        self.struct = _LanesStruct()
+        self.struct.n_params, self.struct.n_road_terms = n_params, n_road_terms
+        self.pointer = ctypes.byref(self.struct)
+
+    def bind(self) -> None:
+        """Point the C struct at the current arrays (after creation or compaction)."""
+        self.struct.n_lanes = self.t.shape[0]
+        for name, ctype, _ in LANES_FIELDS:
+            if ctype.endswith("*") and name in _PER_LANE:
+                setattr(self.struct, name, getattr(self, name).ctypes.data)
+
+    def keep(self, mask: np.ndarray) -> None:
+        """Retain only the lanes where ``mask`` is true."""
+        for name in _PER_LANE:
+            setattr(self, name, np.ascontiguousarray(getattr(self, name)[mask]))
+        self.bind()
+
+
+class DenseSolution:
+    """Continuous extension of a single trajectory (Shampine's, as CONTD5).
+
+    Call it with a time or an array of times inside the integration interval:
+    returns shape (n,) or (n, len(t)), like scipy's ``OdeSolution``.
+    """
+
+    def __init__(self, t_old: np.ndarray, h: np.ndarray, coefficients: np.ndarray) -> None:
+        self.t_old, self.h, self.coefficients = t_old, h, coefficients
+        self.ts = np.append(t_old, t_old[-1] + h[-1]) if len(t_old) else np.array([])
+        self._ascending = len(h) == 0 or h[0] > 0
+        self.t_min, self.t_max = (np.min(self.ts), np.max(self.ts)) if len(h) else (0.0, 0.0)
+
+    def __call__(self, t: float | np.ndarray) -> np.ndarray:
+        if len(self.h) == 0:
+            raise ValueError("t: no accepted step to interpolate on")
+        scalar = np.ndim(t) == 0
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        if t.ndim != 1 or not np.all(np.isfinite(t)):
+            raise ValueError("t: expected finite times")
+        if np.any(t < self.t_min - 1e-12 * abs(self.t_max)) or np.any(
+            t > self.t_max + 1e-12 * abs(self.t_max)
+        ):
+            raise ValueError(f"t: expected times within [{self.t_min}, {self.t_max}]")
+        starts = self.t_old if self._ascending else -self.t_old
+        key = t if self._ascending else -t
+        idx = np.clip(np.searchsorted(starts, key, side="right") - 1, 0, len(self.h) - 1)
+        theta = (t - self.t_old[idx]) / self.h[idx]
+        r = self.coefficients[idx]  # (len(t), 5, n)
+        th, th1 = theta[:, None], 1.0 - theta[:, None]
+        y = r[:, 0] + th * (r[:, 1] + th1 * (r[:, 2] + th * (r[:, 3] + th1 * r[:, 4])))
+        return y[0] if scalar else y.T
+
+
+@dataclass
+class Solution:
+    """Result of one trajectory (scipy-like).
+
+    Attributes
+    ----------
+    t : ndarray, shape (nt,)
+        Accepted step ends (with the initial time), or ``t_eval``.
+    y : ndarray, shape (n, nt)
+    sol : DenseSolution
+        Dense output over the whole integration.
+    nfev, nstep, naccept, nreject : int
+        Hairer's counters.
+    status : int
+        0 success, -1 step too small, -2 ``max_steps`` reached, -3 non-finite derivative.
+    message : str
+    """
+
+    t: np.ndarray
+    y: np.ndarray
+    sol: DenseSolution
+    nfev: int
+    nstep: int
+    naccept: int
+    nreject: int
+    status: int
+    message: str
+
+    @property
+    def success(self) -> bool:
+        """True when the end of the interval was reached."""
+        return self.status == STATUS_SUCCESS
+
+
+@dataclass
+class LanesResult:
+    """Result of L lanes integrated together.
+
+    Attributes
+    ----------
+    t_final : ndarray, shape (L,)
+        Time each lane reached (the end of the interval on success).
+    y_final : ndarray, shape (L, n)
+    t : ndarray, shape (E,) or None
+        ``t_eval``.
+    y : ndarray, shape (L, n, E) or None
+        States at ``t_eval`` (NaN past a lane's failure).
+    peaks : ndarray, shape (L, P) or None
+        Maxima of ``|W y(t)|`` over the run, on the dense output.
+    nfev, nstep, naccept, nreject, status : ndarray, shape (L,)
+    message : list of str
+    """
+
+    t_final: np.ndarray
+    y_final: np.ndarray
+    t: np.ndarray | None
+    y: np.ndarray | None
+    peaks: np.ndarray | None
+    nfev: np.ndarray
+    nstep: np.ndarray
+    naccept: np.ndarray
+    nreject: np.ndarray
+    status: np.ndarray
+    message: list[str] = field(default_factory=list)
+
+    @property
+    def success(self) -> bool:
+        """True when every lane reached the end of the interval."""
+        return bool(np.all(self.status == STATUS_SUCCESS))
+
+
+class Stepper:
+    """How one attempted step of the active lanes is computed.
+
+    ``rhs(t, y, lanes)`` evaluates the derivative (t (m,), y (m, n), lanes:
+    original lane indices), used for the initial step and after stops;
+    ``step(lanes)`` computes the stages of every active lane and finishes
+    the step in C, returning the number of lanes with an event. Steppers of
+    generated models also fill the lanes' parameters (``n_params``,
+    ``setup``) and their road segment after each stop (``enter_segment``).
+    """
+
+    n_params = 0
+    n_road_terms = 0
+
+    def rhs(self, t: np.ndarray, y: np.ndarray, lanes: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def step(self, lanes: _Lanes) -> int:
+        raise NotImplementedError
+
+    def setup(self, lanes: _Lanes) -> None:
+        """Fill the per-lane data of the new lanes (none for a Python right-hand side)."""
+
+    def enter_segment(self, lanes: _Lanes, rows: np.ndarray) -> None:
+        """Prepare ``rows`` for the stretch after their current time (none by default)."""
+
+
+class NumpyStepper(Stepper):
+    """Stages in numpy for any Python right-hand side ``f(t, y)``.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(t, y)`` with ``t`` (m,) and ``y`` (m, n) -> (m, n) when ``vectorized``;
+        otherwise ``f(t, y)`` with scalar ``t`` and ``y`` (n,) -> (n,), called per lane.
+    vectorized : bool
+    """
+
+    def __init__(self, f: Callable, vectorized: bool) -> None:
+        self.f = f
+        self.vectorized = vectorized
+        self._a = DOPRI5.a_
+        self._c = DOPRI5.c_
+
+    def rhs(self, t: np.ndarray, y: np.ndarray, lanes: np.ndarray) -> np.ndarray:
+        if self.vectorized:
+            out = np.asarray(self.f(t, y), dtype=float)
+        else:
+            out = np.array([np.asarray(self.f(ti, yi), dtype=float) for ti, yi in zip(t, y)])
+        if out.shape != y.shape:
+            raise ValueError(
+                f"f: expected a derivative of shape {y.shape[1:]}, got {out.shape[1:]}"
+            )
+        return out
+
+    def step(self, lanes: _Lanes) -> int:
+        k, h, t, y = lanes.k, lanes.h[:, None], lanes.t, lanes.y
+        for j in range(1, DOPRI5.stages):
+            y_stage = y + h * np.einsum("l,mln->mn", self._a[j, :j], k[:, :j])
+            if j == DOPRI5.stages - 1:
+                lanes.y_new[...] = y_stage
+            k[:, j] = self.rhs(t + self._c[j] * lanes.h, y_stage, lanes.lane_id)
+        return LIB.quartercar_dp5_finish(lanes.pointer)
+
+
+def _check_tolerance(name: str, value: float) -> float:
+    value = float(value)
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{name}: expected a finite value > 0, got {value}")
+    return value
+
+
+def initial_step(rhs: Callable, t0: float, y0: np.ndarray, f0: np.ndarray, direction: float,
+                 rtol: float, atol: float, hmax: float, lanes: np.ndarray) -> np.ndarray:
+    """Hairer's HINIT for every lane: signed first step, shape (L,)."""
+    sk = atol + rtol * np.abs(y0)
+    dnf = np.sum((f0 / sk) ** 2, axis=1)
+    dny = np.sum((y0 / sk) ** 2, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = np.where((dnf <= 1e-10) | (dny <= 1e-10), 1e-6, np.sqrt(dny / dnf) * 0.01)
+    h = np.minimum(h, hmax) * direction
+    f1 = rhs(t0 + h, y0 + h[:, None] * f0, lanes)
+    der2 = np.sqrt(np.sum(((f1 - f0) / sk) ** 2, axis=1)) / np.abs(h)
+    der12 = np.maximum(der2, np.sqrt(dnf))
+    with np.errstate(divide="ignore"):
+        h1 = np.where(der12 <= 1e-15, np.maximum(1e-6, np.abs(h) * 1e-3),
+                      (0.01 / der12) ** (1.0 / DOPRI5.order))
+    return np.minimum(np.minimum(100 * np.abs(h), h1), hmax) * direction
+
+
+def _stops_table(tstops: object, t0: float, t1: float, n_lanes: int) -> np.ndarray:
+    """Per-lane sorted stops strictly inside (t0, t1), then t1: shape (L, S + 1)."""
+    stops = np.asarray(tstops, dtype=float)
+    if stops.size == 0:
+        stops = np.empty((n_lanes, 0))
+    elif stops.ndim == 1:
+        stops = np.broadcast_to(stops, (n_lanes, stops.size))
+    elif stops.ndim != 2 or stops.shape[0] != n_lanes:
+        raise ValueError(f"tstops: expected shape (S,) or (L={n_lanes}, S), got {stops.shape}")
+    if not np.all(np.isfinite(stops)):
+        raise ValueError("tstops: expected finite times")
+    direction = 1.0 if t1 > t0 else -1.0
+    inside = (stops - t0) * direction > 0
+    inside &= (t1 - stops) * direction > 0
+    table = np.where(inside, stops, t1)
+    table = np.sort(table * direction, axis=1) * direction
+    return np.ascontiguousarray(np.column_stack([table, np.full(n_lanes, t1)]))
+
+
+def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol: float = 1e-6,
+              atol: float = 1e-9, first_step: float | None = None, max_step: float = math.inf,
+              t_eval: np.ndarray | None = None, tstops: object = (), max_steps: int = 100_000,
+              peak_weights: np.ndarray | None = None, keep_steps: bool = False,
+              progress: Callable[[int, int], None] | None = None) -> dict:
+    """Integrate the lanes of ``y0`` (L, n) with ``stepper``; the engine behind :func:`solve`.
+
+    Returns a dict of arrays per lane (and the accepted steps when ``keep_steps``).
+    """
+    t0, t1 = _check_span(t_span)
+    y0 = np.asarray(y0, dtype=float)
+    n_lanes, n = y0.shape
+    rtol, atol = _check_tolerance("rtol", rtol), _check_tolerance("atol", atol)
+    max_step = float(max_step)
+    if not max_step > 0 or math.isnan(max_step):
+        raise ValueError(f"max_step: expected a value > 0, got {max_step}")
+    if int(max_steps) != max_steps or max_steps < 1:
+        raise ValueError(f"max_steps: expected an integer >= 1, got {max_steps}")
+    direction = 1.0 if t1 > t0 else -1.0
+    hmax = min(max_step, abs(t1 - t0))
+    t_eval = _check_t_eval(t_eval, t0, t1, direction)
+    weights = np.zeros((0, n)) if peak_weights is None else \
+        np.ascontiguousarray(peak_weights, dtype=float)
+    stops = _stops_table(tstops, t0, t1, n_lanes)
+
+    lanes = _Lanes(n_lanes, n, weights.shape[0], stepper.n_params, stepper.n_road_terms)
+    lanes.lane_id[:] = np.arange(n_lanes)
+    lanes.t[:] = t0
+    lanes.y[:] = y0
+    lanes.facold[:] = 1e-4
+    lanes.stop_index[:] = _first_stop_index(stops, t0, direction)
+    lanes.t_stop[:] = stops[np.arange(n_lanes), lanes.stop_index]
+    lanes.peaks[:] = np.abs(y0 @ weights.T)
+    y_eval = np.full((n_lanes, n, len(t_eval)), np.nan)
+    at_start = (t_eval - t0) * direction <= 0
+    y_eval[:, :, at_start] = y0[:, :, None]
+    lanes.next_eval[:] = int(np.count_nonzero(at_start))
+
+    s = lanes.struct
+    s.n_states, s.rtol, s.atol, s.hmax, s.direction = n, rtol, atol, hmax, direction
+    s.max_steps = int(max_steps)
+    s.n_peaks, s.peak_weights = weights.shape[0], weights.ctypes.data
+    s.n_eval, s.t_eval, s.y_eval = len(t_eval), t_eval.ctypes.data, y_eval.ctypes.data
+    stepper.setup(lanes)
+    stepper.enter_segment(lanes, np.arange(n_lanes))
+    lanes.bind()
+
+    f0 = stepper.rhs(lanes.t, lanes.y, lanes.lane_id)
+    lanes.k[:, 0] = f0
+    if first_step is None:
+        lanes.h[:] = initial_step(stepper.rhs, t0, y0, f0, direction, rtol, atol, hmax,
+                                  lanes.lane_id)
+    else:
+        first = float(first_step)
+        if not (math.isfinite(first) and 0 < first <= abs(t1 - t0)):
+            raise ValueError(f"first_step: expected 0 < first_step <= |t1 - t0|, got {first}")
+        lanes.h[:] = min(first, hmax) * direction
+    lanes.nfev[:] = 2
+    if not np.all(np.isfinite(f0)):
+        lanes.event[~np.all(np.isfinite(f0), axis=1)] = EVENTS["NONFINITE"]
+
+    final = {
+        "t_final": np.full(n_lanes, t0), "y_final": y0.copy(),
+        "status": np.zeros(n_lanes, dtype=int), "peaks": lanes.peaks.copy(),
+        **{c: np.zeros(n_lanes, dtype=np.int64) for c in ("nfev", "nstep", "naccept", "nreject")},
+    }
+    history = np.empty((1024 if keep_steps else 0, 3 + 6 * n))
+    s.hist_capacity, s.hist_count, s.hist = len(history), 0, history.ctypes.data
+    step, pointer = stepper.step, lanes.pointer
+    events = LIB.quartercar_dp5_prepare(pointer)
+    done = 0
+    while True:
+        if events:
+            retired = _handle_events(lanes, stepper, stops, direction, final)
+            if retired:
+                done += retired
+                if progress is not None:
+                    progress(done, n_lanes)
+                if lanes.t.shape[0] == 0:
+                    break
+            events = LIB.quartercar_dp5_prepare(pointer)
+            if events:
+                continue
+        events = step(lanes)
+        if s.hist_count == s.hist_capacity and keep_steps:
+            history = np.concatenate([history, np.empty_like(history)])
+            s.hist_capacity, s.hist = len(history), history.ctypes.data
+    final["y0"] = y0
+    final["t_eval"] = t_eval
+    final["y_eval"] = y_eval
+    final["steps"] = history[:s.hist_count]
+    return final
+
+
+def _first_stop_index(stops: np.ndarray, t: np.ndarray | float, direction: float) -> np.ndarray:
+    """Index of the first stop strictly beyond ``t`` (the last column, t1, otherwise)."""
+    beyond = (stops - np.reshape(t, (-1, 1))) * direction > 0
+    beyond[:, -1] = True
+    return np.argmax(beyond, axis=1)
+
+
+def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction: float,
+                   final: dict) -> int:
+    """Move lanes that reached a stop on to the next one; retire finished or failed lanes.
+
+    Returns the number of lanes retired.
+    """
+    event = lanes.event
+    reached = event == EVENTS["REACHED_STOP"]
+    ids = lanes.lane_id
+    at_end = reached & (lanes.stop_index == stops.shape[1] - 1)
+    moving = reached & ~at_end
+    if np.any(moving):
+        rows = np.flatnonzero(moving)
+        nxt = _first_stop_index(stops[ids[rows]], lanes.t[rows], direction)
+        lanes.stop_index[rows] = nxt
+        lanes.t_stop[rows] = stops[ids[rows], nxt]
+        # the input may jump at a stop: restart from the derivative just after it
+        lanes.k[rows, 0] = stepper.rhs(lanes.t[rows], lanes.y[rows], ids[rows])
+        stepper.enter_segment(lanes, rows)
+        lanes.event[rows] = EVENTS["NONE"]
+    finished = at_end | (event < 0)
+    if not np.any(finished):
+        return 0
+    rows = np.flatnonzero(finished)
+    out = ids[rows]
+    final["t_final"][out] = lanes.t[rows]
+    final["y_final"][out] = lanes.y[rows]
+    final["status"][out] = np.where(at_end[rows], STATUS_SUCCESS, event[rows])
+    final["peaks"][out] = lanes.peaks[rows]
+    for counter in ("nfev", "nstep", "naccept", "nreject"):
+        final[counter][out] = getattr(lanes, counter)[rows]
+    lanes.keep(~finished)
+    return len(rows)
+
+
+def _check_span(t_span: Sequence[float]) -> tuple[float, float]:
+    try:
+        t0, t1 = (float(v) for v in t_span)
+    except (TypeError, ValueError):
+        raise ValueError(f"t_span: expected two numbers (t0, t1), got {t_span!r}") from None
+    if not (math.isfinite(t0) and math.isfinite(t1)) or t0 == t1:
+        raise ValueError(f"t_span: expected finite t0 != t1, got ({t0}, {t1})")
+    return t0, t1
+
+
+def _check_t_eval(t_eval: object, t0: float, t1: float, direction: float) -> np.ndarray:
+    if t_eval is None:
+        return np.empty(0)
+    t_eval = np.ascontiguousarray(t_eval, dtype=float)
+    if t_eval.ndim != 1:
+        raise ValueError(f"t_eval: expected a 1-D array, got shape {t_eval.shape}")
+    lo, hi = min(t0, t1), max(t0, t1)
+    if not np.all(np.isfinite(t_eval)) or np.any(t_eval < lo) or np.any(t_eval > hi):
+        raise ValueError(f"t_eval: expected finite times within t_span [{lo}, {hi}]")
+    if np.any(np.diff(t_eval) * direction < 0):
+        raise ValueError("t_eval: expected times sorted in the direction of integration")
+    return t_eval
+
+
+def solve(f: Callable, t_span: Sequence[float], y0: object, *, rtol: float = 1e-6,
+          atol: float = 1e-9, first_step: float | None = None, max_step: float = math.inf,
+          t_eval: object = None, tstops: object = (), max_steps: int = 100_000,
+          vectorized: bool = True) -> Solution | LanesResult:
+    """Integrate ``y' = f(t, y)`` with Dormand-Prince 5(4) as Hairer's DOPRI5.
+
+    Parameters
+    ----------
+    f : callable
+        For one trajectory, ``f(t, y)`` with scalar ``t`` and ``y`` (n,) -> (n,).
+        For lanes, ``f(t, y)`` with ``t`` (m,) and ``y`` (m, n) of the active
+        lanes -> (m, n); with ``vectorized=False`` it is called lane by lane.
+    t_span : (t0, t1)
+        Interval; ``t1 < t0`` integrates backward.
+    y0 : array_like, shape (n,) or (L, n)
+        Initial state of one trajectory, or of L independent lanes.
+    rtol, atol : float
+        Tolerances, > 0.
+    first_step : float, optional
+        Initial step magnitude; by default Hairer's HINIT.
+    max_step : float
+        Largest step magnitude (default: the interval length).
+    t_eval : array_like, optional
+        Output times within ``t_span``, sorted in the direction of integration.
+    tstops : array_like, shape (S,) or (L, S)
+        Times to land on exactly (the derivative is re-evaluated there: the
+        right-hand side may jump).
+    max_steps : int
+        Largest number of attempted steps per lane; then status -2.
+    vectorized : bool
+        See ``f`` (lanes only).
+
+    Returns
+    -------
+    Solution
+        For 1-D ``y0``: ``.t``, ``.y`` (n, nt), ``.sol``, counters, ``.status``.
+    LanesResult
+        For 2-D ``y0``: ``.y_final`` (L, n), per-lane counters and status, and
+        ``.y`` (L, n, len(t_eval)) when ``t_eval`` is given.
+    """
+    if not callable(f):
+        raise ValueError("f: expected a callable f(t, y)")
+    y0 = np.asarray(y0, dtype=float)
+    if y0.ndim not in (1, 2) or y0.size == 0 or not np.all(np.isfinite(y0)):
+        raise ValueError(f"y0: expected finite values of shape (n,) or (L, n), got {y0.shape}")
+    single = y0.ndim == 1
+    if single:
+        def one(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+            return np.asarray(f(t[0], y[0]), dtype=float)[None, :]
+
+        stepper: Stepper = NumpyStepper(one, vectorized=True)
+    else:
+        stepper = NumpyStepper(f, vectorized)
+    out = integrate(stepper, t_span, np.atleast_2d(y0), rtol=rtol, atol=atol,
+                    first_step=first_step, max_step=max_step, t_eval=t_eval, tstops=tstops,
+                    max_steps=max_steps, keep_steps=single)
+    return single_solution(out, float(t_span[0])) if single else lanes_result(out)
+
+
+def single_solution(out: dict, t0: float) -> Solution:
+    """The :class:`Solution` of lane 0 of an :func:`integrate` result started at ``t0``."""
+    steps = out["steps"]
+    n = out["y_final"].shape[1]
+    dense = DenseSolution(steps[:, 1].copy(), steps[:, 2].copy(),
+                          steps[:, 3 + n:].reshape(-1, 5, n))
+    status = int(out["status"][0])
+    if len(out["t_eval"]):
+        reached = ~np.isnan(out["y_eval"][0, 0])  # output times before a failure
+        t, y = out["t_eval"][reached], out["y_eval"][0][:, reached]
+    else:
+        t = np.concatenate([[t0], steps[:, 0]])
+        y = np.column_stack([out["y0"][0], steps[:, 3:3 + n].T])
+    return Solution(
+        t=t, y=y, sol=dense, nfev=int(out["nfev"][0]), nstep=int(out["nstep"][0]),
+        naccept=int(out["naccept"][0]), nreject=int(out["nreject"][0]), status=status,
+        message=_message(status, out["t_final"][0]),
+    )
+
+
+def lanes_result(out: dict) -> LanesResult:
+    """The :class:`LanesResult` of an :func:`integrate` result."""
+    has_eval = len(out["t_eval"]) > 0
+    return LanesResult(
+        t_final=out["t_final"], y_final=out["y_final"],
+        t=out["t_eval"] if has_eval else None, y=out["y_eval"] if has_eval else None,
+        peaks=out["peaks"] if out["peaks"].shape[1] else None,
+        nfev=out["nfev"], nstep=out["nstep"], naccept=out["naccept"], nreject=out["nreject"],
+        status=out["status"],
+        message=[_message(int(s), t) for s, t in zip(out["status"], out["t_final"])],
+    )
+
+
+def _message(status: int, t: float) -> str:
+    text = _MESSAGES[status]
+    return text if status == STATUS_SUCCESS else f"{text} (at t = {t:.17g})"

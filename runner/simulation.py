@@ -1,0 +1,306 @@
+"""simulate and sweep: the generated models driven by the Dormand-Prince runner."""
+
+from __future__ import annotations
+
+import ctypes
+import math
+import sys
+from collections.abc import Mapping, Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import dopri5
+from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
+from .compiled import check_model, outputs, rhs
+from .csvfile import write_csv
+from .params import merged, parameter_matrix
+from .roads import Road
+
+#: Peak metrics of a sweep: name -> weights w, the metric is max |w . x(t)| over the run.
+PEAK_METRICS: dict[str, tuple[float, ...]] = {
+    "peak_xs": (1.0, 0.0, 0.0, 0.0),
+    "peak_xu": (0.0, 1.0, 0.0, 0.0),
+    "max_deflection": (1.0, -1.0, 0.0, 0.0),
+}
+
+
+class CompiledStepper(dopri5.Stepper):
+    """Steps of a generated model, entirely in C (stages, road, controller).
+
+    Parameters
+    ----------
+    model : str
+    road : Road
+        Numbers, or per-lane arrays aligned with the lanes.
+    p : ndarray, shape (L, n_params)
+    """
+
+    def __init__(self, model: str, road: Road, p: np.ndarray) -> None:
+        self.model = model
+        self.road = road
+        self.p = p
+        self.n_params = p.shape[1]
+        self.n_road_terms = road.table.amp.shape[-1]
+        self._rhs = rhs(model)
+        self._kernel = getattr(LIB, f"{model}_dp5_step")
+        self._kernel.argtypes = [ctypes.c_void_p]
+        self._kernel.restype = ctypes.c_int64
+        self._per_lane_road = road.n_lanes > 1
+
+    def rhs(self, t: np.ndarray, y: np.ndarray, lanes: np.ndarray) -> np.ndarray:
+        road = self.road.take(lanes) if self._per_lane_road else self.road
+        u = road.displacement(np.broadcast_to(t, (len(lanes),)))[:, None]
+        return self._rhs(y, u, self.p[lanes])
+
+    def setup(self, lanes: dopri5._Lanes) -> None:
+        lanes.p[:] = self.p[lanes.lane_id]
+
+    def enter_segment(self, lanes: dopri5._Lanes, rows: np.ndarray) -> None:
+        table = self.road.table
+        road_rows = lanes.lane_id[rows] if self._per_lane_road else np.zeros(len(rows), int)
+        t = lanes.t[rows][:, None]
+        breaks = table.breaks[road_rows]
+        j = (breaks <= t).sum(axis=1)  # the segment right after t
+        lanes.road_offset[rows] = table.offset[road_rows, j]
+        lanes.road_amp[rows] = table.amp[road_rows, j]
+        lanes.road_omega[rows] = table.omega[road_rows, j]
+        lanes.road_phase[rows] = table.phase[road_rows, j]
+
+    def step(self, lanes: dopri5._Lanes) -> int:
+        return self._kernel(lanes.pointer)
+
+
+def _check_t_end(t_end: object) -> float:
+    try:
+        value = float(t_end)
+    except (TypeError, ValueError):
+        raise ValueError(f"t_end: expected a number of seconds, got {t_end!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"t_end: expected a finite value > 0 [s], got {value}")
+    return value
+
+
+def _check_road(road: object) -> Road:
+    if not isinstance(road, Road):
+        raise ValueError(f"road: expected a runner.roads road (Step, Pothole, ...), got {road!r}")
+    return road
+
+
+@dataclass
+class Solution(dopri5.Solution):
+    """One simulated trajectory of a model (scipy-like, see :class:`runner.dopri5.Solution`).
+
+    Extra attributes: ``model``, ``params`` (the merged values), ``road``,
+    ``state_names``, and ``outputs``: body_acc [m/s^2], deflection [m],
+    tire_deflection [m], damper_force [N], tire_force [N] at ``.t``.
+    ``sol["xs"]`` gives a state by name.
+    """
+
+    model: str = ""
+    params: dict = field(default_factory=dict)
+    road: Road | None = None
+    state_names: tuple[str, ...] = STATE_NAMES
+    outputs: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name in self.state_names:
+            return self.y[self.state_names.index(name)]
+        if name in self.outputs:
+            return self.outputs[name]
+        raise KeyError(f"{name!r}: expected a state {self.state_names} or an output")
+
+
+def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = None,
+             rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
+             max_step: float = math.inf, first_step: float | None = None,
+             max_steps: int = 100_000) -> Solution:
+    """Simulate ``model`` from rest over ``road`` on [0, t_end].
+
+    Parameters
+    ----------
+    model : str
+        One of ``runner.MODELS``.
+    road : Road
+        The road displacement xr(t); its breakpoints become stops.
+    t_end : float
+        End time [s], > 0.
+    params : dict, optional
+        Overrides of ``runner.PAPER_PARAMS`` by name.
+    rtol, atol, t_eval, max_step, first_step, max_steps
+        As for :func:`runner.dopri5.solve`.
+
+    Returns
+    -------
+    Solution
+    """
+    check_model(model)
+    road = _check_road(road)
+    if road.n_lanes > 1:
+        raise ValueError("road: expected numbers, not per-lane arrays (use sweep for many lanes)")
+    t_end = _check_t_end(t_end)
+    values = merged(params)
+    p = parameter_matrix(model, values, 1)
+    stepper = CompiledStepper(model, road, p)
+    out = dopri5.integrate(stepper, (0.0, t_end), np.zeros((1, len(STATE_NAMES))), rtol=rtol,
+                           atol=atol, first_step=first_step, max_step=max_step, t_eval=t_eval,
+                           tstops=road.breakpoints(), max_steps=max_steps, keep_steps=True)
+    base = dopri5.single_solution(out, 0.0)
+    x = np.ascontiguousarray(base.y.T)
+    u = road.displacement(base.t)[:, None]
+    y_out = outputs(model)(x, u, np.broadcast_to(p[0], (len(base.t), p.shape[1])))
+    return Solution(**vars(base), model=model, params=values, road=road,
+                    outputs={name: y_out[:, i] for i, name in enumerate(OUTPUT_NAMES)})
+
+
+# ---- sweeps ----
+
+@dataclass
+class SweepResult:
+    """Results of a sweep, one entry per grid point (the full Cartesian product).
+
+    ``res[name]`` is a flat array for each grid name and each metric
+    (``peak_xs``, ``peak_xu``, ``max_deflection`` [m], ``nfev``, ``naccept``,
+    ``nreject``, ``status``); ``.y`` holds the states at ``t_eval``
+    (points, 4, len(t_eval)) when it was given.
+    """
+
+    model: str
+    grid_names: tuple[str, ...]
+    columns: dict[str, np.ndarray]
+    t: np.ndarray | None = None
+    y: np.ndarray | None = None
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Column names: the grid names first, then the metrics."""
+        return tuple(self.columns)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.columns[name]
+        except KeyError:
+            raise KeyError(f"{name!r}: expected one of {', '.join(self.columns)}") from None
+
+    def __len__(self) -> int:
+        return len(next(iter(self.columns.values())))
+
+    def table(self) -> list[dict[str, float]]:
+        """The results as rows: one dict per grid point."""
+        keys = self.names
+        return [dict(zip(keys, row)) for row in zip(*(self.columns[k].tolist() for k in keys))]
+
+    def to_csv(self, path: str) -> None:
+        """Write the table as CSV (atomically: a temporary file, then a rename)."""
+        write_csv(path, self.names, np.column_stack([self.columns[k] for k in self.names]))
+
+
+def _grid_points(grid: Mapping[str, Sequence[float]]) -> dict[str, np.ndarray]:
+    if not isinstance(grid, Mapping) or not grid:
+        raise ValueError("grid: expected a non-empty dict of name -> sequence of values")
+    axes = {}
+    for name, values in grid.items():
+        array = np.atleast_1d(np.asarray(values, dtype=float))
+        if array.ndim != 1 or array.size == 0:
+            raise ValueError(f"grid[{name!r}]: expected a non-empty 1-D sequence of numbers")
+        axes[name] = array
+    mesh = np.meshgrid(*axes.values(), indexing="ij")
+    return {name: m.ravel() for name, m in zip(axes, mesh)}
+
+
+def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: float, atol: float,
+                 t_eval: object) -> dict[str, np.ndarray]:
+    """Integrate one batch of lanes (a module-level function, so executors can pickle it)."""
+    weights = np.array(list(PEAK_METRICS.values()))
+    out = dopri5.integrate(CompiledStepper(model, road, p), (0.0, t_end),
+                           np.zeros((p.shape[0], len(STATE_NAMES))), rtol=rtol, atol=atol,
+                           t_eval=t_eval, tstops=road.breakpoints(), peak_weights=weights)
+    result = {name: out["peaks"][:, i] for i, name in enumerate(PEAK_METRICS)}
+    result |= {c: out[c] for c in ("nfev", "naccept", "nreject", "status")}
+    if t_eval is not None:
+        result["y"] = out["y_eval"]
+    return result
+
+
+class _Progress:
+    """A one-line progress report on a terminal; silent otherwise."""
+
+    def __init__(self, total: int, enabled: bool | None) -> None:
+        self.total, self.done = total, 0
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+
+    def advance(self, n: int) -> None:
+        self.done += n
+        if self.enabled:
+            end = "\n" if self.done >= self.total else ""
+            print(f"\rsweep: {self.done}/{self.total} points", end=end, file=sys.stderr,
+                  flush=True)
+
+
+def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[float]], *,
+          params: Mapping | None = None, rtol: float = 1e-6, atol: float = 1e-9,
+          t_eval: object = None, executor: Executor | None = None, batch_size: int = 8192,
+          progress: bool | None = None) -> SweepResult:
+    """Simulate ``model`` at every point of ``grid`` (full Cartesian product), as lanes.
+
+    Parameters
+    ----------
+    model, road, t_end, params, rtol, atol, t_eval
+        As for :func:`simulate`.
+    grid : dict
+        Name -> values. Names are model parameters (``"Csky"``) or fields of
+        the road (``"height"``); the last name varies fastest.
+    executor : concurrent.futures.Executor, optional
+        Spreads the batches (``ProcessPoolExecutor``, a Dask client's
+        ``get_executor()``, ...); the results do not depend on it.
+    batch_size : int
+        Lanes integrated together in one batch.
+    progress : bool, optional
+        Progress on stderr; by default only when stderr is a terminal.
+
+    Returns
+    -------
+    SweepResult
+    """
+    check_model(model)
+    road = _check_road(road)
+    t_end = _check_t_end(t_end)
+    if int(batch_size) != batch_size or batch_size < 1:
+        raise ValueError(f"batch_size: expected an integer >= 1, got {batch_size}")
+    points = _grid_points(grid)
+    road_names = set(road.field_names)
+    values = merged({**(params or {}), **{k: v for k, v in points.items() if k not in road_names}})
+    n_points = len(next(iter(points.values())))
+    road_points = {k: v for k, v in points.items() if k in road_names}
+    try:
+        lanes_road = type(road)(**{**{n: getattr(road, n) for n in road.field_names},
+                                   **road_points})
+    except ValueError as error:
+        raise ValueError(f"grid: {error}") from None
+    p = parameter_matrix(model, values, n_points)
+    t_eval_array = None if t_eval is None else np.asarray(t_eval, dtype=float)
+
+    batches = [np.arange(i, min(i + batch_size, n_points)) for i in range(0, n_points, batch_size)]
+
+    def args(ids: np.ndarray) -> tuple:
+        batch_road = lanes_road.take(ids) if lanes_road.n_lanes > 1 else lanes_road
+        return (model, batch_road, np.ascontiguousarray(p[ids]), t_end, rtol, atol, t_eval_array)
+
+    bar = _Progress(n_points, progress)
+    if executor is None:
+        results = []
+        for ids in batches:
+            results.append(_sweep_batch(*args(ids)))
+            bar.advance(len(ids))
+    else:
+        futures = [executor.submit(_sweep_batch, *args(ids)) for ids in batches]
+        results = []
+        for ids, future in zip(batches, futures):
+            results.append(future.result())
+            bar.advance(len(ids))
+    columns = {name: points[name] for name in points}
+    for key in (*PEAK_METRICS, "nfev", "naccept", "nreject", "status"):
+        columns[key] = np.concatenate([r[key] for r in results])
+    y = np.concatenate([r["y"] for r in results]) if t_eval is not None else None
+    return SweepResult(model, tuple(points), columns, t_eval_array, y)
