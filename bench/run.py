@@ -1,6 +1,9 @@
 """``make bench``: every benchmark of bench/, one after the other."""
 
+import dopri5_vs_scipy
 import rhs
 
 if __name__ == "__main__":
     rhs.main()
+    print()
+    dopri5_vs_scipy.main()

@@ -29,7 +29,7 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("y_new", "double *", "(L, n) fifth-order solution of the attempted step"),
     ("facold", "double *", "(L,) controller memory FACOLD"),
     ("flags", "int32_t *", "(L,) bit 0: last step rejected, bit 1: step lands on t_stop"),
-    ("event", "int32_t *", "(L,) out: 0 none, 1 reached t_stop, <0 failure"),
+    ("event", "int32_t *", "(L,) 0 none, 1 reached t_stop, <0 failure, 2 retired (skipped)"),
     ("accepted", "int32_t *", "(L,) out: 1 when the last attempt was accepted"),
     ("t_old", "double *", "(L,) out: start of the last accepted step"),
     ("h_old", "double *", "(L,) out: length of the last accepted step"),
@@ -65,4 +65,5 @@ EVENTS: dict[str, int] = {
     "STEP_TOO_SMALL": -1,
     "MAX_STEPS": -2,
     "NONFINITE": -3,
+    "RETIRED": 2,
 }

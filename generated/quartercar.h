@@ -40,6 +40,7 @@ const char *quartercar_manifest(void);
 #define QC_DP5_STEP_TOO_SMALL (-1)
 #define QC_DP5_MAX_STEPS (-2)
 #define QC_DP5_NONFINITE (-3)
+#define QC_DP5_RETIRED (2)
 
 /* The state of L lanes integrated together; arrays are row-major. */
 typedef struct {
@@ -58,7 +59,7 @@ typedef struct {
     double *y_new;  /* (L, n) fifth-order solution of the attempted step */
     double *facold;  /* (L,) controller memory FACOLD */
     int32_t *flags;  /* (L,) bit 0: last step rejected, bit 1: step lands on t_stop */
-    int32_t *event;  /* (L,) out: 0 none, 1 reached t_stop, <0 failure */
+    int32_t *event;  /* (L,) 0 none, 1 reached t_stop, <0 failure, 2 retired (skipped) */
     int32_t *accepted;  /* (L,) out: 1 when the last attempt was accepted */
     double *t_old;  /* (L,) out: start of the last accepted step */
     double *h_old;  /* (L,) out: length of the last accepted step */
@@ -90,7 +91,8 @@ typedef struct {
 /* sizeof(qc_dp5_lanes), for callers that mirror the struct (Python's ctypes). */
 int64_t quartercar_dp5_lanes_size(void);
 /* The checks before a step (max steps, step too small, landing on t_stop)
- * for every lane without an event; returns the number of lanes with one. */
+ * for every lane without an event; returns the number of lanes with an event
+ * to handle (retired lanes are skipped by every function here). */
 int64_t quartercar_dp5_prepare(qc_dp5_lanes *s);
 /* Error, controller, acceptance and outputs of every lane whose stages k and
  * y_new the caller computed; returns the number of lanes with an event. */

@@ -57,11 +57,16 @@ static void top_of_step(qc_dp5_lanes *s, int64_t i) {
     }
 }
 
+/* 1 for an event the caller must handle (not none, not a retired lane). */
+static int pending(const qc_dp5_lanes *s, int64_t i) {
+    return s->event[i] != QC_DP5_NONE && s->event[i] != QC_DP5_RETIRED;
+}
+
 int64_t quartercar_dp5_prepare(qc_dp5_lanes *s) {
     int64_t i, events = 0;
     for (i = 0; i < s->n_lanes; ++i) {
         if (s->event[i] == QC_DP5_NONE) top_of_step(s, i);
-        events += s->event[i] != QC_DP5_NONE;
+        events += pending(s, i);
     }
     return events;
 }
@@ -110,9 +115,9 @@ static double abs_max(const double q[5]) {
 }
 
 /* Error estimate, controller, acceptance and outputs of lane i, once its seven
- * stages k[i] and y_new[i] are computed. */
-static void finish_step(qc_dp5_lanes *s, int64_t i) {
-    const int64_t n = s->n_states;
+ * stages k[i] and y_new[i] are computed. n is the state dimension (a constant
+ * in the model kernels, so that the compiler specialises the inlined copy). */
+static inline void finish_step(qc_dp5_lanes *s, int64_t i, const int64_t n) {
     double *y = s->y + i * n, *y_new = s->y_new + i * n, *k = s->k + i * 7 * n;
     double *dense = s->dense + i * 5 * n;
     const double h = s->h[i];
@@ -153,15 +158,16 @@ static void finish_step(qc_dp5_lanes *s, int64_t i) {
         t_new = (s->flags[i] & FLAG_LAST) ? s->t_stop[i] : s->t[i] + h;
         s->t_old[i] = s->t[i];
         s->h_old[i] = h;
-        /* peaks of |w . y(t)| over the step */
+        /* peaks of |w . y(t)| over the step; the search is skipped when the bound
+         * sum |q_j| >= max |p| on [0, 1] shows the step cannot raise the peak */
         for (e = 0; e < s->n_peaks; ++e) {
-            double r[5] = {0, 0, 0, 0, 0}, q[5], v;
+            double r[5] = {0, 0, 0, 0, 0}, q[5], *peak = s->peaks + i * s->n_peaks + e;
             const double *w = s->peak_weights + e * n;
             for (j = 0; j < 5; ++j)
                 for (m = 0; m < n; ++m) r[j] += w[m] * dense[j * n + m];
             power_basis(r, q);
-            v = abs_max(q);
-            if (v > s->peaks[i * s->n_peaks + e]) s->peaks[i * s->n_peaks + e] = v;
+            if (fabs(q[0]) + fabs(q[1]) + fabs(q[2]) + fabs(q[3]) + fabs(q[4]) > *peak)
+                *peak = fmax(*peak, abs_max(q));
         }
         /* states at the output times in (t_old, t_new] */
         for (e = s->next_eval[i];
@@ -205,8 +211,9 @@ static void finish_step(qc_dp5_lanes *s, int64_t i) {
 int64_t quartercar_dp5_finish(qc_dp5_lanes *s) {
     int64_t i, events = 0;
     for (i = 0; i < s->n_lanes; ++i) {
-        finish_step(s, i);
-        events += s->event[i] != QC_DP5_NONE;
+        if (s->event[i] != QC_DP5_NONE) continue;
+        finish_step(s, i, s->n_states);
+        events += pending(s, i);
     }
     return events;
 }
@@ -233,6 +240,7 @@ int64_t passive_dp5_step(qc_dp5_lanes *s) {
     for (i = 0; i < s->n_lanes; ++i) {
         double *y = s->y + i * 4, *k = s->k + i * 28;
         const double h = s->h[i];
+        if (s->event[i] != QC_DP5_NONE) continue;
         arg[2] = s->p + i * 5;
         arg[1] = &u;
         for (j = 1; j < 7; ++j) {
@@ -247,8 +255,8 @@ int64_t passive_dp5_step(qc_dp5_lanes *s) {
             res[0] = k + j * 4;
             passive_rhs(arg, res, iw, w, 0);
         }
-        finish_step(s, i);
-        events += s->event[i] != QC_DP5_NONE;
+        finish_step(s, i, 4);
+        events += pending(s, i);
     }
     return events;
 }
@@ -266,6 +274,7 @@ int64_t skyhook_dp5_step(qc_dp5_lanes *s) {
     for (i = 0; i < s->n_lanes; ++i) {
         double *y = s->y + i * 4, *k = s->k + i * 28;
         const double h = s->h[i];
+        if (s->event[i] != QC_DP5_NONE) continue;
         arg[2] = s->p + i * 6;
         arg[1] = &u;
         for (j = 1; j < 7; ++j) {
@@ -280,8 +289,8 @@ int64_t skyhook_dp5_step(qc_dp5_lanes *s) {
             res[0] = k + j * 4;
             skyhook_rhs(arg, res, iw, w, 0);
         }
-        finish_step(s, i);
-        events += s->event[i] != QC_DP5_NONE;
+        finish_step(s, i, 4);
+        events += pending(s, i);
     }
     return events;
 }

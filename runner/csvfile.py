@@ -13,15 +13,16 @@ import numpy as np
 def write_csv(path: str | os.PathLike, header: Sequence[str], rows: np.ndarray) -> None:
     """Write ``rows`` (n, len(header)) with ``header`` to ``path``, atomically.
 
-    Numbers are written with 17 significant digits (round-trip exact). A
-    failure leaves no partial file behind.
+    Numbers are written as Python's shortest round-trip repr. A failure
+    leaves no partial file behind.
     """
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", newline="") as handle:
             handle.write(",".join(header) + "\n")
-            np.savetxt(handle, np.atleast_2d(rows), delimiter=",", fmt="%.17g")
+            for row in np.atleast_2d(rows).tolist():
+                handle.write(",".join(map(repr, row)) + "\n")
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

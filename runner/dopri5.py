@@ -61,6 +61,7 @@ for _name in ("quartercar_dp5_prepare", "quartercar_dp5_finish"):
     getattr(LIB, _name).restype = ctypes.c_int64
 
 STATUS_SUCCESS = 0
+_FLAG_LAST = 2  # lane flag of the C kernels: the next step lands on t_stop
 _MESSAGES = {
     STATUS_SUCCESS: "The solver successfully reached the end of the integration interval.",
     EVENTS["STEP_TOO_SMALL"]: "Step size fell below machine precision (0.1|h| <= |t| uround).",
@@ -105,6 +106,10 @@ class _Lanes:
         for name in _PER_LANE:
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[mask]))
         self.bind()
+
+    def compact(self) -> None:
+        """Drop the retired lanes (the C kernels skip them until then)."""
+        self.keep(self.event != EVENTS["RETIRED"])
 
 
 class DenseSolution:
@@ -225,6 +230,8 @@ class Stepper:
 
     n_params = 0
     n_road_terms = 0
+    #: retired lanes are dropped at once (True) or in bulk (False, when C skips them)
+    compact_eagerly = False
 
     def rhs(self, t: np.ndarray, y: np.ndarray, lanes: np.ndarray) -> np.ndarray:
         raise NotImplementedError
@@ -250,6 +257,8 @@ class NumpyStepper(Stepper):
     vectorized : bool
     """
 
+    compact_eagerly = True  # numpy computes the stages of every row it is given
+
     def __init__(self, f: Callable, vectorized: bool) -> None:
         self.f = f
         self.vectorized = vectorized
@@ -269,11 +278,20 @@ class NumpyStepper(Stepper):
 
     def step(self, lanes: _Lanes) -> int:
         k, h, t, y = lanes.k, lanes.h[:, None], lanes.t, lanes.y
+        # a step that lands on a stop sees f just before it (the left limit of a jump there)
+        t_end = t + lanes.h
+        landing = (lanes.flags & _FLAG_LAST) != 0
+        if landing.any():
+            t_end = np.where(landing, np.nextafter(lanes.t_stop, t), t_end)
         for j in range(1, DOPRI5.stages):
-            y_stage = y + h * np.einsum("l,mln->mn", self._a[j, :j], k[:, :j])
+            acc = self._a[j, 0] * k[:, 0]  # summed in the order of the C kernels
+            for m in range(1, j):
+                acc = acc + self._a[j, m] * k[:, m]
+            y_stage = y + h * acc
             if j == DOPRI5.stages - 1:
                 lanes.y_new[...] = y_stage
-            k[:, j] = self.rhs(t + self._c[j] * lanes.h, y_stage, lanes.lane_id)
+            t_stage = t_end if self._c[j] == 1 else t + self._c[j] * lanes.h
+            k[:, j] = self.rhs(t_stage, y_stage, lanes.lane_id)
         return LIB.quartercar_dp5_finish(lanes.pointer)
 
 
@@ -353,7 +371,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     lanes.facold[:] = 1e-4
     lanes.stop_index[:] = _first_stop_index(stops, t0, direction)
     lanes.t_stop[:] = stops[np.arange(n_lanes), lanes.stop_index]
-    lanes.peaks[:] = np.abs(y0 @ weights.T)
+    lanes.peaks[:] = np.abs(np.einsum("ln,pn->lp", y0, weights))
     y_eval = np.full((n_lanes, n, len(t_eval)), np.nan)
     at_start = (t_eval - t0) * direction <= 0
     y_eval[:, :, at_start] = y0[:, :, None]
@@ -391,7 +409,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     s.hist_capacity, s.hist_count, s.hist = len(history), 0, history.ctypes.data
     step, pointer = stepper.step, lanes.pointer
     events = LIB.quartercar_dp5_prepare(pointer)
-    done = 0
+    done = 0  # retired lanes
     while True:
         if events:
             retired = _handle_events(lanes, stepper, stops, direction, final)
@@ -399,8 +417,11 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
                 done += retired
                 if progress is not None:
                     progress(done, n_lanes)
-                if lanes.t.shape[0] == 0:
+                if done == n_lanes:
                     break
+                waiting = lanes.t.shape[0] - (n_lanes - done)  # retired, not yet dropped
+                if stepper.compact_eagerly or waiting > max(64, lanes.t.shape[0] // 4):
+                    lanes.compact()
             events = LIB.quartercar_dp5_prepare(pointer)
             if events:
                 continue
@@ -424,14 +445,16 @@ def _first_stop_index(stops: np.ndarray, t: np.ndarray | float, direction: float
 
 def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction: float,
                    final: dict) -> int:
-    """Move lanes that reached a stop on to the next one; retire finished or failed lanes.
+    """Move lanes that reached a stop on to the next one; retire finished or failed lanes
+    (their results go to ``final``; the C kernels skip them until compaction).
 
     Returns the number of lanes retired.
     """
     event = lanes.event
     reached = event == EVENTS["REACHED_STOP"]
+    failed = (event < 0)
     ids = lanes.lane_id
-    at_end = reached & (lanes.stop_index == stops.shape[1] - 1)
+    at_end = reached & (lanes.t == stops[0, -1])  # t lands exactly on each stop
     moving = reached & ~at_end
     if np.any(moving):
         rows = np.flatnonzero(moving)
@@ -442,7 +465,7 @@ def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction
         lanes.k[rows, 0] = stepper.rhs(lanes.t[rows], lanes.y[rows], ids[rows])
         stepper.enter_segment(lanes, rows)
         lanes.event[rows] = EVENTS["NONE"]
-    finished = at_end | (event < 0)
+    finished = at_end | failed
     if not np.any(finished):
         return 0
     rows = np.flatnonzero(finished)
@@ -453,7 +476,7 @@ def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction
     final["peaks"][out] = lanes.peaks[rows]
     for counter in ("nfev", "nstep", "naccept", "nreject"):
         final[counter][out] = getattr(lanes, counter)[rows]
-    lanes.keep(~finished)
+    lanes.event[rows] = EVENTS["RETIRED"]
     return len(rows)
 
 

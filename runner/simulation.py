@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import ctypes
 import math
+import os
 import sys
 from collections.abc import Mapping, Sequence
-from concurrent.futures import Executor
+from concurrent.futures import Executor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -241,7 +242,7 @@ class _Progress:
 def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[float]], *,
           params: Mapping | None = None, rtol: float = 1e-6, atol: float = 1e-9,
           t_eval: object = None, executor: Executor | None = None, batch_size: int = 8192,
-          progress: bool | None = None) -> SweepResult:
+          threads: int | None = None, progress: bool | None = None) -> SweepResult:
     """Simulate ``model`` at every point of ``grid`` (full Cartesian product), as lanes.
 
     Parameters
@@ -255,7 +256,10 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         Spreads the batches (``ProcessPoolExecutor``, a Dask client's
         ``get_executor()``, ...); the results do not depend on it.
     batch_size : int
-        Lanes integrated together in one batch.
+        Largest number of lanes integrated together in one batch.
+    threads : int, optional
+        Without an executor, batches run on this many threads (the C kernels
+        release the GIL); default ``os.cpu_count()``. Use 1 for no threads.
     progress : bool, optional
         Progress on stderr; by default only when stderr is a terminal.
 
@@ -281,6 +285,11 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     p = parameter_matrix(model, values, n_points)
     t_eval_array = None if t_eval is None else np.asarray(t_eval, dtype=float)
 
+    threads = (os.cpu_count() or 1) if threads is None else int(threads)
+    if threads < 1:
+        raise ValueError(f"threads: expected an integer >= 1, got {threads}")
+    if executor is None and threads > 1:
+        batch_size = min(batch_size, max(256, -(-n_points // threads)))
     batches = [np.arange(i, min(i + batch_size, n_points)) for i in range(0, n_points, batch_size)]
 
     def args(ids: np.ndarray) -> tuple:
@@ -288,17 +297,22 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         return (model, batch_road, np.ascontiguousarray(p[ids]), t_end, rtol, atol, t_eval_array)
 
     bar = _Progress(n_points, progress)
-    if executor is None:
+    if executor is None and (threads == 1 or len(batches) == 1):
         results = []
         for ids in batches:
             results.append(_sweep_batch(*args(ids)))
             bar.advance(len(ids))
     else:
-        futures = [executor.submit(_sweep_batch, *args(ids)) for ids in batches]
-        results = []
-        for ids, future in zip(batches, futures):
-            results.append(future.result())
-            bar.advance(len(ids))
+        pool = executor or ThreadPoolExecutor(max_workers=threads)
+        try:
+            futures = [pool.submit(_sweep_batch, *args(ids)) for ids in batches]
+            results = []
+            for ids, future in zip(batches, futures):
+                results.append(future.result())
+                bar.advance(len(ids))
+        finally:
+            if executor is None:
+                pool.shutdown()
     columns = {name: points[name] for name in points}
     for key in (*PEAK_METRICS, "nfev", "naccept", "nreject", "status"):
         columns[key] = np.concatenate([r[key] for r in results])

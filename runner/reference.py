@@ -1,0 +1,86 @@
+"""The same simulation through CasADi's own integrators: an independent reference.
+
+The right-hand side is the CasADi SX function built from the SymPy
+derivation (:func:`derive.to_casadi.casadi_functions`), not the generated C;
+the integrator is CasADi's (``cvodes``, SUNDIALS' variable-order BDF/Adams
+code, or ``rk``, fixed-step classical Runge-Kutta). The road enters as a CasADi
+expression of time, one segment between breakpoints at a time, so its jumps
+are honoured exactly.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping
+
+import casadi as ca
+import numpy as np
+
+from derive.to_casadi import casadi_functions
+
+from .params import merged, parameter_matrix
+from .roads import Road
+
+PLUGINS = ("cvodes", "rk")
+
+
+def casadi_simulate(model: str, road: Road, t_eval: np.ndarray, *,
+                    params: Mapping | None = None, plugin: str = "cvodes",
+                    tol: float = 1e-12, rk_steps_per_output: int = 20) -> np.ndarray:
+    """States of ``model`` at ``t_eval`` from rest at t = 0, by a CasADi integrator.
+
+    Parameters
+    ----------
+    model : str
+    road : Road
+        Numbers only (one lane).
+    t_eval : ndarray, shape (E,)
+        Increasing output times [s] > 0.
+    params : dict, optional
+        Overrides of the paper values.
+    plugin : {"cvodes", "rk"}
+    tol : float
+        ``abstol`` and ``reltol`` of cvodes.
+    rk_steps_per_output : int
+        RK4 steps between consecutive output times (``rk``).
+
+    Returns
+    -------
+    ndarray, shape (4, E)
+    """
+    if plugin not in PLUGINS:
+        raise ValueError(f"plugin: expected one of {', '.join(PLUGINS)}, got {plugin!r}")
+    t_eval = np.asarray(t_eval, dtype=float)
+    if t_eval.ndim != 1 or t_eval.size == 0 or np.any(t_eval <= 0) or np.any(np.diff(t_eval) <= 0):
+        raise ValueError("t_eval: expected increasing times > 0")
+    rhs = casadi_functions(model)["rhs"]
+    p = parameter_matrix(model, merged(params), 1)[0]
+    table = road.table
+    breaks = [b for b in table.breaks[0] if 0 < b < t_eval[-1]]
+    edges = [0.0, *breaks, float(t_eval[-1])]
+    t, x, pp = ca.SX.sym("t"), ca.SX.sym("x", 4), ca.SX.sym("p", len(p))
+    state = np.zeros(4)
+    out = np.empty((4, t_eval.size))
+    for a, b in itertools.pairwise(edges):
+        j = int(np.searchsorted(table.breaks[0], a, side="right"))  # segment right after a
+        xr = float(table.offset[0, j])
+        for amp, omega, phase in zip(table.amp[0, j], table.omega[0, j], table.phase[0, j]):
+            xr = xr + amp * ca.cos(omega * t + phase)
+        inside = (t_eval > a) & (t_eval <= b)
+        grid = [*t_eval[inside], *([] if inside.any() and t_eval[inside][-1] == b else [b])]
+        dae = {"t": t, "x": x, "p": pp, "ode": rhs(x, xr, pp)}
+        if plugin == "cvodes":
+            options = {"abstol": tol, "reltol": tol, "max_num_steps": 100000}
+            integrator = ca.integrator("reference", plugin, dae, a, grid, options)
+            xf = np.array(integrator(x0=state, p=p)["xf"])
+        else:  # rk spreads its steps over [t0, tf]: one integrator per output interval
+            options = {"number_of_finite_elements": rk_steps_per_output}
+            columns, x_start = [], state
+            for t_start, t_stop in itertools.pairwise([a, *grid]):
+                step = ca.integrator("reference", plugin, dae, t_start, t_stop, options)
+                x_start = np.array(step(x0=x_start, p=p)["xf"]).ravel()
+                columns.append(x_start)
+            xf = np.column_stack(columns)
+        out[:, inside] = xf[:, : int(inside.sum())]
+        state = xf[:, -1]
+    return out

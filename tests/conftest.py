@@ -1,0 +1,28 @@
+"""Shared helpers: the exact solution of the linear models."""
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+import runner
+
+
+def paper_vector(model, params=None):
+    """The p argument of ``model`` at the paper values (with overrides)."""
+    values = {**runner.PAPER_PARAMS, **(params or {})}
+    return np.array([values[n] for n in runner.rhs(model).parameter_names])
+
+
+def exact_step_response(model, height, t, params=None):
+    """x(t) from rest under xr = height for t >= 0: the models are linear,
+    x' = A x + b xr, so x(t) = A^-1 (e^{A t} - I) b height (matrix exponential)."""
+    p = paper_vector(model, params)
+    A = runner.jacobian(model)(np.zeros(4), np.zeros(1), p)
+    b = runner.rhs(model)(np.zeros(4), np.ones(1), p)
+    A_inv = np.linalg.inv(A)
+    return np.array([A_inv @ (expm(A * ti) - np.eye(4)) @ b * height for ti in t]).T
+
+
+@pytest.fixture
+def exact():
+    return exact_step_response

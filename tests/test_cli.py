@@ -1,0 +1,92 @@
+"""python -m runner simulate: CSV output, exit status 2 and one line for bad input."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import runner
+from runner.cli import main
+from runner.roads import Step
+
+
+def test_simulate_writes_the_csv_of_runner_simulate(tmp_path):
+    out = tmp_path / "out.csv"
+    status = main(["simulate", "--model", "skyhook", "--road", "step", "--height", "0.3",
+                   "--t-end", "3", "--set", "Csky=1500", "--set", "alpha=0.5", "-o", str(out)])
+    assert status == 0
+    header, *rows = out.read_text().splitlines()
+    assert header.split(",") == ["t", "xs", "xu", "vs", "vu", "xr", *runner.OUTPUT_NAMES]
+    data = np.array([[float(v) for v in r.split(",")] for r in rows])
+    sol = runner.simulate("skyhook", Step(0.3), 3.0, params={"Csky": 1500, "alpha": 0.5})
+    np.testing.assert_array_equal(data[:, 0], sol.t)
+    np.testing.assert_array_equal(data[:, 1:5], sol.y.T)
+    np.testing.assert_array_equal(data[:, -1], sol.outputs["tire_force"])
+    assert [p.name for p in tmp_path.iterdir()] == ["out.csv"]
+
+
+def test_output_interval(tmp_path):
+    out = tmp_path / "out.csv"
+    assert main(["simulate", "--model", "passive", "--road", "bump", "--height", "0.05",
+                 "--length", "1", "--speed", "10", "--t-end", "1", "--dt", "0.1",
+                 "-o", str(out)]) == 0
+    t = [float(r.split(",")[0]) for r in out.read_text().splitlines()[1:]]
+    np.testing.assert_allclose(t, np.linspace(0, 1, 11))
+
+
+BAD = [
+    (["--model", "nosuch"], "invalid choice: 'nosuch'"),
+    (["--height", "abc"], "--height: expected a number, got 'abc'"),
+    (["--t-end", "0"], "--t-end: expected a value > 0"),
+    (["--t-end", "-1"], "--t-end: expected a value > 0"),
+    (["--set", "alpha=2"], r"alpha: expected a finite value in \[0, 1\]"),
+    (["--set", "Ms=-3"], r"Ms: expected a finite value in \(0, inf\)"),
+    (["--set", "nosuch=1"], "unknown parameter 'nosuch'"),
+    (["--set", "alpha"], "expected NAME=VALUE"),
+    (["--road", "bump"], "--road bump needs --length --speed"),
+    (["--road", "step", "--speed", "3"], "--road step does not take --speed"),
+    (["--rtol", "0"], "rtol: expected a finite value > 0"),
+    (["--height", "nan"], "expected a finite number"),
+]
+
+
+@pytest.mark.parametrize(("change", "message"), BAD)
+def test_bad_input_exits_2_with_one_line_and_no_file(tmp_path, capsys, change, message):
+    args = {"--model": "skyhook", "--road": "step", "--height": "0.3", "--t-end": "3"}
+    extra = []
+    i = 0
+    while i < len(change):
+        if change[i] == "--set":
+            extra += change[i:i + 2]
+        else:
+            args[change[i]] = change[i + 1]
+        i += 2
+    out = tmp_path / "out.csv"
+    argv = ["simulate", *[x for kv in args.items() for x in kv], *extra, "-o", str(out)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert __import__("re").search(message, err), err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_existing_output_survives_a_failed_run(tmp_path):
+    out = tmp_path / "out.csv"
+    out.write_text("previous\n")
+    assert main(["simulate", "--model", "skyhook", "--road", "step", "--height", "0.3",
+                 "--t-end", "3", "--set", "alpha=9", "-o", str(out)]) == 2
+    assert out.read_text() == "previous\n"
+
+
+def test_module_entry_point_and_usage_errors_in_one_line(tmp_path):
+    run = subprocess.run([sys.executable, "-m", "runner", "simulate"], capture_output=True,
+                         text=True, cwd=tmp_path)
+    assert run.returncode == 2
+    assert run.stderr.count("\n") == 1 and "required" in run.stderr
+    run = subprocess.run([sys.executable, "-m", "runner"], capture_output=True, text=True)
+    assert run.returncode == 2 and run.stderr.count("\n") == 1
+    run = subprocess.run([sys.executable, "-m", "runner", "simulate", "--model", "passive",
+                          "--road", "step", "--height", "0.1", "--t-end", "1",
+                          "-o", str(tmp_path / "no" / "x.csv")], capture_output=True, text=True)
+    assert run.returncode == 2 and "does not exist" in run.stderr
