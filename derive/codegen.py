@@ -20,7 +20,7 @@ import sympy as sp
 
 from . import kernels, models, parameters
 from .tableau import DOPRI5, HAIRER
-from .to_casadi import casadi_functions
+from .to_casadi import casadi_functions, dp5_stages_function
 
 #: The tool versions that write ``generated/``; ``make derive`` refuses others.
 PINNED_TOOLS = {"sympy": "1.14.0", "casadi": "3.8.2"}
@@ -127,7 +127,6 @@ def render_sources() -> dict[str, str]:
         "manifest_bytes": _byte_rows(manifest_text),
         "stages": DOPRI5.stages,
         "c": [repr(float(v)) for v in DOPRI5.c],
-        "a": [[repr(float(v)) for v in row] for row in DOPRI5.a],
         "e": [repr(float(v)) for v in DOPRI5.e],
         "d": [repr(float(v)) for v in DOPRI5.d],
         "ctl": HAIRER,
@@ -144,6 +143,7 @@ def render_sources() -> dict[str, str]:
     for m in models.MODELS:
         for function in casadi_functions(m.name).values():
             generator.add(function)
+        generator.add(dp5_stages_function(m.name))
     with tempfile.TemporaryDirectory() as tmp:
         generator.generate(tmp + "/")
         for suffix in (".c", ".h"):

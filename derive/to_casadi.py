@@ -12,9 +12,11 @@ import operator
 from functools import reduce
 
 import casadi as ca
+import numpy as np
 import sympy as sp
 
 from . import models
+from .tableau import DOPRI5
 
 _RELATIONS = {
     sp.StrictGreaterThan: operator.gt,
@@ -148,3 +150,35 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
         ),
         "jac": ca.Function(f"{name}_jac", args, [jac], names_in, ["jac"]),
     }
+
+
+def dp5_stages_function(name: str) -> ca.Function:
+    """One Dormand-Prince attempt of model ``name`` as a single straight-line function.
+
+    ``M_dp5_stages(y[4], k1[4], h, u[6], p) -> (y_new[4], k[24], err[4], d5[4])``:
+    ``u`` is the road at the stages 2..7 (t + c_j h), ``k`` the stages 2..7
+    (row-major, 6 x 4), ``err = h sum_j e_j k_j`` and ``d5 = h sum_j d_j k_j``
+    (Shampine's fifth dense-output row). Zero tableau entries drop out.
+    """
+    rhs = casadi_functions(name)["rhs"]
+    n = rhs.size1_in(0)
+    y, k1 = ca.SX.sym("y", n), ca.SX.sym("k1", n)
+    h = ca.SX.sym("h")
+    u = ca.SX.sym("u", DOPRI5.stages - 1)
+    p = ca.SX.sym("p", rhs.size1_in(2))
+    a = DOPRI5.a_
+    stages = [k1]
+    y_stage = y
+    for j in range(1, DOPRI5.stages):
+        acc = reduce(operator.add, [a[j, m] * stages[m] for m in range(j) if a[j, m] != 0])
+        y_stage = y + h * acc
+        stages.append(rhs(y_stage, u[j - 1], p))
+
+    def weighted(weights: np.ndarray) -> ca.SX:
+        return h * reduce(operator.add, [w * s for w, s in zip(weights, stages) if w != 0])
+
+    return ca.Function(
+        f"{name}_dp5_stages", [y, k1, h, u, p],
+        [y_stage, ca.vertcat(*stages[1:]), weighted(DOPRI5.e_), weighted(DOPRI5.d_)],
+        ["y", "k1", "h", "u", "p"], ["y_new", "k", "err", "d5"],
+    )

@@ -35,11 +35,14 @@ extern "C" {
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
+#define casadi_f6 CASADI_PREFIX(f6)
+#define casadi_f7 CASADI_PREFIX(f7)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
 #define casadi_s4 CASADI_PREFIX(s4)
+#define casadi_s5 CASADI_PREFIX(s5)
 
 /* Symbol visibility in DLLs */
 #ifndef CASADI_SYMBOL_EXPORT
@@ -70,6 +73,7 @@ static const casadi_int casadi_s1[3] = {1, 1, 1};
 static const casadi_int casadi_s2[3] = {5, 1, 1};
 static const casadi_int casadi_s3[3] = {4, 4, 1};
 static const casadi_int casadi_s4[3] = {6, 1, 1};
+static const casadi_int casadi_s5[3] = {24, 1, 1};
 
 /* passive_rhs:(x[4],u,p[5])->(xdot[4]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -422,8 +426,590 @@ CASADI_SYMBOL_EXPORT int passive_jac_work_bytes(casadi_int *sz_arg, casadi_int* 
   return 0;
 }
 
-/* skyhook_rhs:(x[4],u,p[6])->(xdot[4]) */
+/* passive_dp5_stages:(y[4],k1[4],h,u[6],p[5])->(y_new[4],k[24],err[4],d5[4]) */
 static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[4]? arg[4][3] : 0;
+  a12=arg[0]? arg[0][3] : 0;
+  a13=2.0000000000000001e-01;
+  a14=arg[1]? arg[1][3] : 0;
+  a15=(a13*a14);
+  a15=(a01*a15);
+  a15=(a12+a15);
+  a16=(a11*a15);
+  a17=arg[0]? arg[0][1] : 0;
+  a18=arg[1]? arg[1][1] : 0;
+  a19=(a13*a18);
+  a19=(a01*a19);
+  a19=(a17+a19);
+  a20=arg[4]? arg[4][2] : 0;
+  a21=(a19*a20);
+  a16=(a16+a21);
+  a21=(a13*a08);
+  a21=(a01*a21);
+  a21=(a06+a21);
+  a22=(a11*a21);
+  a16=(a16-a22);
+  a13=(a13*a03);
+  a13=(a01*a13);
+  a13=(a00+a13);
+  a22=(a13*a20);
+  a16=(a16-a22);
+  a22=arg[4]? arg[4][0] : 0;
+  a16=(a16/a22);
+  a23=(a10*a16);
+  a09=(a09+a23);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a23=(a05*a09);
+  a04=(a04+a23);
+  a23=6.5104166666666663e-01;
+  a24=9.7777777777777775e-01;
+  a25=(a24*a08);
+  a26=-3.7333333333333334e+00;
+  a27=(a26*a16);
+  a25=(a25+a27);
+  a27=3.5555555555555554e+00;
+  a28=(a07*a14);
+  a29=(a11*a21);
+  a30=arg[3]? arg[3][0] : 0;
+  a31=arg[4]? arg[4][4] : 0;
+  a30=(a30*a31);
+  a29=(a29+a30);
+  a13=(a13*a20);
+  a29=(a29+a13);
+  a13=(a11*a15);
+  a29=(a29-a13);
+  a13=(a19*a20);
+  a29=(a29-a13);
+  a19=(a19*a31);
+  a29=(a29-a19);
+  a19=arg[4]? arg[4][1] : 0;
+  a29=(a29/a19);
+  a13=(a10*a29);
+  a28=(a28+a13);
+  a28=(a01*a28);
+  a28=(a12+a28);
+  a13=(a11*a28);
+  a30=(a07*a18);
+  a32=(a10*a15);
+  a30=(a30+a32);
+  a30=(a01*a30);
+  a30=(a17+a30);
+  a32=(a30*a20);
+  a13=(a13+a32);
+  a32=(a11*a09);
+  a13=(a13-a32);
+  a07=(a07*a03);
+  a10=(a10*a21);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a00+a07);
+  a10=(a07*a20);
+  a13=(a13-a10);
+  a13=(a13/a22);
+  a10=(a27*a13);
+  a25=(a25+a10);
+  a25=(a01*a25);
+  a25=(a06+a25);
+  a10=(a23*a25);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a32=2.9525986892242035e+00;
+  a33=(a32*a08);
+  a34=-1.1595793324188385e+01;
+  a35=(a34*a16);
+  a33=(a33+a35);
+  a35=9.8228928516994358e+00;
+  a36=(a35*a13);
+  a33=(a33+a36);
+  a36=-2.9080932784636487e-01;
+  a37=(a24*a14);
+  a38=(a26*a29);
+  a37=(a37+a38);
+  a38=(a11*a09);
+  a39=arg[3]? arg[3][1] : 0;
+  a39=(a39*a31);
+  a38=(a38+a39);
+  a07=(a07*a20);
+  a38=(a38+a07);
+  a07=(a11*a28);
+  a38=(a38-a07);
+  a07=(a30*a20);
+  a38=(a38-a07);
+  a30=(a30*a31);
+  a38=(a38-a30);
+  a38=(a38/a19);
+  a30=(a27*a38);
+  a37=(a37+a30);
+  a37=(a01*a37);
+  a37=(a12+a37);
+  a30=(a11*a37);
+  a07=(a24*a18);
+  a39=(a26*a15);
+  a07=(a07+a39);
+  a39=(a27*a28);
+  a07=(a07+a39);
+  a07=(a01*a07);
+  a07=(a17+a07);
+  a39=(a07*a20);
+  a30=(a30+a39);
+  a39=(a11*a25);
+  a30=(a30-a39);
+  a24=(a24*a03);
+  a26=(a26*a21);
+  a24=(a24+a26);
+  a27=(a27*a09);
+  a24=(a24+a27);
+  a24=(a01*a24);
+  a24=(a00+a24);
+  a27=(a24*a20);
+  a30=(a30-a27);
+  a30=(a30/a22);
+  a27=(a36*a30);
+  a33=(a33+a27);
+  a33=(a01*a33);
+  a33=(a06+a33);
+  a27=(a10*a33);
+  a04=(a04+a27);
+  a27=1.3095238095238096e-01;
+  a26=2.8462752525252526e+00;
+  a39=(a26*a08);
+  a40=-1.0757575757575758e+01;
+  a41=(a40*a16);
+  a39=(a39+a41);
+  a41=8.9064227177434727e+00;
+  a42=(a41*a13);
+  a39=(a39+a42);
+  a42=2.7840909090909088e-01;
+  a43=(a42*a30);
+  a39=(a39+a43);
+  a43=-2.7353130360205830e-01;
+  a44=(a32*a14);
+  a45=(a34*a29);
+  a44=(a44+a45);
+  a45=(a35*a38);
+  a44=(a44+a45);
+  a45=(a11*a25);
+  a46=arg[3]? arg[3][2] : 0;
+  a46=(a46*a31);
+  a45=(a45+a46);
+  a24=(a24*a20);
+  a45=(a45+a24);
+  a24=(a11*a37);
+  a45=(a45-a24);
+  a24=(a07*a20);
+  a45=(a45-a24);
+  a07=(a07*a31);
+  a45=(a45-a07);
+  a45=(a45/a19);
+  a07=(a36*a45);
+  a44=(a44+a07);
+  a44=(a01*a44);
+  a44=(a12+a44);
+  a07=(a11*a44);
+  a24=(a32*a18);
+  a46=(a34*a15);
+  a24=(a24+a46);
+  a46=(a35*a28);
+  a24=(a24+a46);
+  a46=(a36*a37);
+  a24=(a24+a46);
+  a24=(a01*a24);
+  a24=(a17+a24);
+  a46=(a24*a20);
+  a07=(a07+a46);
+  a46=(a11*a33);
+  a07=(a07-a46);
+  a32=(a32*a03);
+  a34=(a34*a21);
+  a32=(a32+a34);
+  a35=(a35*a09);
+  a32=(a32+a35);
+  a36=(a36*a25);
+  a32=(a32+a36);
+  a32=(a01*a32);
+  a32=(a00+a32);
+  a36=(a32*a20);
+  a07=(a07-a36);
+  a07=(a07/a22);
+  a36=(a43*a07);
+  a39=(a39+a36);
+  a39=(a01*a39);
+  a39=(a06+a39);
+  a36=(a27*a39);
+  a04=(a04+a36);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a36=(a02*a18);
+  a35=(a05*a28);
+  a36=(a36+a35);
+  a35=(a23*a37);
+  a36=(a36+a35);
+  a35=(a10*a44);
+  a36=(a36+a35);
+  a35=(a26*a14);
+  a34=(a40*a29);
+  a35=(a35+a34);
+  a34=(a41*a38);
+  a35=(a35+a34);
+  a34=(a42*a45);
+  a35=(a35+a34);
+  a34=(a11*a33);
+  a46=arg[3]? arg[3][3] : 0;
+  a46=(a46*a31);
+  a34=(a34+a46);
+  a32=(a32*a20);
+  a34=(a34+a32);
+  a32=(a11*a44);
+  a34=(a34-a32);
+  a32=(a24*a20);
+  a34=(a34-a32);
+  a24=(a24*a31);
+  a34=(a34-a24);
+  a34=(a34/a19);
+  a24=(a43*a34);
+  a35=(a35+a24);
+  a35=(a01*a35);
+  a35=(a12+a35);
+  a24=(a27*a35);
+  a36=(a36+a24);
+  a36=(a01*a36);
+  a36=(a17+a36);
+  if (res[0]!=0) res[0][1]=a36;
+  a24=(a02*a08);
+  a32=(a05*a13);
+  a24=(a24+a32);
+  a32=(a23*a30);
+  a24=(a24+a32);
+  a32=(a10*a07);
+  a24=(a24+a32);
+  a32=(a11*a35);
+  a46=(a26*a18);
+  a47=(a40*a15);
+  a46=(a46+a47);
+  a47=(a41*a28);
+  a46=(a46+a47);
+  a47=(a42*a37);
+  a46=(a46+a47);
+  a47=(a43*a44);
+  a46=(a46+a47);
+  a46=(a01*a46);
+  a17=(a17+a46);
+  a46=(a17*a20);
+  a32=(a32+a46);
+  a46=(a11*a39);
+  a32=(a32-a46);
+  a26=(a26*a03);
+  a40=(a40*a21);
+  a26=(a26+a40);
+  a41=(a41*a09);
+  a26=(a26+a41);
+  a42=(a42*a25);
+  a26=(a26+a42);
+  a43=(a43*a33);
+  a26=(a26+a43);
+  a26=(a01*a26);
+  a00=(a00+a26);
+  a26=(a00*a20);
+  a32=(a32-a26);
+  a32=(a32/a22);
+  a26=(a27*a32);
+  a24=(a24+a26);
+  a24=(a01*a24);
+  a06=(a06+a24);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a14);
+  a05=(a05*a38);
+  a02=(a02+a05);
+  a23=(a23*a45);
+  a02=(a02+a23);
+  a10=(a10*a34);
+  a02=(a02+a10);
+  a10=(a11*a39);
+  a23=arg[3]? arg[3][4] : 0;
+  a23=(a23*a31);
+  a10=(a10+a23);
+  a00=(a00*a20);
+  a10=(a10+a00);
+  a00=(a11*a35);
+  a10=(a10-a00);
+  a00=(a17*a20);
+  a10=(a10-a00);
+  a17=(a17*a31);
+  a10=(a10-a17);
+  a10=(a10/a19);
+  a27=(a27*a10);
+  a02=(a02+a27);
+  a02=(a01*a02);
+  a12=(a12+a02);
+  if (res[0]!=0) res[0][3]=a12;
+  if (res[1]!=0) res[1][0]=a21;
+  if (res[1]!=0) res[1][1]=a15;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a29;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a28;
+  if (res[1]!=0) res[1][6]=a13;
+  if (res[1]!=0) res[1][7]=a38;
+  if (res[1]!=0) res[1][8]=a25;
+  if (res[1]!=0) res[1][9]=a37;
+  if (res[1]!=0) res[1][10]=a30;
+  if (res[1]!=0) res[1][11]=a45;
+  if (res[1]!=0) res[1][12]=a33;
+  if (res[1]!=0) res[1][13]=a44;
+  if (res[1]!=0) res[1][14]=a07;
+  if (res[1]!=0) res[1][15]=a34;
+  if (res[1]!=0) res[1][16]=a39;
+  if (res[1]!=0) res[1][17]=a35;
+  if (res[1]!=0) res[1][18]=a32;
+  if (res[1]!=0) res[1][19]=a10;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a12;
+  a29=(a11*a12);
+  a16=(a36*a20);
+  a29=(a29+a16);
+  a16=(a11*a06);
+  a29=(a29-a16);
+  a16=(a04*a20);
+  a29=(a29-a16);
+  a29=(a29/a22);
+  if (res[1]!=0) res[1][22]=a29;
+  a22=(a11*a06);
+  a16=arg[3]? arg[3][5] : 0;
+  a16=(a16*a31);
+  a22=(a22+a16);
+  a04=(a04*a20);
+  a22=(a22+a04);
+  a11=(a11*a12);
+  a22=(a22-a11);
+  a20=(a36*a20);
+  a22=(a22-a20);
+  a36=(a36*a31);
+  a22=(a22-a36);
+  a22=(a22/a19);
+  if (res[1]!=0) res[1][23]=a22;
+  a19=1.2326388888888888e-03;
+  a36=(a19*a03);
+  a31=-4.2527702905061394e-03;
+  a20=(a31*a09);
+  a36=(a36+a20);
+  a20=3.6979166666666667e-02;
+  a11=(a20*a25);
+  a36=(a36+a11);
+  a11=-5.0863797169811320e-02;
+  a04=(a11*a33);
+  a36=(a36+a04);
+  a04=4.1904761904761903e-02;
+  a16=(a04*a39);
+  a36=(a36+a16);
+  a16=-2.5000000000000001e-02;
+  a15=(a16*a06);
+  a36=(a36+a15);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][0]=a36;
+  a36=(a19*a18);
+  a15=(a31*a28);
+  a36=(a36+a15);
+  a15=(a20*a37);
+  a36=(a36+a15);
+  a15=(a11*a44);
+  a36=(a36+a15);
+  a15=(a04*a35);
+  a36=(a36+a15);
+  a15=(a16*a12);
+  a36=(a36+a15);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][1]=a36;
+  a36=(a19*a08);
+  a15=(a31*a13);
+  a36=(a36+a15);
+  a15=(a20*a30);
+  a36=(a36+a15);
+  a15=(a11*a07);
+  a36=(a36+a15);
+  a15=(a04*a32);
+  a36=(a36+a15);
+  a15=(a16*a29);
+  a36=(a36+a15);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][2]=a36;
+  a19=(a19*a14);
+  a31=(a31*a38);
+  a19=(a19+a31);
+  a20=(a20*a45);
+  a19=(a19+a20);
+  a11=(a11*a34);
+  a19=(a19+a11);
+  a04=(a04*a10);
+  a19=(a19+a04);
+  a16=(a16*a22);
+  a19=(a19+a16);
+  a19=(a01*a19);
+  if (res[2]!=0) res[2][3]=a19;
+  a19=-1.1270175653862835e+00;
+  a03=(a19*a03);
+  a16=2.6754244843515980e+00;
+  a09=(a16*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a25=(a09*a25);
+  a03=(a03+a25);
+  a25=3.5219323679207912e+00;
+  a33=(a25*a33);
+  a03=(a03+a33);
+  a33=-1.7672812570757455e+00;
+  a39=(a33*a39);
+  a03=(a03+a39);
+  a39=2.3824689317781438e+00;
+  a06=(a39*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a18=(a19*a18);
+  a28=(a16*a28);
+  a18=(a18+a28);
+  a37=(a09*a37);
+  a18=(a18+a37);
+  a44=(a25*a44);
+  a18=(a18+a44);
+  a35=(a33*a35);
+  a18=(a18+a35);
+  a12=(a39*a12);
+  a18=(a18+a12);
+  a18=(a01*a18);
+  if (res[3]!=0) res[3][1]=a18;
+  a08=(a19*a08);
+  a13=(a16*a13);
+  a08=(a08+a13);
+  a30=(a09*a30);
+  a08=(a08+a30);
+  a07=(a25*a07);
+  a08=(a08+a07);
+  a32=(a33*a32);
+  a08=(a08+a32);
+  a29=(a39*a29);
+  a08=(a08+a29);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a19=(a19*a14);
+  a16=(a16*a38);
+  a19=(a19+a16);
+  a09=(a09*a45);
+  a19=(a19+a09);
+  a25=(a25*a34);
+  a19=(a19+a25);
+  a33=(a33*a10);
+  a19=(a19+a33);
+  a39=(a39*a22);
+  a19=(a19+a39);
+  a01=(a01*a19);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f3(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_dp5_stages_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_dp5_stages_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_dp5_stages_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_dp5_stages_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_dp5_stages_n_in(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_dp5_stages_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_dp5_stages_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_dp5_stages_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_dp5_stages_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_dp5_stages_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_dp5_stages_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s5;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_rhs:(x[4],u,p[6])->(xdot[4]) */
+static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8;
   a0=arg[0]? arg[0][2] : 0;
   if (res[0]!=0) res[0][0]=a0;
@@ -467,7 +1053,7 @@ static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f3(arg, res, iw, w, mem);
+  return casadi_f4(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_rhs_checkout(void) {
@@ -542,7 +1128,7 @@ CASADI_SYMBOL_EXPORT int skyhook_rhs_work_bytes(casadi_int *sz_arg, casadi_int* 
 }
 
 /* skyhook_outputs:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7;
   a0=arg[0]? arg[0][1] : 0;
   a1=arg[2]? arg[2][2] : 0;
@@ -581,7 +1167,7 @@ static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f4(arg, res, iw, w, mem);
+  return casadi_f5(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_outputs_checkout(void) {
@@ -664,7 +1250,7 @@ CASADI_SYMBOL_EXPORT int skyhook_outputs_work_bytes(casadi_int *sz_arg, casadi_i
 }
 
 /* skyhook_jac:(x[4],u,p[6])->(jac[4x4]) */
-static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6;
   a0=0.;
   if (res[0]!=0) res[0][0]=a0;
@@ -710,7 +1296,7 @@ static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f5(arg, res, iw, w, mem);
+  return casadi_f6(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_jac_checkout(void) {
@@ -779,6 +1365,608 @@ CASADI_SYMBOL_EXPORT int skyhook_jac_work(casadi_int *sz_arg, casadi_int* sz_res
 CASADI_SYMBOL_EXPORT int skyhook_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_dp5_stages:(y[4],k1[4],h,u[6],p[6])->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[0]? arg[0][1] : 0;
+  a12=2.0000000000000001e-01;
+  a13=arg[1]? arg[1][1] : 0;
+  a14=(a12*a13);
+  a14=(a01*a14);
+  a14=(a11+a14);
+  a15=arg[4]? arg[4][2] : 0;
+  a16=(a14*a15);
+  a17=arg[4]? arg[4][4] : 0;
+  a18=(a12*a08);
+  a18=(a01*a18);
+  a18=(a06+a18);
+  a19=(a17*a18);
+  a16=(a16-a19);
+  a19=(a12*a03);
+  a19=(a01*a19);
+  a19=(a00+a19);
+  a20=(a19*a15);
+  a16=(a16-a20);
+  a20=arg[4]? arg[4][5] : 0;
+  a21=(a17*a20);
+  a22=arg[0]? arg[0][3] : 0;
+  a23=arg[1]? arg[1][3] : 0;
+  a12=(a12*a23);
+  a12=(a01*a12);
+  a12=(a22+a12);
+  a21=(a21*a12);
+  a16=(a16+a21);
+  a21=arg[4]? arg[4][0] : 0;
+  a16=(a16/a21);
+  a24=(a10*a16);
+  a09=(a09+a24);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a24=(a05*a09);
+  a04=(a04+a24);
+  a24=6.5104166666666663e-01;
+  a25=9.7777777777777775e-01;
+  a26=(a25*a08);
+  a27=-3.7333333333333334e+00;
+  a28=(a27*a16);
+  a26=(a26+a28);
+  a28=3.5555555555555554e+00;
+  a29=(a07*a13);
+  a30=(a10*a12);
+  a29=(a29+a30);
+  a29=(a01*a29);
+  a29=(a11+a29);
+  a30=(a29*a15);
+  a31=(a17*a09);
+  a30=(a30-a31);
+  a31=(a07*a03);
+  a32=(a10*a18);
+  a31=(a31+a32);
+  a31=(a01*a31);
+  a31=(a00+a31);
+  a32=(a31*a15);
+  a30=(a30-a32);
+  a32=(a17*a20);
+  a07=(a07*a23);
+  a33=arg[3]? arg[3][0] : 0;
+  a34=arg[4]? arg[4][3] : 0;
+  a33=(a33*a34);
+  a19=(a19*a15);
+  a33=(a33+a19);
+  a19=(a14*a15);
+  a33=(a33-a19);
+  a14=(a14*a34);
+  a33=(a33-a14);
+  a14=(a17*a20);
+  a14=(a14*a18);
+  a33=(a33+a14);
+  a14=(a17*a20);
+  a14=(a14*a12);
+  a33=(a33-a14);
+  a14=arg[4]? arg[4][1] : 0;
+  a33=(a33/a14);
+  a10=(a10*a33);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a22+a07);
+  a32=(a32*a07);
+  a30=(a30+a32);
+  a30=(a30/a21);
+  a32=(a28*a30);
+  a26=(a26+a32);
+  a26=(a01*a26);
+  a26=(a06+a26);
+  a32=(a24*a26);
+  a04=(a04+a32);
+  a32=-3.2237617924528300e-01;
+  a10=2.9525986892242035e+00;
+  a19=(a10*a08);
+  a35=-1.1595793324188385e+01;
+  a36=(a35*a16);
+  a19=(a19+a36);
+  a36=9.8228928516994358e+00;
+  a37=(a36*a30);
+  a19=(a19+a37);
+  a37=-2.9080932784636487e-01;
+  a38=(a25*a13);
+  a39=(a27*a12);
+  a38=(a38+a39);
+  a39=(a28*a07);
+  a38=(a38+a39);
+  a38=(a01*a38);
+  a38=(a11+a38);
+  a39=(a38*a15);
+  a40=(a17*a26);
+  a39=(a39-a40);
+  a40=(a25*a03);
+  a41=(a27*a18);
+  a40=(a40+a41);
+  a41=(a28*a09);
+  a40=(a40+a41);
+  a40=(a01*a40);
+  a40=(a00+a40);
+  a41=(a40*a15);
+  a39=(a39-a41);
+  a41=(a17*a20);
+  a25=(a25*a23);
+  a27=(a27*a33);
+  a25=(a25+a27);
+  a27=arg[3]? arg[3][1] : 0;
+  a27=(a27*a34);
+  a31=(a31*a15);
+  a27=(a27+a31);
+  a31=(a29*a15);
+  a27=(a27-a31);
+  a29=(a29*a34);
+  a27=(a27-a29);
+  a29=(a17*a20);
+  a29=(a29*a09);
+  a27=(a27+a29);
+  a29=(a17*a20);
+  a29=(a29*a07);
+  a27=(a27-a29);
+  a27=(a27/a14);
+  a28=(a28*a27);
+  a25=(a25+a28);
+  a25=(a01*a25);
+  a25=(a22+a25);
+  a41=(a41*a25);
+  a39=(a39+a41);
+  a39=(a39/a21);
+  a41=(a37*a39);
+  a19=(a19+a41);
+  a19=(a01*a19);
+  a19=(a06+a19);
+  a41=(a32*a19);
+  a04=(a04+a41);
+  a41=1.3095238095238096e-01;
+  a28=2.8462752525252526e+00;
+  a29=(a28*a08);
+  a31=-1.0757575757575758e+01;
+  a42=(a31*a16);
+  a29=(a29+a42);
+  a42=8.9064227177434727e+00;
+  a43=(a42*a30);
+  a29=(a29+a43);
+  a43=2.7840909090909088e-01;
+  a44=(a43*a39);
+  a29=(a29+a44);
+  a44=-2.7353130360205830e-01;
+  a45=(a10*a13);
+  a46=(a35*a12);
+  a45=(a45+a46);
+  a46=(a36*a07);
+  a45=(a45+a46);
+  a46=(a37*a25);
+  a45=(a45+a46);
+  a45=(a01*a45);
+  a45=(a11+a45);
+  a46=(a45*a15);
+  a47=(a17*a19);
+  a46=(a46-a47);
+  a47=(a10*a03);
+  a48=(a35*a18);
+  a47=(a47+a48);
+  a48=(a36*a09);
+  a47=(a47+a48);
+  a48=(a37*a26);
+  a47=(a47+a48);
+  a47=(a01*a47);
+  a47=(a00+a47);
+  a48=(a47*a15);
+  a46=(a46-a48);
+  a48=(a17*a20);
+  a10=(a10*a23);
+  a35=(a35*a33);
+  a10=(a10+a35);
+  a36=(a36*a27);
+  a10=(a10+a36);
+  a36=arg[3]? arg[3][2] : 0;
+  a36=(a36*a34);
+  a40=(a40*a15);
+  a36=(a36+a40);
+  a40=(a38*a15);
+  a36=(a36-a40);
+  a38=(a38*a34);
+  a36=(a36-a38);
+  a38=(a17*a20);
+  a38=(a38*a26);
+  a36=(a36+a38);
+  a38=(a17*a20);
+  a38=(a38*a25);
+  a36=(a36-a38);
+  a36=(a36/a14);
+  a37=(a37*a36);
+  a10=(a10+a37);
+  a10=(a01*a10);
+  a10=(a22+a10);
+  a48=(a48*a10);
+  a46=(a46+a48);
+  a46=(a46/a21);
+  a48=(a44*a46);
+  a29=(a29+a48);
+  a29=(a01*a29);
+  a29=(a06+a29);
+  a48=(a41*a29);
+  a04=(a04+a48);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a48=(a02*a13);
+  a37=(a05*a07);
+  a48=(a48+a37);
+  a37=(a24*a25);
+  a48=(a48+a37);
+  a37=(a32*a10);
+  a48=(a48+a37);
+  a37=(a28*a23);
+  a38=(a31*a33);
+  a37=(a37+a38);
+  a38=(a42*a27);
+  a37=(a37+a38);
+  a38=(a43*a36);
+  a37=(a37+a38);
+  a38=arg[3]? arg[3][3] : 0;
+  a38=(a38*a34);
+  a47=(a47*a15);
+  a38=(a38+a47);
+  a47=(a45*a15);
+  a38=(a38-a47);
+  a45=(a45*a34);
+  a38=(a38-a45);
+  a45=(a17*a20);
+  a45=(a45*a19);
+  a38=(a38+a45);
+  a45=(a17*a20);
+  a45=(a45*a10);
+  a38=(a38-a45);
+  a38=(a38/a14);
+  a45=(a44*a38);
+  a37=(a37+a45);
+  a37=(a01*a37);
+  a37=(a22+a37);
+  a45=(a41*a37);
+  a48=(a48+a45);
+  a48=(a01*a48);
+  a48=(a11+a48);
+  if (res[0]!=0) res[0][1]=a48;
+  a45=(a02*a08);
+  a47=(a05*a30);
+  a45=(a45+a47);
+  a47=(a24*a39);
+  a45=(a45+a47);
+  a47=(a32*a46);
+  a45=(a45+a47);
+  a47=(a28*a13);
+  a40=(a31*a12);
+  a47=(a47+a40);
+  a40=(a42*a07);
+  a47=(a47+a40);
+  a40=(a43*a25);
+  a47=(a47+a40);
+  a40=(a44*a10);
+  a47=(a47+a40);
+  a47=(a01*a47);
+  a11=(a11+a47);
+  a47=(a11*a15);
+  a40=(a17*a29);
+  a47=(a47-a40);
+  a28=(a28*a03);
+  a31=(a31*a18);
+  a28=(a28+a31);
+  a42=(a42*a09);
+  a28=(a28+a42);
+  a43=(a43*a26);
+  a28=(a28+a43);
+  a44=(a44*a19);
+  a28=(a28+a44);
+  a28=(a01*a28);
+  a00=(a00+a28);
+  a28=(a00*a15);
+  a47=(a47-a28);
+  a28=(a17*a20);
+  a28=(a28*a37);
+  a47=(a47+a28);
+  a47=(a47/a21);
+  a28=(a41*a47);
+  a45=(a45+a28);
+  a45=(a01*a45);
+  a06=(a06+a45);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a23);
+  a05=(a05*a27);
+  a02=(a02+a05);
+  a24=(a24*a36);
+  a02=(a02+a24);
+  a32=(a32*a38);
+  a02=(a02+a32);
+  a32=arg[3]? arg[3][4] : 0;
+  a32=(a32*a34);
+  a00=(a00*a15);
+  a32=(a32+a00);
+  a00=(a11*a15);
+  a32=(a32-a00);
+  a11=(a11*a34);
+  a32=(a32-a11);
+  a11=(a17*a20);
+  a11=(a11*a29);
+  a32=(a32+a11);
+  a11=(a17*a20);
+  a11=(a11*a37);
+  a32=(a32-a11);
+  a32=(a32/a14);
+  a41=(a41*a32);
+  a02=(a02+a41);
+  a02=(a01*a02);
+  a22=(a22+a02);
+  if (res[0]!=0) res[0][3]=a22;
+  if (res[1]!=0) res[1][0]=a18;
+  if (res[1]!=0) res[1][1]=a12;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a33;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a07;
+  if (res[1]!=0) res[1][6]=a30;
+  if (res[1]!=0) res[1][7]=a27;
+  if (res[1]!=0) res[1][8]=a26;
+  if (res[1]!=0) res[1][9]=a25;
+  if (res[1]!=0) res[1][10]=a39;
+  if (res[1]!=0) res[1][11]=a36;
+  if (res[1]!=0) res[1][12]=a19;
+  if (res[1]!=0) res[1][13]=a10;
+  if (res[1]!=0) res[1][14]=a46;
+  if (res[1]!=0) res[1][15]=a38;
+  if (res[1]!=0) res[1][16]=a29;
+  if (res[1]!=0) res[1][17]=a37;
+  if (res[1]!=0) res[1][18]=a47;
+  if (res[1]!=0) res[1][19]=a32;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a22;
+  a33=(a48*a15);
+  a16=(a17*a06);
+  a33=(a33-a16);
+  a16=(a04*a15);
+  a33=(a33-a16);
+  a16=(a17*a20);
+  a16=(a16*a22);
+  a33=(a33+a16);
+  a33=(a33/a21);
+  if (res[1]!=0) res[1][22]=a33;
+  a21=arg[3]? arg[3][5] : 0;
+  a21=(a21*a34);
+  a04=(a04*a15);
+  a21=(a21+a04);
+  a15=(a48*a15);
+  a21=(a21-a15);
+  a48=(a48*a34);
+  a21=(a21-a48);
+  a48=(a17*a20);
+  a48=(a48*a06);
+  a21=(a21+a48);
+  a17=(a17*a20);
+  a17=(a17*a22);
+  a21=(a21-a17);
+  a21=(a21/a14);
+  if (res[1]!=0) res[1][23]=a21;
+  a14=1.2326388888888888e-03;
+  a17=(a14*a03);
+  a20=-4.2527702905061394e-03;
+  a48=(a20*a09);
+  a17=(a17+a48);
+  a48=3.6979166666666667e-02;
+  a34=(a48*a26);
+  a17=(a17+a34);
+  a34=-5.0863797169811320e-02;
+  a15=(a34*a19);
+  a17=(a17+a15);
+  a15=4.1904761904761903e-02;
+  a04=(a15*a29);
+  a17=(a17+a04);
+  a04=-2.5000000000000001e-02;
+  a16=(a04*a06);
+  a17=(a17+a16);
+  a17=(a01*a17);
+  if (res[2]!=0) res[2][0]=a17;
+  a17=(a14*a13);
+  a16=(a20*a07);
+  a17=(a17+a16);
+  a16=(a48*a25);
+  a17=(a17+a16);
+  a16=(a34*a10);
+  a17=(a17+a16);
+  a16=(a15*a37);
+  a17=(a17+a16);
+  a16=(a04*a22);
+  a17=(a17+a16);
+  a17=(a01*a17);
+  if (res[2]!=0) res[2][1]=a17;
+  a17=(a14*a08);
+  a16=(a20*a30);
+  a17=(a17+a16);
+  a16=(a48*a39);
+  a17=(a17+a16);
+  a16=(a34*a46);
+  a17=(a17+a16);
+  a16=(a15*a47);
+  a17=(a17+a16);
+  a16=(a04*a33);
+  a17=(a17+a16);
+  a17=(a01*a17);
+  if (res[2]!=0) res[2][2]=a17;
+  a14=(a14*a23);
+  a20=(a20*a27);
+  a14=(a14+a20);
+  a48=(a48*a36);
+  a14=(a14+a48);
+  a34=(a34*a38);
+  a14=(a14+a34);
+  a15=(a15*a32);
+  a14=(a14+a15);
+  a04=(a04*a21);
+  a14=(a14+a04);
+  a14=(a01*a14);
+  if (res[2]!=0) res[2][3]=a14;
+  a14=-1.1270175653862835e+00;
+  a03=(a14*a03);
+  a04=2.6754244843515980e+00;
+  a09=(a04*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a26=(a09*a26);
+  a03=(a03+a26);
+  a26=3.5219323679207912e+00;
+  a19=(a26*a19);
+  a03=(a03+a19);
+  a19=-1.7672812570757455e+00;
+  a29=(a19*a29);
+  a03=(a03+a29);
+  a29=2.3824689317781438e+00;
+  a06=(a29*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a13=(a14*a13);
+  a07=(a04*a07);
+  a13=(a13+a07);
+  a25=(a09*a25);
+  a13=(a13+a25);
+  a10=(a26*a10);
+  a13=(a13+a10);
+  a37=(a19*a37);
+  a13=(a13+a37);
+  a22=(a29*a22);
+  a13=(a13+a22);
+  a13=(a01*a13);
+  if (res[3]!=0) res[3][1]=a13;
+  a08=(a14*a08);
+  a30=(a04*a30);
+  a08=(a08+a30);
+  a39=(a09*a39);
+  a08=(a08+a39);
+  a46=(a26*a46);
+  a08=(a08+a46);
+  a47=(a19*a47);
+  a08=(a08+a47);
+  a33=(a29*a33);
+  a08=(a08+a33);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a14=(a14*a23);
+  a04=(a04*a27);
+  a14=(a14+a04);
+  a09=(a09*a36);
+  a14=(a14+a09);
+  a26=(a26*a38);
+  a14=(a14+a26);
+  a19=(a19*a32);
+  a14=(a14+a19);
+  a29=(a29*a21);
+  a14=(a14+a29);
+  a01=(a01*a14);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f7(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_dp5_stages_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_dp5_stages_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_dp5_stages_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_dp5_stages_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_dp5_stages_n_in(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_dp5_stages_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_dp5_stages_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_dp5_stages_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_dp5_stages_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_dp5_stages_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_dp5_stages_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s5;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;

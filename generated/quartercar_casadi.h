@@ -71,6 +71,24 @@ int passive_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *s
 #define passive_jac_SZ_RES 1
 #define passive_jac_SZ_IW 0
 #define passive_jac_SZ_W 0
+int passive_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_dp5_stages_checkout(void);
+void passive_dp5_stages_release(int mem);
+void passive_dp5_stages_incref(void);
+void passive_dp5_stages_decref(void);
+casadi_int passive_dp5_stages_n_in(void);
+casadi_int passive_dp5_stages_n_out(void);
+casadi_real passive_dp5_stages_default_in(casadi_int i);
+const char* passive_dp5_stages_name_in(casadi_int i);
+const char* passive_dp5_stages_name_out(casadi_int i);
+const casadi_int* passive_dp5_stages_sparsity_in(casadi_int i);
+const casadi_int* passive_dp5_stages_sparsity_out(casadi_int i);
+int passive_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_dp5_stages_SZ_ARG 5
+#define passive_dp5_stages_SZ_RES 4
+#define passive_dp5_stages_SZ_IW 0
+#define passive_dp5_stages_SZ_W 0
 int skyhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int skyhook_rhs_checkout(void);
 void skyhook_rhs_release(int mem);
@@ -125,6 +143,24 @@ int skyhook_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *s
 #define skyhook_jac_SZ_RES 1
 #define skyhook_jac_SZ_IW 0
 #define skyhook_jac_SZ_W 0
+int skyhook_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_dp5_stages_checkout(void);
+void skyhook_dp5_stages_release(int mem);
+void skyhook_dp5_stages_incref(void);
+void skyhook_dp5_stages_decref(void);
+casadi_int skyhook_dp5_stages_n_in(void);
+casadi_int skyhook_dp5_stages_n_out(void);
+casadi_real skyhook_dp5_stages_default_in(casadi_int i);
+const char* skyhook_dp5_stages_name_in(casadi_int i);
+const char* skyhook_dp5_stages_name_out(casadi_int i);
+const casadi_int* skyhook_dp5_stages_sparsity_in(casadi_int i);
+const casadi_int* skyhook_dp5_stages_sparsity_out(casadi_int i);
+int skyhook_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_dp5_stages_SZ_ARG 5
+#define skyhook_dp5_stages_SZ_RES 4
+#define skyhook_dp5_stages_SZ_IW 0
+#define skyhook_dp5_stages_SZ_W 0
 void quartercar_casadi_casadi_version(int* major, int* minor, int* patch);
 int quartercar_casadi_casadi_int_size(void);
 int quartercar_casadi_casadi_real_size(void);

@@ -13,15 +13,7 @@
 
 /* tableau */
 static const double C[7] = { 0.0, 0.2, 0.3, 0.8, 0.8888888888888888, 1.0, 1.0 };
-static const double A[7][7] = {
-    { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 },
-    { 0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 },
-    { 0.075, 0.225, 0.0, 0.0, 0.0, 0.0, 0.0 },
-    { 0.9777777777777777, -3.7333333333333334, 3.5555555555555554, 0.0, 0.0, 0.0, 0.0 },
-    { 2.9525986892242035, -11.595793324188385, 9.822892851699436, -0.2908093278463649, 0.0, 0.0, 0.0 },
-    { 2.8462752525252526, -10.757575757575758, 8.906422717743473, 0.2784090909090909, -0.2735313036020583, 0.0, 0.0 },
-    { 0.09114583333333333, 0.0, 0.44923629829290207, 0.6510416666666666, -0.322376179245283, 0.13095238095238096, 0.0 },
-};
+/* (the stage matrix a enters through the generated M_dp5_stages functions) */
 static const double E[7] = { 0.0012326388888888888, 0.0, -0.0042527702905061394, 0.03697916666666667, -0.05086379716981132, 0.0419047619047619, -0.025 };
 static const double D[7] = { -1.1270175653862835, 0.0, 2.675424484351598, -5.685526961588504, 3.5219323679207912, -1.7672812570757455, 2.382468931778144 };
 
@@ -36,6 +28,10 @@ static const double UROUND = 2.3e-16;
 static const double STRETCH = 1.01;
 
 int64_t quartercar_dp5_lanes_size(void) { return (int64_t)sizeof(qc_dp5_lanes); }
+
+/* min and max without libm calls (the operands are finite where they are used) */
+static double min2(double a, double b) { return a < b ? a : b; }
+static double max2(double a, double b) { return a > b ? a : b; }
 
 #define FLAG_REJECTED 1
 #define FLAG_LAST 2
@@ -117,7 +113,8 @@ static double abs_max(const double q[5]) {
 /* Error estimate, controller, acceptance and outputs of lane i, once its seven
  * stages k[i] and y_new[i] are computed. n is the state dimension (a constant
  * in the model kernels, so that the compiler specialises the inlined copy). */
-static inline void finish_step(qc_dp5_lanes *s, int64_t i, const int64_t n) {
+static inline void finish_step(qc_dp5_lanes *s, int64_t i, const int64_t n,
+                               const double *err_terms, const double *d5_terms) {
     double *y = s->y + i * n, *y_new = s->y_new + i * n, *k = s->k + i * 7 * n;
     double *dense = s->dense + i * 5 * n;
     const double h = s->h[i];
@@ -126,10 +123,15 @@ static inline void finish_step(qc_dp5_lanes *s, int64_t i, const int64_t n) {
     s->nstep[i] += 1;
     s->nfev[i] += 6;
     for (m = 0; m < n; ++m) {
-        ei = 0.0;
-        for (j = 0; j < 7; ++j) ei += E[j] * k[j * n + m];
-        sk = s->atol + s->rtol * fmax(fabs(y[m]), fabs(y_new[m]));
-        ei = h * ei / sk;
+        if (err_terms) {
+            ei = err_terms[m];
+        } else {
+            ei = 0.0;
+            for (j = 0; j < 7; ++j) ei += E[j] * k[j * n + m];
+            ei = h * ei;
+        }
+        sk = s->atol + s->rtol * max2(fabs(y[m]), fabs(y_new[m]));
+        ei = ei / sk;
         err += ei * ei;
     }
     err = sqrt(err / (double)n);
@@ -140,20 +142,25 @@ static inline void finish_step(qc_dp5_lanes *s, int64_t i, const int64_t n) {
     }
     fac11 = pow(err, EXPO1);
     fac = fac11 / pow(s->facold[i], BETA);
-    fac = fmax(FACC2, fmin(FACC1, fac / SAFE));
+    fac = max2(FACC2, min2(FACC1, fac / SAFE));
     hnew = h / fac;
     if (err <= 1.0) {
-        s->facold[i] = fmax(err, FACOLD_MIN);
+        s->facold[i] = max2(err, FACOLD_MIN);
         s->naccept[i] += 1;
         s->accepted[i] = 1;
         for (m = 0; m < n; ++m) {
             double ydiff = y_new[m] - y[m], bspl = h * k[m] - ydiff, d5 = 0.0;
-            for (j = 0; j < 7; ++j) d5 += D[j] * k[j * n + m];
+            if (d5_terms) {
+                d5 = d5_terms[m];
+            } else {
+                for (j = 0; j < 7; ++j) d5 += D[j] * k[j * n + m];
+                d5 = h * d5;
+            }
             dense[m] = y[m];
             dense[n + m] = ydiff;
             dense[2 * n + m] = bspl;
             dense[3 * n + m] = -h * k[6 * n + m] + ydiff - bspl;
-            dense[4 * n + m] = h * d5;
+            dense[4 * n + m] = d5;
         }
         t_new = (s->flags[i] & FLAG_LAST) ? s->t_stop[i] : s->t[i] + h;
         s->t_old[i] = s->t[i];
@@ -167,7 +174,7 @@ static inline void finish_step(qc_dp5_lanes *s, int64_t i, const int64_t n) {
                 for (m = 0; m < n; ++m) r[j] += w[m] * dense[j * n + m];
             power_basis(r, q);
             if (fabs(q[0]) + fabs(q[1]) + fabs(q[2]) + fabs(q[3]) + fabs(q[4]) > *peak)
-                *peak = fmax(*peak, abs_max(q));
+                *peak = max2(*peak, abs_max(q));
         }
         /* states at the output times in (t_old, t_new] */
         for (e = s->next_eval[i];
@@ -195,11 +202,11 @@ static inline void finish_step(qc_dp5_lanes *s, int64_t i, const int64_t n) {
             s->hist_count += 1;
         }
         if (fabs(hnew) > s->hmax) hnew = s->direction * s->hmax;
-        if (s->flags[i] & FLAG_REJECTED) hnew = s->direction * fmin(fabs(hnew), fabs(h));
+        if (s->flags[i] & FLAG_REJECTED) hnew = s->direction * min2(fabs(hnew), fabs(h));
         if (s->flags[i] & FLAG_LAST) s->event[i] = QC_DP5_REACHED_STOP;
         s->flags[i] = 0;
     } else {
-        hnew = h / fmin(FACC1, fac11 / SAFE);
+        hnew = h / min2(FACC1, fac11 / SAFE);
         s->accepted[i] = 0;
         s->flags[i] = FLAG_REJECTED;
         if (s->naccept[i] >= 1) s->nreject[i] += 1;
@@ -212,7 +219,7 @@ int64_t quartercar_dp5_finish(qc_dp5_lanes *s) {
     int64_t i, events = 0;
     for (i = 0; i < s->n_lanes; ++i) {
         if (s->event[i] != QC_DP5_NONE) continue;
-        finish_step(s, i, s->n_states);
+        finish_step(s, i, s->n_states, 0, 0);
         events += pending(s, i);
     }
     return events;
@@ -228,68 +235,62 @@ static double road(const qc_dp5_lanes *s, int64_t i, double t) {
 }
 
 /* One attempted step of every active lane of model passive (p has 5
- * columns). Returns the number of lanes with an event. */
+ * columns): the road at the stage times, then the stages, error terms and
+ * dense-output row in one CasADi function. Returns the number of lanes with an event. */
 int64_t passive_dp5_step(qc_dp5_lanes *s) {
-    const casadi_real *arg[passive_rhs_SZ_ARG + 1] = {0};
-    casadi_real *res[passive_rhs_SZ_RES + 1] = {0};
-    casadi_int iw[passive_rhs_SZ_IW + 1];
-    casadi_real w[passive_rhs_SZ_W + 1];
-    double ystage[4], u;
+    const casadi_real *arg[passive_dp5_stages_SZ_ARG + 1] = {0};
+    casadi_real *res[passive_dp5_stages_SZ_RES + 1] = {0};
+    casadi_int iw[passive_dp5_stages_SZ_IW + 1];
+    casadi_real w[passive_dp5_stages_SZ_W + 1];
+    double u[6], h, err_terms[4], d5_terms[4];
     int64_t i, events = 0;
-    int j, l, m;
+    int j;
+    arg[2] = &h;
+    arg[3] = u;
+    res[2] = err_terms;
+    res[3] = d5_terms;
     for (i = 0; i < s->n_lanes; ++i) {
-        double *y = s->y + i * 4, *k = s->k + i * 28;
-        const double h = s->h[i];
         if (s->event[i] != QC_DP5_NONE) continue;
-        arg[2] = s->p + i * 5;
-        arg[1] = &u;
-        for (j = 1; j < 7; ++j) {
-            double *target = j == 6 ? s->y_new + i * 4 : ystage;
-            for (m = 0; m < 4; ++m) {
-                double acc = 0.0;
-                for (l = 0; l < j; ++l) acc += A[j][l] * k[l * 4 + m];
-                target[m] = y[m] + h * acc;
-            }
-            arg[0] = target;
-            u = road(s, i, s->t[i] + C[j] * h);
-            res[0] = k + j * 4;
-            passive_rhs(arg, res, iw, w, 0);
-        }
-        finish_step(s, i, 4);
+        h = s->h[i];
+        for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+        arg[0] = s->y + i * 4;
+        arg[1] = s->k + i * 28;
+        arg[4] = s->p + i * 5;
+        res[0] = s->y_new + i * 4;
+        res[1] = s->k + i * 28 + 4;
+        passive_dp5_stages(arg, res, iw, w, 0);
+        finish_step(s, i, 4, err_terms, d5_terms);
         events += pending(s, i);
     }
     return events;
 }
 
 /* One attempted step of every active lane of model skyhook (p has 6
- * columns). Returns the number of lanes with an event. */
+ * columns): the road at the stage times, then the stages, error terms and
+ * dense-output row in one CasADi function. Returns the number of lanes with an event. */
 int64_t skyhook_dp5_step(qc_dp5_lanes *s) {
-    const casadi_real *arg[skyhook_rhs_SZ_ARG + 1] = {0};
-    casadi_real *res[skyhook_rhs_SZ_RES + 1] = {0};
-    casadi_int iw[skyhook_rhs_SZ_IW + 1];
-    casadi_real w[skyhook_rhs_SZ_W + 1];
-    double ystage[4], u;
+    const casadi_real *arg[skyhook_dp5_stages_SZ_ARG + 1] = {0};
+    casadi_real *res[skyhook_dp5_stages_SZ_RES + 1] = {0};
+    casadi_int iw[skyhook_dp5_stages_SZ_IW + 1];
+    casadi_real w[skyhook_dp5_stages_SZ_W + 1];
+    double u[6], h, err_terms[4], d5_terms[4];
     int64_t i, events = 0;
-    int j, l, m;
+    int j;
+    arg[2] = &h;
+    arg[3] = u;
+    res[2] = err_terms;
+    res[3] = d5_terms;
     for (i = 0; i < s->n_lanes; ++i) {
-        double *y = s->y + i * 4, *k = s->k + i * 28;
-        const double h = s->h[i];
         if (s->event[i] != QC_DP5_NONE) continue;
-        arg[2] = s->p + i * 6;
-        arg[1] = &u;
-        for (j = 1; j < 7; ++j) {
-            double *target = j == 6 ? s->y_new + i * 4 : ystage;
-            for (m = 0; m < 4; ++m) {
-                double acc = 0.0;
-                for (l = 0; l < j; ++l) acc += A[j][l] * k[l * 4 + m];
-                target[m] = y[m] + h * acc;
-            }
-            arg[0] = target;
-            u = road(s, i, s->t[i] + C[j] * h);
-            res[0] = k + j * 4;
-            skyhook_rhs(arg, res, iw, w, 0);
-        }
-        finish_step(s, i, 4);
+        h = s->h[i];
+        for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+        arg[0] = s->y + i * 4;
+        arg[1] = s->k + i * 28;
+        arg[4] = s->p + i * 6;
+        res[0] = s->y_new + i * 4;
+        res[1] = s->k + i * 28 + 4;
+        skyhook_dp5_stages(arg, res, iw, w, 0);
+        finish_step(s, i, 4, err_terms, d5_terms);
         events += pending(s, i);
     }
     return events;
