@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 GENERATED := $(wildcard generated/*.c generated/*.h)
 
-.PHONY: venv derive test bench lint clean
+.PHONY: venv derive test report bench lint clean
 
 venv: $(STAMP)
 
@@ -27,6 +27,10 @@ derive: venv
 
 test: venv
 	$(PY) -m pytest -q
+
+# The paper's studies as a report in report/ (Markdown, LaTeX, PDF if LaTeX is installed).
+report: venv
+	$(PY) -m runner report -o report
 
 bench: venv
 	$(PY) bench/run.py

@@ -1,4 +1,4 @@
-"""Command line: ``python -m runner simulate ...``.
+"""Command line: ``python -m runner simulate ...`` and ``python -m runner report``.
 
 Bad input (argparse's usage errors included) exits with status 2 and one
 line on stderr, and writes no output file.
@@ -71,6 +71,10 @@ def _parser() -> _Parser:
     sim.add_argument("--dt", type=_number,
                      help="output interval [s] (default: every accepted step)")
     sim.add_argument("-o", "--output", required=True, help="CSV file to write")
+    rep = commands.add_parser("report", help="run the paper's studies, write the report folder")
+    rep.add_argument("-o", "--output", default="report", help="folder to write (default: report)")
+    rep.add_argument("--quick", action="store_true", help="small grids (a fast preview)")
+    rep.add_argument("--no-pdf", action="store_true", help="do not compile report.tex")
     return parser
 
 
@@ -107,12 +111,22 @@ def _simulate(args: argparse.Namespace) -> None:
     write_csv(args.output, header, np.column_stack(columns))
 
 
+def _report(args: argparse.Namespace) -> None:
+    from .report import StudyConfig, build  # matplotlib and SymPy only when needed
+
+    result = build(args.output, config=StudyConfig.quick() if args.quick else None,
+                   pdf=not args.no_pdf)
+    print(f"report: wrote {result.folder} in {result.seconds:.1f} s; {result.pdf_note}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     try:
         args = _parser().parse_args(argv)
         if args.command == "simulate":
             _simulate(args)
+        elif args.command == "report":
+            _report(args)
     except (UsageError, ValueError) as error:
         print(f"python -m runner: error: {error}", file=sys.stderr)
         return 2

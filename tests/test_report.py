@@ -1,0 +1,127 @@
+"""The report: content, computed verdicts, data behind the figures, LaTeX, determinism."""
+
+import csv
+import re
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from derive import models
+from runner.cli import main
+from runner.report import StudyConfig, build
+from runner.report import builder as build_module
+from runner.report.claims import CLAIMS, evaluate
+from runner.report.context import _grouped
+from runner.report.studies import run_studies
+
+QUICK = StudyConfig.quick()
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("report") / "report"
+    result = build(folder, config=QUICK, pdf=build_module.latex_engine() is not None)
+    return folder, result
+
+
+def test_markdown_has_the_models_figures_claims_and_validity(report):
+    folder, _ = report
+    md = (folder / "report.md").read_text()
+    for name in ("passive", "skyhook"):
+        assert f"### Model `{name}`" in md
+    assert md.count(r"M_s \ddot{x}_{s} =") == 2 and md.count(r"M_u \ddot{x}_{u} =") == 2
+    links = re.findall(r"!\[[^\]]*\]\((figures/[^)]+\.png)\)", md)
+    assert len(links) >= 8
+    for fig in ("fig4_sprung_1500", "fig5_unsprung_1500", "fig6_sprung_10000",
+                "fig8_unsprung_10000", "fig7_study3_csky", "study1_height", "study2_damping",
+                "study3_alpha"):
+        assert f"figures/{fig}.png" in links
+        assert (folder / "figures" / f"{fig}.png").stat().st_size > 1000
+        assert (folder / "figures" / f"{fig}.pdf").read_bytes().startswith(b"%PDF")
+    assert "## 6. The paper's claims" in md and "## 7. Validity of the linear model" in md
+    for claim in CLAIMS:
+        assert f"| {claim.key} |" in md
+    assert md.count("**holds") + md.count("**does not hold**") == len(CLAIMS)
+
+
+def test_the_equations_shown_are_the_derived_ones():
+    for m in models.MODELS:
+        d = models.derived(m.name)
+        for body in m.bodies:
+            shown = _grouped(body.mass * d.accelerations[body], m.parameters)
+            assert sp.simplify(shown - body.mass * d.accelerations[body]) == 0
+
+
+def test_csvs_hold_the_plotted_numbers(report):
+    folder, _ = report
+    studies = run_studies(QUICK)
+    with open(folder / "data" / "study1_height.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    passive, skyhook = studies.study1
+    assert [float(r["passive_height"]) for r in rows] == passive.values.tolist()
+    assert [float(r["passive_peak_xs"]) for r in rows] == passive.metrics["peak_xs"].tolist()
+    assert [float(r["skyhook_alpha0.5_peak_xu"]) for r in rows] == \
+        skyhook.metrics["peak_xu"].tolist()
+    data = np.loadtxt(folder / "data" / "figures.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(data[:, 0], studies.figures[0].t)
+    np.testing.assert_array_equal(data[:, 1], studies.figures[0].y[0, 0])  # passive xs, 1500
+    for name in ("study2_damping", "study3_csky", "study3_alpha"):
+        assert (folder / "data" / f"{name}.csv").read_text().count("\n") > 2
+
+
+def test_a_claim_verdict_follows_the_model():
+    # F8b: the passive wheel's peak grows from Cs = 1500 to 10000 at the paper's tyre
+    # stiffness; with a much stiffer tyre it does not, and the verdict follows.
+    paper = {v.claim.key: v.verdict for v in evaluate(run_studies(QUICK))}
+    stiff = {v.claim.key: v.verdict for v in evaluate(run_studies(QUICK, {"Kt": 400000.0}))}
+    assert paper["F8b"] == "holds" and stiff["F8b"] == "does not hold"
+    assert paper["A2"] == "does not hold" and paper["A1"] == "holds only trivially"
+
+
+def test_latex_compiles_to_pdf(report):
+    folder, result = report
+    if build_module.latex_engine() is None:
+        pytest.skip("no LaTeX engine (latexmk or pdflatex) on this machine")
+    assert result.pdf and (folder / "report.pdf").read_bytes().startswith(b"%PDF")
+    assert not list(folder.glob("*.aux")) and not list(folder.glob("*.log"))
+
+
+def test_two_builds_are_byte_identical(report, tmp_path):
+    folder, _ = report
+    again = tmp_path / "again"
+    build(again, config=QUICK, pdf=False)
+    for name in ("report.md", "report.tex", "figures/fig4_sprung_1500.pdf",
+                 "figures/study2_damping.png", "data/study2_damping.csv"):
+        assert (again / name).read_bytes() == (folder / name).read_bytes(), name
+
+
+def test_a_failed_build_leaves_the_previous_report(tmp_path, monkeypatch):
+    folder = tmp_path / "report"
+    folder.mkdir()
+    (folder / "report.md").write_text("previous")
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("figure failed")
+
+    monkeypatch.setattr(build_module, "draw", broken)
+    with pytest.raises(RuntimeError, match="figure failed"):
+        build(folder, config=QUICK, pdf=False)
+    assert (folder / "report.md").read_text() == "previous"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]
+
+
+def test_command_line_report(tmp_path, capsys):
+    assert main(["report", "-o", str(tmp_path / "r"), "--quick", "--no-pdf"]) == 0
+    out = capsys.readouterr().out
+    assert "PDF skipped" in out and (tmp_path / "r" / "report.md").exists()
+
+
+def test_the_readme_figure_is_the_reports(tmp_path):
+    from pathlib import Path
+
+    from runner.report.figures import draw
+
+    draw(run_studies(), tmp_path)
+    docs = Path(__file__).resolve().parents[1] / "docs" / "fig6_sprung_10000.png"
+    assert docs.read_bytes() == (tmp_path / "fig6_sprung_10000.png").read_bytes()
