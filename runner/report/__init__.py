@@ -1,0 +1,11 @@
+"""The report: the paper's studies reproduced, its claims tested (``make report``).
+
+:func:`build` runs the studies (:mod:`.studies`), evaluates the claims
+(:mod:`.claims`), draws the figures (:mod:`.figures`) and renders the
+Jinja templates of ``templates/`` from one context (:mod:`.context`).
+"""
+
+from .builder import BuildResult, build
+from .studies import StudyConfig
+
+__all__ = ["BuildResult", "StudyConfig", "build"]

@@ -1,0 +1,184 @@
+"""Build the report folder: studies, claims, figures, data, Markdown, LaTeX, PDF.
+
+The folder is built beside the target and swapped in at the end, so a failed
+run leaves the previous report as it was.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import jinja2
+import numpy as np
+
+from ..csvfile import write_csv
+from .claims import evaluate
+from .context import build_context
+from .figures import draw
+from .studies import Scenario, StudyConfig, Studies, run_studies
+
+TEMPLATES = Path(__file__).resolve().parent / "templates"
+_TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#",
+                "_": r"\_", "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}",
+                "^": r"\textasciicircum{}", "<": r"$<$", ">": r"$>$"}
+
+
+def tex_escape(text: object) -> str:
+    """Plain text made safe for LaTeX."""
+    return "".join(_TEX_SPECIAL.get(ch, ch) for ch in str(text))
+
+
+def md_escape(text: object) -> str:
+    """Plain text made safe inside a Markdown table cell."""
+    return str(text).replace("|", "\\|")
+
+
+@dataclass(frozen=True)
+class BuildResult:
+    """What :func:`build` wrote."""
+
+    folder: Path
+    pdf: bool
+    pdf_note: str
+    seconds: float
+
+
+def _environment() -> jinja2.Environment:
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES),
+                             undefined=jinja2.StrictUndefined, trim_blocks=True,
+                             lstrip_blocks=True, keep_trailing_newline=True, autoescape=False)
+    env.filters["tex"] = tex_escape
+    env.filters["md"] = md_escape
+    return env
+
+
+def _scenario_columns(scenarios: list[Scenario]) -> tuple[list[str], np.ndarray]:
+    """One CSV table of a study: the varied value, then each model's metrics."""
+    metrics = ("peak_xs", "peak_xu", "max_deflection", "overshoot_xs", "settling_xs",
+               "settling_xu", "min_tire_force", "lift_off", "travel_exceeded")
+    header, columns = [], []
+    for s in scenarios:
+        tag = s.model + "".join(f"_{k}{v:g}" for k, v in s.fixed.items())
+        header.append(f"{tag}_{s.varied}")
+        columns.append(s.values)
+        for m in metrics:
+            header.append(f"{tag}_{m}")
+            columns.append(s.metrics[m])
+    return header, np.column_stack(columns)
+
+
+def _write_data(studies: Studies, folder: Path) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, scenarios in (("study1_height", studies.study1), ("study2_damping", studies.study2),
+                            ("study3_csky", [studies.study3_csky]),
+                            ("study3_alpha", studies.study3_alpha)):
+        write_csv(folder / f"{name}.csv", *_scenario_columns(scenarios))
+    header, columns = ["t"], [studies.figures[0].t]
+    for s in studies.figures:
+        for i, v in enumerate(s.values):
+            for k, state in enumerate(("xs", "xu")):
+                header.append(f"{s.model}_{s.varied}{v:g}_{state}")
+                columns.append(s.y[i, k])
+    write_csv(folder / "figures.csv", header, np.column_stack(columns))
+
+
+def latex_engine() -> list[str] | None:
+    """The command that turns report.tex into a PDF here, or None."""
+    if shutil.which("latexmk"):
+        return ["latexmk", "-pdf", "-interaction=nonstopmode", "-halt-on-error", "-quiet"]
+    if shutil.which("pdflatex"):
+        return ["pdflatex", "-interaction=nonstopmode", "-halt-on-error"]
+    return None
+
+
+def _compile_pdf(folder: Path) -> None:
+    command = latex_engine()
+    assert command is not None
+    env = {**os.environ, "SOURCE_DATE_EPOCH": "0", "FORCE_SOURCE_DATE": "1"}
+    runs = 1 if command[0] == "latexmk" else 2  # pdflatex twice for the references
+    for _ in range(runs):
+        done = subprocess.run([*command, "report.tex"], cwd=folder, env=env,
+                              capture_output=True, text=True)
+        if done.returncode != 0:
+            log = (folder / "report.log").read_text(errors="replace")[-2000:]
+            raise RuntimeError(f"LaTeX failed on report.tex:\n{log}")
+    for path in folder.iterdir():
+        if path.suffix in {".aux", ".log", ".fls", ".fdb_latexmk", ".out", ".toc"}:
+            path.unlink()
+
+
+def _say(message: str, progress: bool) -> None:
+    if progress:
+        print(f"report: {message}", file=sys.stderr, flush=True)
+
+
+def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = None,
+          params: Mapping[str, float] | None = None, pdf: bool = True,
+          progress: bool | None = None) -> BuildResult:
+    """Run the studies and write the report into ``folder``.
+
+    Parameters
+    ----------
+    folder : path
+        Output folder (replaced as a whole when the build succeeds).
+    config : StudyConfig, optional
+        Grids of the studies (``StudyConfig.quick()`` for a fast, small report).
+    params : dict, optional
+        Overrides of the paper's parameter values.
+    pdf : bool
+        Compile report.tex when a LaTeX engine is installed.
+    progress : bool, optional
+        Stage messages on stderr; by default only on a terminal.
+
+    Returns
+    -------
+    BuildResult
+    """
+    start = time.perf_counter()
+    progress = sys.stderr.isatty() if progress is None else progress
+    folder = Path(folder).resolve()
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.building."))
+    try:
+        _say("running the studies", progress)
+        studies = run_studies(config, params)
+        verdicts = evaluate(studies)
+        _say("drawing the figures", progress)
+        figures = draw(studies, work / "figures")
+        _write_data(studies, work / "data")
+        context = build_context(studies, verdicts, figures)
+        env = _environment()
+        for name in ("report.md", "report.tex"):
+            (work / name).write_text(env.get_template(name + ".j2").render(context))
+        engine = latex_engine()
+        if pdf and engine:
+            _say("compiling the PDF", progress)
+            _compile_pdf(work)
+            note = f"report.pdf written with {engine[0]}"
+        else:
+            note = "PDF skipped: " + ("not asked for" if not pdf else
+                                      "no LaTeX engine (latexmk or pdflatex) on this machine")
+        _replace(work, folder)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+    return BuildResult(folder, pdf and engine is not None, note, time.perf_counter() - start)
+
+
+def _replace(new: Path, folder: Path) -> None:
+    """Swap ``new`` in as ``folder``: the old one is removed only after the rename."""
+    old = None
+    if folder.exists():
+        old = folder.with_name(f".{folder.name}.old.{os.getpid()}")
+        folder.rename(old)
+    new.rename(folder)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)

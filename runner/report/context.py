@@ -1,0 +1,154 @@
+"""The one context both report templates (Markdown and LaTeX) are rendered from.
+
+The equations are ``sympy.latex`` of the very expressions that
+``make derive`` turned into C (:func:`derive.models.derived`), so the report
+and the code cannot drift apart.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+from derive import models, parameters
+from derive.freebody import LinearDamper, force_on
+from derive.tableau import HAIRER
+
+from .claims import Verdict
+from .figures import Figure
+from .studies import SETTLING_BAND, Studies
+
+_NAMES = {
+    **parameters.latex_names(),
+    models.xs: "x_s", models.xu: "x_u", models.xr: "x_r",
+    models.vs: r"\dot{x}_s", models.vu: r"\dot{x}_u",
+}
+
+
+def tex(expr: sp.Expr) -> str:
+    """LaTeX of a SymPy expression with the report's symbol names."""
+    return sp.latex(expr, symbol_names=_NAMES)
+
+
+@dataclass(frozen=True)
+class Row:
+    """A table row: cells as plain text."""
+
+    cells: tuple[str, ...]
+
+
+def _acceleration(position: sp.Symbol) -> str:
+    base, _, index = position.name.partition("_")
+    return rf"\ddot{{{base}}}_{{{index}}}"
+
+
+def _grouped(expr: sp.Expr, symbols: tuple[sp.Symbol, ...]) -> sp.Expr:
+    """``expr`` expanded, collected by the parameters and each coefficient factored."""
+    terms = sp.collect(sp.expand(expr), list(symbols), evaluate=False)
+    return sp.Add(*(k * sp.factor(v) for k, v in terms.items()))
+
+
+def _model_context(name: str) -> dict:
+    d = models.derived(name)
+    m = d.model
+    bodies = []
+    for body in m.bodies:
+        forces = [{"element": e.name, "kind": "damper" if isinstance(e, LinearDamper) else
+                   "spring", "force": tex(force_on(e, body))}
+                  for e in m.elements if body in (e.a, e.b)]
+        bodies.append({
+            "name": body.name,
+            "mass": tex(body.mass),
+            "forces": forces,
+            "equation": f"{tex(body.mass)} {_acceleration(body.position)} = "
+                        f"{tex(_grouped(body.mass * d.accelerations[body], m.parameters))}",
+        })
+    elements = [{"name": e.name, "kind": "damper" if isinstance(e, LinearDamper) else "spring",
+                 "between": f"{e.a.name} and {e.b.name}",
+                 "coefficient": tex(e.coefficient if isinstance(e, LinearDamper) else e.stiffness)}
+                for e in m.elements]
+    return {"name": name, "description": m.description, "bodies": bodies, "elements": elements,
+            "parameters": ", ".join(s.name for s in m.parameters)}
+
+
+def _fmt(value: float, digits: int = 4) -> str:
+    return "inf" if not np.isfinite(value) else f"{value:.{digits}g}"
+
+
+def _validity(studies: Studies) -> tuple[list[Row], dict]:
+    rows, exceeded, lifted, total = [], 0, 0, 0
+    x_def_max = studies.params["x_def_max"]
+    for s in studies.all():
+        for i, v in enumerate(s.values):
+            height = v if s.varied == "height" else s.height
+            m = {k: a[i] for k, a in s.metrics.items()}
+            total += 1
+            exceeded += bool(m["travel_exceeded"])
+            lifted += bool(m["lift_off"])
+            rows.append(Row((s.study, s.model, f"{s.varied} = {_fmt(v)}", _fmt(height),
+                             _fmt(m["max_deflection"]),
+                             "yes" if m["travel_exceeded"] else "no",
+                             _fmt(m["min_tire_force"], 5), _fmt(m["static_load"], 5),
+                             "yes" if m["lift_off"] else "no")))
+    summary = {"total": total, "exceeded": exceeded, "lifted": lifted,
+               "x_def_max": _fmt(x_def_max), "static_load": _fmt(rows and float(
+                   studies.figures[0].metrics["static_load"][0]), 5)}
+    return rows, summary
+
+
+def _study_rows(scenarios: list) -> list[Row]:
+    rows = []
+    for s in scenarios:
+        for i, v in enumerate(s.values):
+            m = s.metrics
+            fixed = ", ".join(f"{k} = {_fmt(x)}" for k, x in s.fixed.items())
+            rows.append(Row((s.model, fixed or "-", f"{s.varied} = {_fmt(v)}",
+                             _fmt(m["peak_xs"][i]), _fmt(m["peak_xu"][i]),
+                             _fmt(m["max_deflection"][i]))))
+    return rows
+
+
+def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figure]) -> dict:
+    """Everything the templates print, as plain strings and lists."""
+    c = studies.config
+    validity_rows, validity = _validity(studies)
+    counts = {k: sum(v.verdict == k for v in verdicts)
+              for k in ("holds", "does not hold", "holds only trivially")}
+    return {
+        "models": [_model_context(m.name) for m in models.MODELS],
+        "parameters": [
+            {"name": p.name, "symbol": p.latex, "unit": p.unit, "description": p.description,
+             "value": _fmt(studies.params[p.name], 6),
+             "paper": _fmt(p.paper_value, 6)}
+            for p in parameters.PARAMETERS
+        ],
+        "solver": {"rtol": _fmt(c.rtol), "atol": _fmt(c.atol), "t_end": _fmt(c.t_end),
+                   "samples": c.samples, "safety": HAIRER.safety, "beta": HAIRER.beta,
+                   "fac_min": HAIRER.fac_min, "fac_max": HAIRER.fac_max,
+                   "settling_band": f"{SETTLING_BAND:.0%}"},
+        "config": {"figure_height": _fmt(c.figure_height), "figure_alpha": _fmt(c.figure_alpha),
+                   "figure_damping": ", ".join(_fmt(d) for d in c.figure_damping),
+                   "heights": f"{_fmt(min(c.heights))} to {_fmt(max(c.heights))} m "
+                              f"({len(c.heights)} values)",
+                   "damping": f"{_fmt(min(c.damping))} to {_fmt(max(c.damping))} N s/m "
+                              f"({len(c.damping)} values)",
+                   "study2_height": _fmt(c.study2_height), "study3_height": _fmt(c.study3_height),
+                   "study3_alpha": _fmt(c.study3_alpha),
+                   "study3_csky": f"{_fmt(min(c.study3_csky))} to {_fmt(max(c.study3_csky))} "
+                                  f"N s/m ({len(c.study3_csky)} values)",
+                   "alphas": f"{_fmt(min(c.alphas))} to {_fmt(max(c.alphas))} "
+                             f"({len(c.alphas)} values)",
+                   "alpha_csky": ", ".join(_fmt(x) for x in c.alpha_csky)},
+        "figures": figures,
+        "figure": {f.name: f for f in figures},
+        "study_rows": {"study1": _study_rows(studies.study1), "study2": _study_rows(studies.study2),
+                       "study3": _study_rows([studies.study3_csky, *studies.study3_alpha])},
+        "claims": [{"key": v.claim.key, "where": v.claim.where, "text": v.claim.text,
+                    "test": v.claim.test, "evidence": v.evidence, "verdict": v.verdict}
+                   for v in verdicts],
+        "claim_counts": counts,
+        "validity_rows": validity_rows,
+        "validity": validity,
+    }

@@ -1,0 +1,157 @@
+"""The paper's studies as batched sweeps, and the numbers the report is made of.
+
+Every scenario is integrated by :func:`runner.sweep` (peaks found exactly on
+the dense output) with the states also sampled on a fine time grid, from
+which the time-series figures, settling times, tyre forces and the validity
+checks are computed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..params import merged
+from ..roads import Step
+from ..simulation import sweep
+
+G = 9.81  # m/s^2, for the static wheel load
+SETTLING_BAND = 0.02  # settled: within 2 % of the road step for good
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """Grids and settings of the studies (the defaults are the report's)."""
+
+    t_end: float = 3.0
+    samples: int = 3001  # fine time grid for curves, settling and tyre forces
+    rtol: float = 1e-8
+    atol: float = 1e-11
+    figure_height: float = 0.3  # paper figs. 4-6, 8: Xr = 0.3 m
+    figure_damping: tuple[float, ...] = (1500.0, 10000.0)
+    figure_alpha: float = 0.5
+    heights: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.3, 11), 6))
+    damping: tuple[float, ...] = tuple(np.linspace(1000.0, 10000.0, 19))
+    study2_height: float = 0.3
+    study3_height: float = 0.1
+    study3_alpha: float = 0.3  # paper fig. 7
+    study3_csky: tuple[float, ...] = tuple(np.linspace(1000.0, 10000.0, 19))
+    alphas: tuple[float, ...] = tuple(np.round(np.linspace(0.0, 1.0, 21), 6))
+    alpha_csky: tuple[float, ...] = (1500.0, 10000.0)
+
+    @classmethod
+    def quick(cls) -> StudyConfig:
+        """Small grids, for tests."""
+        return cls(samples=601, rtol=1e-6, atol=1e-9, heights=(0.05, 0.15, 0.3),
+                   damping=(1000.0, 1500.0, 6000.0, 10000.0),
+                   study3_csky=(1000.0, 4000.0, 7000.0, 10000.0),
+                   alphas=(0.0, 0.5, 1.0))
+
+
+@dataclass
+class Scenario:
+    """One family of runs of one model: the grid values and what was measured.
+
+    ``metrics[name]`` arrays, one entry per point; ``t`` and ``y`` the sampled
+    states (points, 4, samples).
+    """
+
+    study: str
+    model: str
+    varied: str
+    values: np.ndarray
+    fixed: dict[str, float]
+    height: float
+    metrics: dict[str, np.ndarray]
+    t: np.ndarray = field(repr=False)
+    y: np.ndarray = field(repr=False)
+
+
+def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping[str, float],
+         height: float, base: Mapping[str, float], config: StudyConfig) -> Scenario:
+    """Sweep ``varied`` (a parameter, or the step ``height``) for ``model`` on a step road."""
+    t = np.linspace(0.0, config.t_end, config.samples)
+    values = np.asarray(values, dtype=float)
+    params = {**base, **fixed}
+    r = sweep(model, Step(height), config.t_end, {varied: values}, params=params,
+              rtol=config.rtol, atol=config.atol, t_eval=t, progress=False)
+    columns = {k: r[k] for k in r.names}
+    y = r.y
+    if np.any(columns["status"] != 0):
+        raise RuntimeError(f"{study}: an integration failed")
+    heights = columns["height"] if varied == "height" else np.full(len(values), height)
+    values_all = merged(params)
+    kt, static = values_all["Kt"], (values_all["Ms"] + values_all["Mu"]) * G
+    tire_force = kt * (heights[:, None] - y[:, 1])  # dynamic, compression positive (t >= 0)
+    metrics = {
+        "peak_xs": columns["peak_xs"],
+        "peak_xu": columns["peak_xu"],
+        "max_deflection": columns["max_deflection"],
+        "overshoot_xs": np.max(y[:, 0], axis=1) / heights - 1.0,
+        "settling_xs": _settling(t, y[:, 0], heights),
+        "settling_xu": _settling(t, y[:, 1], heights),
+        "min_tire_force": np.min(tire_force, axis=1),
+        "static_load": np.full(len(values), static),
+        "nfev": columns["nfev"],
+    }
+    metrics["lift_off"] = (metrics["min_tire_force"] < -static).astype(float)
+    metrics["travel_exceeded"] = (metrics["max_deflection"] > values_all["x_def_max"]).astype(float)
+    return Scenario(study, model, varied, values, dict(fixed), height, metrics, t, y)
+
+
+def _settling(t: np.ndarray, x: np.ndarray, heights: np.ndarray) -> np.ndarray:
+    """First sampled time after which |x - h| stays within SETTLING_BAND * h [s]."""
+    outside = np.abs(x - heights[:, None]) > SETTLING_BAND * heights[:, None]
+    last = np.where(outside.any(axis=1), len(t) - 1 - np.argmax(outside[:, ::-1], axis=1), -1)
+    return np.where(last + 1 < len(t), t[np.minimum(last + 1, len(t) - 1)], np.inf)
+
+
+@dataclass
+class Studies:
+    """All the report's runs."""
+
+    config: StudyConfig
+    params: dict[str, float]
+    figures: list[Scenario]
+    study1: list[Scenario]
+    study2: list[Scenario]
+    study3_csky: Scenario
+    study3_alpha: list[Scenario]
+
+    def all(self) -> list[Scenario]:
+        """Every scenario, in report order."""
+        return [*self.figures, *self.study1, *self.study2, self.study3_csky, *self.study3_alpha]
+
+
+def run_studies(config: StudyConfig | None = None,
+                params: Mapping[str, float] | None = None) -> Studies:
+    """Run every study of the report with ``params`` over the paper values."""
+    config = config or StudyConfig()
+    base = merged(params)
+    damping = np.asarray(config.figure_damping)
+    figures = [
+        _run("figures", "passive", "Cs", damping, {}, config.figure_height, base, config),
+        _run("figures", "skyhook", "Csky", damping, {"alpha": config.figure_alpha},
+             config.figure_height, base, config),
+    ]
+    heights = np.asarray(config.heights)
+    study1 = [
+        _run("study1", "passive", "height", heights, {}, 0.0, base, config),
+        _run("study1", "skyhook", "height", heights, {"alpha": config.figure_alpha}, 0.0, base,
+             config),
+    ]
+    damp = np.asarray(config.damping)
+    study2 = [
+        _run("study2", "passive", "Cs", damp, {}, config.study2_height, base, config),
+        _run("study2", "skyhook", "Csky", damp, {"alpha": config.figure_alpha},
+             config.study2_height, base, config),
+    ]
+    study3_csky = _run("study3", "skyhook", "Csky", np.asarray(config.study3_csky),
+                       {"alpha": config.study3_alpha}, config.study3_height, base, config)
+    study3_alpha = [
+        _run("study3", "skyhook", "alpha", np.asarray(config.alphas), {"Csky": c},
+             config.study3_height, base, config) for c in config.alpha_csky
+    ]
+    return Studies(config, dict(base), figures, study1, study2, study3_csky, study3_alpha)
