@@ -23,6 +23,7 @@ xs, xu, vs, vu = sp.symbols("x_s x_u v_s v_u", real=True)
 xr = sp.Symbol("x_r", real=True)
 
 Ms, Mu, Ks, Cs, Kt, Csky, alpha = map(symbol, ("Ms", "Mu", "Ks", "Cs", "Kt", "Csky", "alpha"))
+cmin, cmax, Cgnd = map(symbol, ("cmin", "cmax", "Cgnd"))
 
 SPRUNG = Body("sprung mass", Ms, xs, vs)
 UNSPRUNG = Body("unsprung mass", Mu, xu, vu)
@@ -69,7 +70,64 @@ SKYHOOK = _quarter_car(
     (Ms, Mu, Ks, Kt, Csky, alpha),
 )
 
-MODELS: tuple[FreeBodyModel, ...] = (PASSIVE, SKYHOOK)
+# ---- semi-active: a controllable damper c(t) in [cmin, cmax] between the masses ----
+# The laws are functions of the state (Piecewise), with v_rel = vs - vu; the
+# damper force on the sprung mass is -c v_rel, so with c >= cmin >= 0 it can only
+# dissipate.
+v_rel = vs - vu
+
+
+def _clip(demand: sp.Expr) -> sp.Expr:
+    return sp.Min(sp.Max(demand, cmin), cmax)
+
+
+SKYHOOK_ONOFF_LAW = sp.Piecewise((cmax, vs * v_rel > 0), (cmin, True))
+SKYHOOK_CLIPPED_LAW = sp.Piecewise((_clip(Csky * vs / v_rel), vs * v_rel > 0), (cmin, True))
+GROUNDHOOK_LAW = sp.Piecewise((_clip(Cgnd * (-vu) / v_rel), -vu * v_rel > 0), (cmin, True))
+# Goncalves and Ahmadian (2003): the alpha-weighted sky-hook and ground-hook force
+# demands, each active only where its damper could deliver it, as one coefficient.
+HYBRID_LAW = sp.Piecewise(
+    (_clip((alpha * Csky * sp.Piecewise((vs, vs * v_rel > 0), (0, True))
+            + (1 - alpha) * Cgnd * sp.Piecewise((-vu, -vu * v_rel > 0), (0, True))) / v_rel),
+     sp.Ne(v_rel, 0)),
+    (cmin, True),
+)
+
+_SEMI_ACTIVE_BASE = (Ms, Mu, Ks, Kt, cmin, cmax)
+
+
+def _semi_active(name: str, description: str, law: sp.Expr,
+                 extra: tuple[sp.Symbol, ...]) -> FreeBodyModel:
+    return _quarter_car(name, description,
+                        (LinearDamper("suspension damper", law, SPRUNG, UNSPRUNG),),
+                        _SEMI_ACTIVE_BASE + extra)
+
+
+SKYHOOK_ONOFF = _semi_active(
+    "skyhook_onoff", "on-off sky-hook: c = cmax when vs (vs - vu) > 0, else cmin",
+    SKYHOOK_ONOFF_LAW, ())
+SKYHOOK_CLIPPED = _semi_active(
+    "skyhook_clipped",
+    "clipped sky-hook: c = clip(Csky vs / (vs - vu), cmin, cmax) when vs (vs - vu) > 0, else cmin",
+    SKYHOOK_CLIPPED_LAW, (Csky,))
+GROUNDHOOK = _semi_active(
+    "groundhook",
+    "ground-hook: c = clip(Cgnd (-vu) / (vs - vu), cmin, cmax) when -vu (vs - vu) > 0, else cmin",
+    GROUNDHOOK_LAW, (Cgnd,))
+HYBRID = _semi_active(
+    "hybrid", "hybrid: alpha-weighted sky-hook and ground-hook demand, clipped to [cmin, cmax]",
+    HYBRID_LAW, (Csky, Cgnd, alpha))
+
+#: Model name -> its damper law, for the models whose damper switches.
+SWITCHING: dict[str, sp.Expr] = {
+    "skyhook_onoff": SKYHOOK_ONOFF_LAW,
+    "skyhook_clipped": SKYHOOK_CLIPPED_LAW,
+    "groundhook": GROUNDHOOK_LAW,
+    "hybrid": HYBRID_LAW,
+}
+
+MODELS: tuple[FreeBodyModel, ...] = (PASSIVE, SKYHOOK, SKYHOOK_ONOFF, SKYHOOK_CLIPPED,
+                                     GROUNDHOOK, HYBRID)
 BY_NAME: dict[str, FreeBodyModel] = {m.name: m for m in MODELS}
 
 

@@ -64,6 +64,16 @@ PARAMETERS: tuple[Parameter, ...] = (
         "x_def_max", "m", "suspension travel limit (used by validity checks only)",
         0.1, 0.0, _INF, False, "X_{defSuspmax}",
     ),
+    # The controllable damper of the semi-active models. These are not the
+    # paper's (it has only the ideal sky-hook): cmin is the residual damping of
+    # a real damper switched off, cmax the coefficient the paper's study 2 goes
+    # up to, Cgnd the ground-hook gain at the paper's Cs = Csky = 1500.
+    Parameter("cmin", "N s/m", "smallest coefficient of the controllable damper", 300.0, 0.0,
+              _INF, True, "c_{min}"),
+    Parameter("cmax", "N s/m", "largest coefficient of the controllable damper", 10000.0, 0.0,
+              _INF, True, "c_{max}"),
+    Parameter("Cgnd", "N s/m", "ground-hook damping coefficient", 1500.0, 0.0, _INF, True,
+              "C_{gnd}"),
 )
 
 BY_NAME: dict[str, Parameter] = {p.name: p for p in PARAMETERS}

@@ -2,8 +2,8 @@
 
 The conversion walks the expression tree. Besides arithmetic it maps the
 non-smooth pieces the semi-active laws need: ``Piecewise`` to nested
-``if_else``, ``Max``/``Min`` to ``fmax``/``fmin``, ``sign``, ``Abs``,
-relations and boolean connectives.
+``if_else``, ``Max``/``Min`` to ``fmax``/``fmin``, ``Heaviside`` (their
+derivative), ``sign``, ``Abs``, relations and boolean connectives.
 """
 
 from __future__ import annotations
@@ -91,6 +91,10 @@ def to_casadi(expr: sp.Basic, symbols: dict[sp.Symbol, ca.SX]) -> ca.SX:
             for value, condition in reversed(pieces):
                 out = ca.if_else(walk(condition), walk(value), out)
             return out
+        if isinstance(e, sp.Heaviside):  # from differentiating Max/Min; H(0) as SymPy's
+            x = walk(e.args[0])
+            half = float(e.args[1]) if len(e.args) > 1 else 0.5
+            return ca.if_else(x > 0, 1.0, ca.if_else(x < 0, 0.0, half))
         if isinstance(e, sp.Max):
             return reduce(ca.fmax, (walk(a) for a in e.args))
         if isinstance(e, sp.Min):

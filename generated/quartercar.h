@@ -130,6 +130,70 @@ int skyhook_jac_batch(int64_t n, const double *x, const double *u, const double 
 /* One Dormand-Prince attempt of every lane of the struct (its p and road). */
 int64_t skyhook_dp5_step(qc_dp5_lanes *s);
 
+/* Model skyhook_onoff: on-off sky-hook: c = cmax when vs (vs - vu) > 0, else cmin.
+ * p = (Ms, Mu, Ks, Kt, cmin, cmax), 6 values. */
+#define SKYHOOK_ONOFF_N_PARAMS 6
+/* xdot[4] = f(x[4], u[1], p). All return QUARTERCAR_OK (0) on success. */
+int skyhook_onoff_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
+/* y[5] = (body_acc, deflection, tire_deflection, damper_force, tire_force). */
+int skyhook_onoff_outputs_eval(const double *x, const double *u, const double *p, double *y);
+/* jac[16] = d xdot / d x, row-major: jac[4*i + j] = d xdot_i / d x_j. */
+int skyhook_onoff_jac_eval(const double *x, const double *u, const double *p, double *jac);
+/* The same over n lanes (stopping at the first lane that fails): x (n, 4), u (n, 1), p (n, 6) -> (n, 4), (n, 5), (n, 16). */
+int skyhook_onoff_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
+int skyhook_onoff_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
+int skyhook_onoff_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* One Dormand-Prince attempt of every lane of the struct (its p and road). */
+int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s);
+
+/* Model skyhook_clipped: clipped sky-hook: c = clip(Csky vs / (vs - vu), cmin, cmax) when vs (vs - vu) > 0, else cmin.
+ * p = (Ms, Mu, Ks, Kt, cmin, cmax, Csky), 7 values. */
+#define SKYHOOK_CLIPPED_N_PARAMS 7
+/* xdot[4] = f(x[4], u[1], p). All return QUARTERCAR_OK (0) on success. */
+int skyhook_clipped_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
+/* y[5] = (body_acc, deflection, tire_deflection, damper_force, tire_force). */
+int skyhook_clipped_outputs_eval(const double *x, const double *u, const double *p, double *y);
+/* jac[16] = d xdot / d x, row-major: jac[4*i + j] = d xdot_i / d x_j. */
+int skyhook_clipped_jac_eval(const double *x, const double *u, const double *p, double *jac);
+/* The same over n lanes (stopping at the first lane that fails): x (n, 4), u (n, 1), p (n, 7) -> (n, 4), (n, 5), (n, 16). */
+int skyhook_clipped_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
+int skyhook_clipped_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
+int skyhook_clipped_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* One Dormand-Prince attempt of every lane of the struct (its p and road). */
+int64_t skyhook_clipped_dp5_step(qc_dp5_lanes *s);
+
+/* Model groundhook: ground-hook: c = clip(Cgnd (-vu) / (vs - vu), cmin, cmax) when -vu (vs - vu) > 0, else cmin.
+ * p = (Ms, Mu, Ks, Kt, cmin, cmax, Cgnd), 7 values. */
+#define GROUNDHOOK_N_PARAMS 7
+/* xdot[4] = f(x[4], u[1], p). All return QUARTERCAR_OK (0) on success. */
+int groundhook_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
+/* y[5] = (body_acc, deflection, tire_deflection, damper_force, tire_force). */
+int groundhook_outputs_eval(const double *x, const double *u, const double *p, double *y);
+/* jac[16] = d xdot / d x, row-major: jac[4*i + j] = d xdot_i / d x_j. */
+int groundhook_jac_eval(const double *x, const double *u, const double *p, double *jac);
+/* The same over n lanes (stopping at the first lane that fails): x (n, 4), u (n, 1), p (n, 7) -> (n, 4), (n, 5), (n, 16). */
+int groundhook_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
+int groundhook_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
+int groundhook_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* One Dormand-Prince attempt of every lane of the struct (its p and road). */
+int64_t groundhook_dp5_step(qc_dp5_lanes *s);
+
+/* Model hybrid: hybrid: alpha-weighted sky-hook and ground-hook demand, clipped to [cmin, cmax].
+ * p = (Ms, Mu, Ks, Kt, cmin, cmax, Csky, Cgnd, alpha), 9 values. */
+#define HYBRID_N_PARAMS 9
+/* xdot[4] = f(x[4], u[1], p). All return QUARTERCAR_OK (0) on success. */
+int hybrid_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
+/* y[5] = (body_acc, deflection, tire_deflection, damper_force, tire_force). */
+int hybrid_outputs_eval(const double *x, const double *u, const double *p, double *y);
+/* jac[16] = d xdot / d x, row-major: jac[4*i + j] = d xdot_i / d x_j. */
+int hybrid_jac_eval(const double *x, const double *u, const double *p, double *jac);
+/* The same over n lanes (stopping at the first lane that fails): x (n, 4), u (n, 1), p (n, 9) -> (n, 4), (n, 5), (n, 16). */
+int hybrid_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
+int hybrid_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
+int hybrid_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* One Dormand-Prince attempt of every lane of the struct (its p and road). */
+int64_t hybrid_dp5_step(qc_dp5_lanes *s);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

@@ -31,18 +31,39 @@ extern "C" {
 /* Add prefix to internal symbols */
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
+#define casadi_f10 CASADI_PREFIX(f10)
+#define casadi_f11 CASADI_PREFIX(f11)
+#define casadi_f12 CASADI_PREFIX(f12)
+#define casadi_f13 CASADI_PREFIX(f13)
+#define casadi_f14 CASADI_PREFIX(f14)
+#define casadi_f15 CASADI_PREFIX(f15)
+#define casadi_f16 CASADI_PREFIX(f16)
+#define casadi_f17 CASADI_PREFIX(f17)
+#define casadi_f18 CASADI_PREFIX(f18)
+#define casadi_f19 CASADI_PREFIX(f19)
 #define casadi_f2 CASADI_PREFIX(f2)
+#define casadi_f20 CASADI_PREFIX(f20)
+#define casadi_f21 CASADI_PREFIX(f21)
+#define casadi_f22 CASADI_PREFIX(f22)
+#define casadi_f23 CASADI_PREFIX(f23)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
 #define casadi_f6 CASADI_PREFIX(f6)
 #define casadi_f7 CASADI_PREFIX(f7)
+#define casadi_f8 CASADI_PREFIX(f8)
+#define casadi_f9 CASADI_PREFIX(f9)
+#define casadi_fmax CASADI_PREFIX(fmax)
+#define casadi_fmin CASADI_PREFIX(fmin)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
 #define casadi_s4 CASADI_PREFIX(s4)
 #define casadi_s5 CASADI_PREFIX(s5)
+#define casadi_s6 CASADI_PREFIX(s6)
+#define casadi_s7 CASADI_PREFIX(s7)
+#define casadi_sq CASADI_PREFIX(sq)
 
 /* Symbol visibility in DLLs */
 #ifndef CASADI_SYMBOL_EXPORT
@@ -59,6 +80,26 @@ extern "C" {
   #endif
 #endif
 
+casadi_real casadi_sq(casadi_real x) { return x*x;}
+
+casadi_real casadi_fmax(casadi_real x, casadi_real y) {
+/* Pre-c99 compatibility */
+#if __STDC_VERSION__ < 199901L
+  return x>y ? x : y;
+#else
+  return fmax(x, y);
+#endif
+}
+
+casadi_real casadi_fmin(casadi_real x, casadi_real y) {
+/* Pre-c99 compatibility */
+#if __STDC_VERSION__ < 199901L
+  return x<y ? x : y;
+#else
+  return fmin(x, y);
+#endif
+}
+
 /* Configuration this file was compiled with */
 CASADI_SYMBOL_EXPORT void quartercar_casadi_casadi_version(int* major, int* minor, int* patch) {
   *major = 3;
@@ -74,6 +115,8 @@ static const casadi_int casadi_s2[3] = {5, 1, 1};
 static const casadi_int casadi_s3[3] = {4, 4, 1};
 static const casadi_int casadi_s4[3] = {6, 1, 1};
 static const casadi_int casadi_s5[3] = {24, 1, 1};
+static const casadi_int casadi_s6[3] = {7, 1, 1};
+static const casadi_int casadi_s7[3] = {9, 1, 1};
 
 /* passive_rhs:(x[4],u,p[5])->(xdot[4]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -1965,6 +2008,5507 @@ CASADI_SYMBOL_EXPORT int skyhook_dp5_stages_work(casadi_int *sz_arg, casadi_int*
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_rhs:(x[4],u,p[6])->(xdot[4]) */
+static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[2]? arg[2][2] : 0;
+  a04=(a02*a03);
+  a05=arg[2]? arg[2][0] : 0;
+  a04=(a04/a05);
+  a06=(a01-a00);
+  a06=(a06/a05);
+  a07=0.;
+  a08=casadi_sq(a00);
+  a09=(a00*a01);
+  a08=(a08-a09);
+  a08=(a07<a08);
+  a09=arg[2]? arg[2][5] : 0;
+  a10=(a08?a09:0);
+  a08=(!a08);
+  a11=arg[2]? arg[2][4] : 0;
+  a08=(a08?a11:0);
+  a10=(a10+a08);
+  a06=(a06*a10);
+  a04=(a04+a06);
+  a06=arg[0]? arg[0][0] : 0;
+  a10=(a06*a03);
+  a10=(a10/a05);
+  a04=(a04-a10);
+  if (res[0]!=0) res[0][2]=a04;
+  a04=arg[1]? arg[1][0] : 0;
+  a10=arg[2]? arg[2][3] : 0;
+  a04=(a04*a10);
+  a05=arg[2]? arg[2][1] : 0;
+  a04=(a04/a05);
+  a06=(a06*a03);
+  a06=(a06/a05);
+  a04=(a04+a06);
+  a06=(a00-a01);
+  a06=(a06/a05);
+  a08=casadi_sq(a00);
+  a00=(a00*a01);
+  a08=(a08-a00);
+  a07=(a07<a08);
+  a09=(a07?a09:0);
+  a07=(!a07);
+  a07=(a07?a11:0);
+  a09=(a09+a07);
+  a06=(a06*a09);
+  a04=(a04+a06);
+  a03=(a02*a03);
+  a03=(a03/a05);
+  a04=(a04-a03);
+  a02=(a02*a10);
+  a02=(a02/a05);
+  a04=(a04-a02);
+  if (res[0]!=0) res[0][3]=a04;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f8(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_rhs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_outputs:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
+static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  a00=arg[0]? arg[0][1] : 0;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[0]? arg[0][3] : 0;
+  a05=arg[0]? arg[0][2] : 0;
+  a06=(a04-a05);
+  a06=(a06/a03);
+  a07=0.;
+  a08=casadi_sq(a05);
+  a09=(a05*a04);
+  a08=(a08-a09);
+  a08=(a07<a08);
+  a09=arg[2]? arg[2][5] : 0;
+  a10=(a08?a09:0);
+  a08=(!a08);
+  a11=arg[2]? arg[2][4] : 0;
+  a08=(a08?a11:0);
+  a10=(a10+a08);
+  a06=(a06*a10);
+  a02=(a02+a06);
+  a06=arg[0]? arg[0][0] : 0;
+  a01=(a06*a01);
+  a01=(a01/a03);
+  a02=(a02-a01);
+  if (res[0]!=0) res[0][0]=a02;
+  a06=(a06-a00);
+  if (res[1]!=0) res[1][0]=a06;
+  a06=arg[1]? arg[1][0] : 0;
+  a02=(a00-a06);
+  if (res[2]!=0) res[2][0]=a02;
+  a04=(a05-a04);
+  a05=(a05*a04);
+  a07=(a07<a05);
+  a09=(a07?a09:0);
+  a07=(!a07);
+  a07=(a07?a11:0);
+  a09=(a09+a07);
+  a04=(a04*a09);
+  a04=(-a04);
+  if (res[3]!=0) res[3][0]=a04;
+  a04=arg[2]? arg[2][3] : 0;
+  a00=(a00-a06);
+  a04=(a04*a00);
+  a04=(-a04);
+  if (res[4]!=0) res[4][0]=a04;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f9(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_n_out(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_outputs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 5;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 5*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_jac:(x[4],u,p[6])->(jac[4x4]) */
+static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
+  a0=0.;
+  if (res[0]!=0) res[0][0]=a0;
+  if (res[0]!=0) res[0][1]=a0;
+  a1=arg[2]? arg[2][2] : 0;
+  a2=arg[2]? arg[2][0] : 0;
+  a3=(a1/a2);
+  a3=(-a3);
+  if (res[0]!=0) res[0][2]=a3;
+  a3=arg[2]? arg[2][1] : 0;
+  a4=(a1/a3);
+  if (res[0]!=0) res[0][3]=a4;
+  if (res[0]!=0) res[0][4]=a0;
+  if (res[0]!=0) res[0][5]=a0;
+  a4=(a1/a2);
+  if (res[0]!=0) res[0][6]=a4;
+  a1=(a1/a3);
+  a4=arg[2]? arg[2][3] : 0;
+  a4=(a4/a3);
+  a1=(a1+a4);
+  a1=(-a1);
+  if (res[0]!=0) res[0][7]=a1;
+  a1=1.;
+  if (res[0]!=0) res[0][8]=a1;
+  if (res[0]!=0) res[0][9]=a0;
+  a4=arg[0]? arg[0][2] : 0;
+  a5=casadi_sq(a4);
+  a6=arg[0]? arg[0][3] : 0;
+  a7=(a4*a6);
+  a5=(a5-a7);
+  a5=(a0<a5);
+  a7=arg[2]? arg[2][5] : 0;
+  a8=(a5?a7:0);
+  a5=(!a5);
+  a9=arg[2]? arg[2][4] : 0;
+  a5=(a5?a9:0);
+  a8=(a8+a5);
+  a8=(a8/a2);
+  a8=(-a8);
+  if (res[0]!=0) res[0][10]=a8;
+  a8=casadi_sq(a4);
+  a5=(a4*a6);
+  a8=(a8-a5);
+  a8=(a0<a8);
+  a5=(a8?a7:0);
+  a8=(!a8);
+  a8=(a8?a9:0);
+  a5=(a5+a8);
+  a5=(a5/a3);
+  if (res[0]!=0) res[0][11]=a5;
+  if (res[0]!=0) res[0][12]=a0;
+  if (res[0]!=0) res[0][13]=a1;
+  a1=casadi_sq(a4);
+  a5=(a4*a6);
+  a1=(a1-a5);
+  a1=(a0<a1);
+  a5=(a1?a7:0);
+  a1=(!a1);
+  a1=(a1?a9:0);
+  a5=(a5+a1);
+  a5=(a5/a2);
+  if (res[0]!=0) res[0][14]=a5;
+  a5=casadi_sq(a4);
+  a4=(a4*a6);
+  a5=(a5-a4);
+  a0=(a0<a5);
+  a7=(a0?a7:0);
+  a0=(!a0);
+  a0=(a0?a9:0);
+  a7=(a7+a0);
+  a7=(a7/a3);
+  a7=(-a7);
+  if (res[0]!=0) res[0][15]=a7;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f10(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_jac_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_jac_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_jac_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_jac_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_jac_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_jac_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_jac_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_jac_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_jac_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_jac_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_dp5_stages:(y[4],k1[4],h,u[6],p[6])->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[0]? arg[0][1] : 0;
+  a12=2.0000000000000001e-01;
+  a13=arg[1]? arg[1][1] : 0;
+  a14=(a12*a13);
+  a14=(a01*a14);
+  a14=(a11+a14);
+  a15=arg[4]? arg[4][2] : 0;
+  a16=(a14*a15);
+  a17=arg[4]? arg[4][0] : 0;
+  a16=(a16/a17);
+  a18=arg[0]? arg[0][3] : 0;
+  a19=arg[1]? arg[1][3] : 0;
+  a20=(a12*a19);
+  a20=(a01*a20);
+  a20=(a18+a20);
+  a21=(a12*a08);
+  a21=(a01*a21);
+  a21=(a06+a21);
+  a22=(a20-a21);
+  a22=(a22/a17);
+  a23=0.;
+  a24=casadi_sq(a21);
+  a25=(a21*a20);
+  a24=(a24-a25);
+  a24=(a23<a24);
+  a25=arg[4]? arg[4][5] : 0;
+  a26=(a24?a25:0);
+  a24=(!a24);
+  a27=arg[4]? arg[4][4] : 0;
+  a24=(a24?a27:0);
+  a26=(a26+a24);
+  a22=(a22*a26);
+  a16=(a16+a22);
+  a12=(a12*a03);
+  a12=(a01*a12);
+  a12=(a00+a12);
+  a22=(a12*a15);
+  a22=(a22/a17);
+  a16=(a16-a22);
+  a22=(a10*a16);
+  a09=(a09+a22);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a22=(a05*a09);
+  a04=(a04+a22);
+  a22=6.5104166666666663e-01;
+  a26=9.7777777777777775e-01;
+  a24=(a26*a08);
+  a28=-3.7333333333333334e+00;
+  a29=(a28*a16);
+  a24=(a24+a29);
+  a29=3.5555555555555554e+00;
+  a30=(a07*a13);
+  a31=(a10*a20);
+  a30=(a30+a31);
+  a30=(a01*a30);
+  a30=(a11+a30);
+  a31=(a30*a15);
+  a31=(a31/a17);
+  a32=(a07*a19);
+  a33=arg[3]? arg[3][0] : 0;
+  a34=arg[4]? arg[4][3] : 0;
+  a33=(a33*a34);
+  a35=arg[4]? arg[4][1] : 0;
+  a33=(a33/a35);
+  a12=(a12*a15);
+  a12=(a12/a35);
+  a33=(a33+a12);
+  a12=(a21-a20);
+  a12=(a12/a35);
+  a36=casadi_sq(a21);
+  a37=(a21*a20);
+  a36=(a36-a37);
+  a36=(a23<a36);
+  a37=(a36?a25:0);
+  a36=(!a36);
+  a36=(a36?a27:0);
+  a37=(a37+a36);
+  a12=(a12*a37);
+  a33=(a33+a12);
+  a12=(a14*a15);
+  a12=(a12/a35);
+  a33=(a33-a12);
+  a14=(a14*a34);
+  a14=(a14/a35);
+  a33=(a33-a14);
+  a14=(a10*a33);
+  a32=(a32+a14);
+  a32=(a01*a32);
+  a32=(a18+a32);
+  a14=(a32-a09);
+  a14=(a14/a17);
+  a12=casadi_sq(a09);
+  a37=(a09*a32);
+  a12=(a12-a37);
+  a12=(a23<a12);
+  a37=(a12?a25:0);
+  a12=(!a12);
+  a12=(a12?a27:0);
+  a37=(a37+a12);
+  a14=(a14*a37);
+  a31=(a31+a14);
+  a07=(a07*a03);
+  a10=(a10*a21);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a00+a07);
+  a10=(a07*a15);
+  a10=(a10/a17);
+  a31=(a31-a10);
+  a10=(a29*a31);
+  a24=(a24+a10);
+  a24=(a01*a24);
+  a24=(a06+a24);
+  a10=(a22*a24);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a14=2.9525986892242035e+00;
+  a37=(a14*a08);
+  a12=-1.1595793324188385e+01;
+  a36=(a12*a16);
+  a37=(a37+a36);
+  a36=9.8228928516994358e+00;
+  a38=(a36*a31);
+  a37=(a37+a38);
+  a38=-2.9080932784636487e-01;
+  a39=(a26*a13);
+  a40=(a28*a20);
+  a39=(a39+a40);
+  a40=(a29*a32);
+  a39=(a39+a40);
+  a39=(a01*a39);
+  a39=(a11+a39);
+  a40=(a39*a15);
+  a40=(a40/a17);
+  a41=(a26*a19);
+  a42=(a28*a33);
+  a41=(a41+a42);
+  a42=arg[3]? arg[3][1] : 0;
+  a42=(a42*a34);
+  a42=(a42/a35);
+  a07=(a07*a15);
+  a07=(a07/a35);
+  a42=(a42+a07);
+  a07=(a09-a32);
+  a07=(a07/a35);
+  a43=casadi_sq(a09);
+  a44=(a09*a32);
+  a43=(a43-a44);
+  a43=(a23<a43);
+  a44=(a43?a25:0);
+  a43=(!a43);
+  a43=(a43?a27:0);
+  a44=(a44+a43);
+  a07=(a07*a44);
+  a42=(a42+a07);
+  a07=(a30*a15);
+  a07=(a07/a35);
+  a42=(a42-a07);
+  a30=(a30*a34);
+  a30=(a30/a35);
+  a42=(a42-a30);
+  a30=(a29*a42);
+  a41=(a41+a30);
+  a41=(a01*a41);
+  a41=(a18+a41);
+  a30=(a41-a24);
+  a30=(a30/a17);
+  a07=casadi_sq(a24);
+  a44=(a24*a41);
+  a07=(a07-a44);
+  a07=(a23<a07);
+  a44=(a07?a25:0);
+  a07=(!a07);
+  a07=(a07?a27:0);
+  a44=(a44+a07);
+  a30=(a30*a44);
+  a40=(a40+a30);
+  a26=(a26*a03);
+  a28=(a28*a21);
+  a26=(a26+a28);
+  a29=(a29*a09);
+  a26=(a26+a29);
+  a26=(a01*a26);
+  a26=(a00+a26);
+  a29=(a26*a15);
+  a29=(a29/a17);
+  a40=(a40-a29);
+  a29=(a38*a40);
+  a37=(a37+a29);
+  a37=(a01*a37);
+  a37=(a06+a37);
+  a29=(a10*a37);
+  a04=(a04+a29);
+  a29=1.3095238095238096e-01;
+  a28=2.8462752525252526e+00;
+  a30=(a28*a08);
+  a44=-1.0757575757575758e+01;
+  a07=(a44*a16);
+  a30=(a30+a07);
+  a07=8.9064227177434727e+00;
+  a43=(a07*a31);
+  a30=(a30+a43);
+  a43=2.7840909090909088e-01;
+  a45=(a43*a40);
+  a30=(a30+a45);
+  a45=-2.7353130360205830e-01;
+  a46=(a14*a13);
+  a47=(a12*a20);
+  a46=(a46+a47);
+  a47=(a36*a32);
+  a46=(a46+a47);
+  a47=(a38*a41);
+  a46=(a46+a47);
+  a46=(a01*a46);
+  a46=(a11+a46);
+  a47=(a46*a15);
+  a47=(a47/a17);
+  a48=(a14*a19);
+  a49=(a12*a33);
+  a48=(a48+a49);
+  a49=(a36*a42);
+  a48=(a48+a49);
+  a49=arg[3]? arg[3][2] : 0;
+  a49=(a49*a34);
+  a49=(a49/a35);
+  a26=(a26*a15);
+  a26=(a26/a35);
+  a49=(a49+a26);
+  a26=(a24-a41);
+  a26=(a26/a35);
+  a50=casadi_sq(a24);
+  a51=(a24*a41);
+  a50=(a50-a51);
+  a50=(a23<a50);
+  a51=(a50?a25:0);
+  a50=(!a50);
+  a50=(a50?a27:0);
+  a51=(a51+a50);
+  a26=(a26*a51);
+  a49=(a49+a26);
+  a26=(a39*a15);
+  a26=(a26/a35);
+  a49=(a49-a26);
+  a39=(a39*a34);
+  a39=(a39/a35);
+  a49=(a49-a39);
+  a39=(a38*a49);
+  a48=(a48+a39);
+  a48=(a01*a48);
+  a48=(a18+a48);
+  a39=(a48-a37);
+  a39=(a39/a17);
+  a26=casadi_sq(a37);
+  a51=(a37*a48);
+  a26=(a26-a51);
+  a26=(a23<a26);
+  a51=(a26?a25:0);
+  a26=(!a26);
+  a26=(a26?a27:0);
+  a51=(a51+a26);
+  a39=(a39*a51);
+  a47=(a47+a39);
+  a14=(a14*a03);
+  a12=(a12*a21);
+  a14=(a14+a12);
+  a36=(a36*a09);
+  a14=(a14+a36);
+  a38=(a38*a24);
+  a14=(a14+a38);
+  a14=(a01*a14);
+  a14=(a00+a14);
+  a38=(a14*a15);
+  a38=(a38/a17);
+  a47=(a47-a38);
+  a38=(a45*a47);
+  a30=(a30+a38);
+  a30=(a01*a30);
+  a30=(a06+a30);
+  a38=(a29*a30);
+  a04=(a04+a38);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a38=(a02*a13);
+  a36=(a05*a32);
+  a38=(a38+a36);
+  a36=(a22*a41);
+  a38=(a38+a36);
+  a36=(a10*a48);
+  a38=(a38+a36);
+  a36=(a28*a19);
+  a12=(a44*a33);
+  a36=(a36+a12);
+  a12=(a07*a42);
+  a36=(a36+a12);
+  a12=(a43*a49);
+  a36=(a36+a12);
+  a12=arg[3]? arg[3][3] : 0;
+  a12=(a12*a34);
+  a12=(a12/a35);
+  a14=(a14*a15);
+  a14=(a14/a35);
+  a12=(a12+a14);
+  a14=(a37-a48);
+  a14=(a14/a35);
+  a39=casadi_sq(a37);
+  a51=(a37*a48);
+  a39=(a39-a51);
+  a39=(a23<a39);
+  a51=(a39?a25:0);
+  a39=(!a39);
+  a39=(a39?a27:0);
+  a51=(a51+a39);
+  a14=(a14*a51);
+  a12=(a12+a14);
+  a14=(a46*a15);
+  a14=(a14/a35);
+  a12=(a12-a14);
+  a46=(a46*a34);
+  a46=(a46/a35);
+  a12=(a12-a46);
+  a46=(a45*a12);
+  a36=(a36+a46);
+  a36=(a01*a36);
+  a36=(a18+a36);
+  a46=(a29*a36);
+  a38=(a38+a46);
+  a38=(a01*a38);
+  a38=(a11+a38);
+  if (res[0]!=0) res[0][1]=a38;
+  a46=(a02*a08);
+  a14=(a05*a31);
+  a46=(a46+a14);
+  a14=(a22*a40);
+  a46=(a46+a14);
+  a14=(a10*a47);
+  a46=(a46+a14);
+  a14=(a28*a13);
+  a51=(a44*a20);
+  a14=(a14+a51);
+  a51=(a07*a32);
+  a14=(a14+a51);
+  a51=(a43*a41);
+  a14=(a14+a51);
+  a51=(a45*a48);
+  a14=(a14+a51);
+  a14=(a01*a14);
+  a11=(a11+a14);
+  a14=(a11*a15);
+  a14=(a14/a17);
+  a51=(a36-a30);
+  a51=(a51/a17);
+  a39=casadi_sq(a30);
+  a26=(a30*a36);
+  a39=(a39-a26);
+  a39=(a23<a39);
+  a26=(a39?a25:0);
+  a39=(!a39);
+  a39=(a39?a27:0);
+  a26=(a26+a39);
+  a51=(a51*a26);
+  a14=(a14+a51);
+  a28=(a28*a03);
+  a44=(a44*a21);
+  a28=(a28+a44);
+  a07=(a07*a09);
+  a28=(a28+a07);
+  a43=(a43*a24);
+  a28=(a28+a43);
+  a45=(a45*a37);
+  a28=(a28+a45);
+  a28=(a01*a28);
+  a00=(a00+a28);
+  a28=(a00*a15);
+  a28=(a28/a17);
+  a14=(a14-a28);
+  a28=(a29*a14);
+  a46=(a46+a28);
+  a46=(a01*a46);
+  a06=(a06+a46);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a19);
+  a05=(a05*a42);
+  a02=(a02+a05);
+  a22=(a22*a49);
+  a02=(a02+a22);
+  a10=(a10*a12);
+  a02=(a02+a10);
+  a10=arg[3]? arg[3][4] : 0;
+  a10=(a10*a34);
+  a10=(a10/a35);
+  a00=(a00*a15);
+  a00=(a00/a35);
+  a10=(a10+a00);
+  a00=(a30-a36);
+  a00=(a00/a35);
+  a22=casadi_sq(a30);
+  a05=(a30*a36);
+  a22=(a22-a05);
+  a22=(a23<a22);
+  a05=(a22?a25:0);
+  a22=(!a22);
+  a22=(a22?a27:0);
+  a05=(a05+a22);
+  a00=(a00*a05);
+  a10=(a10+a00);
+  a00=(a11*a15);
+  a00=(a00/a35);
+  a10=(a10-a00);
+  a11=(a11*a34);
+  a11=(a11/a35);
+  a10=(a10-a11);
+  a29=(a29*a10);
+  a02=(a02+a29);
+  a02=(a01*a02);
+  a18=(a18+a02);
+  if (res[0]!=0) res[0][3]=a18;
+  if (res[1]!=0) res[1][0]=a21;
+  if (res[1]!=0) res[1][1]=a20;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a33;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a32;
+  if (res[1]!=0) res[1][6]=a31;
+  if (res[1]!=0) res[1][7]=a42;
+  if (res[1]!=0) res[1][8]=a24;
+  if (res[1]!=0) res[1][9]=a41;
+  if (res[1]!=0) res[1][10]=a40;
+  if (res[1]!=0) res[1][11]=a49;
+  if (res[1]!=0) res[1][12]=a37;
+  if (res[1]!=0) res[1][13]=a48;
+  if (res[1]!=0) res[1][14]=a47;
+  if (res[1]!=0) res[1][15]=a12;
+  if (res[1]!=0) res[1][16]=a30;
+  if (res[1]!=0) res[1][17]=a36;
+  if (res[1]!=0) res[1][18]=a14;
+  if (res[1]!=0) res[1][19]=a10;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a18;
+  a33=(a38*a15);
+  a33=(a33/a17);
+  a16=(a18-a06);
+  a16=(a16/a17);
+  a20=casadi_sq(a06);
+  a21=(a06*a18);
+  a20=(a20-a21);
+  a20=(a23<a20);
+  a21=(a20?a25:0);
+  a20=(!a20);
+  a20=(a20?a27:0);
+  a21=(a21+a20);
+  a16=(a16*a21);
+  a33=(a33+a16);
+  a16=(a04*a15);
+  a16=(a16/a17);
+  a33=(a33-a16);
+  if (res[1]!=0) res[1][22]=a33;
+  a16=arg[3]? arg[3][5] : 0;
+  a16=(a16*a34);
+  a16=(a16/a35);
+  a04=(a04*a15);
+  a04=(a04/a35);
+  a16=(a16+a04);
+  a04=(a06-a18);
+  a04=(a04/a35);
+  a17=casadi_sq(a06);
+  a21=(a06*a18);
+  a17=(a17-a21);
+  a23=(a23<a17);
+  a25=(a23?a25:0);
+  a23=(!a23);
+  a23=(a23?a27:0);
+  a25=(a25+a23);
+  a04=(a04*a25);
+  a16=(a16+a04);
+  a15=(a38*a15);
+  a15=(a15/a35);
+  a16=(a16-a15);
+  a38=(a38*a34);
+  a38=(a38/a35);
+  a16=(a16-a38);
+  if (res[1]!=0) res[1][23]=a16;
+  a38=1.2326388888888888e-03;
+  a35=(a38*a03);
+  a34=-4.2527702905061394e-03;
+  a15=(a34*a09);
+  a35=(a35+a15);
+  a15=3.6979166666666667e-02;
+  a04=(a15*a24);
+  a35=(a35+a04);
+  a04=-5.0863797169811320e-02;
+  a25=(a04*a37);
+  a35=(a35+a25);
+  a25=4.1904761904761903e-02;
+  a23=(a25*a30);
+  a35=(a35+a23);
+  a23=-2.5000000000000001e-02;
+  a27=(a23*a06);
+  a35=(a35+a27);
+  a35=(a01*a35);
+  if (res[2]!=0) res[2][0]=a35;
+  a35=(a38*a13);
+  a27=(a34*a32);
+  a35=(a35+a27);
+  a27=(a15*a41);
+  a35=(a35+a27);
+  a27=(a04*a48);
+  a35=(a35+a27);
+  a27=(a25*a36);
+  a35=(a35+a27);
+  a27=(a23*a18);
+  a35=(a35+a27);
+  a35=(a01*a35);
+  if (res[2]!=0) res[2][1]=a35;
+  a35=(a38*a08);
+  a27=(a34*a31);
+  a35=(a35+a27);
+  a27=(a15*a40);
+  a35=(a35+a27);
+  a27=(a04*a47);
+  a35=(a35+a27);
+  a27=(a25*a14);
+  a35=(a35+a27);
+  a27=(a23*a33);
+  a35=(a35+a27);
+  a35=(a01*a35);
+  if (res[2]!=0) res[2][2]=a35;
+  a38=(a38*a19);
+  a34=(a34*a42);
+  a38=(a38+a34);
+  a15=(a15*a49);
+  a38=(a38+a15);
+  a04=(a04*a12);
+  a38=(a38+a04);
+  a25=(a25*a10);
+  a38=(a38+a25);
+  a23=(a23*a16);
+  a38=(a38+a23);
+  a38=(a01*a38);
+  if (res[2]!=0) res[2][3]=a38;
+  a38=-1.1270175653862835e+00;
+  a03=(a38*a03);
+  a23=2.6754244843515980e+00;
+  a09=(a23*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a24=(a09*a24);
+  a03=(a03+a24);
+  a24=3.5219323679207912e+00;
+  a37=(a24*a37);
+  a03=(a03+a37);
+  a37=-1.7672812570757455e+00;
+  a30=(a37*a30);
+  a03=(a03+a30);
+  a30=2.3824689317781438e+00;
+  a06=(a30*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a13=(a38*a13);
+  a32=(a23*a32);
+  a13=(a13+a32);
+  a41=(a09*a41);
+  a13=(a13+a41);
+  a48=(a24*a48);
+  a13=(a13+a48);
+  a36=(a37*a36);
+  a13=(a13+a36);
+  a18=(a30*a18);
+  a13=(a13+a18);
+  a13=(a01*a13);
+  if (res[3]!=0) res[3][1]=a13;
+  a08=(a38*a08);
+  a31=(a23*a31);
+  a08=(a08+a31);
+  a40=(a09*a40);
+  a08=(a08+a40);
+  a47=(a24*a47);
+  a08=(a08+a47);
+  a14=(a37*a14);
+  a08=(a08+a14);
+  a33=(a30*a33);
+  a08=(a08+a33);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a38=(a38*a19);
+  a23=(a23*a42);
+  a38=(a38+a23);
+  a09=(a09*a49);
+  a38=(a38+a09);
+  a24=(a24*a12);
+  a38=(a38+a24);
+  a37=(a37*a10);
+  a38=(a38+a37);
+  a30=(a30*a16);
+  a38=(a38+a30);
+  a01=(a01*a38);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f11(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_n_in(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_dp5_stages_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s5;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_clipped_rhs:(x[4],u,p[7])->(xdot[4]) */
+static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[2]? arg[2][2] : 0;
+  a04=(a02*a03);
+  a05=arg[2]? arg[2][0] : 0;
+  a04=(a04/a05);
+  a06=(a01-a00);
+  a06=(a06/a05);
+  a07=0.;
+  a08=casadi_sq(a00);
+  a09=(a00*a01);
+  a08=(a08-a09);
+  a08=(a07<a08);
+  a09=arg[2]? arg[2][5] : 0;
+  a10=arg[2]? arg[2][4] : 0;
+  a11=arg[2]? arg[2][6] : 0;
+  a12=(a11*a00);
+  a13=(a00-a01);
+  a12=(a12/a13);
+  a12=casadi_fmax(a10,a12);
+  a12=casadi_fmin(a09,a12);
+  a12=(a08?a12:0);
+  a08=(!a08);
+  a08=(a08?a10:0);
+  a12=(a12+a08);
+  a06=(a06*a12);
+  a04=(a04+a06);
+  a06=arg[0]? arg[0][0] : 0;
+  a12=(a06*a03);
+  a12=(a12/a05);
+  a04=(a04-a12);
+  if (res[0]!=0) res[0][2]=a04;
+  a04=arg[1]? arg[1][0] : 0;
+  a12=arg[2]? arg[2][3] : 0;
+  a04=(a04*a12);
+  a05=arg[2]? arg[2][1] : 0;
+  a04=(a04/a05);
+  a06=(a06*a03);
+  a06=(a06/a05);
+  a04=(a04+a06);
+  a06=(a00-a01);
+  a08=(a06/a05);
+  a13=casadi_sq(a00);
+  a01=(a00*a01);
+  a13=(a13-a01);
+  a07=(a07<a13);
+  a11=(a11*a00);
+  a11=(a11/a06);
+  a11=casadi_fmax(a10,a11);
+  a09=casadi_fmin(a09,a11);
+  a09=(a07?a09:0);
+  a07=(!a07);
+  a07=(a07?a10:0);
+  a09=(a09+a07);
+  a08=(a08*a09);
+  a04=(a04+a08);
+  a03=(a02*a03);
+  a03=(a03/a05);
+  a04=(a04-a03);
+  a02=(a02*a12);
+  a02=(a02/a05);
+  a04=(a04-a02);
+  if (res[0]!=0) res[0][3]=a04;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f12(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_rhs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_rhs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_rhs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_clipped_rhs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_clipped_rhs_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_clipped_rhs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_clipped_rhs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_clipped_rhs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_clipped_rhs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s6;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_clipped_rhs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_clipped_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
+static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13;
+  a00=arg[0]? arg[0][1] : 0;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[0]? arg[0][3] : 0;
+  a05=arg[0]? arg[0][2] : 0;
+  a06=(a04-a05);
+  a06=(a06/a03);
+  a07=0.;
+  a08=casadi_sq(a05);
+  a09=(a05*a04);
+  a08=(a08-a09);
+  a08=(a07<a08);
+  a09=arg[2]? arg[2][5] : 0;
+  a10=arg[2]? arg[2][4] : 0;
+  a11=arg[2]? arg[2][6] : 0;
+  a12=(a11*a05);
+  a13=(a05-a04);
+  a12=(a12/a13);
+  a12=casadi_fmax(a10,a12);
+  a12=casadi_fmin(a09,a12);
+  a12=(a08?a12:0);
+  a08=(!a08);
+  a08=(a08?a10:0);
+  a12=(a12+a08);
+  a06=(a06*a12);
+  a02=(a02+a06);
+  a06=arg[0]? arg[0][0] : 0;
+  a01=(a06*a01);
+  a01=(a01/a03);
+  a02=(a02-a01);
+  if (res[0]!=0) res[0][0]=a02;
+  a06=(a06-a00);
+  if (res[1]!=0) res[1][0]=a06;
+  a06=arg[1]? arg[1][0] : 0;
+  a02=(a00-a06);
+  if (res[2]!=0) res[2][0]=a02;
+  a04=(a05-a04);
+  a02=(a05*a04);
+  a07=(a07<a02);
+  a11=(a11*a05);
+  a11=(a11/a04);
+  a11=casadi_fmax(a10,a11);
+  a09=casadi_fmin(a09,a11);
+  a09=(a07?a09:0);
+  a07=(!a07);
+  a07=(a07?a10:0);
+  a09=(a09+a07);
+  a04=(a04*a09);
+  a04=(-a04);
+  if (res[3]!=0) res[3][0]=a04;
+  a04=arg[2]? arg[2][3] : 0;
+  a00=(a00-a06);
+  a04=(a04*a00);
+  a04=(-a04);
+  if (res[4]!=0) res[4][0]=a04;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f13(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_outputs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_outputs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_outputs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_clipped_outputs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_clipped_outputs_n_out(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_clipped_outputs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_clipped_outputs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_clipped_outputs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_clipped_outputs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s6;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_clipped_outputs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 5;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 5*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_clipped_jac:(x[4],u,p[7])->(jac[4x4]) */
+static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  if (res[0]!=0) res[0][1]=a00;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=arg[2]? arg[2][0] : 0;
+  a03=(a01/a02);
+  a03=(-a03);
+  if (res[0]!=0) res[0][2]=a03;
+  a03=arg[2]? arg[2][1] : 0;
+  a04=(a01/a03);
+  if (res[0]!=0) res[0][3]=a04;
+  if (res[0]!=0) res[0][4]=a00;
+  if (res[0]!=0) res[0][5]=a00;
+  a04=(a01/a02);
+  if (res[0]!=0) res[0][6]=a04;
+  a01=(a01/a03);
+  a04=arg[2]? arg[2][3] : 0;
+  a04=(a04/a03);
+  a01=(a01+a04);
+  a01=(-a01);
+  if (res[0]!=0) res[0][7]=a01;
+  a01=1.;
+  if (res[0]!=0) res[0][8]=a01;
+  if (res[0]!=0) res[0][9]=a00;
+  a04=arg[0]? arg[0][2] : 0;
+  a05=casadi_sq(a04);
+  a06=arg[0]? arg[0][3] : 0;
+  a07=(a04*a06);
+  a05=(a05-a07);
+  a05=(a00<a05);
+  a07=(a06-a04);
+  a07=(a07/a02);
+  a08=arg[2]? arg[2][6] : 0;
+  a09=(a04-a06);
+  a10=(a08/a09);
+  a11=(a08*a04);
+  a12=casadi_sq(a09);
+  a11=(a11/a12);
+  a10=(a10-a11);
+  a11=arg[2]? arg[2][5] : 0;
+  a12=arg[2]? arg[2][4] : 0;
+  a13=(a08*a04);
+  a13=(a13/a09);
+  a09=casadi_fmax(a12,a13);
+  a14=(a11-a09);
+  a15=(a00<a14);
+  a16=(a15?a01:0);
+  a15=(!a15);
+  a14=(a14<a00);
+  a14=(!a14);
+  a17=5.0000000000000000e-01;
+  a14=(a14?a17:0);
+  a15=(a15?a14:0);
+  a16=(a16+a15);
+  a10=(a10*a16);
+  a13=(a13-a12);
+  a16=(a00<a13);
+  a15=(a16?a01:0);
+  a16=(!a16);
+  a13=(a13<a00);
+  a13=(!a13);
+  a13=(a13?a17:0);
+  a16=(a16?a13:0);
+  a15=(a15+a16);
+  a10=(a10*a15);
+  a07=(a07*a10);
+  a07=(a05?a07:0);
+  a09=casadi_fmin(a11,a09);
+  a09=(a05?a09:0);
+  a05=(!a05);
+  a05=(a05?a12:0);
+  a09=(a09+a05);
+  a09=(a09/a02);
+  a07=(a07-a09);
+  if (res[0]!=0) res[0][10]=a07;
+  a07=casadi_sq(a04);
+  a09=(a04*a06);
+  a07=(a07-a09);
+  a07=(a00<a07);
+  a09=(a08*a04);
+  a05=(a04-a06);
+  a09=(a09/a05);
+  a10=casadi_fmax(a12,a09);
+  a15=casadi_fmin(a11,a10);
+  a15=(a07?a15:0);
+  a16=(!a07);
+  a16=(a16?a12:0);
+  a15=(a15+a16);
+  a15=(a15/a03);
+  a16=(a05/a03);
+  a13=(a08/a05);
+  a14=(a08*a04);
+  a05=casadi_sq(a05);
+  a14=(a14/a05);
+  a13=(a13-a14);
+  a10=(a11-a10);
+  a14=(a00<a10);
+  a05=(a14?a01:0);
+  a14=(!a14);
+  a10=(a10<a00);
+  a10=(!a10);
+  a10=(a10?a17:0);
+  a14=(a14?a10:0);
+  a05=(a05+a14);
+  a13=(a13*a05);
+  a09=(a09-a12);
+  a05=(a00<a09);
+  a14=(a05?a01:0);
+  a05=(!a05);
+  a09=(a09<a00);
+  a09=(!a09);
+  a09=(a09?a17:0);
+  a05=(a05?a09:0);
+  a14=(a14+a05);
+  a13=(a13*a14);
+  a16=(a16*a13);
+  a07=(a07?a16:0);
+  a15=(a15+a07);
+  if (res[0]!=0) res[0][11]=a15;
+  if (res[0]!=0) res[0][12]=a00;
+  if (res[0]!=0) res[0][13]=a01;
+  a15=casadi_sq(a04);
+  a07=(a04*a06);
+  a15=(a15-a07);
+  a15=(a00<a15);
+  a07=(a08*a04);
+  a16=(a04-a06);
+  a07=(a07/a16);
+  a13=casadi_fmax(a12,a07);
+  a14=casadi_fmin(a11,a13);
+  a14=(a15?a14:0);
+  a05=(!a15);
+  a05=(a05?a12:0);
+  a14=(a14+a05);
+  a14=(a14/a02);
+  a05=(a06-a04);
+  a05=(a05/a02);
+  a02=(a08*a04);
+  a16=casadi_sq(a16);
+  a02=(a02/a16);
+  a13=(a11-a13);
+  a16=(a00<a13);
+  a09=(a16?a01:0);
+  a16=(!a16);
+  a13=(a13<a00);
+  a13=(!a13);
+  a13=(a13?a17:0);
+  a16=(a16?a13:0);
+  a09=(a09+a16);
+  a02=(a02*a09);
+  a07=(a07-a12);
+  a09=(a00<a07);
+  a16=(a09?a01:0);
+  a09=(!a09);
+  a07=(a07<a00);
+  a07=(!a07);
+  a07=(a07?a17:0);
+  a09=(a09?a07:0);
+  a16=(a16+a09);
+  a02=(a02*a16);
+  a05=(a05*a02);
+  a15=(a15?a05:0);
+  a14=(a14+a15);
+  if (res[0]!=0) res[0][14]=a14;
+  a14=casadi_sq(a04);
+  a15=(a04*a06);
+  a14=(a14-a15);
+  a14=(a00<a14);
+  a06=(a04-a06);
+  a15=(a06/a03);
+  a05=(a08*a04);
+  a02=casadi_sq(a06);
+  a05=(a05/a02);
+  a08=(a08*a04);
+  a08=(a08/a06);
+  a06=casadi_fmax(a12,a08);
+  a04=(a11-a06);
+  a02=(a00<a04);
+  a16=(a02?a01:0);
+  a02=(!a02);
+  a04=(a04<a00);
+  a04=(!a04);
+  a04=(a04?a17:0);
+  a02=(a02?a04:0);
+  a16=(a16+a02);
+  a05=(a05*a16);
+  a08=(a08-a12);
+  a16=(a00<a08);
+  a01=(a16?a01:0);
+  a16=(!a16);
+  a08=(a08<a00);
+  a08=(!a08);
+  a08=(a08?a17:0);
+  a16=(a16?a08:0);
+  a01=(a01+a16);
+  a05=(a05*a01);
+  a15=(a15*a05);
+  a15=(a14?a15:0);
+  a11=casadi_fmin(a11,a06);
+  a11=(a14?a11:0);
+  a14=(!a14);
+  a14=(a14?a12:0);
+  a11=(a11+a14);
+  a11=(a11/a03);
+  a15=(a15-a11);
+  if (res[0]!=0) res[0][15]=a15;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f14(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_jac_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_jac_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_jac_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_clipped_jac_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_clipped_jac_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_clipped_jac_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_clipped_jac_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_clipped_jac_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_clipped_jac_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s6;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_clipped_jac_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_clipped_dp5_stages:(y[4],k1[4],h,u[6],p[7])->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[0]? arg[0][1] : 0;
+  a12=2.0000000000000001e-01;
+  a13=arg[1]? arg[1][1] : 0;
+  a14=(a12*a13);
+  a14=(a01*a14);
+  a14=(a11+a14);
+  a15=arg[4]? arg[4][2] : 0;
+  a16=(a14*a15);
+  a17=arg[4]? arg[4][0] : 0;
+  a16=(a16/a17);
+  a18=arg[0]? arg[0][3] : 0;
+  a19=arg[1]? arg[1][3] : 0;
+  a20=(a12*a19);
+  a20=(a01*a20);
+  a20=(a18+a20);
+  a21=(a12*a08);
+  a21=(a01*a21);
+  a21=(a06+a21);
+  a22=(a20-a21);
+  a22=(a22/a17);
+  a23=0.;
+  a24=casadi_sq(a21);
+  a25=(a21*a20);
+  a24=(a24-a25);
+  a24=(a23<a24);
+  a25=arg[4]? arg[4][5] : 0;
+  a26=arg[4]? arg[4][4] : 0;
+  a27=arg[4]? arg[4][6] : 0;
+  a28=(a27*a21);
+  a29=(a21-a20);
+  a28=(a28/a29);
+  a28=casadi_fmax(a26,a28);
+  a28=casadi_fmin(a25,a28);
+  a28=(a24?a28:0);
+  a24=(!a24);
+  a24=(a24?a26:0);
+  a28=(a28+a24);
+  a22=(a22*a28);
+  a16=(a16+a22);
+  a12=(a12*a03);
+  a12=(a01*a12);
+  a12=(a00+a12);
+  a22=(a12*a15);
+  a22=(a22/a17);
+  a16=(a16-a22);
+  a22=(a10*a16);
+  a09=(a09+a22);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a22=(a05*a09);
+  a04=(a04+a22);
+  a22=6.5104166666666663e-01;
+  a28=9.7777777777777775e-01;
+  a24=(a28*a08);
+  a29=-3.7333333333333334e+00;
+  a30=(a29*a16);
+  a24=(a24+a30);
+  a30=3.5555555555555554e+00;
+  a31=(a07*a13);
+  a32=(a10*a20);
+  a31=(a31+a32);
+  a31=(a01*a31);
+  a31=(a11+a31);
+  a32=(a31*a15);
+  a32=(a32/a17);
+  a33=(a07*a19);
+  a34=arg[3]? arg[3][0] : 0;
+  a35=arg[4]? arg[4][3] : 0;
+  a34=(a34*a35);
+  a36=arg[4]? arg[4][1] : 0;
+  a34=(a34/a36);
+  a12=(a12*a15);
+  a12=(a12/a36);
+  a34=(a34+a12);
+  a12=(a21-a20);
+  a37=(a12/a36);
+  a38=casadi_sq(a21);
+  a39=(a21*a20);
+  a38=(a38-a39);
+  a38=(a23<a38);
+  a39=(a27*a21);
+  a39=(a39/a12);
+  a39=casadi_fmax(a26,a39);
+  a39=casadi_fmin(a25,a39);
+  a39=(a38?a39:0);
+  a38=(!a38);
+  a38=(a38?a26:0);
+  a39=(a39+a38);
+  a37=(a37*a39);
+  a34=(a34+a37);
+  a37=(a14*a15);
+  a37=(a37/a36);
+  a34=(a34-a37);
+  a14=(a14*a35);
+  a14=(a14/a36);
+  a34=(a34-a14);
+  a14=(a10*a34);
+  a33=(a33+a14);
+  a33=(a01*a33);
+  a33=(a18+a33);
+  a14=(a33-a09);
+  a14=(a14/a17);
+  a37=casadi_sq(a09);
+  a39=(a09*a33);
+  a37=(a37-a39);
+  a37=(a23<a37);
+  a39=(a27*a09);
+  a38=(a09-a33);
+  a39=(a39/a38);
+  a39=casadi_fmax(a26,a39);
+  a39=casadi_fmin(a25,a39);
+  a39=(a37?a39:0);
+  a37=(!a37);
+  a37=(a37?a26:0);
+  a39=(a39+a37);
+  a14=(a14*a39);
+  a32=(a32+a14);
+  a07=(a07*a03);
+  a10=(a10*a21);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a00+a07);
+  a10=(a07*a15);
+  a10=(a10/a17);
+  a32=(a32-a10);
+  a10=(a30*a32);
+  a24=(a24+a10);
+  a24=(a01*a24);
+  a24=(a06+a24);
+  a10=(a22*a24);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a14=2.9525986892242035e+00;
+  a39=(a14*a08);
+  a37=-1.1595793324188385e+01;
+  a38=(a37*a16);
+  a39=(a39+a38);
+  a38=9.8228928516994358e+00;
+  a12=(a38*a32);
+  a39=(a39+a12);
+  a12=-2.9080932784636487e-01;
+  a40=(a28*a13);
+  a41=(a29*a20);
+  a40=(a40+a41);
+  a41=(a30*a33);
+  a40=(a40+a41);
+  a40=(a01*a40);
+  a40=(a11+a40);
+  a41=(a40*a15);
+  a41=(a41/a17);
+  a42=(a28*a19);
+  a43=(a29*a34);
+  a42=(a42+a43);
+  a43=arg[3]? arg[3][1] : 0;
+  a43=(a43*a35);
+  a43=(a43/a36);
+  a07=(a07*a15);
+  a07=(a07/a36);
+  a43=(a43+a07);
+  a07=(a09-a33);
+  a44=(a07/a36);
+  a45=casadi_sq(a09);
+  a46=(a09*a33);
+  a45=(a45-a46);
+  a45=(a23<a45);
+  a46=(a27*a09);
+  a46=(a46/a07);
+  a46=casadi_fmax(a26,a46);
+  a46=casadi_fmin(a25,a46);
+  a46=(a45?a46:0);
+  a45=(!a45);
+  a45=(a45?a26:0);
+  a46=(a46+a45);
+  a44=(a44*a46);
+  a43=(a43+a44);
+  a44=(a31*a15);
+  a44=(a44/a36);
+  a43=(a43-a44);
+  a31=(a31*a35);
+  a31=(a31/a36);
+  a43=(a43-a31);
+  a31=(a30*a43);
+  a42=(a42+a31);
+  a42=(a01*a42);
+  a42=(a18+a42);
+  a31=(a42-a24);
+  a31=(a31/a17);
+  a44=casadi_sq(a24);
+  a46=(a24*a42);
+  a44=(a44-a46);
+  a44=(a23<a44);
+  a46=(a27*a24);
+  a45=(a24-a42);
+  a46=(a46/a45);
+  a46=casadi_fmax(a26,a46);
+  a46=casadi_fmin(a25,a46);
+  a46=(a44?a46:0);
+  a44=(!a44);
+  a44=(a44?a26:0);
+  a46=(a46+a44);
+  a31=(a31*a46);
+  a41=(a41+a31);
+  a28=(a28*a03);
+  a29=(a29*a21);
+  a28=(a28+a29);
+  a30=(a30*a09);
+  a28=(a28+a30);
+  a28=(a01*a28);
+  a28=(a00+a28);
+  a30=(a28*a15);
+  a30=(a30/a17);
+  a41=(a41-a30);
+  a30=(a12*a41);
+  a39=(a39+a30);
+  a39=(a01*a39);
+  a39=(a06+a39);
+  a30=(a10*a39);
+  a04=(a04+a30);
+  a30=1.3095238095238096e-01;
+  a29=2.8462752525252526e+00;
+  a31=(a29*a08);
+  a46=-1.0757575757575758e+01;
+  a44=(a46*a16);
+  a31=(a31+a44);
+  a44=8.9064227177434727e+00;
+  a45=(a44*a32);
+  a31=(a31+a45);
+  a45=2.7840909090909088e-01;
+  a07=(a45*a41);
+  a31=(a31+a07);
+  a07=-2.7353130360205830e-01;
+  a47=(a14*a13);
+  a48=(a37*a20);
+  a47=(a47+a48);
+  a48=(a38*a33);
+  a47=(a47+a48);
+  a48=(a12*a42);
+  a47=(a47+a48);
+  a47=(a01*a47);
+  a47=(a11+a47);
+  a48=(a47*a15);
+  a48=(a48/a17);
+  a49=(a14*a19);
+  a50=(a37*a34);
+  a49=(a49+a50);
+  a50=(a38*a43);
+  a49=(a49+a50);
+  a50=arg[3]? arg[3][2] : 0;
+  a50=(a50*a35);
+  a50=(a50/a36);
+  a28=(a28*a15);
+  a28=(a28/a36);
+  a50=(a50+a28);
+  a28=(a24-a42);
+  a51=(a28/a36);
+  a52=casadi_sq(a24);
+  a53=(a24*a42);
+  a52=(a52-a53);
+  a52=(a23<a52);
+  a53=(a27*a24);
+  a53=(a53/a28);
+  a53=casadi_fmax(a26,a53);
+  a53=casadi_fmin(a25,a53);
+  a53=(a52?a53:0);
+  a52=(!a52);
+  a52=(a52?a26:0);
+  a53=(a53+a52);
+  a51=(a51*a53);
+  a50=(a50+a51);
+  a51=(a40*a15);
+  a51=(a51/a36);
+  a50=(a50-a51);
+  a40=(a40*a35);
+  a40=(a40/a36);
+  a50=(a50-a40);
+  a40=(a12*a50);
+  a49=(a49+a40);
+  a49=(a01*a49);
+  a49=(a18+a49);
+  a40=(a49-a39);
+  a40=(a40/a17);
+  a51=casadi_sq(a39);
+  a53=(a39*a49);
+  a51=(a51-a53);
+  a51=(a23<a51);
+  a53=(a27*a39);
+  a52=(a39-a49);
+  a53=(a53/a52);
+  a53=casadi_fmax(a26,a53);
+  a53=casadi_fmin(a25,a53);
+  a53=(a51?a53:0);
+  a51=(!a51);
+  a51=(a51?a26:0);
+  a53=(a53+a51);
+  a40=(a40*a53);
+  a48=(a48+a40);
+  a14=(a14*a03);
+  a37=(a37*a21);
+  a14=(a14+a37);
+  a38=(a38*a09);
+  a14=(a14+a38);
+  a12=(a12*a24);
+  a14=(a14+a12);
+  a14=(a01*a14);
+  a14=(a00+a14);
+  a12=(a14*a15);
+  a12=(a12/a17);
+  a48=(a48-a12);
+  a12=(a07*a48);
+  a31=(a31+a12);
+  a31=(a01*a31);
+  a31=(a06+a31);
+  a12=(a30*a31);
+  a04=(a04+a12);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a12=(a02*a13);
+  a38=(a05*a33);
+  a12=(a12+a38);
+  a38=(a22*a42);
+  a12=(a12+a38);
+  a38=(a10*a49);
+  a12=(a12+a38);
+  a38=(a29*a19);
+  a37=(a46*a34);
+  a38=(a38+a37);
+  a37=(a44*a43);
+  a38=(a38+a37);
+  a37=(a45*a50);
+  a38=(a38+a37);
+  a37=arg[3]? arg[3][3] : 0;
+  a37=(a37*a35);
+  a37=(a37/a36);
+  a14=(a14*a15);
+  a14=(a14/a36);
+  a37=(a37+a14);
+  a14=(a39-a49);
+  a40=(a14/a36);
+  a53=casadi_sq(a39);
+  a51=(a39*a49);
+  a53=(a53-a51);
+  a53=(a23<a53);
+  a51=(a27*a39);
+  a51=(a51/a14);
+  a51=casadi_fmax(a26,a51);
+  a51=casadi_fmin(a25,a51);
+  a51=(a53?a51:0);
+  a53=(!a53);
+  a53=(a53?a26:0);
+  a51=(a51+a53);
+  a40=(a40*a51);
+  a37=(a37+a40);
+  a40=(a47*a15);
+  a40=(a40/a36);
+  a37=(a37-a40);
+  a47=(a47*a35);
+  a47=(a47/a36);
+  a37=(a37-a47);
+  a47=(a07*a37);
+  a38=(a38+a47);
+  a38=(a01*a38);
+  a38=(a18+a38);
+  a47=(a30*a38);
+  a12=(a12+a47);
+  a12=(a01*a12);
+  a12=(a11+a12);
+  if (res[0]!=0) res[0][1]=a12;
+  a47=(a02*a08);
+  a40=(a05*a32);
+  a47=(a47+a40);
+  a40=(a22*a41);
+  a47=(a47+a40);
+  a40=(a10*a48);
+  a47=(a47+a40);
+  a40=(a29*a13);
+  a51=(a46*a20);
+  a40=(a40+a51);
+  a51=(a44*a33);
+  a40=(a40+a51);
+  a51=(a45*a42);
+  a40=(a40+a51);
+  a51=(a07*a49);
+  a40=(a40+a51);
+  a40=(a01*a40);
+  a11=(a11+a40);
+  a40=(a11*a15);
+  a40=(a40/a17);
+  a51=(a38-a31);
+  a51=(a51/a17);
+  a53=casadi_sq(a31);
+  a14=(a31*a38);
+  a53=(a53-a14);
+  a53=(a23<a53);
+  a14=(a27*a31);
+  a52=(a31-a38);
+  a14=(a14/a52);
+  a14=casadi_fmax(a26,a14);
+  a14=casadi_fmin(a25,a14);
+  a14=(a53?a14:0);
+  a53=(!a53);
+  a53=(a53?a26:0);
+  a14=(a14+a53);
+  a51=(a51*a14);
+  a40=(a40+a51);
+  a29=(a29*a03);
+  a46=(a46*a21);
+  a29=(a29+a46);
+  a44=(a44*a09);
+  a29=(a29+a44);
+  a45=(a45*a24);
+  a29=(a29+a45);
+  a07=(a07*a39);
+  a29=(a29+a07);
+  a29=(a01*a29);
+  a00=(a00+a29);
+  a29=(a00*a15);
+  a29=(a29/a17);
+  a40=(a40-a29);
+  a29=(a30*a40);
+  a47=(a47+a29);
+  a47=(a01*a47);
+  a06=(a06+a47);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a19);
+  a05=(a05*a43);
+  a02=(a02+a05);
+  a22=(a22*a50);
+  a02=(a02+a22);
+  a10=(a10*a37);
+  a02=(a02+a10);
+  a10=arg[3]? arg[3][4] : 0;
+  a10=(a10*a35);
+  a10=(a10/a36);
+  a00=(a00*a15);
+  a00=(a00/a36);
+  a10=(a10+a00);
+  a00=(a31-a38);
+  a22=(a00/a36);
+  a05=casadi_sq(a31);
+  a47=(a31*a38);
+  a05=(a05-a47);
+  a05=(a23<a05);
+  a47=(a27*a31);
+  a47=(a47/a00);
+  a47=casadi_fmax(a26,a47);
+  a47=casadi_fmin(a25,a47);
+  a47=(a05?a47:0);
+  a05=(!a05);
+  a05=(a05?a26:0);
+  a47=(a47+a05);
+  a22=(a22*a47);
+  a10=(a10+a22);
+  a22=(a11*a15);
+  a22=(a22/a36);
+  a10=(a10-a22);
+  a11=(a11*a35);
+  a11=(a11/a36);
+  a10=(a10-a11);
+  a30=(a30*a10);
+  a02=(a02+a30);
+  a02=(a01*a02);
+  a18=(a18+a02);
+  if (res[0]!=0) res[0][3]=a18;
+  if (res[1]!=0) res[1][0]=a21;
+  if (res[1]!=0) res[1][1]=a20;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a34;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a33;
+  if (res[1]!=0) res[1][6]=a32;
+  if (res[1]!=0) res[1][7]=a43;
+  if (res[1]!=0) res[1][8]=a24;
+  if (res[1]!=0) res[1][9]=a42;
+  if (res[1]!=0) res[1][10]=a41;
+  if (res[1]!=0) res[1][11]=a50;
+  if (res[1]!=0) res[1][12]=a39;
+  if (res[1]!=0) res[1][13]=a49;
+  if (res[1]!=0) res[1][14]=a48;
+  if (res[1]!=0) res[1][15]=a37;
+  if (res[1]!=0) res[1][16]=a31;
+  if (res[1]!=0) res[1][17]=a38;
+  if (res[1]!=0) res[1][18]=a40;
+  if (res[1]!=0) res[1][19]=a10;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a18;
+  a34=(a12*a15);
+  a34=(a34/a17);
+  a16=(a18-a06);
+  a16=(a16/a17);
+  a20=casadi_sq(a06);
+  a21=(a06*a18);
+  a20=(a20-a21);
+  a20=(a23<a20);
+  a21=(a27*a06);
+  a02=(a06-a18);
+  a21=(a21/a02);
+  a21=casadi_fmax(a26,a21);
+  a21=casadi_fmin(a25,a21);
+  a21=(a20?a21:0);
+  a20=(!a20);
+  a20=(a20?a26:0);
+  a21=(a21+a20);
+  a16=(a16*a21);
+  a34=(a34+a16);
+  a16=(a04*a15);
+  a16=(a16/a17);
+  a34=(a34-a16);
+  if (res[1]!=0) res[1][22]=a34;
+  a16=arg[3]? arg[3][5] : 0;
+  a16=(a16*a35);
+  a16=(a16/a36);
+  a04=(a04*a15);
+  a04=(a04/a36);
+  a16=(a16+a04);
+  a04=(a06-a18);
+  a17=(a04/a36);
+  a21=casadi_sq(a06);
+  a20=(a06*a18);
+  a21=(a21-a20);
+  a23=(a23<a21);
+  a27=(a27*a06);
+  a27=(a27/a04);
+  a27=casadi_fmax(a26,a27);
+  a25=casadi_fmin(a25,a27);
+  a25=(a23?a25:0);
+  a23=(!a23);
+  a23=(a23?a26:0);
+  a25=(a25+a23);
+  a17=(a17*a25);
+  a16=(a16+a17);
+  a15=(a12*a15);
+  a15=(a15/a36);
+  a16=(a16-a15);
+  a12=(a12*a35);
+  a12=(a12/a36);
+  a16=(a16-a12);
+  if (res[1]!=0) res[1][23]=a16;
+  a12=1.2326388888888888e-03;
+  a36=(a12*a03);
+  a35=-4.2527702905061394e-03;
+  a15=(a35*a09);
+  a36=(a36+a15);
+  a15=3.6979166666666667e-02;
+  a17=(a15*a24);
+  a36=(a36+a17);
+  a17=-5.0863797169811320e-02;
+  a25=(a17*a39);
+  a36=(a36+a25);
+  a25=4.1904761904761903e-02;
+  a23=(a25*a31);
+  a36=(a36+a23);
+  a23=-2.5000000000000001e-02;
+  a26=(a23*a06);
+  a36=(a36+a26);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][0]=a36;
+  a36=(a12*a13);
+  a26=(a35*a33);
+  a36=(a36+a26);
+  a26=(a15*a42);
+  a36=(a36+a26);
+  a26=(a17*a49);
+  a36=(a36+a26);
+  a26=(a25*a38);
+  a36=(a36+a26);
+  a26=(a23*a18);
+  a36=(a36+a26);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][1]=a36;
+  a36=(a12*a08);
+  a26=(a35*a32);
+  a36=(a36+a26);
+  a26=(a15*a41);
+  a36=(a36+a26);
+  a26=(a17*a48);
+  a36=(a36+a26);
+  a26=(a25*a40);
+  a36=(a36+a26);
+  a26=(a23*a34);
+  a36=(a36+a26);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][2]=a36;
+  a12=(a12*a19);
+  a35=(a35*a43);
+  a12=(a12+a35);
+  a15=(a15*a50);
+  a12=(a12+a15);
+  a17=(a17*a37);
+  a12=(a12+a17);
+  a25=(a25*a10);
+  a12=(a12+a25);
+  a23=(a23*a16);
+  a12=(a12+a23);
+  a12=(a01*a12);
+  if (res[2]!=0) res[2][3]=a12;
+  a12=-1.1270175653862835e+00;
+  a03=(a12*a03);
+  a23=2.6754244843515980e+00;
+  a09=(a23*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a24=(a09*a24);
+  a03=(a03+a24);
+  a24=3.5219323679207912e+00;
+  a39=(a24*a39);
+  a03=(a03+a39);
+  a39=-1.7672812570757455e+00;
+  a31=(a39*a31);
+  a03=(a03+a31);
+  a31=2.3824689317781438e+00;
+  a06=(a31*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a13=(a12*a13);
+  a33=(a23*a33);
+  a13=(a13+a33);
+  a42=(a09*a42);
+  a13=(a13+a42);
+  a49=(a24*a49);
+  a13=(a13+a49);
+  a38=(a39*a38);
+  a13=(a13+a38);
+  a18=(a31*a18);
+  a13=(a13+a18);
+  a13=(a01*a13);
+  if (res[3]!=0) res[3][1]=a13;
+  a08=(a12*a08);
+  a32=(a23*a32);
+  a08=(a08+a32);
+  a41=(a09*a41);
+  a08=(a08+a41);
+  a48=(a24*a48);
+  a08=(a08+a48);
+  a40=(a39*a40);
+  a08=(a08+a40);
+  a34=(a31*a34);
+  a08=(a08+a34);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a12=(a12*a19);
+  a23=(a23*a43);
+  a12=(a12+a23);
+  a09=(a09*a50);
+  a12=(a12+a09);
+  a24=(a24*a37);
+  a12=(a12+a24);
+  a39=(a39*a10);
+  a12=(a12+a39);
+  a31=(a31*a16);
+  a12=(a12+a31);
+  a01=(a01*a12);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f15(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_dp5_stages_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_dp5_stages_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_dp5_stages_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_clipped_dp5_stages_n_in(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_clipped_dp5_stages_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_clipped_dp5_stages_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_clipped_dp5_stages_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_clipped_dp5_stages_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_clipped_dp5_stages_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s6;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_clipped_dp5_stages_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s5;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* groundhook_rhs:(x[4],u,p[7])->(xdot[4]) */
+static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[2]? arg[2][2] : 0;
+  a04=(a02*a03);
+  a05=arg[2]? arg[2][0] : 0;
+  a04=(a04/a05);
+  a06=(a01-a00);
+  a06=(a06/a05);
+  a07=(a00*a01);
+  a08=casadi_sq(a01);
+  a07=(a07-a08);
+  a08=0.;
+  a07=(a07<a08);
+  a09=arg[2]? arg[2][5] : 0;
+  a10=arg[2]? arg[2][4] : 0;
+  a11=arg[2]? arg[2][6] : 0;
+  a12=(a11*a01);
+  a13=(a00-a01);
+  a12=(a12/a13);
+  a12=(-a12);
+  a12=casadi_fmax(a10,a12);
+  a12=casadi_fmin(a09,a12);
+  a12=(a07?a12:0);
+  a07=(!a07);
+  a07=(a07?a10:0);
+  a12=(a12+a07);
+  a06=(a06*a12);
+  a04=(a04+a06);
+  a06=arg[0]? arg[0][0] : 0;
+  a12=(a06*a03);
+  a12=(a12/a05);
+  a04=(a04-a12);
+  if (res[0]!=0) res[0][2]=a04;
+  a04=arg[1]? arg[1][0] : 0;
+  a12=arg[2]? arg[2][3] : 0;
+  a04=(a04*a12);
+  a05=arg[2]? arg[2][1] : 0;
+  a04=(a04/a05);
+  a06=(a06*a03);
+  a06=(a06/a05);
+  a04=(a04+a06);
+  a06=(a00-a01);
+  a07=(a06/a05);
+  a00=(a00*a01);
+  a13=casadi_sq(a01);
+  a00=(a00-a13);
+  a00=(a00<a08);
+  a11=(a11*a01);
+  a11=(a11/a06);
+  a11=(-a11);
+  a11=casadi_fmax(a10,a11);
+  a09=casadi_fmin(a09,a11);
+  a09=(a00?a09:0);
+  a00=(!a00);
+  a00=(a00?a10:0);
+  a09=(a09+a00);
+  a07=(a07*a09);
+  a04=(a04+a07);
+  a03=(a02*a03);
+  a03=(a03/a05);
+  a04=(a04-a03);
+  a02=(a02*a12);
+  a02=(a02/a05);
+  a04=(a04-a02);
+  if (res[0]!=0) res[0][3]=a04;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f16(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_rhs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_rhs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_rhs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_rhs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int groundhook_rhs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int groundhook_rhs_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real groundhook_rhs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* groundhook_rhs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* groundhook_rhs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* groundhook_rhs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s6;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* groundhook_rhs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* groundhook_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
+static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13;
+  a00=arg[0]? arg[0][1] : 0;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[0]? arg[0][3] : 0;
+  a05=arg[0]? arg[0][2] : 0;
+  a06=(a04-a05);
+  a06=(a06/a03);
+  a07=(a05*a04);
+  a08=casadi_sq(a04);
+  a07=(a07-a08);
+  a08=0.;
+  a07=(a07<a08);
+  a09=arg[2]? arg[2][5] : 0;
+  a10=arg[2]? arg[2][4] : 0;
+  a11=arg[2]? arg[2][6] : 0;
+  a12=(a11*a04);
+  a13=(a05-a04);
+  a12=(a12/a13);
+  a12=(-a12);
+  a12=casadi_fmax(a10,a12);
+  a12=casadi_fmin(a09,a12);
+  a12=(a07?a12:0);
+  a07=(!a07);
+  a07=(a07?a10:0);
+  a12=(a12+a07);
+  a06=(a06*a12);
+  a02=(a02+a06);
+  a06=arg[0]? arg[0][0] : 0;
+  a01=(a06*a01);
+  a01=(a01/a03);
+  a02=(a02-a01);
+  if (res[0]!=0) res[0][0]=a02;
+  a06=(a06-a00);
+  if (res[1]!=0) res[1][0]=a06;
+  a06=arg[1]? arg[1][0] : 0;
+  a02=(a00-a06);
+  if (res[2]!=0) res[2][0]=a02;
+  a05=(a05-a04);
+  a02=(a04*a05);
+  a02=(a02<a08);
+  a11=(a11*a04);
+  a11=(a11/a05);
+  a11=(-a11);
+  a11=casadi_fmax(a10,a11);
+  a09=casadi_fmin(a09,a11);
+  a09=(a02?a09:0);
+  a02=(!a02);
+  a02=(a02?a10:0);
+  a09=(a09+a02);
+  a05=(a05*a09);
+  a05=(-a05);
+  if (res[3]!=0) res[3][0]=a05;
+  a05=arg[2]? arg[2][3] : 0;
+  a00=(a00-a06);
+  a05=(a05*a00);
+  a05=(-a05);
+  if (res[4]!=0) res[4][0]=a05;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f17(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_outputs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_outputs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_outputs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_outputs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int groundhook_outputs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int groundhook_outputs_n_out(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_real groundhook_outputs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* groundhook_outputs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* groundhook_outputs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* groundhook_outputs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s6;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* groundhook_outputs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 5;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 5*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* groundhook_jac:(x[4],u,p[7])->(jac[4x4]) */
+static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  if (res[0]!=0) res[0][1]=a00;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=arg[2]? arg[2][0] : 0;
+  a03=(a01/a02);
+  a03=(-a03);
+  if (res[0]!=0) res[0][2]=a03;
+  a03=arg[2]? arg[2][1] : 0;
+  a04=(a01/a03);
+  if (res[0]!=0) res[0][3]=a04;
+  if (res[0]!=0) res[0][4]=a00;
+  if (res[0]!=0) res[0][5]=a00;
+  a04=(a01/a02);
+  if (res[0]!=0) res[0][6]=a04;
+  a01=(a01/a03);
+  a04=arg[2]? arg[2][3] : 0;
+  a04=(a04/a03);
+  a01=(a01+a04);
+  a01=(-a01);
+  if (res[0]!=0) res[0][7]=a01;
+  a01=1.;
+  if (res[0]!=0) res[0][8]=a01;
+  if (res[0]!=0) res[0][9]=a00;
+  a04=arg[0]? arg[0][2] : 0;
+  a05=arg[0]? arg[0][3] : 0;
+  a06=(a04*a05);
+  a07=casadi_sq(a05);
+  a06=(a06-a07);
+  a06=(a06<a00);
+  a07=(a05-a04);
+  a07=(a07/a02);
+  a08=arg[2]? arg[2][6] : 0;
+  a09=(a08*a05);
+  a10=(a04-a05);
+  a11=casadi_sq(a10);
+  a09=(a09/a11);
+  a11=arg[2]? arg[2][5] : 0;
+  a12=arg[2]? arg[2][4] : 0;
+  a13=(a08*a05);
+  a13=(a13/a10);
+  a10=(-a13);
+  a10=casadi_fmax(a12,a10);
+  a14=(a11-a10);
+  a15=(a00<a14);
+  a16=(a15?a01:0);
+  a15=(!a15);
+  a14=(a14<a00);
+  a14=(!a14);
+  a17=5.0000000000000000e-01;
+  a14=(a14?a17:0);
+  a15=(a15?a14:0);
+  a16=(a16+a15);
+  a09=(a09*a16);
+  a13=(a12+a13);
+  a13=(-a13);
+  a16=(a00<a13);
+  a15=(a16?a01:0);
+  a16=(!a16);
+  a13=(a13<a00);
+  a13=(!a13);
+  a13=(a13?a17:0);
+  a16=(a16?a13:0);
+  a15=(a15+a16);
+  a09=(a09*a15);
+  a07=(a07*a09);
+  a07=(a06?a07:0);
+  a10=casadi_fmin(a11,a10);
+  a10=(a06?a10:0);
+  a06=(!a06);
+  a06=(a06?a12:0);
+  a10=(a10+a06);
+  a10=(a10/a02);
+  a07=(a07-a10);
+  if (res[0]!=0) res[0][10]=a07;
+  a07=(a04*a05);
+  a10=casadi_sq(a05);
+  a07=(a07-a10);
+  a07=(a07<a00);
+  a10=(a08*a05);
+  a06=(a04-a05);
+  a10=(a10/a06);
+  a09=(-a10);
+  a09=casadi_fmax(a12,a09);
+  a15=casadi_fmin(a11,a09);
+  a15=(a07?a15:0);
+  a16=(!a07);
+  a16=(a16?a12:0);
+  a15=(a15+a16);
+  a15=(a15/a03);
+  a16=(a06/a03);
+  a13=(a08*a05);
+  a06=casadi_sq(a06);
+  a13=(a13/a06);
+  a09=(a11-a09);
+  a06=(a00<a09);
+  a14=(a06?a01:0);
+  a06=(!a06);
+  a09=(a09<a00);
+  a09=(!a09);
+  a09=(a09?a17:0);
+  a06=(a06?a09:0);
+  a14=(a14+a06);
+  a13=(a13*a14);
+  a10=(a12+a10);
+  a10=(-a10);
+  a14=(a00<a10);
+  a06=(a14?a01:0);
+  a14=(!a14);
+  a10=(a10<a00);
+  a10=(!a10);
+  a10=(a10?a17:0);
+  a14=(a14?a10:0);
+  a06=(a06+a14);
+  a13=(a13*a06);
+  a16=(a16*a13);
+  a07=(a07?a16:0);
+  a15=(a15+a07);
+  if (res[0]!=0) res[0][11]=a15;
+  if (res[0]!=0) res[0][12]=a00;
+  if (res[0]!=0) res[0][13]=a01;
+  a15=(a04*a05);
+  a07=casadi_sq(a05);
+  a15=(a15-a07);
+  a15=(a15<a00);
+  a07=(a08*a05);
+  a16=(a04-a05);
+  a07=(a07/a16);
+  a13=(-a07);
+  a13=casadi_fmax(a12,a13);
+  a06=casadi_fmin(a11,a13);
+  a06=(a15?a06:0);
+  a14=(!a15);
+  a14=(a14?a12:0);
+  a06=(a06+a14);
+  a06=(a06/a02);
+  a14=(a05-a04);
+  a14=(a14/a02);
+  a02=(a08/a16);
+  a10=(a08*a05);
+  a16=casadi_sq(a16);
+  a10=(a10/a16);
+  a02=(a02+a10);
+  a13=(a11-a13);
+  a10=(a00<a13);
+  a16=(a10?a01:0);
+  a10=(!a10);
+  a13=(a13<a00);
+  a13=(!a13);
+  a13=(a13?a17:0);
+  a10=(a10?a13:0);
+  a16=(a16+a10);
+  a02=(a02*a16);
+  a07=(a12+a07);
+  a07=(-a07);
+  a16=(a00<a07);
+  a10=(a16?a01:0);
+  a16=(!a16);
+  a07=(a07<a00);
+  a07=(!a07);
+  a07=(a07?a17:0);
+  a16=(a16?a07:0);
+  a10=(a10+a16);
+  a02=(a02*a10);
+  a14=(a14*a02);
+  a14=(-a14);
+  a15=(a15?a14:0);
+  a06=(a06+a15);
+  if (res[0]!=0) res[0][14]=a06;
+  a06=(a04*a05);
+  a15=casadi_sq(a05);
+  a06=(a06-a15);
+  a06=(a06<a00);
+  a04=(a04-a05);
+  a15=(a04/a03);
+  a14=(a08/a04);
+  a02=(a08*a05);
+  a10=casadi_sq(a04);
+  a02=(a02/a10);
+  a14=(a14+a02);
+  a08=(a08*a05);
+  a08=(a08/a04);
+  a04=(-a08);
+  a04=casadi_fmax(a12,a04);
+  a05=(a11-a04);
+  a02=(a00<a05);
+  a10=(a02?a01:0);
+  a02=(!a02);
+  a05=(a05<a00);
+  a05=(!a05);
+  a05=(a05?a17:0);
+  a02=(a02?a05:0);
+  a10=(a10+a02);
+  a14=(a14*a10);
+  a08=(a12+a08);
+  a08=(-a08);
+  a10=(a00<a08);
+  a01=(a10?a01:0);
+  a10=(!a10);
+  a08=(a08<a00);
+  a08=(!a08);
+  a08=(a08?a17:0);
+  a10=(a10?a08:0);
+  a01=(a01+a10);
+  a14=(a14*a01);
+  a15=(a15*a14);
+  a15=(-a15);
+  a15=(a06?a15:0);
+  a11=casadi_fmin(a11,a04);
+  a11=(a06?a11:0);
+  a06=(!a06);
+  a06=(a06?a12:0);
+  a11=(a11+a06);
+  a11=(a11/a03);
+  a15=(a15-a11);
+  if (res[0]!=0) res[0][15]=a15;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f18(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_jac_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_jac_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_jac_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_jac_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int groundhook_jac_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int groundhook_jac_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real groundhook_jac_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* groundhook_jac_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* groundhook_jac_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* groundhook_jac_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s6;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* groundhook_jac_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* groundhook_dp5_stages:(y[4],k1[4],h,u[6],p[7])->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[0]? arg[0][1] : 0;
+  a12=2.0000000000000001e-01;
+  a13=arg[1]? arg[1][1] : 0;
+  a14=(a12*a13);
+  a14=(a01*a14);
+  a14=(a11+a14);
+  a15=arg[4]? arg[4][2] : 0;
+  a16=(a14*a15);
+  a17=arg[4]? arg[4][0] : 0;
+  a16=(a16/a17);
+  a18=arg[0]? arg[0][3] : 0;
+  a19=arg[1]? arg[1][3] : 0;
+  a20=(a12*a19);
+  a20=(a01*a20);
+  a20=(a18+a20);
+  a21=(a12*a08);
+  a21=(a01*a21);
+  a21=(a06+a21);
+  a22=(a20-a21);
+  a22=(a22/a17);
+  a23=(a21*a20);
+  a24=casadi_sq(a20);
+  a23=(a23-a24);
+  a24=0.;
+  a23=(a23<a24);
+  a25=arg[4]? arg[4][5] : 0;
+  a26=arg[4]? arg[4][4] : 0;
+  a27=arg[4]? arg[4][6] : 0;
+  a28=(a27*a20);
+  a29=(a21-a20);
+  a28=(a28/a29);
+  a28=(-a28);
+  a28=casadi_fmax(a26,a28);
+  a28=casadi_fmin(a25,a28);
+  a28=(a23?a28:0);
+  a23=(!a23);
+  a23=(a23?a26:0);
+  a28=(a28+a23);
+  a22=(a22*a28);
+  a16=(a16+a22);
+  a12=(a12*a03);
+  a12=(a01*a12);
+  a12=(a00+a12);
+  a22=(a12*a15);
+  a22=(a22/a17);
+  a16=(a16-a22);
+  a22=(a10*a16);
+  a09=(a09+a22);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a22=(a05*a09);
+  a04=(a04+a22);
+  a22=6.5104166666666663e-01;
+  a28=9.7777777777777775e-01;
+  a23=(a28*a08);
+  a29=-3.7333333333333334e+00;
+  a30=(a29*a16);
+  a23=(a23+a30);
+  a30=3.5555555555555554e+00;
+  a31=(a07*a13);
+  a32=(a10*a20);
+  a31=(a31+a32);
+  a31=(a01*a31);
+  a31=(a11+a31);
+  a32=(a31*a15);
+  a32=(a32/a17);
+  a33=(a07*a19);
+  a34=arg[3]? arg[3][0] : 0;
+  a35=arg[4]? arg[4][3] : 0;
+  a34=(a34*a35);
+  a36=arg[4]? arg[4][1] : 0;
+  a34=(a34/a36);
+  a12=(a12*a15);
+  a12=(a12/a36);
+  a34=(a34+a12);
+  a12=(a21-a20);
+  a37=(a12/a36);
+  a38=(a21*a20);
+  a39=casadi_sq(a20);
+  a38=(a38-a39);
+  a38=(a38<a24);
+  a39=(a27*a20);
+  a39=(a39/a12);
+  a39=(-a39);
+  a39=casadi_fmax(a26,a39);
+  a39=casadi_fmin(a25,a39);
+  a39=(a38?a39:0);
+  a38=(!a38);
+  a38=(a38?a26:0);
+  a39=(a39+a38);
+  a37=(a37*a39);
+  a34=(a34+a37);
+  a37=(a14*a15);
+  a37=(a37/a36);
+  a34=(a34-a37);
+  a14=(a14*a35);
+  a14=(a14/a36);
+  a34=(a34-a14);
+  a14=(a10*a34);
+  a33=(a33+a14);
+  a33=(a01*a33);
+  a33=(a18+a33);
+  a14=(a33-a09);
+  a14=(a14/a17);
+  a37=(a09*a33);
+  a39=casadi_sq(a33);
+  a37=(a37-a39);
+  a37=(a37<a24);
+  a39=(a27*a33);
+  a38=(a09-a33);
+  a39=(a39/a38);
+  a39=(-a39);
+  a39=casadi_fmax(a26,a39);
+  a39=casadi_fmin(a25,a39);
+  a39=(a37?a39:0);
+  a37=(!a37);
+  a37=(a37?a26:0);
+  a39=(a39+a37);
+  a14=(a14*a39);
+  a32=(a32+a14);
+  a07=(a07*a03);
+  a10=(a10*a21);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a00+a07);
+  a10=(a07*a15);
+  a10=(a10/a17);
+  a32=(a32-a10);
+  a10=(a30*a32);
+  a23=(a23+a10);
+  a23=(a01*a23);
+  a23=(a06+a23);
+  a10=(a22*a23);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a14=2.9525986892242035e+00;
+  a39=(a14*a08);
+  a37=-1.1595793324188385e+01;
+  a38=(a37*a16);
+  a39=(a39+a38);
+  a38=9.8228928516994358e+00;
+  a12=(a38*a32);
+  a39=(a39+a12);
+  a12=-2.9080932784636487e-01;
+  a40=(a28*a13);
+  a41=(a29*a20);
+  a40=(a40+a41);
+  a41=(a30*a33);
+  a40=(a40+a41);
+  a40=(a01*a40);
+  a40=(a11+a40);
+  a41=(a40*a15);
+  a41=(a41/a17);
+  a42=(a28*a19);
+  a43=(a29*a34);
+  a42=(a42+a43);
+  a43=arg[3]? arg[3][1] : 0;
+  a43=(a43*a35);
+  a43=(a43/a36);
+  a07=(a07*a15);
+  a07=(a07/a36);
+  a43=(a43+a07);
+  a07=(a09-a33);
+  a44=(a07/a36);
+  a45=(a09*a33);
+  a46=casadi_sq(a33);
+  a45=(a45-a46);
+  a45=(a45<a24);
+  a46=(a27*a33);
+  a46=(a46/a07);
+  a46=(-a46);
+  a46=casadi_fmax(a26,a46);
+  a46=casadi_fmin(a25,a46);
+  a46=(a45?a46:0);
+  a45=(!a45);
+  a45=(a45?a26:0);
+  a46=(a46+a45);
+  a44=(a44*a46);
+  a43=(a43+a44);
+  a44=(a31*a15);
+  a44=(a44/a36);
+  a43=(a43-a44);
+  a31=(a31*a35);
+  a31=(a31/a36);
+  a43=(a43-a31);
+  a31=(a30*a43);
+  a42=(a42+a31);
+  a42=(a01*a42);
+  a42=(a18+a42);
+  a31=(a42-a23);
+  a31=(a31/a17);
+  a44=(a23*a42);
+  a46=casadi_sq(a42);
+  a44=(a44-a46);
+  a44=(a44<a24);
+  a46=(a27*a42);
+  a45=(a23-a42);
+  a46=(a46/a45);
+  a46=(-a46);
+  a46=casadi_fmax(a26,a46);
+  a46=casadi_fmin(a25,a46);
+  a46=(a44?a46:0);
+  a44=(!a44);
+  a44=(a44?a26:0);
+  a46=(a46+a44);
+  a31=(a31*a46);
+  a41=(a41+a31);
+  a28=(a28*a03);
+  a29=(a29*a21);
+  a28=(a28+a29);
+  a30=(a30*a09);
+  a28=(a28+a30);
+  a28=(a01*a28);
+  a28=(a00+a28);
+  a30=(a28*a15);
+  a30=(a30/a17);
+  a41=(a41-a30);
+  a30=(a12*a41);
+  a39=(a39+a30);
+  a39=(a01*a39);
+  a39=(a06+a39);
+  a30=(a10*a39);
+  a04=(a04+a30);
+  a30=1.3095238095238096e-01;
+  a29=2.8462752525252526e+00;
+  a31=(a29*a08);
+  a46=-1.0757575757575758e+01;
+  a44=(a46*a16);
+  a31=(a31+a44);
+  a44=8.9064227177434727e+00;
+  a45=(a44*a32);
+  a31=(a31+a45);
+  a45=2.7840909090909088e-01;
+  a07=(a45*a41);
+  a31=(a31+a07);
+  a07=-2.7353130360205830e-01;
+  a47=(a14*a13);
+  a48=(a37*a20);
+  a47=(a47+a48);
+  a48=(a38*a33);
+  a47=(a47+a48);
+  a48=(a12*a42);
+  a47=(a47+a48);
+  a47=(a01*a47);
+  a47=(a11+a47);
+  a48=(a47*a15);
+  a48=(a48/a17);
+  a49=(a14*a19);
+  a50=(a37*a34);
+  a49=(a49+a50);
+  a50=(a38*a43);
+  a49=(a49+a50);
+  a50=arg[3]? arg[3][2] : 0;
+  a50=(a50*a35);
+  a50=(a50/a36);
+  a28=(a28*a15);
+  a28=(a28/a36);
+  a50=(a50+a28);
+  a28=(a23-a42);
+  a51=(a28/a36);
+  a52=(a23*a42);
+  a53=casadi_sq(a42);
+  a52=(a52-a53);
+  a52=(a52<a24);
+  a53=(a27*a42);
+  a53=(a53/a28);
+  a53=(-a53);
+  a53=casadi_fmax(a26,a53);
+  a53=casadi_fmin(a25,a53);
+  a53=(a52?a53:0);
+  a52=(!a52);
+  a52=(a52?a26:0);
+  a53=(a53+a52);
+  a51=(a51*a53);
+  a50=(a50+a51);
+  a51=(a40*a15);
+  a51=(a51/a36);
+  a50=(a50-a51);
+  a40=(a40*a35);
+  a40=(a40/a36);
+  a50=(a50-a40);
+  a40=(a12*a50);
+  a49=(a49+a40);
+  a49=(a01*a49);
+  a49=(a18+a49);
+  a40=(a49-a39);
+  a40=(a40/a17);
+  a51=(a39*a49);
+  a53=casadi_sq(a49);
+  a51=(a51-a53);
+  a51=(a51<a24);
+  a53=(a27*a49);
+  a52=(a39-a49);
+  a53=(a53/a52);
+  a53=(-a53);
+  a53=casadi_fmax(a26,a53);
+  a53=casadi_fmin(a25,a53);
+  a53=(a51?a53:0);
+  a51=(!a51);
+  a51=(a51?a26:0);
+  a53=(a53+a51);
+  a40=(a40*a53);
+  a48=(a48+a40);
+  a14=(a14*a03);
+  a37=(a37*a21);
+  a14=(a14+a37);
+  a38=(a38*a09);
+  a14=(a14+a38);
+  a12=(a12*a23);
+  a14=(a14+a12);
+  a14=(a01*a14);
+  a14=(a00+a14);
+  a12=(a14*a15);
+  a12=(a12/a17);
+  a48=(a48-a12);
+  a12=(a07*a48);
+  a31=(a31+a12);
+  a31=(a01*a31);
+  a31=(a06+a31);
+  a12=(a30*a31);
+  a04=(a04+a12);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a12=(a02*a13);
+  a38=(a05*a33);
+  a12=(a12+a38);
+  a38=(a22*a42);
+  a12=(a12+a38);
+  a38=(a10*a49);
+  a12=(a12+a38);
+  a38=(a29*a19);
+  a37=(a46*a34);
+  a38=(a38+a37);
+  a37=(a44*a43);
+  a38=(a38+a37);
+  a37=(a45*a50);
+  a38=(a38+a37);
+  a37=arg[3]? arg[3][3] : 0;
+  a37=(a37*a35);
+  a37=(a37/a36);
+  a14=(a14*a15);
+  a14=(a14/a36);
+  a37=(a37+a14);
+  a14=(a39-a49);
+  a40=(a14/a36);
+  a53=(a39*a49);
+  a51=casadi_sq(a49);
+  a53=(a53-a51);
+  a53=(a53<a24);
+  a51=(a27*a49);
+  a51=(a51/a14);
+  a51=(-a51);
+  a51=casadi_fmax(a26,a51);
+  a51=casadi_fmin(a25,a51);
+  a51=(a53?a51:0);
+  a53=(!a53);
+  a53=(a53?a26:0);
+  a51=(a51+a53);
+  a40=(a40*a51);
+  a37=(a37+a40);
+  a40=(a47*a15);
+  a40=(a40/a36);
+  a37=(a37-a40);
+  a47=(a47*a35);
+  a47=(a47/a36);
+  a37=(a37-a47);
+  a47=(a07*a37);
+  a38=(a38+a47);
+  a38=(a01*a38);
+  a38=(a18+a38);
+  a47=(a30*a38);
+  a12=(a12+a47);
+  a12=(a01*a12);
+  a12=(a11+a12);
+  if (res[0]!=0) res[0][1]=a12;
+  a47=(a02*a08);
+  a40=(a05*a32);
+  a47=(a47+a40);
+  a40=(a22*a41);
+  a47=(a47+a40);
+  a40=(a10*a48);
+  a47=(a47+a40);
+  a40=(a29*a13);
+  a51=(a46*a20);
+  a40=(a40+a51);
+  a51=(a44*a33);
+  a40=(a40+a51);
+  a51=(a45*a42);
+  a40=(a40+a51);
+  a51=(a07*a49);
+  a40=(a40+a51);
+  a40=(a01*a40);
+  a11=(a11+a40);
+  a40=(a11*a15);
+  a40=(a40/a17);
+  a51=(a38-a31);
+  a51=(a51/a17);
+  a53=(a31*a38);
+  a14=casadi_sq(a38);
+  a53=(a53-a14);
+  a53=(a53<a24);
+  a14=(a27*a38);
+  a52=(a31-a38);
+  a14=(a14/a52);
+  a14=(-a14);
+  a14=casadi_fmax(a26,a14);
+  a14=casadi_fmin(a25,a14);
+  a14=(a53?a14:0);
+  a53=(!a53);
+  a53=(a53?a26:0);
+  a14=(a14+a53);
+  a51=(a51*a14);
+  a40=(a40+a51);
+  a29=(a29*a03);
+  a46=(a46*a21);
+  a29=(a29+a46);
+  a44=(a44*a09);
+  a29=(a29+a44);
+  a45=(a45*a23);
+  a29=(a29+a45);
+  a07=(a07*a39);
+  a29=(a29+a07);
+  a29=(a01*a29);
+  a00=(a00+a29);
+  a29=(a00*a15);
+  a29=(a29/a17);
+  a40=(a40-a29);
+  a29=(a30*a40);
+  a47=(a47+a29);
+  a47=(a01*a47);
+  a06=(a06+a47);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a19);
+  a05=(a05*a43);
+  a02=(a02+a05);
+  a22=(a22*a50);
+  a02=(a02+a22);
+  a10=(a10*a37);
+  a02=(a02+a10);
+  a10=arg[3]? arg[3][4] : 0;
+  a10=(a10*a35);
+  a10=(a10/a36);
+  a00=(a00*a15);
+  a00=(a00/a36);
+  a10=(a10+a00);
+  a00=(a31-a38);
+  a22=(a00/a36);
+  a05=(a31*a38);
+  a47=casadi_sq(a38);
+  a05=(a05-a47);
+  a05=(a05<a24);
+  a47=(a27*a38);
+  a47=(a47/a00);
+  a47=(-a47);
+  a47=casadi_fmax(a26,a47);
+  a47=casadi_fmin(a25,a47);
+  a47=(a05?a47:0);
+  a05=(!a05);
+  a05=(a05?a26:0);
+  a47=(a47+a05);
+  a22=(a22*a47);
+  a10=(a10+a22);
+  a22=(a11*a15);
+  a22=(a22/a36);
+  a10=(a10-a22);
+  a11=(a11*a35);
+  a11=(a11/a36);
+  a10=(a10-a11);
+  a30=(a30*a10);
+  a02=(a02+a30);
+  a02=(a01*a02);
+  a18=(a18+a02);
+  if (res[0]!=0) res[0][3]=a18;
+  if (res[1]!=0) res[1][0]=a21;
+  if (res[1]!=0) res[1][1]=a20;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a34;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a33;
+  if (res[1]!=0) res[1][6]=a32;
+  if (res[1]!=0) res[1][7]=a43;
+  if (res[1]!=0) res[1][8]=a23;
+  if (res[1]!=0) res[1][9]=a42;
+  if (res[1]!=0) res[1][10]=a41;
+  if (res[1]!=0) res[1][11]=a50;
+  if (res[1]!=0) res[1][12]=a39;
+  if (res[1]!=0) res[1][13]=a49;
+  if (res[1]!=0) res[1][14]=a48;
+  if (res[1]!=0) res[1][15]=a37;
+  if (res[1]!=0) res[1][16]=a31;
+  if (res[1]!=0) res[1][17]=a38;
+  if (res[1]!=0) res[1][18]=a40;
+  if (res[1]!=0) res[1][19]=a10;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a18;
+  a34=(a12*a15);
+  a34=(a34/a17);
+  a16=(a18-a06);
+  a16=(a16/a17);
+  a20=(a06*a18);
+  a21=casadi_sq(a18);
+  a20=(a20-a21);
+  a20=(a20<a24);
+  a21=(a27*a18);
+  a02=(a06-a18);
+  a21=(a21/a02);
+  a21=(-a21);
+  a21=casadi_fmax(a26,a21);
+  a21=casadi_fmin(a25,a21);
+  a21=(a20?a21:0);
+  a20=(!a20);
+  a20=(a20?a26:0);
+  a21=(a21+a20);
+  a16=(a16*a21);
+  a34=(a34+a16);
+  a16=(a04*a15);
+  a16=(a16/a17);
+  a34=(a34-a16);
+  if (res[1]!=0) res[1][22]=a34;
+  a16=arg[3]? arg[3][5] : 0;
+  a16=(a16*a35);
+  a16=(a16/a36);
+  a04=(a04*a15);
+  a04=(a04/a36);
+  a16=(a16+a04);
+  a04=(a06-a18);
+  a17=(a04/a36);
+  a21=(a06*a18);
+  a20=casadi_sq(a18);
+  a21=(a21-a20);
+  a21=(a21<a24);
+  a27=(a27*a18);
+  a27=(a27/a04);
+  a27=(-a27);
+  a27=casadi_fmax(a26,a27);
+  a25=casadi_fmin(a25,a27);
+  a25=(a21?a25:0);
+  a21=(!a21);
+  a21=(a21?a26:0);
+  a25=(a25+a21);
+  a17=(a17*a25);
+  a16=(a16+a17);
+  a15=(a12*a15);
+  a15=(a15/a36);
+  a16=(a16-a15);
+  a12=(a12*a35);
+  a12=(a12/a36);
+  a16=(a16-a12);
+  if (res[1]!=0) res[1][23]=a16;
+  a12=1.2326388888888888e-03;
+  a36=(a12*a03);
+  a35=-4.2527702905061394e-03;
+  a15=(a35*a09);
+  a36=(a36+a15);
+  a15=3.6979166666666667e-02;
+  a17=(a15*a23);
+  a36=(a36+a17);
+  a17=-5.0863797169811320e-02;
+  a25=(a17*a39);
+  a36=(a36+a25);
+  a25=4.1904761904761903e-02;
+  a21=(a25*a31);
+  a36=(a36+a21);
+  a21=-2.5000000000000001e-02;
+  a26=(a21*a06);
+  a36=(a36+a26);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][0]=a36;
+  a36=(a12*a13);
+  a26=(a35*a33);
+  a36=(a36+a26);
+  a26=(a15*a42);
+  a36=(a36+a26);
+  a26=(a17*a49);
+  a36=(a36+a26);
+  a26=(a25*a38);
+  a36=(a36+a26);
+  a26=(a21*a18);
+  a36=(a36+a26);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][1]=a36;
+  a36=(a12*a08);
+  a26=(a35*a32);
+  a36=(a36+a26);
+  a26=(a15*a41);
+  a36=(a36+a26);
+  a26=(a17*a48);
+  a36=(a36+a26);
+  a26=(a25*a40);
+  a36=(a36+a26);
+  a26=(a21*a34);
+  a36=(a36+a26);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][2]=a36;
+  a12=(a12*a19);
+  a35=(a35*a43);
+  a12=(a12+a35);
+  a15=(a15*a50);
+  a12=(a12+a15);
+  a17=(a17*a37);
+  a12=(a12+a17);
+  a25=(a25*a10);
+  a12=(a12+a25);
+  a21=(a21*a16);
+  a12=(a12+a21);
+  a12=(a01*a12);
+  if (res[2]!=0) res[2][3]=a12;
+  a12=-1.1270175653862835e+00;
+  a03=(a12*a03);
+  a21=2.6754244843515980e+00;
+  a09=(a21*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a23=(a09*a23);
+  a03=(a03+a23);
+  a23=3.5219323679207912e+00;
+  a39=(a23*a39);
+  a03=(a03+a39);
+  a39=-1.7672812570757455e+00;
+  a31=(a39*a31);
+  a03=(a03+a31);
+  a31=2.3824689317781438e+00;
+  a06=(a31*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a13=(a12*a13);
+  a33=(a21*a33);
+  a13=(a13+a33);
+  a42=(a09*a42);
+  a13=(a13+a42);
+  a49=(a23*a49);
+  a13=(a13+a49);
+  a38=(a39*a38);
+  a13=(a13+a38);
+  a18=(a31*a18);
+  a13=(a13+a18);
+  a13=(a01*a13);
+  if (res[3]!=0) res[3][1]=a13;
+  a08=(a12*a08);
+  a32=(a21*a32);
+  a08=(a08+a32);
+  a41=(a09*a41);
+  a08=(a08+a41);
+  a48=(a23*a48);
+  a08=(a08+a48);
+  a40=(a39*a40);
+  a08=(a08+a40);
+  a34=(a31*a34);
+  a08=(a08+a34);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a12=(a12*a19);
+  a21=(a21*a43);
+  a12=(a12+a21);
+  a09=(a09*a50);
+  a12=(a12+a09);
+  a23=(a23*a37);
+  a12=(a12+a23);
+  a39=(a39*a10);
+  a12=(a12+a39);
+  a31=(a31*a16);
+  a12=(a12+a31);
+  a01=(a01*a12);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f19(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_dp5_stages_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_dp5_stages_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_dp5_stages_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int groundhook_dp5_stages_n_in(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_int groundhook_dp5_stages_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real groundhook_dp5_stages_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* groundhook_dp5_stages_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* groundhook_dp5_stages_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* groundhook_dp5_stages_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s6;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* groundhook_dp5_stages_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s5;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* hybrid_rhs:(x[4],u,p[9])->(xdot[4]) */
+static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[2]? arg[2][2] : 0;
+  a04=(a02*a03);
+  a05=arg[2]? arg[2][0] : 0;
+  a04=(a04/a05);
+  a06=(a01-a00);
+  a06=(a06/a05);
+  a07=(a00-a01);
+  a08=0.;
+  a09=(a07!=a08);
+  a10=arg[2]? arg[2][5] : 0;
+  a11=arg[2]? arg[2][4] : 0;
+  a12=(a00*a01);
+  a13=casadi_sq(a01);
+  a12=(a12-a13);
+  a12=(a12<a08);
+  a13=arg[2]? arg[2][7] : 0;
+  a14=arg[2]? arg[2][8] : 0;
+  a15=(a13*a14);
+  a15=(a15-a13);
+  a15=(a15*a01);
+  a15=(-a15);
+  a12=(a12?a15:0);
+  a15=casadi_sq(a00);
+  a16=(a00*a01);
+  a15=(a15-a16);
+  a15=(a08<a15);
+  a16=arg[2]? arg[2][6] : 0;
+  a17=(a16*a14);
+  a17=(a17*a00);
+  a17=(-a17);
+  a15=(a15?a17:0);
+  a12=(a12+a15);
+  a12=(a12/a07);
+  a12=(-a12);
+  a12=casadi_fmax(a11,a12);
+  a12=casadi_fmin(a10,a12);
+  a12=(a09?a12:0);
+  a09=(!a09);
+  a09=(a09?a11:0);
+  a12=(a12+a09);
+  a06=(a06*a12);
+  a04=(a04+a06);
+  a06=arg[0]? arg[0][0] : 0;
+  a12=(a06*a03);
+  a12=(a12/a05);
+  a04=(a04-a12);
+  if (res[0]!=0) res[0][2]=a04;
+  a04=arg[1]? arg[1][0] : 0;
+  a12=arg[2]? arg[2][3] : 0;
+  a04=(a04*a12);
+  a05=arg[2]? arg[2][1] : 0;
+  a04=(a04/a05);
+  a06=(a06*a03);
+  a06=(a06/a05);
+  a04=(a04+a06);
+  a06=(a00-a01);
+  a09=(a06/a05);
+  a07=(a06!=a08);
+  a15=(a00*a01);
+  a17=casadi_sq(a01);
+  a15=(a15-a17);
+  a15=(a15<a08);
+  a17=(a13*a14);
+  a17=(a17-a13);
+  a17=(a17*a01);
+  a17=(-a17);
+  a15=(a15?a17:0);
+  a17=casadi_sq(a00);
+  a01=(a00*a01);
+  a17=(a17-a01);
+  a08=(a08<a17);
+  a16=(a16*a14);
+  a16=(a16*a00);
+  a16=(-a16);
+  a08=(a08?a16:0);
+  a15=(a15+a08);
+  a15=(a15/a06);
+  a15=(-a15);
+  a15=casadi_fmax(a11,a15);
+  a10=casadi_fmin(a10,a15);
+  a10=(a07?a10:0);
+  a07=(!a07);
+  a07=(a07?a11:0);
+  a10=(a10+a07);
+  a09=(a09*a10);
+  a04=(a04+a09);
+  a03=(a02*a03);
+  a03=(a03/a05);
+  a04=(a04-a03);
+  a02=(a02*a12);
+  a02=(a02/a05);
+  a04=(a04-a02);
+  if (res[0]!=0) res[0][3]=a04;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f20(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_rhs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_rhs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_rhs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_rhs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int hybrid_rhs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int hybrid_rhs_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real hybrid_rhs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* hybrid_rhs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* hybrid_rhs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* hybrid_rhs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s7;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* hybrid_rhs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* hybrid_outputs:(x[4],u,p[9])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
+static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17;
+  a00=arg[0]? arg[0][1] : 0;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[0]? arg[0][3] : 0;
+  a05=arg[0]? arg[0][2] : 0;
+  a06=(a04-a05);
+  a06=(a06/a03);
+  a07=(a05-a04);
+  a08=0.;
+  a09=(a07!=a08);
+  a10=arg[2]? arg[2][5] : 0;
+  a11=arg[2]? arg[2][4] : 0;
+  a12=(a05*a04);
+  a13=casadi_sq(a04);
+  a12=(a12-a13);
+  a12=(a12<a08);
+  a13=arg[2]? arg[2][7] : 0;
+  a14=arg[2]? arg[2][8] : 0;
+  a15=(a13*a14);
+  a15=(a15-a13);
+  a15=(a15*a04);
+  a15=(-a15);
+  a12=(a12?a15:0);
+  a15=casadi_sq(a05);
+  a16=(a05*a04);
+  a15=(a15-a16);
+  a15=(a08<a15);
+  a16=arg[2]? arg[2][6] : 0;
+  a17=(a16*a14);
+  a17=(a17*a05);
+  a17=(-a17);
+  a15=(a15?a17:0);
+  a12=(a12+a15);
+  a12=(a12/a07);
+  a12=(-a12);
+  a12=casadi_fmax(a11,a12);
+  a12=casadi_fmin(a10,a12);
+  a12=(a09?a12:0);
+  a09=(!a09);
+  a09=(a09?a11:0);
+  a12=(a12+a09);
+  a06=(a06*a12);
+  a02=(a02+a06);
+  a06=arg[0]? arg[0][0] : 0;
+  a01=(a06*a01);
+  a01=(a01/a03);
+  a02=(a02-a01);
+  if (res[0]!=0) res[0][0]=a02;
+  a06=(a06-a00);
+  if (res[1]!=0) res[1][0]=a06;
+  a06=arg[1]? arg[1][0] : 0;
+  a02=(a00-a06);
+  if (res[2]!=0) res[2][0]=a02;
+  a02=(a05-a04);
+  a01=(a02!=a08);
+  a03=(a04*a02);
+  a03=(a03<a08);
+  a12=1.;
+  a12=(a12-a14);
+  a13=(a13*a12);
+  a13=(a13*a04);
+  a13=(-a13);
+  a03=(a03?a13:0);
+  a13=(a05*a02);
+  a08=(a08<a13);
+  a16=(a16*a14);
+  a16=(a16*a05);
+  a08=(a08?a16:0);
+  a03=(a03+a08);
+  a03=(a03/a02);
+  a03=casadi_fmax(a11,a03);
+  a10=casadi_fmin(a10,a03);
+  a10=(a01?a10:0);
+  a01=(!a01);
+  a01=(a01?a11:0);
+  a10=(a10+a01);
+  a02=(a02*a10);
+  a02=(-a02);
+  if (res[3]!=0) res[3][0]=a02;
+  a02=arg[2]? arg[2][3] : 0;
+  a00=(a00-a06);
+  a02=(a02*a00);
+  a02=(-a02);
+  if (res[4]!=0) res[4][0]=a02;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f21(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_outputs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_outputs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_outputs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_outputs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int hybrid_outputs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int hybrid_outputs_n_out(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_real hybrid_outputs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* hybrid_outputs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* hybrid_outputs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* hybrid_outputs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s7;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* hybrid_outputs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 5;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 5*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* hybrid_jac:(x[4],u,p[9])->(jac[4x4]) */
+static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  if (res[0]!=0) res[0][1]=a00;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=arg[2]? arg[2][0] : 0;
+  a03=(a01/a02);
+  a03=(-a03);
+  if (res[0]!=0) res[0][2]=a03;
+  a03=arg[2]? arg[2][1] : 0;
+  a04=(a01/a03);
+  if (res[0]!=0) res[0][3]=a04;
+  if (res[0]!=0) res[0][4]=a00;
+  if (res[0]!=0) res[0][5]=a00;
+  a04=(a01/a02);
+  if (res[0]!=0) res[0][6]=a04;
+  a01=(a01/a03);
+  a04=arg[2]? arg[2][3] : 0;
+  a04=(a04/a03);
+  a01=(a01+a04);
+  a01=(-a01);
+  if (res[0]!=0) res[0][7]=a01;
+  a01=1.;
+  if (res[0]!=0) res[0][8]=a01;
+  if (res[0]!=0) res[0][9]=a00;
+  a04=arg[0]? arg[0][2] : 0;
+  a05=arg[0]? arg[0][3] : 0;
+  a06=(a04-a05);
+  a07=(a06!=a00);
+  a08=(a05-a04);
+  a08=(a08/a02);
+  a09=(a04*a05);
+  a10=casadi_sq(a05);
+  a09=(a09-a10);
+  a09=(a09<a00);
+  a10=arg[2]? arg[2][7] : 0;
+  a11=arg[2]? arg[2][8] : 0;
+  a12=(a10*a11);
+  a12=(a12-a10);
+  a12=(a12*a05);
+  a12=(-a12);
+  a09=(a09?a12:0);
+  a12=casadi_sq(a04);
+  a13=(a04*a05);
+  a12=(a12-a13);
+  a12=(a00<a12);
+  a13=arg[2]? arg[2][6] : 0;
+  a14=(a13*a11);
+  a14=(a14*a04);
+  a14=(-a14);
+  a14=(a12?a14:0);
+  a09=(a09+a14);
+  a14=casadi_sq(a06);
+  a14=(a09/a14);
+  a15=(a13*a11);
+  a15=(a15/a06);
+  a12=(a12?a15:0);
+  a14=(a14+a12);
+  a12=arg[2]? arg[2][5] : 0;
+  a15=arg[2]? arg[2][4] : 0;
+  a09=(a09/a06);
+  a06=(-a09);
+  a06=casadi_fmax(a15,a06);
+  a16=(a12-a06);
+  a17=(a00<a16);
+  a18=(a17?a01:0);
+  a17=(!a17);
+  a16=(a16<a00);
+  a16=(!a16);
+  a19=5.0000000000000000e-01;
+  a16=(a16?a19:0);
+  a17=(a17?a16:0);
+  a18=(a18+a17);
+  a14=(a14*a18);
+  a09=(a15+a09);
+  a09=(-a09);
+  a18=(a00<a09);
+  a17=(a18?a01:0);
+  a18=(!a18);
+  a09=(a09<a00);
+  a09=(!a09);
+  a09=(a09?a19:0);
+  a18=(a18?a09:0);
+  a17=(a17+a18);
+  a14=(a14*a17);
+  a08=(a08*a14);
+  a08=(a07?a08:0);
+  a06=casadi_fmin(a12,a06);
+  a06=(a07?a06:0);
+  a07=(!a07);
+  a07=(a07?a15:0);
+  a06=(a06+a07);
+  a06=(a06/a02);
+  a08=(a08-a06);
+  if (res[0]!=0) res[0][10]=a08;
+  a08=(a04-a05);
+  a06=(a08!=a00);
+  a07=(a04*a05);
+  a14=casadi_sq(a05);
+  a07=(a07-a14);
+  a07=(a07<a00);
+  a14=(a10*a11);
+  a14=(a14-a10);
+  a14=(a14*a05);
+  a14=(-a14);
+  a07=(a07?a14:0);
+  a14=casadi_sq(a04);
+  a17=(a04*a05);
+  a14=(a14-a17);
+  a14=(a00<a14);
+  a17=(a13*a11);
+  a17=(a17*a04);
+  a17=(-a17);
+  a17=(a14?a17:0);
+  a07=(a07+a17);
+  a17=(a07/a08);
+  a18=(-a17);
+  a18=casadi_fmax(a15,a18);
+  a09=casadi_fmin(a12,a18);
+  a09=(a06?a09:0);
+  a16=(!a06);
+  a16=(a16?a15:0);
+  a09=(a09+a16);
+  a09=(a09/a03);
+  a16=(a08/a03);
+  a20=casadi_sq(a08);
+  a07=(a07/a20);
+  a20=(a13*a11);
+  a20=(a20/a08);
+  a14=(a14?a20:0);
+  a07=(a07+a14);
+  a18=(a12-a18);
+  a14=(a00<a18);
+  a20=(a14?a01:0);
+  a14=(!a14);
+  a18=(a18<a00);
+  a18=(!a18);
+  a18=(a18?a19:0);
+  a14=(a14?a18:0);
+  a20=(a20+a14);
+  a07=(a07*a20);
+  a17=(a15+a17);
+  a17=(-a17);
+  a20=(a00<a17);
+  a14=(a20?a01:0);
+  a20=(!a20);
+  a17=(a17<a00);
+  a17=(!a17);
+  a17=(a17?a19:0);
+  a20=(a20?a17:0);
+  a14=(a14+a20);
+  a07=(a07*a14);
+  a16=(a16*a07);
+  a06=(a06?a16:0);
+  a09=(a09+a06);
+  if (res[0]!=0) res[0][11]=a09;
+  if (res[0]!=0) res[0][12]=a00;
+  if (res[0]!=0) res[0][13]=a01;
+  a09=(a04-a05);
+  a06=(a09!=a00);
+  a16=(a04*a05);
+  a07=casadi_sq(a05);
+  a16=(a16-a07);
+  a16=(a16<a00);
+  a07=(a10*a11);
+  a07=(a07-a10);
+  a14=(a07*a05);
+  a14=(-a14);
+  a14=(a16?a14:0);
+  a20=casadi_sq(a04);
+  a17=(a04*a05);
+  a20=(a20-a17);
+  a20=(a00<a20);
+  a17=(a13*a11);
+  a17=(a17*a04);
+  a17=(-a17);
+  a20=(a20?a17:0);
+  a14=(a14+a20);
+  a20=(a14/a09);
+  a17=(-a20);
+  a17=casadi_fmax(a15,a17);
+  a18=casadi_fmin(a12,a17);
+  a18=(a06?a18:0);
+  a08=(!a06);
+  a08=(a08?a15:0);
+  a18=(a18+a08);
+  a18=(a18/a02);
+  a08=(a05-a04);
+  a08=(a08/a02);
+  a07=(a07/a09);
+  a16=(a16?a07:0);
+  a09=casadi_sq(a09);
+  a14=(a14/a09);
+  a16=(a16-a14);
+  a17=(a12-a17);
+  a14=(a00<a17);
+  a09=(a14?a01:0);
+  a14=(!a14);
+  a17=(a17<a00);
+  a17=(!a17);
+  a17=(a17?a19:0);
+  a14=(a14?a17:0);
+  a09=(a09+a14);
+  a16=(a16*a09);
+  a20=(a15+a20);
+  a20=(-a20);
+  a09=(a00<a20);
+  a14=(a09?a01:0);
+  a09=(!a09);
+  a20=(a20<a00);
+  a20=(!a20);
+  a20=(a20?a19:0);
+  a09=(a09?a20:0);
+  a14=(a14+a09);
+  a16=(a16*a14);
+  a08=(a08*a16);
+  a06=(a06?a08:0);
+  a18=(a18+a06);
+  if (res[0]!=0) res[0][14]=a18;
+  a18=(a04-a05);
+  a06=(a18!=a00);
+  a08=(a18/a03);
+  a16=(a04*a05);
+  a14=casadi_sq(a05);
+  a16=(a16-a14);
+  a16=(a16<a00);
+  a14=(a10*a11);
+  a14=(a14-a10);
+  a10=(a14/a18);
+  a10=(a16?a10:0);
+  a14=(a14*a05);
+  a14=(-a14);
+  a16=(a16?a14:0);
+  a14=casadi_sq(a04);
+  a05=(a04*a05);
+  a14=(a14-a05);
+  a14=(a00<a14);
+  a13=(a13*a11);
+  a13=(a13*a04);
+  a13=(-a13);
+  a14=(a14?a13:0);
+  a16=(a16+a14);
+  a14=casadi_sq(a18);
+  a14=(a16/a14);
+  a10=(a10-a14);
+  a16=(a16/a18);
+  a18=(-a16);
+  a18=casadi_fmax(a15,a18);
+  a14=(a12-a18);
+  a13=(a00<a14);
+  a04=(a13?a01:0);
+  a13=(!a13);
+  a14=(a14<a00);
+  a14=(!a14);
+  a14=(a14?a19:0);
+  a13=(a13?a14:0);
+  a04=(a04+a13);
+  a10=(a10*a04);
+  a16=(a15+a16);
+  a16=(-a16);
+  a04=(a00<a16);
+  a01=(a04?a01:0);
+  a04=(!a04);
+  a16=(a16<a00);
+  a16=(!a16);
+  a16=(a16?a19:0);
+  a04=(a04?a16:0);
+  a01=(a01+a04);
+  a10=(a10*a01);
+  a08=(a08*a10);
+  a08=(a06?a08:0);
+  a12=casadi_fmin(a12,a18);
+  a12=(a06?a12:0);
+  a06=(!a06);
+  a06=(a06?a15:0);
+  a12=(a12+a06);
+  a12=(a12/a03);
+  a08=(a08-a12);
+  if (res[0]!=0) res[0][15]=a08;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f22(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_jac_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_jac_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_jac_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_jac_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int hybrid_jac_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int hybrid_jac_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real hybrid_jac_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* hybrid_jac_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* hybrid_jac_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* hybrid_jac_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s7;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* hybrid_jac_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* hybrid_dp5_stages:(y[4],k1[4],h,u[6],p[9])->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[0]? arg[0][1] : 0;
+  a12=2.0000000000000001e-01;
+  a13=arg[1]? arg[1][1] : 0;
+  a14=(a12*a13);
+  a14=(a01*a14);
+  a14=(a11+a14);
+  a15=arg[4]? arg[4][2] : 0;
+  a16=(a14*a15);
+  a17=arg[4]? arg[4][0] : 0;
+  a16=(a16/a17);
+  a18=arg[0]? arg[0][3] : 0;
+  a19=arg[1]? arg[1][3] : 0;
+  a20=(a12*a19);
+  a20=(a01*a20);
+  a20=(a18+a20);
+  a21=(a12*a08);
+  a21=(a01*a21);
+  a21=(a06+a21);
+  a22=(a20-a21);
+  a22=(a22/a17);
+  a23=(a21-a20);
+  a24=0.;
+  a25=(a23!=a24);
+  a26=arg[4]? arg[4][5] : 0;
+  a27=arg[4]? arg[4][4] : 0;
+  a28=(a21*a20);
+  a29=casadi_sq(a20);
+  a28=(a28-a29);
+  a28=(a28<a24);
+  a29=arg[4]? arg[4][7] : 0;
+  a30=arg[4]? arg[4][8] : 0;
+  a31=(a29*a30);
+  a31=(a31-a29);
+  a31=(a31*a20);
+  a31=(-a31);
+  a28=(a28?a31:0);
+  a31=casadi_sq(a21);
+  a32=(a21*a20);
+  a31=(a31-a32);
+  a31=(a24<a31);
+  a32=arg[4]? arg[4][6] : 0;
+  a33=(a32*a30);
+  a33=(a33*a21);
+  a33=(-a33);
+  a31=(a31?a33:0);
+  a28=(a28+a31);
+  a28=(a28/a23);
+  a28=(-a28);
+  a28=casadi_fmax(a27,a28);
+  a28=casadi_fmin(a26,a28);
+  a28=(a25?a28:0);
+  a25=(!a25);
+  a25=(a25?a27:0);
+  a28=(a28+a25);
+  a22=(a22*a28);
+  a16=(a16+a22);
+  a12=(a12*a03);
+  a12=(a01*a12);
+  a12=(a00+a12);
+  a22=(a12*a15);
+  a22=(a22/a17);
+  a16=(a16-a22);
+  a22=(a10*a16);
+  a09=(a09+a22);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a22=(a05*a09);
+  a04=(a04+a22);
+  a22=6.5104166666666663e-01;
+  a28=9.7777777777777775e-01;
+  a25=(a28*a08);
+  a23=-3.7333333333333334e+00;
+  a31=(a23*a16);
+  a25=(a25+a31);
+  a31=3.5555555555555554e+00;
+  a33=(a07*a13);
+  a34=(a10*a20);
+  a33=(a33+a34);
+  a33=(a01*a33);
+  a33=(a11+a33);
+  a34=(a33*a15);
+  a34=(a34/a17);
+  a35=(a07*a19);
+  a36=arg[3]? arg[3][0] : 0;
+  a37=arg[4]? arg[4][3] : 0;
+  a36=(a36*a37);
+  a38=arg[4]? arg[4][1] : 0;
+  a36=(a36/a38);
+  a12=(a12*a15);
+  a12=(a12/a38);
+  a36=(a36+a12);
+  a12=(a21-a20);
+  a39=(a12/a38);
+  a40=(a12!=a24);
+  a41=(a21*a20);
+  a42=casadi_sq(a20);
+  a41=(a41-a42);
+  a41=(a41<a24);
+  a42=(a29*a30);
+  a42=(a42-a29);
+  a42=(a42*a20);
+  a42=(-a42);
+  a41=(a41?a42:0);
+  a42=casadi_sq(a21);
+  a43=(a21*a20);
+  a42=(a42-a43);
+  a42=(a24<a42);
+  a43=(a32*a30);
+  a43=(a43*a21);
+  a43=(-a43);
+  a42=(a42?a43:0);
+  a41=(a41+a42);
+  a41=(a41/a12);
+  a41=(-a41);
+  a41=casadi_fmax(a27,a41);
+  a41=casadi_fmin(a26,a41);
+  a41=(a40?a41:0);
+  a40=(!a40);
+  a40=(a40?a27:0);
+  a41=(a41+a40);
+  a39=(a39*a41);
+  a36=(a36+a39);
+  a39=(a14*a15);
+  a39=(a39/a38);
+  a36=(a36-a39);
+  a14=(a14*a37);
+  a14=(a14/a38);
+  a36=(a36-a14);
+  a14=(a10*a36);
+  a35=(a35+a14);
+  a35=(a01*a35);
+  a35=(a18+a35);
+  a14=(a35-a09);
+  a14=(a14/a17);
+  a39=(a09-a35);
+  a41=(a39!=a24);
+  a40=(a09*a35);
+  a12=casadi_sq(a35);
+  a40=(a40-a12);
+  a40=(a40<a24);
+  a12=(a29*a30);
+  a12=(a12-a29);
+  a12=(a12*a35);
+  a12=(-a12);
+  a40=(a40?a12:0);
+  a12=casadi_sq(a09);
+  a42=(a09*a35);
+  a12=(a12-a42);
+  a12=(a24<a12);
+  a42=(a32*a30);
+  a42=(a42*a09);
+  a42=(-a42);
+  a12=(a12?a42:0);
+  a40=(a40+a12);
+  a40=(a40/a39);
+  a40=(-a40);
+  a40=casadi_fmax(a27,a40);
+  a40=casadi_fmin(a26,a40);
+  a40=(a41?a40:0);
+  a41=(!a41);
+  a41=(a41?a27:0);
+  a40=(a40+a41);
+  a14=(a14*a40);
+  a34=(a34+a14);
+  a07=(a07*a03);
+  a10=(a10*a21);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a00+a07);
+  a10=(a07*a15);
+  a10=(a10/a17);
+  a34=(a34-a10);
+  a10=(a31*a34);
+  a25=(a25+a10);
+  a25=(a01*a25);
+  a25=(a06+a25);
+  a10=(a22*a25);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a14=2.9525986892242035e+00;
+  a40=(a14*a08);
+  a41=-1.1595793324188385e+01;
+  a39=(a41*a16);
+  a40=(a40+a39);
+  a39=9.8228928516994358e+00;
+  a12=(a39*a34);
+  a40=(a40+a12);
+  a12=-2.9080932784636487e-01;
+  a42=(a28*a13);
+  a43=(a23*a20);
+  a42=(a42+a43);
+  a43=(a31*a35);
+  a42=(a42+a43);
+  a42=(a01*a42);
+  a42=(a11+a42);
+  a43=(a42*a15);
+  a43=(a43/a17);
+  a44=(a28*a19);
+  a45=(a23*a36);
+  a44=(a44+a45);
+  a45=arg[3]? arg[3][1] : 0;
+  a45=(a45*a37);
+  a45=(a45/a38);
+  a07=(a07*a15);
+  a07=(a07/a38);
+  a45=(a45+a07);
+  a07=(a09-a35);
+  a46=(a07/a38);
+  a47=(a07!=a24);
+  a48=(a09*a35);
+  a49=casadi_sq(a35);
+  a48=(a48-a49);
+  a48=(a48<a24);
+  a49=(a29*a30);
+  a49=(a49-a29);
+  a49=(a49*a35);
+  a49=(-a49);
+  a48=(a48?a49:0);
+  a49=casadi_sq(a09);
+  a50=(a09*a35);
+  a49=(a49-a50);
+  a49=(a24<a49);
+  a50=(a32*a30);
+  a50=(a50*a09);
+  a50=(-a50);
+  a49=(a49?a50:0);
+  a48=(a48+a49);
+  a48=(a48/a07);
+  a48=(-a48);
+  a48=casadi_fmax(a27,a48);
+  a48=casadi_fmin(a26,a48);
+  a48=(a47?a48:0);
+  a47=(!a47);
+  a47=(a47?a27:0);
+  a48=(a48+a47);
+  a46=(a46*a48);
+  a45=(a45+a46);
+  a46=(a33*a15);
+  a46=(a46/a38);
+  a45=(a45-a46);
+  a33=(a33*a37);
+  a33=(a33/a38);
+  a45=(a45-a33);
+  a33=(a31*a45);
+  a44=(a44+a33);
+  a44=(a01*a44);
+  a44=(a18+a44);
+  a33=(a44-a25);
+  a33=(a33/a17);
+  a46=(a25-a44);
+  a48=(a46!=a24);
+  a47=(a25*a44);
+  a07=casadi_sq(a44);
+  a47=(a47-a07);
+  a47=(a47<a24);
+  a07=(a29*a30);
+  a07=(a07-a29);
+  a07=(a07*a44);
+  a07=(-a07);
+  a47=(a47?a07:0);
+  a07=casadi_sq(a25);
+  a49=(a25*a44);
+  a07=(a07-a49);
+  a07=(a24<a07);
+  a49=(a32*a30);
+  a49=(a49*a25);
+  a49=(-a49);
+  a07=(a07?a49:0);
+  a47=(a47+a07);
+  a47=(a47/a46);
+  a47=(-a47);
+  a47=casadi_fmax(a27,a47);
+  a47=casadi_fmin(a26,a47);
+  a47=(a48?a47:0);
+  a48=(!a48);
+  a48=(a48?a27:0);
+  a47=(a47+a48);
+  a33=(a33*a47);
+  a43=(a43+a33);
+  a28=(a28*a03);
+  a23=(a23*a21);
+  a28=(a28+a23);
+  a31=(a31*a09);
+  a28=(a28+a31);
+  a28=(a01*a28);
+  a28=(a00+a28);
+  a31=(a28*a15);
+  a31=(a31/a17);
+  a43=(a43-a31);
+  a31=(a12*a43);
+  a40=(a40+a31);
+  a40=(a01*a40);
+  a40=(a06+a40);
+  a31=(a10*a40);
+  a04=(a04+a31);
+  a31=1.3095238095238096e-01;
+  a23=2.8462752525252526e+00;
+  a33=(a23*a08);
+  a47=-1.0757575757575758e+01;
+  a48=(a47*a16);
+  a33=(a33+a48);
+  a48=8.9064227177434727e+00;
+  a46=(a48*a34);
+  a33=(a33+a46);
+  a46=2.7840909090909088e-01;
+  a07=(a46*a43);
+  a33=(a33+a07);
+  a07=-2.7353130360205830e-01;
+  a49=(a14*a13);
+  a50=(a41*a20);
+  a49=(a49+a50);
+  a50=(a39*a35);
+  a49=(a49+a50);
+  a50=(a12*a44);
+  a49=(a49+a50);
+  a49=(a01*a49);
+  a49=(a11+a49);
+  a50=(a49*a15);
+  a50=(a50/a17);
+  a51=(a14*a19);
+  a52=(a41*a36);
+  a51=(a51+a52);
+  a52=(a39*a45);
+  a51=(a51+a52);
+  a52=arg[3]? arg[3][2] : 0;
+  a52=(a52*a37);
+  a52=(a52/a38);
+  a28=(a28*a15);
+  a28=(a28/a38);
+  a52=(a52+a28);
+  a28=(a25-a44);
+  a53=(a28/a38);
+  a54=(a28!=a24);
+  a55=(a25*a44);
+  a56=casadi_sq(a44);
+  a55=(a55-a56);
+  a55=(a55<a24);
+  a56=(a29*a30);
+  a56=(a56-a29);
+  a56=(a56*a44);
+  a56=(-a56);
+  a55=(a55?a56:0);
+  a56=casadi_sq(a25);
+  a57=(a25*a44);
+  a56=(a56-a57);
+  a56=(a24<a56);
+  a57=(a32*a30);
+  a57=(a57*a25);
+  a57=(-a57);
+  a56=(a56?a57:0);
+  a55=(a55+a56);
+  a55=(a55/a28);
+  a55=(-a55);
+  a55=casadi_fmax(a27,a55);
+  a55=casadi_fmin(a26,a55);
+  a55=(a54?a55:0);
+  a54=(!a54);
+  a54=(a54?a27:0);
+  a55=(a55+a54);
+  a53=(a53*a55);
+  a52=(a52+a53);
+  a53=(a42*a15);
+  a53=(a53/a38);
+  a52=(a52-a53);
+  a42=(a42*a37);
+  a42=(a42/a38);
+  a52=(a52-a42);
+  a42=(a12*a52);
+  a51=(a51+a42);
+  a51=(a01*a51);
+  a51=(a18+a51);
+  a42=(a51-a40);
+  a42=(a42/a17);
+  a53=(a40-a51);
+  a55=(a53!=a24);
+  a54=(a40*a51);
+  a28=casadi_sq(a51);
+  a54=(a54-a28);
+  a54=(a54<a24);
+  a28=(a29*a30);
+  a28=(a28-a29);
+  a28=(a28*a51);
+  a28=(-a28);
+  a54=(a54?a28:0);
+  a28=casadi_sq(a40);
+  a56=(a40*a51);
+  a28=(a28-a56);
+  a28=(a24<a28);
+  a56=(a32*a30);
+  a56=(a56*a40);
+  a56=(-a56);
+  a28=(a28?a56:0);
+  a54=(a54+a28);
+  a54=(a54/a53);
+  a54=(-a54);
+  a54=casadi_fmax(a27,a54);
+  a54=casadi_fmin(a26,a54);
+  a54=(a55?a54:0);
+  a55=(!a55);
+  a55=(a55?a27:0);
+  a54=(a54+a55);
+  a42=(a42*a54);
+  a50=(a50+a42);
+  a14=(a14*a03);
+  a41=(a41*a21);
+  a14=(a14+a41);
+  a39=(a39*a09);
+  a14=(a14+a39);
+  a12=(a12*a25);
+  a14=(a14+a12);
+  a14=(a01*a14);
+  a14=(a00+a14);
+  a12=(a14*a15);
+  a12=(a12/a17);
+  a50=(a50-a12);
+  a12=(a07*a50);
+  a33=(a33+a12);
+  a33=(a01*a33);
+  a33=(a06+a33);
+  a12=(a31*a33);
+  a04=(a04+a12);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a12=(a02*a13);
+  a39=(a05*a35);
+  a12=(a12+a39);
+  a39=(a22*a44);
+  a12=(a12+a39);
+  a39=(a10*a51);
+  a12=(a12+a39);
+  a39=(a23*a19);
+  a41=(a47*a36);
+  a39=(a39+a41);
+  a41=(a48*a45);
+  a39=(a39+a41);
+  a41=(a46*a52);
+  a39=(a39+a41);
+  a41=arg[3]? arg[3][3] : 0;
+  a41=(a41*a37);
+  a41=(a41/a38);
+  a14=(a14*a15);
+  a14=(a14/a38);
+  a41=(a41+a14);
+  a14=(a40-a51);
+  a42=(a14/a38);
+  a54=(a14!=a24);
+  a55=(a40*a51);
+  a53=casadi_sq(a51);
+  a55=(a55-a53);
+  a55=(a55<a24);
+  a53=(a29*a30);
+  a53=(a53-a29);
+  a53=(a53*a51);
+  a53=(-a53);
+  a55=(a55?a53:0);
+  a53=casadi_sq(a40);
+  a28=(a40*a51);
+  a53=(a53-a28);
+  a53=(a24<a53);
+  a28=(a32*a30);
+  a28=(a28*a40);
+  a28=(-a28);
+  a53=(a53?a28:0);
+  a55=(a55+a53);
+  a55=(a55/a14);
+  a55=(-a55);
+  a55=casadi_fmax(a27,a55);
+  a55=casadi_fmin(a26,a55);
+  a55=(a54?a55:0);
+  a54=(!a54);
+  a54=(a54?a27:0);
+  a55=(a55+a54);
+  a42=(a42*a55);
+  a41=(a41+a42);
+  a42=(a49*a15);
+  a42=(a42/a38);
+  a41=(a41-a42);
+  a49=(a49*a37);
+  a49=(a49/a38);
+  a41=(a41-a49);
+  a49=(a07*a41);
+  a39=(a39+a49);
+  a39=(a01*a39);
+  a39=(a18+a39);
+  a49=(a31*a39);
+  a12=(a12+a49);
+  a12=(a01*a12);
+  a12=(a11+a12);
+  if (res[0]!=0) res[0][1]=a12;
+  a49=(a02*a08);
+  a42=(a05*a34);
+  a49=(a49+a42);
+  a42=(a22*a43);
+  a49=(a49+a42);
+  a42=(a10*a50);
+  a49=(a49+a42);
+  a42=(a23*a13);
+  a55=(a47*a20);
+  a42=(a42+a55);
+  a55=(a48*a35);
+  a42=(a42+a55);
+  a55=(a46*a44);
+  a42=(a42+a55);
+  a55=(a07*a51);
+  a42=(a42+a55);
+  a42=(a01*a42);
+  a11=(a11+a42);
+  a42=(a11*a15);
+  a42=(a42/a17);
+  a55=(a39-a33);
+  a55=(a55/a17);
+  a54=(a33-a39);
+  a14=(a54!=a24);
+  a53=(a33*a39);
+  a28=casadi_sq(a39);
+  a53=(a53-a28);
+  a53=(a53<a24);
+  a28=(a29*a30);
+  a28=(a28-a29);
+  a28=(a28*a39);
+  a28=(-a28);
+  a53=(a53?a28:0);
+  a28=casadi_sq(a33);
+  a56=(a33*a39);
+  a28=(a28-a56);
+  a28=(a24<a28);
+  a56=(a32*a30);
+  a56=(a56*a33);
+  a56=(-a56);
+  a28=(a28?a56:0);
+  a53=(a53+a28);
+  a53=(a53/a54);
+  a53=(-a53);
+  a53=casadi_fmax(a27,a53);
+  a53=casadi_fmin(a26,a53);
+  a53=(a14?a53:0);
+  a14=(!a14);
+  a14=(a14?a27:0);
+  a53=(a53+a14);
+  a55=(a55*a53);
+  a42=(a42+a55);
+  a23=(a23*a03);
+  a47=(a47*a21);
+  a23=(a23+a47);
+  a48=(a48*a09);
+  a23=(a23+a48);
+  a46=(a46*a25);
+  a23=(a23+a46);
+  a07=(a07*a40);
+  a23=(a23+a07);
+  a23=(a01*a23);
+  a00=(a00+a23);
+  a23=(a00*a15);
+  a23=(a23/a17);
+  a42=(a42-a23);
+  a23=(a31*a42);
+  a49=(a49+a23);
+  a49=(a01*a49);
+  a06=(a06+a49);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a19);
+  a05=(a05*a45);
+  a02=(a02+a05);
+  a22=(a22*a52);
+  a02=(a02+a22);
+  a10=(a10*a41);
+  a02=(a02+a10);
+  a10=arg[3]? arg[3][4] : 0;
+  a10=(a10*a37);
+  a10=(a10/a38);
+  a00=(a00*a15);
+  a00=(a00/a38);
+  a10=(a10+a00);
+  a00=(a33-a39);
+  a22=(a00/a38);
+  a05=(a00!=a24);
+  a49=(a33*a39);
+  a23=casadi_sq(a39);
+  a49=(a49-a23);
+  a49=(a49<a24);
+  a23=(a29*a30);
+  a23=(a23-a29);
+  a23=(a23*a39);
+  a23=(-a23);
+  a49=(a49?a23:0);
+  a23=casadi_sq(a33);
+  a07=(a33*a39);
+  a23=(a23-a07);
+  a23=(a24<a23);
+  a07=(a32*a30);
+  a07=(a07*a33);
+  a07=(-a07);
+  a23=(a23?a07:0);
+  a49=(a49+a23);
+  a49=(a49/a00);
+  a49=(-a49);
+  a49=casadi_fmax(a27,a49);
+  a49=casadi_fmin(a26,a49);
+  a49=(a05?a49:0);
+  a05=(!a05);
+  a05=(a05?a27:0);
+  a49=(a49+a05);
+  a22=(a22*a49);
+  a10=(a10+a22);
+  a22=(a11*a15);
+  a22=(a22/a38);
+  a10=(a10-a22);
+  a11=(a11*a37);
+  a11=(a11/a38);
+  a10=(a10-a11);
+  a31=(a31*a10);
+  a02=(a02+a31);
+  a02=(a01*a02);
+  a18=(a18+a02);
+  if (res[0]!=0) res[0][3]=a18;
+  if (res[1]!=0) res[1][0]=a21;
+  if (res[1]!=0) res[1][1]=a20;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a36;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a35;
+  if (res[1]!=0) res[1][6]=a34;
+  if (res[1]!=0) res[1][7]=a45;
+  if (res[1]!=0) res[1][8]=a25;
+  if (res[1]!=0) res[1][9]=a44;
+  if (res[1]!=0) res[1][10]=a43;
+  if (res[1]!=0) res[1][11]=a52;
+  if (res[1]!=0) res[1][12]=a40;
+  if (res[1]!=0) res[1][13]=a51;
+  if (res[1]!=0) res[1][14]=a50;
+  if (res[1]!=0) res[1][15]=a41;
+  if (res[1]!=0) res[1][16]=a33;
+  if (res[1]!=0) res[1][17]=a39;
+  if (res[1]!=0) res[1][18]=a42;
+  if (res[1]!=0) res[1][19]=a10;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a18;
+  a36=(a12*a15);
+  a36=(a36/a17);
+  a16=(a18-a06);
+  a16=(a16/a17);
+  a20=(a06-a18);
+  a21=(a20!=a24);
+  a02=(a06*a18);
+  a31=casadi_sq(a18);
+  a02=(a02-a31);
+  a02=(a02<a24);
+  a31=(a29*a30);
+  a31=(a31-a29);
+  a31=(a31*a18);
+  a31=(-a31);
+  a02=(a02?a31:0);
+  a31=casadi_sq(a06);
+  a11=(a06*a18);
+  a31=(a31-a11);
+  a31=(a24<a31);
+  a11=(a32*a30);
+  a11=(a11*a06);
+  a11=(-a11);
+  a31=(a31?a11:0);
+  a02=(a02+a31);
+  a02=(a02/a20);
+  a02=(-a02);
+  a02=casadi_fmax(a27,a02);
+  a02=casadi_fmin(a26,a02);
+  a02=(a21?a02:0);
+  a21=(!a21);
+  a21=(a21?a27:0);
+  a02=(a02+a21);
+  a16=(a16*a02);
+  a36=(a36+a16);
+  a16=(a04*a15);
+  a16=(a16/a17);
+  a36=(a36-a16);
+  if (res[1]!=0) res[1][22]=a36;
+  a16=arg[3]? arg[3][5] : 0;
+  a16=(a16*a37);
+  a16=(a16/a38);
+  a04=(a04*a15);
+  a04=(a04/a38);
+  a16=(a16+a04);
+  a04=(a06-a18);
+  a17=(a04/a38);
+  a02=(a04!=a24);
+  a21=(a06*a18);
+  a20=casadi_sq(a18);
+  a21=(a21-a20);
+  a21=(a21<a24);
+  a20=(a29*a30);
+  a20=(a20-a29);
+  a20=(a20*a18);
+  a20=(-a20);
+  a21=(a21?a20:0);
+  a20=casadi_sq(a06);
+  a29=(a06*a18);
+  a20=(a20-a29);
+  a24=(a24<a20);
+  a32=(a32*a30);
+  a32=(a32*a06);
+  a32=(-a32);
+  a24=(a24?a32:0);
+  a21=(a21+a24);
+  a21=(a21/a04);
+  a21=(-a21);
+  a21=casadi_fmax(a27,a21);
+  a26=casadi_fmin(a26,a21);
+  a26=(a02?a26:0);
+  a02=(!a02);
+  a02=(a02?a27:0);
+  a26=(a26+a02);
+  a17=(a17*a26);
+  a16=(a16+a17);
+  a15=(a12*a15);
+  a15=(a15/a38);
+  a16=(a16-a15);
+  a12=(a12*a37);
+  a12=(a12/a38);
+  a16=(a16-a12);
+  if (res[1]!=0) res[1][23]=a16;
+  a12=1.2326388888888888e-03;
+  a38=(a12*a03);
+  a37=-4.2527702905061394e-03;
+  a15=(a37*a09);
+  a38=(a38+a15);
+  a15=3.6979166666666667e-02;
+  a17=(a15*a25);
+  a38=(a38+a17);
+  a17=-5.0863797169811320e-02;
+  a26=(a17*a40);
+  a38=(a38+a26);
+  a26=4.1904761904761903e-02;
+  a02=(a26*a33);
+  a38=(a38+a02);
+  a02=-2.5000000000000001e-02;
+  a27=(a02*a06);
+  a38=(a38+a27);
+  a38=(a01*a38);
+  if (res[2]!=0) res[2][0]=a38;
+  a38=(a12*a13);
+  a27=(a37*a35);
+  a38=(a38+a27);
+  a27=(a15*a44);
+  a38=(a38+a27);
+  a27=(a17*a51);
+  a38=(a38+a27);
+  a27=(a26*a39);
+  a38=(a38+a27);
+  a27=(a02*a18);
+  a38=(a38+a27);
+  a38=(a01*a38);
+  if (res[2]!=0) res[2][1]=a38;
+  a38=(a12*a08);
+  a27=(a37*a34);
+  a38=(a38+a27);
+  a27=(a15*a43);
+  a38=(a38+a27);
+  a27=(a17*a50);
+  a38=(a38+a27);
+  a27=(a26*a42);
+  a38=(a38+a27);
+  a27=(a02*a36);
+  a38=(a38+a27);
+  a38=(a01*a38);
+  if (res[2]!=0) res[2][2]=a38;
+  a12=(a12*a19);
+  a37=(a37*a45);
+  a12=(a12+a37);
+  a15=(a15*a52);
+  a12=(a12+a15);
+  a17=(a17*a41);
+  a12=(a12+a17);
+  a26=(a26*a10);
+  a12=(a12+a26);
+  a02=(a02*a16);
+  a12=(a12+a02);
+  a12=(a01*a12);
+  if (res[2]!=0) res[2][3]=a12;
+  a12=-1.1270175653862835e+00;
+  a03=(a12*a03);
+  a02=2.6754244843515980e+00;
+  a09=(a02*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a25=(a09*a25);
+  a03=(a03+a25);
+  a25=3.5219323679207912e+00;
+  a40=(a25*a40);
+  a03=(a03+a40);
+  a40=-1.7672812570757455e+00;
+  a33=(a40*a33);
+  a03=(a03+a33);
+  a33=2.3824689317781438e+00;
+  a06=(a33*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a13=(a12*a13);
+  a35=(a02*a35);
+  a13=(a13+a35);
+  a44=(a09*a44);
+  a13=(a13+a44);
+  a51=(a25*a51);
+  a13=(a13+a51);
+  a39=(a40*a39);
+  a13=(a13+a39);
+  a18=(a33*a18);
+  a13=(a13+a18);
+  a13=(a01*a13);
+  if (res[3]!=0) res[3][1]=a13;
+  a08=(a12*a08);
+  a34=(a02*a34);
+  a08=(a08+a34);
+  a43=(a09*a43);
+  a08=(a08+a43);
+  a50=(a25*a50);
+  a08=(a08+a50);
+  a42=(a40*a42);
+  a08=(a08+a42);
+  a36=(a33*a36);
+  a08=(a08+a36);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a12=(a12*a19);
+  a02=(a02*a45);
+  a12=(a12+a02);
+  a09=(a09*a52);
+  a12=(a12+a09);
+  a25=(a25*a41);
+  a12=(a12+a25);
+  a40=(a40*a10);
+  a12=(a12+a40);
+  a33=(a33*a16);
+  a12=(a12+a33);
+  a01=(a01*a12);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f23(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_dp5_stages_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_dp5_stages_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_dp5_stages_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int hybrid_dp5_stages_n_in(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_int hybrid_dp5_stages_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real hybrid_dp5_stages_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* hybrid_dp5_stages_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* hybrid_dp5_stages_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* hybrid_dp5_stages_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s7;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* hybrid_dp5_stages_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s5;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 4*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);

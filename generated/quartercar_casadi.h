@@ -161,6 +161,294 @@ int skyhook_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi
 #define skyhook_dp5_stages_SZ_RES 4
 #define skyhook_dp5_stages_SZ_IW 0
 #define skyhook_dp5_stages_SZ_W 0
+int skyhook_onoff_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_rhs_checkout(void);
+void skyhook_onoff_rhs_release(int mem);
+void skyhook_onoff_rhs_incref(void);
+void skyhook_onoff_rhs_decref(void);
+casadi_int skyhook_onoff_rhs_n_in(void);
+casadi_int skyhook_onoff_rhs_n_out(void);
+casadi_real skyhook_onoff_rhs_default_in(casadi_int i);
+const char* skyhook_onoff_rhs_name_in(casadi_int i);
+const char* skyhook_onoff_rhs_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_rhs_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_rhs_sparsity_out(casadi_int i);
+int skyhook_onoff_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_rhs_SZ_ARG 3
+#define skyhook_onoff_rhs_SZ_RES 1
+#define skyhook_onoff_rhs_SZ_IW 0
+#define skyhook_onoff_rhs_SZ_W 0
+int skyhook_onoff_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_outputs_checkout(void);
+void skyhook_onoff_outputs_release(int mem);
+void skyhook_onoff_outputs_incref(void);
+void skyhook_onoff_outputs_decref(void);
+casadi_int skyhook_onoff_outputs_n_in(void);
+casadi_int skyhook_onoff_outputs_n_out(void);
+casadi_real skyhook_onoff_outputs_default_in(casadi_int i);
+const char* skyhook_onoff_outputs_name_in(casadi_int i);
+const char* skyhook_onoff_outputs_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_outputs_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_outputs_sparsity_out(casadi_int i);
+int skyhook_onoff_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_outputs_SZ_ARG 3
+#define skyhook_onoff_outputs_SZ_RES 5
+#define skyhook_onoff_outputs_SZ_IW 0
+#define skyhook_onoff_outputs_SZ_W 0
+int skyhook_onoff_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_jac_checkout(void);
+void skyhook_onoff_jac_release(int mem);
+void skyhook_onoff_jac_incref(void);
+void skyhook_onoff_jac_decref(void);
+casadi_int skyhook_onoff_jac_n_in(void);
+casadi_int skyhook_onoff_jac_n_out(void);
+casadi_real skyhook_onoff_jac_default_in(casadi_int i);
+const char* skyhook_onoff_jac_name_in(casadi_int i);
+const char* skyhook_onoff_jac_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_jac_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_jac_sparsity_out(casadi_int i);
+int skyhook_onoff_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_jac_SZ_ARG 3
+#define skyhook_onoff_jac_SZ_RES 1
+#define skyhook_onoff_jac_SZ_IW 0
+#define skyhook_onoff_jac_SZ_W 0
+int skyhook_onoff_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_dp5_stages_checkout(void);
+void skyhook_onoff_dp5_stages_release(int mem);
+void skyhook_onoff_dp5_stages_incref(void);
+void skyhook_onoff_dp5_stages_decref(void);
+casadi_int skyhook_onoff_dp5_stages_n_in(void);
+casadi_int skyhook_onoff_dp5_stages_n_out(void);
+casadi_real skyhook_onoff_dp5_stages_default_in(casadi_int i);
+const char* skyhook_onoff_dp5_stages_name_in(casadi_int i);
+const char* skyhook_onoff_dp5_stages_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_dp5_stages_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_dp5_stages_sparsity_out(casadi_int i);
+int skyhook_onoff_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_dp5_stages_SZ_ARG 5
+#define skyhook_onoff_dp5_stages_SZ_RES 4
+#define skyhook_onoff_dp5_stages_SZ_IW 0
+#define skyhook_onoff_dp5_stages_SZ_W 0
+int skyhook_clipped_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_clipped_rhs_checkout(void);
+void skyhook_clipped_rhs_release(int mem);
+void skyhook_clipped_rhs_incref(void);
+void skyhook_clipped_rhs_decref(void);
+casadi_int skyhook_clipped_rhs_n_in(void);
+casadi_int skyhook_clipped_rhs_n_out(void);
+casadi_real skyhook_clipped_rhs_default_in(casadi_int i);
+const char* skyhook_clipped_rhs_name_in(casadi_int i);
+const char* skyhook_clipped_rhs_name_out(casadi_int i);
+const casadi_int* skyhook_clipped_rhs_sparsity_in(casadi_int i);
+const casadi_int* skyhook_clipped_rhs_sparsity_out(casadi_int i);
+int skyhook_clipped_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_clipped_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_clipped_rhs_SZ_ARG 3
+#define skyhook_clipped_rhs_SZ_RES 1
+#define skyhook_clipped_rhs_SZ_IW 0
+#define skyhook_clipped_rhs_SZ_W 0
+int skyhook_clipped_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_clipped_outputs_checkout(void);
+void skyhook_clipped_outputs_release(int mem);
+void skyhook_clipped_outputs_incref(void);
+void skyhook_clipped_outputs_decref(void);
+casadi_int skyhook_clipped_outputs_n_in(void);
+casadi_int skyhook_clipped_outputs_n_out(void);
+casadi_real skyhook_clipped_outputs_default_in(casadi_int i);
+const char* skyhook_clipped_outputs_name_in(casadi_int i);
+const char* skyhook_clipped_outputs_name_out(casadi_int i);
+const casadi_int* skyhook_clipped_outputs_sparsity_in(casadi_int i);
+const casadi_int* skyhook_clipped_outputs_sparsity_out(casadi_int i);
+int skyhook_clipped_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_clipped_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_clipped_outputs_SZ_ARG 3
+#define skyhook_clipped_outputs_SZ_RES 5
+#define skyhook_clipped_outputs_SZ_IW 0
+#define skyhook_clipped_outputs_SZ_W 0
+int skyhook_clipped_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_clipped_jac_checkout(void);
+void skyhook_clipped_jac_release(int mem);
+void skyhook_clipped_jac_incref(void);
+void skyhook_clipped_jac_decref(void);
+casadi_int skyhook_clipped_jac_n_in(void);
+casadi_int skyhook_clipped_jac_n_out(void);
+casadi_real skyhook_clipped_jac_default_in(casadi_int i);
+const char* skyhook_clipped_jac_name_in(casadi_int i);
+const char* skyhook_clipped_jac_name_out(casadi_int i);
+const casadi_int* skyhook_clipped_jac_sparsity_in(casadi_int i);
+const casadi_int* skyhook_clipped_jac_sparsity_out(casadi_int i);
+int skyhook_clipped_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_clipped_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_clipped_jac_SZ_ARG 3
+#define skyhook_clipped_jac_SZ_RES 1
+#define skyhook_clipped_jac_SZ_IW 0
+#define skyhook_clipped_jac_SZ_W 0
+int skyhook_clipped_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_clipped_dp5_stages_checkout(void);
+void skyhook_clipped_dp5_stages_release(int mem);
+void skyhook_clipped_dp5_stages_incref(void);
+void skyhook_clipped_dp5_stages_decref(void);
+casadi_int skyhook_clipped_dp5_stages_n_in(void);
+casadi_int skyhook_clipped_dp5_stages_n_out(void);
+casadi_real skyhook_clipped_dp5_stages_default_in(casadi_int i);
+const char* skyhook_clipped_dp5_stages_name_in(casadi_int i);
+const char* skyhook_clipped_dp5_stages_name_out(casadi_int i);
+const casadi_int* skyhook_clipped_dp5_stages_sparsity_in(casadi_int i);
+const casadi_int* skyhook_clipped_dp5_stages_sparsity_out(casadi_int i);
+int skyhook_clipped_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_clipped_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_clipped_dp5_stages_SZ_ARG 5
+#define skyhook_clipped_dp5_stages_SZ_RES 4
+#define skyhook_clipped_dp5_stages_SZ_IW 0
+#define skyhook_clipped_dp5_stages_SZ_W 0
+int groundhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int groundhook_rhs_checkout(void);
+void groundhook_rhs_release(int mem);
+void groundhook_rhs_incref(void);
+void groundhook_rhs_decref(void);
+casadi_int groundhook_rhs_n_in(void);
+casadi_int groundhook_rhs_n_out(void);
+casadi_real groundhook_rhs_default_in(casadi_int i);
+const char* groundhook_rhs_name_in(casadi_int i);
+const char* groundhook_rhs_name_out(casadi_int i);
+const casadi_int* groundhook_rhs_sparsity_in(casadi_int i);
+const casadi_int* groundhook_rhs_sparsity_out(casadi_int i);
+int groundhook_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int groundhook_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define groundhook_rhs_SZ_ARG 3
+#define groundhook_rhs_SZ_RES 1
+#define groundhook_rhs_SZ_IW 0
+#define groundhook_rhs_SZ_W 0
+int groundhook_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int groundhook_outputs_checkout(void);
+void groundhook_outputs_release(int mem);
+void groundhook_outputs_incref(void);
+void groundhook_outputs_decref(void);
+casadi_int groundhook_outputs_n_in(void);
+casadi_int groundhook_outputs_n_out(void);
+casadi_real groundhook_outputs_default_in(casadi_int i);
+const char* groundhook_outputs_name_in(casadi_int i);
+const char* groundhook_outputs_name_out(casadi_int i);
+const casadi_int* groundhook_outputs_sparsity_in(casadi_int i);
+const casadi_int* groundhook_outputs_sparsity_out(casadi_int i);
+int groundhook_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int groundhook_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define groundhook_outputs_SZ_ARG 3
+#define groundhook_outputs_SZ_RES 5
+#define groundhook_outputs_SZ_IW 0
+#define groundhook_outputs_SZ_W 0
+int groundhook_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int groundhook_jac_checkout(void);
+void groundhook_jac_release(int mem);
+void groundhook_jac_incref(void);
+void groundhook_jac_decref(void);
+casadi_int groundhook_jac_n_in(void);
+casadi_int groundhook_jac_n_out(void);
+casadi_real groundhook_jac_default_in(casadi_int i);
+const char* groundhook_jac_name_in(casadi_int i);
+const char* groundhook_jac_name_out(casadi_int i);
+const casadi_int* groundhook_jac_sparsity_in(casadi_int i);
+const casadi_int* groundhook_jac_sparsity_out(casadi_int i);
+int groundhook_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int groundhook_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define groundhook_jac_SZ_ARG 3
+#define groundhook_jac_SZ_RES 1
+#define groundhook_jac_SZ_IW 0
+#define groundhook_jac_SZ_W 0
+int groundhook_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int groundhook_dp5_stages_checkout(void);
+void groundhook_dp5_stages_release(int mem);
+void groundhook_dp5_stages_incref(void);
+void groundhook_dp5_stages_decref(void);
+casadi_int groundhook_dp5_stages_n_in(void);
+casadi_int groundhook_dp5_stages_n_out(void);
+casadi_real groundhook_dp5_stages_default_in(casadi_int i);
+const char* groundhook_dp5_stages_name_in(casadi_int i);
+const char* groundhook_dp5_stages_name_out(casadi_int i);
+const casadi_int* groundhook_dp5_stages_sparsity_in(casadi_int i);
+const casadi_int* groundhook_dp5_stages_sparsity_out(casadi_int i);
+int groundhook_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int groundhook_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define groundhook_dp5_stages_SZ_ARG 5
+#define groundhook_dp5_stages_SZ_RES 4
+#define groundhook_dp5_stages_SZ_IW 0
+#define groundhook_dp5_stages_SZ_W 0
+int hybrid_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int hybrid_rhs_checkout(void);
+void hybrid_rhs_release(int mem);
+void hybrid_rhs_incref(void);
+void hybrid_rhs_decref(void);
+casadi_int hybrid_rhs_n_in(void);
+casadi_int hybrid_rhs_n_out(void);
+casadi_real hybrid_rhs_default_in(casadi_int i);
+const char* hybrid_rhs_name_in(casadi_int i);
+const char* hybrid_rhs_name_out(casadi_int i);
+const casadi_int* hybrid_rhs_sparsity_in(casadi_int i);
+const casadi_int* hybrid_rhs_sparsity_out(casadi_int i);
+int hybrid_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int hybrid_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define hybrid_rhs_SZ_ARG 3
+#define hybrid_rhs_SZ_RES 1
+#define hybrid_rhs_SZ_IW 0
+#define hybrid_rhs_SZ_W 0
+int hybrid_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int hybrid_outputs_checkout(void);
+void hybrid_outputs_release(int mem);
+void hybrid_outputs_incref(void);
+void hybrid_outputs_decref(void);
+casadi_int hybrid_outputs_n_in(void);
+casadi_int hybrid_outputs_n_out(void);
+casadi_real hybrid_outputs_default_in(casadi_int i);
+const char* hybrid_outputs_name_in(casadi_int i);
+const char* hybrid_outputs_name_out(casadi_int i);
+const casadi_int* hybrid_outputs_sparsity_in(casadi_int i);
+const casadi_int* hybrid_outputs_sparsity_out(casadi_int i);
+int hybrid_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int hybrid_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define hybrid_outputs_SZ_ARG 3
+#define hybrid_outputs_SZ_RES 5
+#define hybrid_outputs_SZ_IW 0
+#define hybrid_outputs_SZ_W 0
+int hybrid_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int hybrid_jac_checkout(void);
+void hybrid_jac_release(int mem);
+void hybrid_jac_incref(void);
+void hybrid_jac_decref(void);
+casadi_int hybrid_jac_n_in(void);
+casadi_int hybrid_jac_n_out(void);
+casadi_real hybrid_jac_default_in(casadi_int i);
+const char* hybrid_jac_name_in(casadi_int i);
+const char* hybrid_jac_name_out(casadi_int i);
+const casadi_int* hybrid_jac_sparsity_in(casadi_int i);
+const casadi_int* hybrid_jac_sparsity_out(casadi_int i);
+int hybrid_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int hybrid_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define hybrid_jac_SZ_ARG 3
+#define hybrid_jac_SZ_RES 1
+#define hybrid_jac_SZ_IW 0
+#define hybrid_jac_SZ_W 0
+int hybrid_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int hybrid_dp5_stages_checkout(void);
+void hybrid_dp5_stages_release(int mem);
+void hybrid_dp5_stages_incref(void);
+void hybrid_dp5_stages_decref(void);
+casadi_int hybrid_dp5_stages_n_in(void);
+casadi_int hybrid_dp5_stages_n_out(void);
+casadi_real hybrid_dp5_stages_default_in(casadi_int i);
+const char* hybrid_dp5_stages_name_in(casadi_int i);
+const char* hybrid_dp5_stages_name_out(casadi_int i);
+const casadi_int* hybrid_dp5_stages_sparsity_in(casadi_int i);
+const casadi_int* hybrid_dp5_stages_sparsity_out(casadi_int i);
+int hybrid_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int hybrid_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define hybrid_dp5_stages_SZ_ARG 5
+#define hybrid_dp5_stages_SZ_RES 4
+#define hybrid_dp5_stages_SZ_IW 0
+#define hybrid_dp5_stages_SZ_W 0
 void quartercar_casadi_casadi_version(int* major, int* minor, int* patch);
 int quartercar_casadi_casadi_int_size(void);
 int quartercar_casadi_casadi_real_size(void);

@@ -295,3 +295,127 @@ int64_t skyhook_dp5_step(qc_dp5_lanes *s) {
     }
     return events;
 }
+
+/* One attempted step of every active lane of model skyhook_onoff (p has 6
+ * columns): the road at the stage times, then the stages, error terms and
+ * dense-output row in one CasADi function. Returns the number of lanes with an event. */
+int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
+    const casadi_real *arg[skyhook_onoff_dp5_stages_SZ_ARG + 1] = {0};
+    casadi_real *res[skyhook_onoff_dp5_stages_SZ_RES + 1] = {0};
+    casadi_int iw[skyhook_onoff_dp5_stages_SZ_IW + 1];
+    casadi_real w[skyhook_onoff_dp5_stages_SZ_W + 1];
+    double u[6], h, err_terms[4], d5_terms[4];
+    int64_t i, events = 0;
+    int j;
+    arg[2] = &h;
+    arg[3] = u;
+    res[2] = err_terms;
+    res[3] = d5_terms;
+    for (i = 0; i < s->n_lanes; ++i) {
+        if (s->event[i] != QC_DP5_NONE) continue;
+        h = s->h[i];
+        for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+        arg[0] = s->y + i * 4;
+        arg[1] = s->k + i * 28;
+        arg[4] = s->p + i * 6;
+        res[0] = s->y_new + i * 4;
+        res[1] = s->k + i * 28 + 4;
+        skyhook_onoff_dp5_stages(arg, res, iw, w, 0);
+        finish_step(s, i, 4, err_terms, d5_terms);
+        events += pending(s, i);
+    }
+    return events;
+}
+
+/* One attempted step of every active lane of model skyhook_clipped (p has 7
+ * columns): the road at the stage times, then the stages, error terms and
+ * dense-output row in one CasADi function. Returns the number of lanes with an event. */
+int64_t skyhook_clipped_dp5_step(qc_dp5_lanes *s) {
+    const casadi_real *arg[skyhook_clipped_dp5_stages_SZ_ARG + 1] = {0};
+    casadi_real *res[skyhook_clipped_dp5_stages_SZ_RES + 1] = {0};
+    casadi_int iw[skyhook_clipped_dp5_stages_SZ_IW + 1];
+    casadi_real w[skyhook_clipped_dp5_stages_SZ_W + 1];
+    double u[6], h, err_terms[4], d5_terms[4];
+    int64_t i, events = 0;
+    int j;
+    arg[2] = &h;
+    arg[3] = u;
+    res[2] = err_terms;
+    res[3] = d5_terms;
+    for (i = 0; i < s->n_lanes; ++i) {
+        if (s->event[i] != QC_DP5_NONE) continue;
+        h = s->h[i];
+        for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+        arg[0] = s->y + i * 4;
+        arg[1] = s->k + i * 28;
+        arg[4] = s->p + i * 7;
+        res[0] = s->y_new + i * 4;
+        res[1] = s->k + i * 28 + 4;
+        skyhook_clipped_dp5_stages(arg, res, iw, w, 0);
+        finish_step(s, i, 4, err_terms, d5_terms);
+        events += pending(s, i);
+    }
+    return events;
+}
+
+/* One attempted step of every active lane of model groundhook (p has 7
+ * columns): the road at the stage times, then the stages, error terms and
+ * dense-output row in one CasADi function. Returns the number of lanes with an event. */
+int64_t groundhook_dp5_step(qc_dp5_lanes *s) {
+    const casadi_real *arg[groundhook_dp5_stages_SZ_ARG + 1] = {0};
+    casadi_real *res[groundhook_dp5_stages_SZ_RES + 1] = {0};
+    casadi_int iw[groundhook_dp5_stages_SZ_IW + 1];
+    casadi_real w[groundhook_dp5_stages_SZ_W + 1];
+    double u[6], h, err_terms[4], d5_terms[4];
+    int64_t i, events = 0;
+    int j;
+    arg[2] = &h;
+    arg[3] = u;
+    res[2] = err_terms;
+    res[3] = d5_terms;
+    for (i = 0; i < s->n_lanes; ++i) {
+        if (s->event[i] != QC_DP5_NONE) continue;
+        h = s->h[i];
+        for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+        arg[0] = s->y + i * 4;
+        arg[1] = s->k + i * 28;
+        arg[4] = s->p + i * 7;
+        res[0] = s->y_new + i * 4;
+        res[1] = s->k + i * 28 + 4;
+        groundhook_dp5_stages(arg, res, iw, w, 0);
+        finish_step(s, i, 4, err_terms, d5_terms);
+        events += pending(s, i);
+    }
+    return events;
+}
+
+/* One attempted step of every active lane of model hybrid (p has 9
+ * columns): the road at the stage times, then the stages, error terms and
+ * dense-output row in one CasADi function. Returns the number of lanes with an event. */
+int64_t hybrid_dp5_step(qc_dp5_lanes *s) {
+    const casadi_real *arg[hybrid_dp5_stages_SZ_ARG + 1] = {0};
+    casadi_real *res[hybrid_dp5_stages_SZ_RES + 1] = {0};
+    casadi_int iw[hybrid_dp5_stages_SZ_IW + 1];
+    casadi_real w[hybrid_dp5_stages_SZ_W + 1];
+    double u[6], h, err_terms[4], d5_terms[4];
+    int64_t i, events = 0;
+    int j;
+    arg[2] = &h;
+    arg[3] = u;
+    res[2] = err_terms;
+    res[3] = d5_terms;
+    for (i = 0; i < s->n_lanes; ++i) {
+        if (s->event[i] != QC_DP5_NONE) continue;
+        h = s->h[i];
+        for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+        arg[0] = s->y + i * 4;
+        arg[1] = s->k + i * 28;
+        arg[4] = s->p + i * 9;
+        res[0] = s->y_new + i * 4;
+        res[1] = s->k + i * 28 + 4;
+        hybrid_dp5_stages(arg, res, iw, w, 0);
+        finish_step(s, i, 4, err_terms, d5_terms);
+        events += pending(s, i);
+    }
+    return events;
+}

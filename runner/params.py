@@ -60,6 +60,11 @@ def merged(params: Mapping[str, object] | None) -> dict[str, object]:
     for name, value in params.items():
         checked = check_value(name, value)
         out[name] = float(checked) if checked.ndim == 0 else checked
+    if np.any(np.asarray(out["cmin"]) > np.asarray(out["cmax"])):
+        raise ValueError(
+            f"cmin, cmax: expected cmin <= cmax [N s/m], got cmin = {np.max(out['cmin']):g} "
+            f"and cmax = {np.min(out['cmax']):g}"
+        )
     return out
 
 

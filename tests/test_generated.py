@@ -26,15 +26,22 @@ def _random_points(name, n, seed):
     x = np.column_stack([rng.uniform(-0.3, 0.3, (n, 2)), rng.uniform(-3, 3, (n, 2))])
     u = rng.uniform(-0.3, 0.3, (n, 1))
     ranges = {"Ms": (100, 600), "Mu": (20, 80), "Ks": (1e4, 1e5), "Cs": (0, 1e4),
-              "Kt": (1e5, 4e5), "Csky": (0, 1e4), "alpha": (0, 1)}
+              "Kt": (1e5, 4e5), "Csky": (0, 1e4), "alpha": (0, 1), "cmin": (0, 1000),
+              "cmax": (1000, 1e4), "Cgnd": (0, 1e4)}
     names = runner.rhs(name).parameter_names
     p = np.column_stack([rng.uniform(*ranges[k], n) for k in names])
     return x, u, p
 
 
+def _heaviside(x, h0=0.5):
+    return 1.0 if x > 0 else 0.0 if x < 0 else h0
+
+
 def _lambdified(name, exprs):
+    """Scalar Python evaluation (Piecewise as conditional expressions)."""
     m = models.BY_NAME[name]
-    return sp.lambdify([m.states, m.inputs, m.parameters], exprs, "numpy")
+    return sp.lambdify([m.states, m.inputs, m.parameters], exprs.tolist(),
+                       [{"Heaviside": _heaviside}, "math"])
 
 
 def _reference(name, matrix, x, u, p):
@@ -53,9 +60,11 @@ def test_compiled_rhs_outputs_and_jacobian_equal_sympy(name):
     for compiled, exprs in cases:
         got = compiled(x, u, p)
         expected = _reference(name, exprs, x, u, p).reshape(got.shape)
-        scale = np.maximum(np.abs(expected), 1e-300)
-        assert np.max(np.abs(got - expected) / scale * (expected != 0)) <= 1e-12
-        assert np.max(np.abs(got - expected)) <= 1e-12 * np.max(np.abs(expected))
+        # relative to each entry, or to that entry's size over all points where it is a
+        # rounding-level zero (x - x), so that the bound means the same everywhere
+        typical = np.abs(expected).max(axis=0, keepdims=True)
+        scale = np.maximum(np.abs(expected), 1e-3 * typical)
+        assert np.all(np.abs(got - expected) <= 1e-12 * np.maximum(scale, 1e-300))
 
 
 @pytest.mark.parametrize("name", MODEL_NAMES)
@@ -113,13 +122,18 @@ def test_compiled_library_is_built_from_the_committed_generated_folder():
 
 
 def test_interface_names_orders_and_paper_values():
-    assert runner.MODELS == ("passive", "skyhook")
+    assert runner.MODELS == ("passive", "skyhook", "skyhook_onoff", "skyhook_clipped",
+                             "groundhook", "hybrid")
     assert runner.STATE_NAMES == ("xs", "xu", "vs", "vu")
     assert runner.rhs("passive").parameter_names == ("Ms", "Mu", "Ks", "Cs", "Kt")
     assert runner.rhs("skyhook").parameter_names == ("Ms", "Mu", "Ks", "Kt", "Csky", "alpha")
+    assert runner.rhs("skyhook_onoff").parameter_names == ("Ms", "Mu", "Ks", "Kt", "cmin", "cmax")
+    assert runner.rhs("hybrid").parameter_names == ("Ms", "Mu", "Ks", "Kt", "cmin", "cmax",
+                                                    "Csky", "Cgnd", "alpha")
     assert runner.PAPER_PARAMS == {"Ms": 315.0, "Mu": 37.5, "Ks": 29500.0, "Cs": 1500.0,
                                    "Kt": 210000.0, "Csky": 1500.0, "alpha": 0.5,
-                                   "x_def_max": 0.1}
+                                   "x_def_max": 0.1, "cmin": 300.0, "cmax": 10000.0,
+                                   "Cgnd": 1500.0}
 
 
 C_PROGRAM = r"""
@@ -187,7 +201,8 @@ def test_plain_c99_program_uses_generated_folder_alone(tmp_path):
 # ---- bad input from Python ----
 
 def test_unknown_model_lists_the_models():
-    with pytest.raises(ValueError, match=r"model: expected one of passive, skyhook, got 'nosuch'"):
+    with pytest.raises(ValueError, match=r"model: expected one of passive, skyhook, .*hybrid, "
+                                         r"got 'nosuch'"):
         runner.rhs("nosuch")
 
 

@@ -28,9 +28,10 @@ def report(tmp_path_factory):
 def test_markdown_has_the_models_figures_claims_and_validity(report):
     folder, _ = report
     md = (folder / "report.md").read_text()
-    for name in ("passive", "skyhook"):
-        assert f"### Model `{name}`" in md
-    assert md.count(r"M_s \ddot{x}_{s} =") == 2 and md.count(r"M_u \ddot{x}_{u} =") == 2
+    for m in models.MODELS:
+        assert f"### Model `{m.name}`" in md
+    n = len(models.MODELS)
+    assert md.count(r"M_s \ddot{x}_{s} =") == n and md.count(r"M_u \ddot{x}_{u} =") == n
     links = re.findall(r"!\[[^\]]*\]\((figures/[^)]+\.png)\)", md)
     assert len(links) >= 8
     for fig in ("fig4_sprung_1500", "fig5_unsprung_1500", "fig6_sprung_10000",
@@ -50,7 +51,7 @@ def test_the_equations_shown_are_the_derived_ones():
         d = models.derived(m.name)
         for body in m.bodies:
             shown = _grouped(body.mass * d.accelerations[body], m.parameters)
-            assert sp.simplify(shown - body.mass * d.accelerations[body]) == 0
+            assert sp.expand(shown - body.mass * d.accelerations[body]) == 0
 
 
 def test_csvs_hold_the_plotted_numbers(report):

@@ -15,7 +15,7 @@ from runner.roads import Bump, Pothole, Sine, Step
 
 from .conftest import paper_vector
 
-MODELS = runner.MODELS
+MODELS = ("passive", "skyhook")  # the linear models: exact solutions exist
 T = np.linspace(0.01, 3.0, 300)
 
 
