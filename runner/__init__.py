@@ -10,6 +10,8 @@ right-hand side over many lanes at once, ``runner.simulate`` and
 from . import dopri5, roads
 from ._library import MANIFEST, OUTPUT_NAMES, STATE_NAMES
 from .compiled import jacobian, outputs, rhs
+from .frequency import frequency_response
+from .metrics import metrics
 from .params import PAPER_PARAMS
 from .simulation import Solution, SweepResult, simulate, sweep
 
@@ -24,7 +26,9 @@ __all__ = [
     "Solution",
     "SweepResult",
     "dopri5",
+    "frequency_response",
     "jacobian",
+    "metrics",
     "outputs",
     "rhs",
     "roads",

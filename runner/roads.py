@@ -69,13 +69,16 @@ class Road:
     """Base class: subclasses define ``_pieces()`` -> (breakpoints, segments)."""
 
     positive_fields: ClassVar[tuple[str, ...]] = ()
+    #: fields that are not numbers (and so not per-lane nor sweepable)
+    other_fields: ClassVar[tuple[str, ...]] = ()
 
     def __post_init__(self) -> None:
-        for f in dataclasses.fields(self):
+        numeric = [f for f in dataclasses.fields(self) if f.name not in self.other_fields]
+        for f in numeric:
             value = _field_value(f.name, getattr(self, f.name),
                                  positive=f.name in self.positive_fields)
             object.__setattr__(self, f.name, value)
-        values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        values = {f.name: getattr(self, f.name) for f in numeric}
         sizes = {np.size(v) for v in values.values()} - {1}
         if len(sizes) > 1:
             raise ValueError(
@@ -95,6 +98,8 @@ class Road:
 
     def take(self, lanes: np.ndarray) -> Road:
         """The road restricted to ``lanes`` (indices); number fields stay numbers."""
+        if self.n_lanes == 1:
+            return self
         return dataclasses.replace(self, **{
             k: v[lanes] if isinstance(v, np.ndarray) else v for k, v in self._values.items()
         })
@@ -223,6 +228,64 @@ class Sine(Road):
         return (self.t0,), [(0.0, ((0.0, 0.0, 0.0),)), wave]
 
 
+#: ISO 8608 geometric class means of Gd(n0) [m^3], n0 = 0.1 cycles/m.
+ISO8608_GD0: dict[str, float] = {c: 16e-6 * 4**i for i, c in enumerate("ABCDEFGH")}
+ISO8608_N0 = 0.1  # cycles/m
+ISO8608_BAND = (0.011, 2.83)  # cycles/m
+
+
+@dataclass(frozen=True)
+class ISO8608(Road):
+    """A random road of ISO 8608 class ``road_class`` ("A".."H") driven at ``speed`` [m/s].
+
+    Displacement PSD ``Gd(n) = Gd(n0) (n / n0)^-2`` with the class's geometric
+    mean Gd(n0) and n0 = 0.1 cycles/m, on the band 0.011-2.83 cycles/m, as a sum
+    of cosines with random phases (seeded: the same seed gives the same road)
+    at the spatial frequencies ``n_k = k / length``, amplitudes
+    ``sqrt(2 Gd(n_k) / length)``. The profile is ``length`` [m] long and
+    repeats after it; it is shifted so that xr(0) = 0 (the car starts level),
+    and it is smooth in time (no breakpoints).
+    """
+
+    road_class: str
+    speed: Value
+    length: Value
+    seed: Value = 0
+    positive_fields: ClassVar[tuple[str, ...]] = ("speed", "length")
+    other_fields: ClassVar[tuple[str, ...]] = ("road_class",)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.road_class, str) or self.road_class.upper() not in ISO8608_GD0:
+            raise ValueError(f"road_class: expected one of {', '.join(ISO8608_GD0)}, "
+                             f"got {self.road_class!r}")
+        object.__setattr__(self, "road_class", self.road_class.upper())
+        super().__post_init__()
+        if self.n_lanes > 1:
+            raise ValueError("ISO8608: expected numbers for speed, length and seed")
+        if self.seed != int(self.seed) or self.seed < 0:
+            raise ValueError(f"seed: expected an integer >= 0, got {self.seed!r}")
+        if int(ISO8608_BAND[1] * self.length) < int(np.ceil(ISO8608_BAND[0] * self.length)):
+            raise ValueError(f"length: expected a profile long enough to hold a frequency of "
+                             f"the band, got {self.length!r} m")
+
+    def spectrum(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Spatial frequencies n_k [cycles/m], amplitudes [m] and phases [rad]."""
+        k = np.arange(int(np.ceil(ISO8608_BAND[0] * self.length)),
+                      int(np.floor(ISO8608_BAND[1] * self.length)) + 1)
+        n = k / self.length
+        gd = ISO8608_GD0[self.road_class] * (n / ISO8608_N0) ** -2.0
+        amp = np.sqrt(2.0 * gd / self.length)
+        phase = np.random.default_rng(int(self.seed)).uniform(0.0, 2 * np.pi, len(n))
+        return n, amp, phase
+
+    def _pieces(self) -> tuple[tuple[Value, ...], list[Segment]]:
+        n, amp, phase = self.spectrum()
+        omega = 2 * np.pi * n * self.speed
+        offset = -float(np.sum(amp * np.cos(phase)))
+        return (), [(offset, tuple(zip(amp, omega, phase)))]
+
+
 ROADS: dict[str, type[Road]] = {"step": Step, "pothole": Pothole, "bump": Bump, "sine": Sine}
 
-__all__ = ["ROADS", "Bump", "Pothole", "Road", "RoadTable", "Sine", "Step"]
+__all__ = ["ISO8608", "ISO8608_GD0", "ROADS", "Bump", "Pothole", "Road", "RoadTable", "Sine",
+           "Step"]

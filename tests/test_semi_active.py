@@ -6,7 +6,7 @@ import sympy as sp
 
 import runner
 from derive import models
-from runner.roads import Bump, Step
+from runner.roads import ISO8608, Bump, Step
 
 LAWS = ("skyhook_onoff", "skyhook_clipped", "groundhook", "hybrid")
 # on-off switching needs the runner's switching support (not yet): the continuous-force
@@ -27,9 +27,10 @@ def test_the_law_stays_in_its_bounds_and_only_dissipates(name):
 
 
 @pytest.mark.parametrize("name", INTEGRABLE)
-def test_dissipativity_and_bounds_along_a_bump(name):
-    sol = runner.simulate(name, Bump(0.05, 1.0, 10.0, t0=0.1), 2.0,
-                          t_eval=np.linspace(0, 2, 2001))
+@pytest.mark.parametrize("road", [Bump(0.05, 1.0, 10.0, t0=0.1), ISO8608("C", 20.0, 100.0)],
+                         ids=["bump", "iso8608-C"])
+def test_dissipativity_and_bounds_along_a_road(name, road):
+    sol = runner.simulate(name, road, 2.0, t_eval=np.linspace(0, 2, 2001))
     assert sol.success
     v_rel = sol["vs"] - sol["vu"]
     force = sol.outputs["damper_force"]

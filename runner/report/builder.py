@@ -23,7 +23,7 @@ from ..csvfile import write_csv
 from .claims import evaluate
 from .context import build_context
 from .figures import draw
-from .studies import Scenario, StudyConfig, Studies, run_studies
+from .studies import Scenario, Studies, StudyConfig, run_studies
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 _TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#",

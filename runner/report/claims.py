@@ -102,8 +102,8 @@ def _peaks_with_damping(studies: Studies, want: str) -> tuple[str, str]:
             trend = _trend(s.metrics[metric])
             ok &= trend == want
             parts.append(f"{s.model} {metric[5:]}: {trend}")
-    lows = [f"{s.model} lowest peak xs at {s.varied} = {s.values[np.argmin(s.metrics['peak_xs'])]:.0f}"
-            for s in studies.study2]
+    lows = [f"{s.model} lowest peak xs at {s.varied} = "
+            f"{s.values[np.argmin(s.metrics['peak_xs'])]:.0f}" for s in studies.study2]
     return "; ".join(parts + lows), HOLDS if ok else FAILS
 
 
@@ -146,7 +146,8 @@ def _skyhook_better_at_high_damping(studies: Studies) -> tuple[str, str]:
 def _smooth_vs_sharp(studies: Studies) -> tuple[str, str]:
     s = _figure(studies, "skyhook", 10000.0, "overshoot_xs")
     p = _figure(studies, "passive", 10000.0, "overshoot_xs")
-    evidence = f"overshoot of xs over the 0.3 m step at 10000 N s/m: sky-hook {s:.2%}, passive {p:.1%}"
+    evidence = (f"overshoot of xs over the 0.3 m step at 10000 N s/m: sky-hook "
+                f"{max(s, 0.0):.2%}, passive {max(p, 0.0):.1%}")
     return evidence, HOLDS if s < SMOOTH < p else FAILS
 
 

@@ -12,9 +12,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from .studies import Scenario, Studies  # noqa: E402
+from .studies import Scenario, Studies
 
 _STYLE = {"passive": ("tab:red", "passive"), "skyhook": ("black", "sky-hook")}
 _METADATA = {

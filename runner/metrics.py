@@ -1,0 +1,68 @@
+"""Ride, road-holding and validity metrics of a simulated trajectory."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._library import OUTPUT_NAMES
+from .comfort import weighted_rms
+from .compiled import outputs
+from .params import parameter_matrix
+from .simulation import Solution
+
+G = 9.81  # m/s^2
+
+
+def metrics(solution: Solution, *, sample_rate: float = 1000.0,
+            settle_band: float = 0.02) -> dict[str, float]:
+    """Metrics of a :func:`runner.simulate` solution, from its dense output.
+
+    The run is sampled uniformly at ``sample_rate`` [Hz] over its whole span.
+
+    Returns
+    -------
+    dict
+        ``peak_xs``, ``peak_xu``, ``max_deflection`` [m] (peaks of absolute
+        values); ``rms_body_acc`` and ``rms_body_acc_wk`` [m/s^2] (ISO 2631-1
+        Wk weighted); ``rms_deflection``, ``rms_tire_deflection`` [m] and
+        ``rms_dynamic_tire_load`` [N] (Kt times the tyre deflection);
+        ``travel_exceeded`` [m] (how far the deflection goes beyond
+        ``x_def_max``, 0 if it stays within); ``lift_off`` (1.0 when the dynamic
+        tyre force falls below minus the static load (Ms + Mu) g, else 0.0);
+        ``min_tire_force`` and ``static_load`` [N]; ``settling_time`` [s]
+        (when xs stays within ``settle_band`` of its largest excursion around
+        the final road displacement).
+    """
+    if not isinstance(solution, Solution) or solution.road is None:
+        raise ValueError("solution: expected the result of runner.simulate")
+    if not (np.isfinite(sample_rate) and sample_rate > 0):
+        raise ValueError(f"sample_rate: expected a value > 0 [Hz], got {sample_rate}")
+    t0, t1 = float(solution.sol.t_min), float(solution.sol.t_max)
+    n = max(round((t1 - t0) * sample_rate) + 1, 2)
+    t = np.linspace(t0, t1, n)
+    x = np.ascontiguousarray(solution.sol(t).T)
+    xr = solution.road.displacement(t)
+    p = parameter_matrix(solution.model, solution.params, 1)
+    y = outputs(solution.model)(x, xr[:, None], np.broadcast_to(p[0], (n, p.shape[1])))
+    out = dict(zip(OUTPUT_NAMES, y.T))
+    values = solution.params
+    static = (values["Ms"] + values["Mu"]) * G
+    deflection = out["deflection"]
+    excursion = x[:, 0] - xr[-1]
+    band = settle_band * np.max(np.abs(excursion))
+    outside = np.flatnonzero(np.abs(excursion) > band)
+    return {
+        "peak_xs": float(np.max(np.abs(x[:, 0]))),
+        "peak_xu": float(np.max(np.abs(x[:, 1]))),
+        "max_deflection": float(np.max(np.abs(deflection))),
+        "rms_body_acc": float(np.sqrt(np.mean(out["body_acc"] ** 2))),
+        "rms_body_acc_wk": weighted_rms(out["body_acc"], t[1] - t[0]),
+        "rms_deflection": float(np.sqrt(np.mean(deflection**2))),
+        "rms_tire_deflection": float(np.sqrt(np.mean(out["tire_deflection"] ** 2))),
+        "rms_dynamic_tire_load": float(np.sqrt(np.mean(out["tire_force"] ** 2))),
+        "travel_exceeded": float(max(0.0, np.max(np.abs(deflection)) - values["x_def_max"])),
+        "lift_off": float(np.min(out["tire_force"]) < -static),
+        "min_tire_force": float(np.min(out["tire_force"])),
+        "static_load": float(static),
+        "settling_time": float(t[min(outside[-1] + 1, n - 1)] if len(outside) else t0),
+    }

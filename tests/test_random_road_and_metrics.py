@@ -1,0 +1,164 @@
+"""ISO 8608 roads, ISO 2631-1 Wk, runner.metrics and runner.frequency_response."""
+
+import numpy as np
+import pytest
+
+import runner
+from runner.comfort import weighted_rms, wk
+from runner.roads import ISO8608, ISO8608_GD0, Sine, Step
+
+from .conftest import paper_vector
+
+# ISO 2631-1:1997, table 3: Wk at the one-third-octave centre frequencies (factor x 1000),
+# 0.1 to 160 Hz (above, the table's band-limiting is steeper than the second-order
+# sections of the definition we implement; the quarter-car's content is below 50 Hz)
+WK_TABLE = {
+    0.1: 31.2, 0.125: 48.6, 0.16: 79.0, 0.2: 121, 0.25: 182, 0.315: 263, 0.4: 352, 0.5: 418,
+    0.63: 459, 0.8: 477, 1.0: 482, 1.25: 484, 1.6: 494, 2.0: 531, 2.5: 631, 3.15: 804,
+    4.0: 967, 5.0: 1039, 6.3: 1054, 8.0: 1036, 10.0: 988, 12.5: 902, 16.0: 768, 20.0: 636,
+    25.0: 513, 31.5: 405, 40.0: 314, 50.0: 246, 63.0: 186, 80.0: 132, 100.0: 88.7,
+    125.0: 54.0, 160.0: 28.5,
+}
+
+
+def test_wk_magnitude_at_the_standards_table():
+    f = np.array(list(WK_TABLE))
+    expected = np.array(list(WK_TABLE.values())) / 1000
+    np.testing.assert_allclose(np.abs(wk(f)), expected, rtol=0.012)
+
+
+def test_weighted_rms_of_a_sine_is_its_rms_times_the_weighting():
+    dt, f = 1e-3, 4.0
+    t = np.arange(0, 10, dt)
+    assert weighted_rms(3 * np.sin(2 * np.pi * f * t), dt) == \
+        pytest.approx(3 / np.sqrt(2) * abs(wk(f)), rel=1e-9)
+
+
+def test_iso8608_profile_has_the_standards_psd():
+    road = ISO8608("D", speed=20.0, length=400.0, seed=3)
+    n, _, _ = road.spectrum()
+    assert n[0] >= 0.011 and n[-1] <= 2.83
+    # the profile over one period, sampled finely: its periodogram at n_k is Gd(n_k)
+    x = np.arange(0, 400.0, 0.05)
+    h = road.displacement(x / 20.0)
+    spectrum = np.fft.rfft(h - h.mean()) / len(x)
+    freqs = np.fft.rfftfreq(len(x), 0.05)
+    k = np.searchsorted(freqs, n)
+    measured = 2 * np.abs(spectrum[k]) ** 2 * 400.0  # one-sided PSD, dn = 1/length
+    expected = ISO8608_GD0["D"] * (n / 0.1) ** -2
+    np.testing.assert_allclose(measured, expected, rtol=1e-6)
+    # band-averaged in octaves, the class mean within the class bounds (factor 2)
+    for lo in (0.011, 0.05, 0.2, 0.8):
+        band = (n >= lo) & (n < 2 * lo)
+        fit = np.mean(measured[band] * (n[band] / 0.1) ** 2)
+        assert ISO8608_GD0["D"] / 2 < fit < ISO8608_GD0["D"] * 2
+
+
+def test_iso8608_is_reproducible_smooth_and_starts_level():
+    a = ISO8608("C", 20.0, 200.0, seed=1)
+    t = np.linspace(0, 10, 20001)
+    np.testing.assert_array_equal(a(t), ISO8608("C", 20.0, 200.0, seed=1)(t))
+    assert not np.array_equal(a(t), ISO8608("C", 20.0, 200.0, seed=2)(t))
+    assert a(np.array([0.0]))[0] == pytest.approx(0, abs=1e-15)
+    assert np.max(np.abs(np.diff(a(t)))) < 2e-3  # no jumps at 0.5 ms sampling
+    assert a.breakpoints().size == 0
+    # class E is four times rougher in amplitude than class C (16x in PSD)
+    ratio = np.std(ISO8608("E", 20.0, 200.0, seed=1)(t)) / np.std(a(t))
+    assert ratio == pytest.approx(4.0, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"road_class": "Z"}, "road_class: expected one of A, B"),
+        ({"road_class": 3}, "road_class: expected one of"),
+        ({"speed": 0.0}, "speed: expected values > 0"),
+        ({"speed": -20.0}, "speed: expected values > 0"),
+        ({"length": 0.3}, "length: expected a profile long enough"),
+        ({"seed": 1.5}, "seed: expected an integer >= 0"),
+    ],
+)
+def test_iso8608_bad_input(kwargs, message):
+    args = {"road_class": "C", "speed": 20.0, "length": 200.0, **kwargs}
+    with pytest.raises(ValueError, match=message):
+        ISO8608(**args)
+
+
+def test_random_road_rms_matches_the_spectral_integral_of_the_transfer_function():
+    road = ISO8608("C", speed=20.0, length=200.0, seed=5)
+    n, amp, _ = road.spectrum()
+    t_end = 30.0  # the profile repeats every 10 s: transients die in the first period
+    sol = runner.simulate("passive", road, t_end, t_eval=np.linspace(10.0, t_end, 20001),
+                          rtol=1e-8, atol=1e-11)
+    for output, series in (("deflection", sol["xs"] - sol["xu"]),
+                           ("tire_deflection", sol["xu"] - road(sol.t))):
+        h = runner.frequency_response("passive", n * 20.0, output=output)
+        predicted = np.sqrt(np.sum(np.abs(h) ** 2 * amp**2 / 2))
+        assert np.sqrt(np.mean(series**2)) == pytest.approx(predicted, rel=0.01), output
+
+
+@pytest.mark.parametrize("model", ["passive", "skyhook"])
+@pytest.mark.parametrize("output", ["body_acc", "deflection", "tire_deflection"])
+def test_frequency_response_equals_the_simulated_steady_state(model, output):
+    f, amplitude = 1.7, 0.01
+    t = np.linspace(16.0, 20.0, 4001)  # whole periods after the transient
+    sol = runner.simulate(model, Sine(amplitude, f), 20.0, t_eval=t, rtol=1e-10, atol=1e-13)
+    signal = {"body_acc": sol.outputs["body_acc"], "deflection": sol["xs"] - sol["xu"],
+              "tire_deflection": sol["xu"] - Sine(amplitude, f)(t)}[output]
+    # fit a cos + b sin at the road frequency: the complex gain against the road's sine
+    basis = np.column_stack([np.sin(2 * np.pi * f * t), np.cos(2 * np.pi * f * t)])
+    (s_coef, c_coef), *_ = np.linalg.lstsq(basis, signal, rcond=None)
+    measured = complex(s_coef, c_coef) / amplitude
+    h = runner.frequency_response(model, [f], output=output)[0]
+    assert abs(measured - h) <= 1e-6 * abs(h)
+
+
+def test_frequency_response_physics():
+    p = runner.PAPER_PARAMS
+    zero = runner.frequency_response("passive", [0.0, 1e-4], output="deflection")
+    assert abs(zero[0]) == 0 and abs(zero[1]) < 1e-6
+    assert abs(runner.frequency_response("passive", [0.0], output="body_acc")[0]) == 0
+    high = runner.frequency_response("skyhook", [1e4], output="tire_deflection")[0]
+    assert high == pytest.approx(-1, abs=1e-3)  # the wheel no longer follows the road
+    # undamped: at sqrt(Ks/Ms) the sprung mass is a perfect vibration absorber for the
+    # wheel, which stands still: tyre deflection = -xr
+    absorber = np.sqrt(p["Ks"] / p["Ms"]) / (2 * np.pi)
+    h = runner.frequency_response("passive", [absorber], params={"Cs": 0.0},
+                                  output="tire_deflection")[0]
+    assert h == pytest.approx(-1, abs=1e-9)
+    # the ideal sky-hook with alpha = 1 is the passive suspension with Cs = Csky
+    f = np.linspace(0.1, 30, 50)
+    np.testing.assert_allclose(
+        runner.frequency_response("skyhook", f, params={"alpha": 1.0, "Csky": 2000.0}),
+        runner.frequency_response("passive", f, params={"Cs": 2000.0}), rtol=1e-12)
+    assert paper_vector("passive").shape == (5,)
+
+
+def test_frequency_response_bad_input():
+    with pytest.raises(ValueError, match="expected a linear model"):
+        runner.frequency_response("hybrid", [1.0])
+    with pytest.raises(ValueError, match="output: expected one of"):
+        runner.frequency_response("passive", [1.0], output="nosuch")
+    with pytest.raises(ValueError, match="freqs_hz: expected finite frequencies"):
+        runner.frequency_response("passive", [-1.0])
+    with pytest.raises(ValueError, match="model: expected one of"):
+        runner.frequency_response("nosuch", [1.0])
+
+
+def test_metrics_of_a_step_and_a_random_road():
+    step = runner.metrics(runner.simulate("skyhook", Step(0.1), 3.0))
+    res = runner.sweep("skyhook", Step(0.1), 3.0, {"alpha": [0.5]})
+    assert step["peak_xs"] == pytest.approx(res["peak_xs"][0], rel=1e-6)
+    # metrics sample the dense output at 1 kHz; the sweep's peaks are exact
+    assert step["max_deflection"] == pytest.approx(res["max_deflection"][0], rel=1e-3)
+    assert step["max_deflection"] <= res["max_deflection"][0]
+    assert step["travel_exceeded"] == pytest.approx(step["max_deflection"] - 0.1)
+    assert 0 < step["rms_body_acc_wk"] < step["rms_body_acc"]
+    assert step["lift_off"] == 1.0 and step["static_load"] == pytest.approx(352.5 * 9.81)
+    assert 0 < step["settling_time"] < 3.0
+    smooth = runner.metrics(runner.simulate("passive", ISO8608("B", 20.0, 200.0), 10.0))
+    assert smooth["lift_off"] == 0.0 and smooth["travel_exceeded"] == 0.0
+    assert smooth["rms_dynamic_tire_load"] == pytest.approx(
+        runner.PAPER_PARAMS["Kt"] * smooth["rms_tire_deflection"], rel=1e-3)
+    with pytest.raises(ValueError, match=r"solution: expected the result of runner\.simulate"):
+        runner.metrics("nope")
