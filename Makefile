@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 GENERATED := $(wildcard generated/*.c generated/*.h)
 
-.PHONY: venv derive test report bench lint clean
+.PHONY: venv derive test report bench fmu example lint clean
 
 venv: $(STAMP)
 
@@ -31,6 +31,14 @@ test: venv
 # The paper's studies as a report in report/ (Markdown, LaTeX, PDF if LaTeX is installed).
 report: venv
 	$(PY) -m runner report -o report
+
+# FMI 2.0 Model Exchange FMUs, one per model, in fmu/<model>.fmu
+fmu: venv
+	$(PY) -m runner.fmu fmu
+
+# The plain-C example (examples/c): the generated C reused without Python
+example:
+	$(MAKE) -C examples/c
 
 bench: venv
 	$(PY) bench/run.py

@@ -1,0 +1,170 @@
+"""FMI 2.0 Model Exchange FMUs of the generated models (``make fmu``).
+
+Each FMU holds ``modelDescription.xml`` and a C wrapper rendered from the
+Jinja templates beside this file, the generated C of ``generated/`` under
+``sources/`` (so that a tool can recompile it), and the compiled binary under
+``binaries/linux64/``. The archives are reproducible byte for byte: sorted
+entries, fixed dates and permissions, a GUID derived from the manifest.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import uuid
+import zipfile
+from pathlib import Path
+
+import jinja2
+import sympy as sp
+
+from derive import models
+
+from .._library import MANIFEST
+
+ROOT = Path(__file__).resolve().parents[2]
+GENERATED = ROOT / "generated"
+TEMPLATES = Path(__file__).resolve().parent / "templates"
+
+#: FMU outputs (INTERFACE.md) and their column in the generated outputs function
+FMU_OUTPUTS = ("body_acc", "deflection", "tire_force")
+_UNITS = {"-": "1"}  # unit names as FMI tools expect them
+
+
+def guid(model: str) -> str:
+    """The FMU's GUID: a name-based UUID of the model and the manifest's input hash."""
+    return "{" + str(uuid.uuid5(uuid.NAMESPACE_OID,
+                                f"quartercar/{model}/{MANIFEST['inputs_sha256']}")) + "}"
+
+
+def _unit(name: str) -> str:
+    return _UNITS.get(name, name)
+
+
+def _description(model: str) -> dict:
+    """Variables (in value-reference order) and ModelStructure of ``model``."""
+    info = next(m for m in MANIFEST["models"] if m["name"] == model)
+    derived = models.derived(model)
+    m = derived.model
+    params = {p["name"]: p for p in MANIFEST["parameters"]}
+    outputs = {o["name"]: o for o in MANIFEST["outputs"]}
+    names = [s["name"] for s in MANIFEST["states"]]
+    variables = []
+    for s in MANIFEST["states"]:
+        variables.append({"name": s["name"], "description": f"state {s['name']}",
+                          "causality": "output", "variability": "continuous",
+                          "initial": "exact", "unit": _unit(s["unit"]), "start": "0",
+                          "derivative": None})
+    for i, s in enumerate(MANIFEST["states"]):
+        variables.append({"name": f"der({s['name']})", "description": f"d{s['name']}/dt",
+                          "causality": "local", "variability": "continuous",
+                          "initial": "calculated", "unit": None, "start": None,
+                          "derivative": i + 1})
+    variables.append({"name": "xr", "description": "road displacement under the tyre",
+                      "causality": "input", "variability": "continuous", "initial": None,
+                      "unit": "m", "start": "0", "derivative": None})
+    for name in info["parameters"]:
+        p = params[name]
+        variables.append({"name": name, "description": p["description"],
+                          "causality": "parameter", "variability": "fixed", "initial": "exact",
+                          "unit": _unit(p["unit"]), "start": repr(p["paper_value"]),
+                          "derivative": None})
+    output_names = [o.name for o in models.OUTPUTS]
+    for name in FMU_OUTPUTS:
+        variables.append({"name": name, "description": outputs[name]["description"],
+                          "causality": "output", "variability": "continuous",
+                          "initial": "calculated", "unit": _unit(outputs[name]["unit"]),
+                          "start": None, "derivative": None})
+    for vr, v in enumerate(variables):
+        v["vr"] = vr
+    index = {v["name"]: i + 1 for i, v in enumerate(variables)}
+    knowns = dict(zip(m.states, names)) | {models.xr: "xr"}
+
+    def depends(expr: sp.Expr) -> list[int]:
+        return sorted(index[knowns[s]] for s in expr.free_symbols if s in knowns)
+
+    exprs = dict(zip(output_names, models.outputs(model)))
+    structure = {
+        "outputs": [{"index": index[n], "dependencies": [index[n]]} for n in names]
+        + [{"index": index[n], "dependencies": depends(exprs[n])} for n in FMU_OUTPUTS],
+        "derivatives": [{"index": index[f"der({n})"], "dependencies": depends(e)}
+                        for n, e in zip(names, derived.rhs)],
+        "initial": [{"index": index[n]} for n in FMU_OUTPUTS]
+        + [{"index": index[f"der({n})"]} for n in names],
+    }
+    units = sorted({v["unit"] for v in variables if v["unit"]})
+    context = {
+        "model": info, "guid": guid(model), "variables": variables, "structure": structure,
+        "units": [{"name": u, "base": None} for u in units],
+        "tools": ", ".join(f"{k} {v}" for k, v in MANIFEST["tools"].items()),
+        "n_states": len(names), "n_params": len(info["parameters"]),
+        "n_outputs": len(FMU_OUTPUTS), "n_generated_outputs": len(output_names),
+        "starts": [repr(params[n]["paper_value"]) for n in info["parameters"]],
+        "outputs": [{"name": n, "column": output_names.index(n)} for n in FMU_OUTPUTS],
+        "refs": [f"{v['vr']} {v['name']}" for v in variables],
+    }
+    return context
+
+
+def _environment() -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES),
+                              undefined=jinja2.StrictUndefined, trim_blocks=True,
+                              lstrip_blocks=True, keep_trailing_newline=True, autoescape=False)
+
+
+def _platform_folder() -> str:
+    if sys.platform.startswith("linux") and platform.architecture()[0] == "64bit":
+        return "linux64"
+    raise RuntimeError(f"FMU binaries are built for linux64 only, not {sys.platform}")
+
+
+def _zip(folder: Path, archive: Path) -> None:
+    """A reproducible zip of ``folder``: sorted entries, fixed dates and modes."""
+    tmp = archive.with_name(f".{archive.name}.tmp")
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as out:
+        for path in sorted(p for p in folder.rglob("*") if p.is_file()):
+            entry = zipfile.ZipInfo(path.relative_to(folder).as_posix(), (1980, 1, 1, 0, 0, 0))
+            entry.external_attr = 0o644 << 16
+            entry.compress_type = zipfile.ZIP_DEFLATED
+            out.writestr(entry, path.read_bytes())
+    os.replace(tmp, archive)
+
+
+def build_fmu(model: str, outdir: Path, compiler: str | None = None) -> Path:
+    """Build ``outdir/<model>.fmu``; returns its path."""
+    compiler = compiler or shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        raise RuntimeError("no C compiler (cc or gcc) to build the FMU binaries")
+    env = _environment()
+    context = _description(model)
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp) / model
+        sources = root / "sources"
+        sources.mkdir(parents=True)
+        for path in sorted(GENERATED.iterdir()):
+            if path.suffix in {".c", ".h"}:
+                shutil.copyfile(path, sources / path.name)
+        wrapper = f"{model}_fmi2.c"
+        (sources / wrapper).write_text(env.get_template("fmi2_model.c.j2").render(context))
+        c_files = sorted(p.name for p in sources.glob("*.c"))
+        context["sources"] = c_files
+        (root / "modelDescription.xml").write_text(
+            env.get_template("modelDescription.xml.j2").render(context))
+        binary = root / "binaries" / _platform_folder() / f"{model}.so"
+        binary.parent.mkdir(parents=True)
+        subprocess.run([compiler, "-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden",
+                        "-I", str(sources), *(str(sources / c) for c in c_files), "-lm",
+                        "-o", str(binary)], check=True, capture_output=True, text=True)
+        outdir.mkdir(parents=True, exist_ok=True)
+        archive = outdir / f"{model}.fmu"
+        _zip(root, archive)
+    return archive
+
+
+def build_all(outdir: str | os.PathLike = "fmu") -> list[Path]:
+    """One FMU per model of ``runner.MODELS`` in ``outdir``."""
+    return [build_fmu(m["name"], Path(outdir)) for m in MANIFEST["models"]]
