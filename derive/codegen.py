@@ -92,6 +92,7 @@ def manifest() -> dict:
                 "name": m.name,
                 "description": m.description,
                 "parameters": [s.name for s in m.parameters],
+                "sliding": m.name in models.SLIDING,
                 "functions": {f: f"{m.name}_{f}" for f in functions},
                 "c_eval": {f: f"{m.name}_{f}_eval" for f in functions},
                 "c_batch": {f: f"{m.name}_{f}_batch" for f in functions},
@@ -144,6 +145,8 @@ def render_sources() -> dict[str, str]:
         for function in casadi_functions(m.name).values():
             generator.add(function)
         generator.add(dp5_stages_function(m.name))
+        if m.name in models.SLIDING:
+            generator.add(dp5_stages_function(m.name, sliding=True))
     with tempfile.TemporaryDirectory() as tmp:
         generator.generate(tmp + "/")
         for suffix in (".c", ".h"):

@@ -38,6 +38,8 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("naccept", "int64_t *", "(L,) accepted steps"),
     ("nreject", "int64_t *", "(L,) rejected steps after the first accepted one"),
     ("nfev", "int64_t *", "(L,) right-hand-side evaluations, Hairer's count"),
+    ("mode", "int32_t *", "(L,) 1 while sliding on a switching surface (Filippov), else 0"),
+    ("nslide", "int64_t *", "(L,) times a lane entered a sliding motion"),
     ("n_peaks", "int64_t", "number P of peak quantities"),
     ("peak_weights", "double *", "(P, n) peak quantity k is |peak_weights[k] . y(t)|"),
     ("peaks", "double *", "(L, P) running maxima over the dense output"),

@@ -177,3 +177,56 @@ def jacobian(name: str) -> sp.Matrix:
     """``d xdot / d x`` of model ``name``, shape (4, 4)."""
     d = derived(name)
     return d.rhs.jacobian(sp.Matrix(d.model.states))
+
+
+# ---- sliding: where the on-off law's force jumps, the Filippov solution ----
+# The on-off sky-hook switches its force where vs = 0 with vs - vu != 0. When the
+# motion on both sides heads into that surface, the exact (Filippov) solution
+# slides along it with the coefficient c_eq in [cmin, cmax] that keeps it there:
+# the right-hand side is affine in the damper coefficient, so c_eq solves
+# d/dt s(x) = -s / SLIDING_TAU for s = vs (vs - vu): d s/dt = 0 on the surface,
+# and a lane that starts sliding a little off it is drawn onto it (Baumgarte).
+
+C_DAMPER = sp.Symbol("c_damper", real=True)
+SLIDING_TAU = sp.Rational(1, 1000)  # s
+
+#: Models whose law has a force discontinuity, with their switching function.
+SLIDING: dict[str, sp.Expr] = {"skyhook_onoff": vs * v_rel}
+
+
+@dataclass(frozen=True)
+class Sliding:
+    """The sliding motion of a model on its switching surface s(x) = 0.
+
+    Attributes
+    ----------
+    surface : sympy.Expr
+        s(x).
+    rate : tuple of sympy.Expr
+        (a, b) with d s / dt = a + b c for a damper coefficient c.
+    coefficient : sympy.Expr
+        c_eq(x), the coefficient with d s / dt = -s / SLIDING_TAU.
+    rhs : sympy.Matrix
+        The right-hand side with c = clip(c_eq, cmin, cmax).
+    """
+
+    surface: sp.Expr
+    rate: tuple[sp.Expr, sp.Expr]
+    coefficient: sp.Expr
+    rhs: sp.Matrix
+
+
+@cache
+def sliding(name: str) -> Sliding:
+    """The sliding motion of ``name`` (one of :data:`SLIDING`)."""
+    m = BY_NAME[name]
+    affine = _quarter_car(name, m.description,
+                          (LinearDamper("suspension damper", C_DAMPER, SPRUNG, UNSPRUNG),),
+                          (*m.parameters, C_DAMPER))
+    rhs_c = derive_model(affine).rhs
+    surface = SLIDING[name]
+    rate = sp.expand((sp.Matrix([surface]).jacobian(sp.Matrix(m.states)) * rhs_c)[0])
+    a, b = rate.subs(C_DAMPER, 0), rate.coeff(C_DAMPER)
+    c_eq = sp.simplify((-surface / SLIDING_TAU - a) / b)
+    rhs = rhs_c.subs(C_DAMPER, sp.Min(sp.Max(c_eq, cmin), cmax))
+    return Sliding(surface, (a, b), c_eq, rhs)

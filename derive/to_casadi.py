@@ -132,7 +132,11 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
         ``"rhs"``: ``M_rhs(x[4], u[1], p[n_p]) -> xdot[4]``;
         ``"outputs"``: ``M_outputs(x, u, p) -> (body_acc, deflection,
         tire_deflection, damper_force, tire_force)``, each a scalar;
-        ``"jac"``: ``M_jac(x, u, p) -> jac[4x4]`` (dense, d xdot / d x).
+        ``"jac"``: ``M_jac(x, u, p) -> jac[4x4]`` (dense, d xdot / d x); for
+        the models of :data:`derive.models.SLIDING` also ``"slide"``:
+        ``M_slide(x, u, p) -> (s, c_eq, a, b)`` (ds/dt = a + b c) and
+        ``"rhs_sliding"``: the right-hand
+        side while sliding on s = 0.
     """
     d = models.derived(name)
     m = d.model
@@ -146,7 +150,17 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
     xdot = _matrix(d.rhs, symbols)
     outputs = _matrix(models.outputs(name), symbols)
     jac = _matrix(models.jacobian(name), symbols)
-    return {
+    extra = {}
+    if name in models.SLIDING:
+        slide = models.sliding(name)
+        extra["slide"] = ca.Function(
+            f"{name}_slide", args,
+            [to_casadi(slide.surface, symbols), to_casadi(slide.coefficient, symbols),
+             to_casadi(slide.rate[0], symbols), to_casadi(slide.rate[1], symbols)],
+            names_in, ["s", "c_eq", "a", "b"])
+        extra["rhs_sliding"] = ca.Function(f"{name}_rhs_sliding", args,
+                                           [_matrix(slide.rhs, symbols)], names_in, ["xdot"])
+    return extra | {
         "rhs": ca.Function(f"{name}_rhs", args, [xdot], names_in, ["xdot"]),
         "outputs": ca.Function(
             f"{name}_outputs", args, ca.vertsplit(outputs), names_in,
@@ -156,15 +170,17 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
     }
 
 
-def dp5_stages_function(name: str) -> ca.Function:
+def dp5_stages_function(name: str, sliding: bool = False) -> ca.Function:
     """One Dormand-Prince attempt of model ``name`` as a single straight-line function.
 
     ``M_dp5_stages(y[4], k1[4], h, u[6], p) -> (y_new[4], k[24], err[4], d5[4])``:
     ``u`` is the road at the stages 2..7 (t + c_j h), ``k`` the stages 2..7
     (row-major, 6 x 4), ``err = h sum_j e_j k_j`` and ``d5 = h sum_j d_j k_j``
-    (Shampine's fifth dense-output row). Zero tableau entries drop out.
+    (Shampine's fifth dense-output row). Zero tableau entries drop out. With
+    ``sliding``, the stages use the sliding right-hand side
+    (``M_dp5_stages_sliding``).
     """
-    rhs = casadi_functions(name)["rhs"]
+    rhs = casadi_functions(name)["rhs_sliding" if sliding else "rhs"]
     n = rhs.size1_in(0)
     y, k1 = ca.SX.sym("y", n), ca.SX.sym("k1", n)
     h = ca.SX.sym("h")
@@ -182,7 +198,7 @@ def dp5_stages_function(name: str) -> ca.Function:
         return h * reduce(operator.add, [w * s for w, s in zip(weights, stages) if w != 0])
 
     return ca.Function(
-        f"{name}_dp5_stages", [y, k1, h, u, p],
+        f"{name}_dp5_stages" + ("_sliding" if sliding else ""), [y, k1, h, u, p],
         [y_stage, ca.vertcat(*stages[1:]), weighted(DOPRI5.e_), weighted(DOPRI5.d_)],
         ["y", "k1", "h", "u", "p"], ["y_new", "k", "err", "d5"],
     )

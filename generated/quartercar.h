@@ -68,6 +68,8 @@ typedef struct {
     int64_t *naccept;  /* (L,) accepted steps */
     int64_t *nreject;  /* (L,) rejected steps after the first accepted one */
     int64_t *nfev;  /* (L,) right-hand-side evaluations, Hairer's count */
+    int32_t *mode;  /* (L,) 1 while sliding on a switching surface (Filippov), else 0 */
+    int64_t *nslide;  /* (L,) times a lane entered a sliding motion */
     int64_t n_peaks;  /* number P of peak quantities */
     double *peak_weights;  /* (P, n) peak quantity k is |peak_weights[k] . y(t)| */
     double *peaks;  /* (L, P) running maxima over the dense output */

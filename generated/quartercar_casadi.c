@@ -46,6 +46,9 @@ extern "C" {
 #define casadi_f21 CASADI_PREFIX(f21)
 #define casadi_f22 CASADI_PREFIX(f22)
 #define casadi_f23 CASADI_PREFIX(f23)
+#define casadi_f24 CASADI_PREFIX(f24)
+#define casadi_f25 CASADI_PREFIX(f25)
+#define casadi_f26 CASADI_PREFIX(f26)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
@@ -2015,8 +2018,402 @@ CASADI_SYMBOL_EXPORT int skyhook_dp5_stages_work_bytes(casadi_int *sz_arg, casad
   return 0;
 }
 
-/* skyhook_onoff_rhs:(x[4],u,p[6])->(xdot[4]) */
+/* skyhook_onoff_slide:(x[4],u,p[6])->(s,c_eq,a,b) */
 static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13;
+  a00=arg[0]? arg[0][2] : 0;
+  a01=arg[0]? arg[0][3] : 0;
+  a02=(a00-a01);
+  a02=(a00*a02);
+  if (res[0]!=0) res[0][0]=a02;
+  a02=arg[2]? arg[2][0] : 0;
+  a03=(a00*a02);
+  a04=arg[0]? arg[0][1] : 0;
+  a05=arg[2]? arg[2][2] : 0;
+  a06=(a04*a05);
+  a07=arg[2]? arg[2][3] : 0;
+  a08=(a04*a07);
+  a06=(a06+a08);
+  a08=arg[1]? arg[1][0] : 0;
+  a09=(a08*a07);
+  a06=(a06-a09);
+  a09=arg[0]? arg[0][0] : 0;
+  a10=(a09*a05);
+  a06=(a06-a10);
+  a03=(a03*a06);
+  a06=arg[2]? arg[2][1] : 0;
+  a10=(a05*a06);
+  a11=(a01*a09);
+  a12=(a01*a04);
+  a11=(a11-a12);
+  a12=-2.;
+  a13=(a12*a00);
+  a13=(a13*a09);
+  a11=(a11+a13);
+  a13=(2.*a00);
+  a13=(a13*a04);
+  a11=(a11+a13);
+  a10=(a10*a11);
+  a03=(a03+a10);
+  a10=1000.;
+  a10=(a10*a00);
+  a10=(a10*a02);
+  a10=(a10*a06);
+  a11=(a00-a01);
+  a10=(a10*a11);
+  a03=(a03+a10);
+  a10=casadi_sq(a01);
+  a13=casadi_sq(a00);
+  a13=(2.*a13);
+  a10=(a10+a13);
+  a13=-3.;
+  a13=(a13*a00);
+  a13=(a13*a01);
+  a10=(a10+a13);
+  a10=(a06*a10);
+  a13=(a00*a02);
+  a13=(a13*a11);
+  a10=(a10+a13);
+  a03=(a03/a10);
+  if (res[1]!=0) res[1][0]=a03;
+  a03=(a00*a04);
+  a03=(a03*a05);
+  a03=(a03/a06);
+  a10=(a00*a04);
+  a10=(a10*a07);
+  a10=(a10/a06);
+  a03=(a03+a10);
+  a10=(a01*a09);
+  a10=(a10*a05);
+  a10=(a10/a02);
+  a03=(a03+a10);
+  a08=(a00*a08);
+  a08=(a08*a07);
+  a08=(a08/a06);
+  a03=(a03-a08);
+  a08=(a00*a09);
+  a08=(a08*a05);
+  a08=(a08/a06);
+  a03=(a03-a08);
+  a08=(a01*a04);
+  a08=(a08*a05);
+  a08=(a08/a02);
+  a03=(a03-a08);
+  a08=(a12*a00);
+  a08=(a08*a09);
+  a08=(a08*a05);
+  a08=(a08/a02);
+  a03=(a03+a08);
+  a08=(2.*a00);
+  a08=(a08*a04);
+  a08=(a08*a05);
+  a08=(a08/a02);
+  a03=(a03+a08);
+  if (res[2]!=0) res[2][0]=a03;
+  a03=casadi_sq(a00);
+  a12=(a12*a03);
+  a12=(a12/a02);
+  a03=(a03/a06);
+  a08=casadi_sq(a01);
+  a08=(a08/a02);
+  a03=(a03+a08);
+  a12=(a12-a03);
+  a03=(a00*a01);
+  a03=(a03/a06);
+  a12=(a12+a03);
+  a03=3.;
+  a03=(a03*a00);
+  a03=(a03*a01);
+  a03=(a03/a02);
+  a12=(a12+a03);
+  if (res[3]!=0) res[3][0]=a12;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_slide(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f8(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_slide_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_slide_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_slide_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_slide_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_slide_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_slide_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_slide_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_slide_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "s";
+    case 1: return "c_eq";
+    case 2: return "a";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_slide_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_slide_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_rhs_sliding:(x[4],u,p[6])->(xdot[4]) */
+static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[2]? arg[2][5] : 0;
+  a03=arg[2]? arg[2][4] : 0;
+  a04=arg[2]? arg[2][0] : 0;
+  a05=(a00*a04);
+  a06=arg[0]? arg[0][1] : 0;
+  a07=arg[2]? arg[2][2] : 0;
+  a08=(a06*a07);
+  a09=arg[2]? arg[2][3] : 0;
+  a10=(a06*a09);
+  a10=(a08+a10);
+  a11=arg[1]? arg[1][0] : 0;
+  a12=(a11*a09);
+  a10=(a10-a12);
+  a12=arg[0]? arg[0][0] : 0;
+  a13=(a12*a07);
+  a10=(a10-a13);
+  a05=(a05*a10);
+  a10=arg[2]? arg[2][1] : 0;
+  a14=(a07*a10);
+  a15=(a01*a12);
+  a16=(a01*a06);
+  a15=(a15-a16);
+  a16=-2.;
+  a17=(a16*a00);
+  a17=(a17*a12);
+  a15=(a15+a17);
+  a17=(2.*a00);
+  a17=(a17*a06);
+  a15=(a15+a17);
+  a14=(a14*a15);
+  a05=(a05+a14);
+  a14=1000.;
+  a15=(a14*a00);
+  a15=(a15*a04);
+  a15=(a15*a10);
+  a17=(a00-a01);
+  a15=(a15*a17);
+  a05=(a05+a15);
+  a15=casadi_sq(a01);
+  a18=casadi_sq(a00);
+  a18=(2.*a18);
+  a15=(a15+a18);
+  a18=-3.;
+  a19=(a18*a00);
+  a19=(a19*a01);
+  a15=(a15+a19);
+  a15=(a10*a15);
+  a19=(a00*a04);
+  a19=(a19*a17);
+  a15=(a15+a19);
+  a05=(a05/a15);
+  a05=casadi_fmax(a03,a05);
+  a05=casadi_fmin(a02,a05);
+  a15=(a01*a05);
+  a15=(a15+a08);
+  a05=(a00*a05);
+  a15=(a15-a05);
+  a15=(a15-a13);
+  a15=(a15/a04);
+  if (res[0]!=0) res[0][2]=a15;
+  a15=(a00*a04);
+  a13=(a06*a07);
+  a05=(a06*a09);
+  a13=(a13+a05);
+  a05=(a11*a09);
+  a13=(a13-a05);
+  a05=(a12*a07);
+  a13=(a13-a05);
+  a15=(a15*a13);
+  a13=(a07*a10);
+  a05=(a01*a12);
+  a08=(a01*a06);
+  a05=(a05-a08);
+  a16=(a16*a00);
+  a16=(a16*a12);
+  a05=(a05+a16);
+  a16=(2.*a00);
+  a16=(a16*a06);
+  a05=(a05+a16);
+  a13=(a13*a05);
+  a15=(a15+a13);
+  a14=(a14*a00);
+  a14=(a14*a04);
+  a14=(a14*a10);
+  a13=(a00-a01);
+  a14=(a14*a13);
+  a15=(a15+a14);
+  a14=casadi_sq(a01);
+  a05=casadi_sq(a00);
+  a05=(2.*a05);
+  a14=(a14+a05);
+  a18=(a18*a00);
+  a18=(a18*a01);
+  a14=(a14+a18);
+  a14=(a10*a14);
+  a04=(a00*a04);
+  a04=(a04*a13);
+  a14=(a14+a04);
+  a15=(a15/a14);
+  a03=casadi_fmax(a03,a15);
+  a02=casadi_fmin(a02,a03);
+  a00=(a00*a02);
+  a11=(a11*a09);
+  a00=(a00+a11);
+  a12=(a12*a07);
+  a00=(a00+a12);
+  a01=(a01*a02);
+  a00=(a00-a01);
+  a07=(a06*a07);
+  a00=(a00-a07);
+  a06=(a06*a09);
+  a00=(a00-a06);
+  a00=(a00/a10);
+  if (res[0]!=0) res[0][3]=a00;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f9(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_sliding_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_sliding_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_sliding_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_sliding_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_sliding_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_rhs_sliding_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_sliding_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_sliding_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_sliding_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_sliding_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_rhs:(x[4],u,p[6])->(xdot[4]) */
+static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0]? arg[0][2] : 0;
   if (res[0]!=0) res[0][0]=a00;
@@ -2078,7 +2475,7 @@ static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f8(arg, res, iw, w, mem);
+  return casadi_f10(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_checkout(void) {
@@ -2153,7 +2550,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* skyhook_onoff_outputs:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0]? arg[0][1] : 0;
   a01=arg[2]? arg[2][2] : 0;
@@ -2206,7 +2603,7 @@ static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f9(arg, res, iw, w, mem);
+  return casadi_f11(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_checkout(void) {
@@ -2289,7 +2686,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_work_bytes(casadi_int *sz_arg, ca
 }
 
 /* skyhook_onoff_jac:(x[4],u,p[6])->(jac[4x4]) */
-static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
   a0=0.;
   if (res[0]!=0) res[0][0]=a0;
@@ -2367,7 +2764,7 @@ static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f10(arg, res, iw, w, mem);
+  return casadi_f12(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_checkout(void) {
@@ -2442,7 +2839,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* skyhook_onoff_dp5_stages:(y[4],k1[4],h,u[6],p[6])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -3062,7 +3459,7 @@ static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f11(arg, res, iw, w, mem);
+  return casadi_f13(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_checkout(void) {
@@ -3146,8 +3543,1075 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_work_bytes(casadi_int *sz_arg,
   return 0;
 }
 
+/* skyhook_onoff_dp5_stages_sliding:(y[4],k1[4],h,u[6],p[6])->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[0]? arg[0][3] : 0;
+  a12=2.0000000000000001e-01;
+  a13=arg[1]? arg[1][3] : 0;
+  a14=(a12*a13);
+  a14=(a01*a14);
+  a14=(a11+a14);
+  a15=arg[4]? arg[4][5] : 0;
+  a16=arg[4]? arg[4][4] : 0;
+  a17=(a12*a08);
+  a17=(a01*a17);
+  a17=(a06+a17);
+  a18=arg[4]? arg[4][0] : 0;
+  a19=(a17*a18);
+  a20=arg[0]? arg[0][1] : 0;
+  a21=arg[1]? arg[1][1] : 0;
+  a22=(a12*a21);
+  a22=(a01*a22);
+  a22=(a20+a22);
+  a23=arg[4]? arg[4][2] : 0;
+  a24=(a22*a23);
+  a25=arg[4]? arg[4][3] : 0;
+  a26=(a22*a25);
+  a26=(a24+a26);
+  a27=arg[3]? arg[3][0] : 0;
+  a28=(a27*a25);
+  a26=(a26-a28);
+  a12=(a12*a03);
+  a12=(a01*a12);
+  a12=(a00+a12);
+  a28=(a12*a23);
+  a26=(a26-a28);
+  a19=(a19*a26);
+  a26=arg[4]? arg[4][1] : 0;
+  a29=(a23*a26);
+  a30=(a14*a12);
+  a31=(a14*a22);
+  a30=(a30-a31);
+  a31=-2.;
+  a32=(a31*a17);
+  a32=(a32*a12);
+  a30=(a30+a32);
+  a32=(2.*a17);
+  a32=(a32*a22);
+  a30=(a30+a32);
+  a29=(a29*a30);
+  a19=(a19+a29);
+  a29=1000.;
+  a30=(a29*a17);
+  a30=(a30*a18);
+  a30=(a30*a26);
+  a32=(a17-a14);
+  a30=(a30*a32);
+  a19=(a19+a30);
+  a30=casadi_sq(a14);
+  a33=casadi_sq(a17);
+  a33=(2.*a33);
+  a30=(a30+a33);
+  a33=-3.;
+  a34=(a33*a17);
+  a34=(a34*a14);
+  a30=(a30+a34);
+  a30=(a26*a30);
+  a34=(a17*a18);
+  a34=(a34*a32);
+  a30=(a30+a34);
+  a19=(a19/a30);
+  a19=casadi_fmax(a16,a19);
+  a19=casadi_fmin(a15,a19);
+  a30=(a14*a19);
+  a30=(a30+a24);
+  a19=(a17*a19);
+  a30=(a30-a19);
+  a30=(a30-a28);
+  a30=(a30/a18);
+  a28=(a10*a30);
+  a09=(a09+a28);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a28=(a05*a09);
+  a04=(a04+a28);
+  a28=6.5104166666666663e-01;
+  a19=9.7777777777777775e-01;
+  a24=(a19*a08);
+  a34=-3.7333333333333334e+00;
+  a32=(a34*a30);
+  a24=(a24+a32);
+  a32=3.5555555555555554e+00;
+  a35=(a07*a13);
+  a36=(a17*a18);
+  a37=(a22*a23);
+  a38=(a22*a25);
+  a37=(a37+a38);
+  a38=(a27*a25);
+  a37=(a37-a38);
+  a38=(a12*a23);
+  a37=(a37-a38);
+  a36=(a36*a37);
+  a37=(a23*a26);
+  a38=(a14*a12);
+  a39=(a14*a22);
+  a38=(a38-a39);
+  a39=(a31*a17);
+  a39=(a39*a12);
+  a38=(a38+a39);
+  a39=(2.*a17);
+  a39=(a39*a22);
+  a38=(a38+a39);
+  a37=(a37*a38);
+  a36=(a36+a37);
+  a37=(a29*a17);
+  a37=(a37*a18);
+  a37=(a37*a26);
+  a38=(a17-a14);
+  a37=(a37*a38);
+  a36=(a36+a37);
+  a37=casadi_sq(a14);
+  a39=casadi_sq(a17);
+  a39=(2.*a39);
+  a37=(a37+a39);
+  a39=(a33*a17);
+  a39=(a39*a14);
+  a37=(a37+a39);
+  a37=(a26*a37);
+  a39=(a17*a18);
+  a39=(a39*a38);
+  a37=(a37+a39);
+  a36=(a36/a37);
+  a36=casadi_fmax(a16,a36);
+  a36=casadi_fmin(a15,a36);
+  a37=(a17*a36);
+  a27=(a27*a25);
+  a37=(a37+a27);
+  a12=(a12*a23);
+  a37=(a37+a12);
+  a36=(a14*a36);
+  a37=(a37-a36);
+  a36=(a22*a23);
+  a37=(a37-a36);
+  a22=(a22*a25);
+  a37=(a37-a22);
+  a37=(a37/a26);
+  a22=(a10*a37);
+  a35=(a35+a22);
+  a35=(a01*a35);
+  a35=(a11+a35);
+  a22=(a09*a18);
+  a36=(a07*a21);
+  a12=(a10*a14);
+  a36=(a36+a12);
+  a36=(a01*a36);
+  a36=(a20+a36);
+  a12=(a36*a23);
+  a27=(a36*a25);
+  a27=(a12+a27);
+  a39=arg[3]? arg[3][1] : 0;
+  a38=(a39*a25);
+  a27=(a27-a38);
+  a07=(a07*a03);
+  a10=(a10*a17);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a00+a07);
+  a10=(a07*a23);
+  a27=(a27-a10);
+  a22=(a22*a27);
+  a27=(a23*a26);
+  a38=(a35*a07);
+  a40=(a35*a36);
+  a38=(a38-a40);
+  a40=(a31*a09);
+  a40=(a40*a07);
+  a38=(a38+a40);
+  a40=(2.*a09);
+  a40=(a40*a36);
+  a38=(a38+a40);
+  a27=(a27*a38);
+  a22=(a22+a27);
+  a27=(a29*a09);
+  a27=(a27*a18);
+  a27=(a27*a26);
+  a38=(a09-a35);
+  a27=(a27*a38);
+  a22=(a22+a27);
+  a27=casadi_sq(a35);
+  a40=casadi_sq(a09);
+  a40=(2.*a40);
+  a27=(a27+a40);
+  a40=(a33*a09);
+  a40=(a40*a35);
+  a27=(a27+a40);
+  a27=(a26*a27);
+  a40=(a09*a18);
+  a40=(a40*a38);
+  a27=(a27+a40);
+  a22=(a22/a27);
+  a22=casadi_fmax(a16,a22);
+  a22=casadi_fmin(a15,a22);
+  a27=(a35*a22);
+  a27=(a27+a12);
+  a22=(a09*a22);
+  a27=(a27-a22);
+  a27=(a27-a10);
+  a27=(a27/a18);
+  a10=(a32*a27);
+  a24=(a24+a10);
+  a24=(a01*a24);
+  a24=(a06+a24);
+  a10=(a28*a24);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a22=2.9525986892242035e+00;
+  a12=(a22*a08);
+  a40=-1.1595793324188385e+01;
+  a38=(a40*a30);
+  a12=(a12+a38);
+  a38=9.8228928516994358e+00;
+  a41=(a38*a27);
+  a12=(a12+a41);
+  a41=-2.9080932784636487e-01;
+  a42=(a19*a13);
+  a43=(a34*a37);
+  a42=(a42+a43);
+  a43=(a09*a18);
+  a44=(a36*a23);
+  a45=(a36*a25);
+  a44=(a44+a45);
+  a45=(a39*a25);
+  a44=(a44-a45);
+  a45=(a07*a23);
+  a44=(a44-a45);
+  a43=(a43*a44);
+  a44=(a23*a26);
+  a45=(a35*a07);
+  a46=(a35*a36);
+  a45=(a45-a46);
+  a46=(a31*a09);
+  a46=(a46*a07);
+  a45=(a45+a46);
+  a46=(2.*a09);
+  a46=(a46*a36);
+  a45=(a45+a46);
+  a44=(a44*a45);
+  a43=(a43+a44);
+  a44=(a29*a09);
+  a44=(a44*a18);
+  a44=(a44*a26);
+  a45=(a09-a35);
+  a44=(a44*a45);
+  a43=(a43+a44);
+  a44=casadi_sq(a35);
+  a46=casadi_sq(a09);
+  a46=(2.*a46);
+  a44=(a44+a46);
+  a46=(a33*a09);
+  a46=(a46*a35);
+  a44=(a44+a46);
+  a44=(a26*a44);
+  a46=(a09*a18);
+  a46=(a46*a45);
+  a44=(a44+a46);
+  a43=(a43/a44);
+  a43=casadi_fmax(a16,a43);
+  a43=casadi_fmin(a15,a43);
+  a44=(a09*a43);
+  a39=(a39*a25);
+  a44=(a44+a39);
+  a07=(a07*a23);
+  a44=(a44+a07);
+  a43=(a35*a43);
+  a44=(a44-a43);
+  a43=(a36*a23);
+  a44=(a44-a43);
+  a36=(a36*a25);
+  a44=(a44-a36);
+  a44=(a44/a26);
+  a36=(a32*a44);
+  a42=(a42+a36);
+  a42=(a01*a42);
+  a42=(a11+a42);
+  a36=(a24*a18);
+  a43=(a19*a21);
+  a07=(a34*a14);
+  a43=(a43+a07);
+  a07=(a32*a35);
+  a43=(a43+a07);
+  a43=(a01*a43);
+  a43=(a20+a43);
+  a07=(a43*a23);
+  a39=(a43*a25);
+  a39=(a07+a39);
+  a46=arg[3]? arg[3][2] : 0;
+  a45=(a46*a25);
+  a39=(a39-a45);
+  a19=(a19*a03);
+  a34=(a34*a17);
+  a19=(a19+a34);
+  a32=(a32*a09);
+  a19=(a19+a32);
+  a19=(a01*a19);
+  a19=(a00+a19);
+  a32=(a19*a23);
+  a39=(a39-a32);
+  a36=(a36*a39);
+  a39=(a23*a26);
+  a34=(a42*a19);
+  a45=(a42*a43);
+  a34=(a34-a45);
+  a45=(a31*a24);
+  a45=(a45*a19);
+  a34=(a34+a45);
+  a45=(2.*a24);
+  a45=(a45*a43);
+  a34=(a34+a45);
+  a39=(a39*a34);
+  a36=(a36+a39);
+  a39=(a29*a24);
+  a39=(a39*a18);
+  a39=(a39*a26);
+  a34=(a24-a42);
+  a39=(a39*a34);
+  a36=(a36+a39);
+  a39=casadi_sq(a42);
+  a45=casadi_sq(a24);
+  a45=(2.*a45);
+  a39=(a39+a45);
+  a45=(a33*a24);
+  a45=(a45*a42);
+  a39=(a39+a45);
+  a39=(a26*a39);
+  a45=(a24*a18);
+  a45=(a45*a34);
+  a39=(a39+a45);
+  a36=(a36/a39);
+  a36=casadi_fmax(a16,a36);
+  a36=casadi_fmin(a15,a36);
+  a39=(a42*a36);
+  a39=(a39+a07);
+  a36=(a24*a36);
+  a39=(a39-a36);
+  a39=(a39-a32);
+  a39=(a39/a18);
+  a32=(a41*a39);
+  a12=(a12+a32);
+  a12=(a01*a12);
+  a12=(a06+a12);
+  a32=(a10*a12);
+  a04=(a04+a32);
+  a32=1.3095238095238096e-01;
+  a36=2.8462752525252526e+00;
+  a07=(a36*a08);
+  a45=-1.0757575757575758e+01;
+  a34=(a45*a30);
+  a07=(a07+a34);
+  a34=8.9064227177434727e+00;
+  a47=(a34*a27);
+  a07=(a07+a47);
+  a47=2.7840909090909088e-01;
+  a48=(a47*a39);
+  a07=(a07+a48);
+  a48=-2.7353130360205830e-01;
+  a49=(a22*a13);
+  a50=(a40*a37);
+  a49=(a49+a50);
+  a50=(a38*a44);
+  a49=(a49+a50);
+  a50=(a24*a18);
+  a51=(a43*a23);
+  a52=(a43*a25);
+  a51=(a51+a52);
+  a52=(a46*a25);
+  a51=(a51-a52);
+  a52=(a19*a23);
+  a51=(a51-a52);
+  a50=(a50*a51);
+  a51=(a23*a26);
+  a52=(a42*a19);
+  a53=(a42*a43);
+  a52=(a52-a53);
+  a53=(a31*a24);
+  a53=(a53*a19);
+  a52=(a52+a53);
+  a53=(2.*a24);
+  a53=(a53*a43);
+  a52=(a52+a53);
+  a51=(a51*a52);
+  a50=(a50+a51);
+  a51=(a29*a24);
+  a51=(a51*a18);
+  a51=(a51*a26);
+  a52=(a24-a42);
+  a51=(a51*a52);
+  a50=(a50+a51);
+  a51=casadi_sq(a42);
+  a53=casadi_sq(a24);
+  a53=(2.*a53);
+  a51=(a51+a53);
+  a53=(a33*a24);
+  a53=(a53*a42);
+  a51=(a51+a53);
+  a51=(a26*a51);
+  a53=(a24*a18);
+  a53=(a53*a52);
+  a51=(a51+a53);
+  a50=(a50/a51);
+  a50=casadi_fmax(a16,a50);
+  a50=casadi_fmin(a15,a50);
+  a51=(a24*a50);
+  a46=(a46*a25);
+  a51=(a51+a46);
+  a19=(a19*a23);
+  a51=(a51+a19);
+  a50=(a42*a50);
+  a51=(a51-a50);
+  a50=(a43*a23);
+  a51=(a51-a50);
+  a43=(a43*a25);
+  a51=(a51-a43);
+  a51=(a51/a26);
+  a43=(a41*a51);
+  a49=(a49+a43);
+  a49=(a01*a49);
+  a49=(a11+a49);
+  a43=(a12*a18);
+  a50=(a22*a21);
+  a19=(a40*a14);
+  a50=(a50+a19);
+  a19=(a38*a35);
+  a50=(a50+a19);
+  a19=(a41*a42);
+  a50=(a50+a19);
+  a50=(a01*a50);
+  a50=(a20+a50);
+  a19=(a50*a23);
+  a46=(a50*a25);
+  a46=(a19+a46);
+  a53=arg[3]? arg[3][3] : 0;
+  a52=(a53*a25);
+  a46=(a46-a52);
+  a22=(a22*a03);
+  a40=(a40*a17);
+  a22=(a22+a40);
+  a38=(a38*a09);
+  a22=(a22+a38);
+  a41=(a41*a24);
+  a22=(a22+a41);
+  a22=(a01*a22);
+  a22=(a00+a22);
+  a41=(a22*a23);
+  a46=(a46-a41);
+  a43=(a43*a46);
+  a46=(a23*a26);
+  a38=(a49*a22);
+  a40=(a49*a50);
+  a38=(a38-a40);
+  a40=(a31*a12);
+  a40=(a40*a22);
+  a38=(a38+a40);
+  a40=(2.*a12);
+  a40=(a40*a50);
+  a38=(a38+a40);
+  a46=(a46*a38);
+  a43=(a43+a46);
+  a46=(a29*a12);
+  a46=(a46*a18);
+  a46=(a46*a26);
+  a38=(a12-a49);
+  a46=(a46*a38);
+  a43=(a43+a46);
+  a46=casadi_sq(a49);
+  a40=casadi_sq(a12);
+  a40=(2.*a40);
+  a46=(a46+a40);
+  a40=(a33*a12);
+  a40=(a40*a49);
+  a46=(a46+a40);
+  a46=(a26*a46);
+  a40=(a12*a18);
+  a40=(a40*a38);
+  a46=(a46+a40);
+  a43=(a43/a46);
+  a43=casadi_fmax(a16,a43);
+  a43=casadi_fmin(a15,a43);
+  a46=(a49*a43);
+  a46=(a46+a19);
+  a43=(a12*a43);
+  a46=(a46-a43);
+  a46=(a46-a41);
+  a46=(a46/a18);
+  a41=(a48*a46);
+  a07=(a07+a41);
+  a07=(a01*a07);
+  a07=(a06+a07);
+  a41=(a32*a07);
+  a04=(a04+a41);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a41=(a02*a21);
+  a43=(a05*a35);
+  a41=(a41+a43);
+  a43=(a28*a42);
+  a41=(a41+a43);
+  a43=(a10*a49);
+  a41=(a41+a43);
+  a43=(a36*a13);
+  a19=(a45*a37);
+  a43=(a43+a19);
+  a19=(a34*a44);
+  a43=(a43+a19);
+  a19=(a47*a51);
+  a43=(a43+a19);
+  a19=(a12*a18);
+  a40=(a50*a23);
+  a38=(a50*a25);
+  a40=(a40+a38);
+  a38=(a53*a25);
+  a40=(a40-a38);
+  a38=(a22*a23);
+  a40=(a40-a38);
+  a19=(a19*a40);
+  a40=(a23*a26);
+  a38=(a49*a22);
+  a52=(a49*a50);
+  a38=(a38-a52);
+  a52=(a31*a12);
+  a52=(a52*a22);
+  a38=(a38+a52);
+  a52=(2.*a12);
+  a52=(a52*a50);
+  a38=(a38+a52);
+  a40=(a40*a38);
+  a19=(a19+a40);
+  a40=(a29*a12);
+  a40=(a40*a18);
+  a40=(a40*a26);
+  a38=(a12-a49);
+  a40=(a40*a38);
+  a19=(a19+a40);
+  a40=casadi_sq(a49);
+  a52=casadi_sq(a12);
+  a52=(2.*a52);
+  a40=(a40+a52);
+  a52=(a33*a12);
+  a52=(a52*a49);
+  a40=(a40+a52);
+  a40=(a26*a40);
+  a52=(a12*a18);
+  a52=(a52*a38);
+  a40=(a40+a52);
+  a19=(a19/a40);
+  a19=casadi_fmax(a16,a19);
+  a19=casadi_fmin(a15,a19);
+  a40=(a12*a19);
+  a53=(a53*a25);
+  a40=(a40+a53);
+  a22=(a22*a23);
+  a40=(a40+a22);
+  a19=(a49*a19);
+  a40=(a40-a19);
+  a19=(a50*a23);
+  a40=(a40-a19);
+  a50=(a50*a25);
+  a40=(a40-a50);
+  a40=(a40/a26);
+  a50=(a48*a40);
+  a43=(a43+a50);
+  a43=(a01*a43);
+  a43=(a11+a43);
+  a50=(a32*a43);
+  a41=(a41+a50);
+  a41=(a01*a41);
+  a41=(a20+a41);
+  if (res[0]!=0) res[0][1]=a41;
+  a50=(a02*a08);
+  a19=(a05*a27);
+  a50=(a50+a19);
+  a19=(a28*a39);
+  a50=(a50+a19);
+  a19=(a10*a46);
+  a50=(a50+a19);
+  a19=(a07*a18);
+  a22=(a36*a21);
+  a53=(a45*a14);
+  a22=(a22+a53);
+  a53=(a34*a35);
+  a22=(a22+a53);
+  a53=(a47*a42);
+  a22=(a22+a53);
+  a53=(a48*a49);
+  a22=(a22+a53);
+  a22=(a01*a22);
+  a20=(a20+a22);
+  a22=(a20*a23);
+  a53=(a20*a25);
+  a53=(a22+a53);
+  a52=arg[3]? arg[3][4] : 0;
+  a38=(a52*a25);
+  a53=(a53-a38);
+  a36=(a36*a03);
+  a45=(a45*a17);
+  a36=(a36+a45);
+  a34=(a34*a09);
+  a36=(a36+a34);
+  a47=(a47*a24);
+  a36=(a36+a47);
+  a48=(a48*a12);
+  a36=(a36+a48);
+  a36=(a01*a36);
+  a00=(a00+a36);
+  a36=(a00*a23);
+  a53=(a53-a36);
+  a19=(a19*a53);
+  a53=(a23*a26);
+  a48=(a43*a00);
+  a47=(a43*a20);
+  a48=(a48-a47);
+  a47=(a31*a07);
+  a47=(a47*a00);
+  a48=(a48+a47);
+  a47=(2.*a07);
+  a47=(a47*a20);
+  a48=(a48+a47);
+  a53=(a53*a48);
+  a19=(a19+a53);
+  a53=(a29*a07);
+  a53=(a53*a18);
+  a53=(a53*a26);
+  a48=(a07-a43);
+  a53=(a53*a48);
+  a19=(a19+a53);
+  a53=casadi_sq(a43);
+  a47=casadi_sq(a07);
+  a47=(2.*a47);
+  a53=(a53+a47);
+  a47=(a33*a07);
+  a47=(a47*a43);
+  a53=(a53+a47);
+  a53=(a26*a53);
+  a47=(a07*a18);
+  a47=(a47*a48);
+  a53=(a53+a47);
+  a19=(a19/a53);
+  a19=casadi_fmax(a16,a19);
+  a19=casadi_fmin(a15,a19);
+  a53=(a43*a19);
+  a53=(a53+a22);
+  a19=(a07*a19);
+  a53=(a53-a19);
+  a53=(a53-a36);
+  a53=(a53/a18);
+  a36=(a32*a53);
+  a50=(a50+a36);
+  a50=(a01*a50);
+  a06=(a06+a50);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a13);
+  a05=(a05*a44);
+  a02=(a02+a05);
+  a28=(a28*a51);
+  a02=(a02+a28);
+  a10=(a10*a40);
+  a02=(a02+a10);
+  a10=(a07*a18);
+  a28=(a20*a23);
+  a05=(a20*a25);
+  a28=(a28+a05);
+  a05=(a52*a25);
+  a28=(a28-a05);
+  a05=(a00*a23);
+  a28=(a28-a05);
+  a10=(a10*a28);
+  a28=(a23*a26);
+  a05=(a43*a00);
+  a50=(a43*a20);
+  a05=(a05-a50);
+  a50=(a31*a07);
+  a50=(a50*a00);
+  a05=(a05+a50);
+  a50=(2.*a07);
+  a50=(a50*a20);
+  a05=(a05+a50);
+  a28=(a28*a05);
+  a10=(a10+a28);
+  a28=(a29*a07);
+  a28=(a28*a18);
+  a28=(a28*a26);
+  a05=(a07-a43);
+  a28=(a28*a05);
+  a10=(a10+a28);
+  a28=casadi_sq(a43);
+  a50=casadi_sq(a07);
+  a50=(2.*a50);
+  a28=(a28+a50);
+  a50=(a33*a07);
+  a50=(a50*a43);
+  a28=(a28+a50);
+  a28=(a26*a28);
+  a50=(a07*a18);
+  a50=(a50*a05);
+  a28=(a28+a50);
+  a10=(a10/a28);
+  a10=casadi_fmax(a16,a10);
+  a10=casadi_fmin(a15,a10);
+  a28=(a07*a10);
+  a52=(a52*a25);
+  a28=(a28+a52);
+  a00=(a00*a23);
+  a28=(a28+a00);
+  a10=(a43*a10);
+  a28=(a28-a10);
+  a10=(a20*a23);
+  a28=(a28-a10);
+  a20=(a20*a25);
+  a28=(a28-a20);
+  a28=(a28/a26);
+  a32=(a32*a28);
+  a02=(a02+a32);
+  a02=(a01*a02);
+  a11=(a11+a02);
+  if (res[0]!=0) res[0][3]=a11;
+  if (res[1]!=0) res[1][0]=a17;
+  if (res[1]!=0) res[1][1]=a14;
+  if (res[1]!=0) res[1][2]=a30;
+  if (res[1]!=0) res[1][3]=a37;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a35;
+  if (res[1]!=0) res[1][6]=a27;
+  if (res[1]!=0) res[1][7]=a44;
+  if (res[1]!=0) res[1][8]=a24;
+  if (res[1]!=0) res[1][9]=a42;
+  if (res[1]!=0) res[1][10]=a39;
+  if (res[1]!=0) res[1][11]=a51;
+  if (res[1]!=0) res[1][12]=a12;
+  if (res[1]!=0) res[1][13]=a49;
+  if (res[1]!=0) res[1][14]=a46;
+  if (res[1]!=0) res[1][15]=a40;
+  if (res[1]!=0) res[1][16]=a07;
+  if (res[1]!=0) res[1][17]=a43;
+  if (res[1]!=0) res[1][18]=a53;
+  if (res[1]!=0) res[1][19]=a28;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a11;
+  a37=(a06*a18);
+  a30=(a41*a23);
+  a14=(a41*a25);
+  a14=(a30+a14);
+  a17=arg[3]? arg[3][5] : 0;
+  a02=(a17*a25);
+  a14=(a14-a02);
+  a02=(a04*a23);
+  a14=(a14-a02);
+  a37=(a37*a14);
+  a14=(a23*a26);
+  a32=(a11*a04);
+  a20=(a11*a41);
+  a32=(a32-a20);
+  a20=(a31*a06);
+  a20=(a20*a04);
+  a32=(a32+a20);
+  a20=(2.*a06);
+  a20=(a20*a41);
+  a32=(a32+a20);
+  a14=(a14*a32);
+  a37=(a37+a14);
+  a14=(a29*a06);
+  a14=(a14*a18);
+  a14=(a14*a26);
+  a32=(a06-a11);
+  a14=(a14*a32);
+  a37=(a37+a14);
+  a14=casadi_sq(a11);
+  a20=casadi_sq(a06);
+  a20=(2.*a20);
+  a14=(a14+a20);
+  a20=(a33*a06);
+  a20=(a20*a11);
+  a14=(a14+a20);
+  a14=(a26*a14);
+  a20=(a06*a18);
+  a20=(a20*a32);
+  a14=(a14+a20);
+  a37=(a37/a14);
+  a37=casadi_fmax(a16,a37);
+  a37=casadi_fmin(a15,a37);
+  a14=(a11*a37);
+  a14=(a14+a30);
+  a37=(a06*a37);
+  a14=(a14-a37);
+  a14=(a14-a02);
+  a14=(a14/a18);
+  if (res[1]!=0) res[1][22]=a14;
+  a02=(a06*a18);
+  a37=(a41*a23);
+  a30=(a41*a25);
+  a37=(a37+a30);
+  a30=(a17*a25);
+  a37=(a37-a30);
+  a30=(a04*a23);
+  a37=(a37-a30);
+  a02=(a02*a37);
+  a37=(a23*a26);
+  a30=(a11*a04);
+  a20=(a11*a41);
+  a30=(a30-a20);
+  a31=(a31*a06);
+  a31=(a31*a04);
+  a30=(a30+a31);
+  a31=(2.*a06);
+  a31=(a31*a41);
+  a30=(a30+a31);
+  a37=(a37*a30);
+  a02=(a02+a37);
+  a29=(a29*a06);
+  a29=(a29*a18);
+  a29=(a29*a26);
+  a37=(a06-a11);
+  a29=(a29*a37);
+  a02=(a02+a29);
+  a29=casadi_sq(a11);
+  a30=casadi_sq(a06);
+  a30=(2.*a30);
+  a29=(a29+a30);
+  a33=(a33*a06);
+  a33=(a33*a11);
+  a29=(a29+a33);
+  a29=(a26*a29);
+  a18=(a06*a18);
+  a18=(a18*a37);
+  a29=(a29+a18);
+  a02=(a02/a29);
+  a16=casadi_fmax(a16,a02);
+  a15=casadi_fmin(a15,a16);
+  a16=(a06*a15);
+  a17=(a17*a25);
+  a16=(a16+a17);
+  a04=(a04*a23);
+  a16=(a16+a04);
+  a15=(a11*a15);
+  a16=(a16-a15);
+  a23=(a41*a23);
+  a16=(a16-a23);
+  a41=(a41*a25);
+  a16=(a16-a41);
+  a16=(a16/a26);
+  if (res[1]!=0) res[1][23]=a16;
+  a26=1.2326388888888888e-03;
+  a41=(a26*a03);
+  a25=-4.2527702905061394e-03;
+  a23=(a25*a09);
+  a41=(a41+a23);
+  a23=3.6979166666666667e-02;
+  a15=(a23*a24);
+  a41=(a41+a15);
+  a15=-5.0863797169811320e-02;
+  a04=(a15*a12);
+  a41=(a41+a04);
+  a04=4.1904761904761903e-02;
+  a17=(a04*a07);
+  a41=(a41+a17);
+  a17=-2.5000000000000001e-02;
+  a02=(a17*a06);
+  a41=(a41+a02);
+  a41=(a01*a41);
+  if (res[2]!=0) res[2][0]=a41;
+  a41=(a26*a21);
+  a02=(a25*a35);
+  a41=(a41+a02);
+  a02=(a23*a42);
+  a41=(a41+a02);
+  a02=(a15*a49);
+  a41=(a41+a02);
+  a02=(a04*a43);
+  a41=(a41+a02);
+  a02=(a17*a11);
+  a41=(a41+a02);
+  a41=(a01*a41);
+  if (res[2]!=0) res[2][1]=a41;
+  a41=(a26*a08);
+  a02=(a25*a27);
+  a41=(a41+a02);
+  a02=(a23*a39);
+  a41=(a41+a02);
+  a02=(a15*a46);
+  a41=(a41+a02);
+  a02=(a04*a53);
+  a41=(a41+a02);
+  a02=(a17*a14);
+  a41=(a41+a02);
+  a41=(a01*a41);
+  if (res[2]!=0) res[2][2]=a41;
+  a26=(a26*a13);
+  a25=(a25*a44);
+  a26=(a26+a25);
+  a23=(a23*a51);
+  a26=(a26+a23);
+  a15=(a15*a40);
+  a26=(a26+a15);
+  a04=(a04*a28);
+  a26=(a26+a04);
+  a17=(a17*a16);
+  a26=(a26+a17);
+  a26=(a01*a26);
+  if (res[2]!=0) res[2][3]=a26;
+  a26=-1.1270175653862835e+00;
+  a03=(a26*a03);
+  a17=2.6754244843515980e+00;
+  a09=(a17*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a24=(a09*a24);
+  a03=(a03+a24);
+  a24=3.5219323679207912e+00;
+  a12=(a24*a12);
+  a03=(a03+a12);
+  a12=-1.7672812570757455e+00;
+  a07=(a12*a07);
+  a03=(a03+a07);
+  a07=2.3824689317781438e+00;
+  a06=(a07*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a21=(a26*a21);
+  a35=(a17*a35);
+  a21=(a21+a35);
+  a42=(a09*a42);
+  a21=(a21+a42);
+  a49=(a24*a49);
+  a21=(a21+a49);
+  a43=(a12*a43);
+  a21=(a21+a43);
+  a11=(a07*a11);
+  a21=(a21+a11);
+  a21=(a01*a21);
+  if (res[3]!=0) res[3][1]=a21;
+  a08=(a26*a08);
+  a27=(a17*a27);
+  a08=(a08+a27);
+  a39=(a09*a39);
+  a08=(a08+a39);
+  a46=(a24*a46);
+  a08=(a08+a46);
+  a53=(a12*a53);
+  a08=(a08+a53);
+  a14=(a07*a14);
+  a08=(a08+a14);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a26=(a26*a13);
+  a17=(a17*a44);
+  a26=(a26+a17);
+  a09=(a09*a51);
+  a26=(a26+a09);
+  a24=(a24*a40);
+  a26=(a26+a24);
+  a12=(a12*a28);
+  a26=(a26+a12);
+  a07=(a07*a16);
+  a26=(a26+a07);
+  a01=(a01*a26);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f14(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_sliding_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_sliding_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_sliding_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_sliding_n_in(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_sliding_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_dp5_stages_sliding_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_sliding_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_sliding_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sliding_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sliding_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s5;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
 /* skyhook_clipped_rhs:(x[4],u,p[7])->(xdot[4]) */
-static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -3220,7 +4684,7 @@ static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f12(arg, res, iw, w, mem);
+  return casadi_f15(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_checkout(void) {
@@ -3295,7 +4759,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_clipped_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][1] : 0;
@@ -3359,7 +4823,7 @@ static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f13(arg, res, iw, w, mem);
+  return casadi_f16(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_checkout(void) {
@@ -3442,7 +4906,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_work_bytes(casadi_int *sz_arg, 
 }
 
 /* skyhook_clipped_jac:(x[4],u,p[7])->(jac[4x4]) */
-static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=0.;
@@ -3655,7 +5119,7 @@ static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f14(arg, res, iw, w, mem);
+  return casadi_f17(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_checkout(void) {
@@ -3730,7 +5194,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_clipped_dp5_stages:(y[4],k1[4],h,u[6],p[7])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -4405,7 +5869,7 @@ static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f15(arg, res, iw, w, mem);
+  return casadi_f18(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_checkout(void) {
@@ -4490,7 +5954,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_work_bytes(casadi_int *sz_ar
 }
 
 /* groundhook_rhs:(x[4],u,p[7])->(xdot[4]) */
-static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -4565,7 +6029,7 @@ static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f16(arg, res, iw, w, mem);
+  return casadi_f19(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_rhs_checkout(void) {
@@ -4640,7 +6104,7 @@ CASADI_SYMBOL_EXPORT int groundhook_rhs_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* groundhook_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][1] : 0;
@@ -4706,7 +6170,7 @@ static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f17(arg, res, iw, w, mem);
+  return casadi_f20(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_outputs_checkout(void) {
@@ -4789,7 +6253,7 @@ CASADI_SYMBOL_EXPORT int groundhook_outputs_work_bytes(casadi_int *sz_arg, casad
 }
 
 /* groundhook_jac:(x[4],u,p[7])->(jac[4x4]) */
-static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=0.;
@@ -5012,7 +6476,7 @@ static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f18(arg, res, iw, w, mem);
+  return casadi_f21(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_jac_checkout(void) {
@@ -5087,7 +6551,7 @@ CASADI_SYMBOL_EXPORT int groundhook_jac_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* groundhook_dp5_stages:(y[4],k1[4],h,u[6],p[7])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -5774,7 +7238,7 @@ static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f19(arg, res, iw, w, mem);
+  return casadi_f22(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_checkout(void) {
@@ -5859,7 +7323,7 @@ CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_work_bytes(casadi_int *sz_arg, ca
 }
 
 /* hybrid_rhs:(x[4],u,p[9])->(xdot[4]) */
-static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][2] : 0;
@@ -5964,7 +7428,7 @@ static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f20(arg, res, iw, w, mem);
+  return casadi_f23(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_rhs_checkout(void) {
@@ -6039,7 +7503,7 @@ CASADI_SYMBOL_EXPORT int hybrid_rhs_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* hybrid_outputs:(x[4],u,p[9])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][1] : 0;
@@ -6132,7 +7596,7 @@ static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f21(arg, res, iw, w, mem);
+  return casadi_f24(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_outputs_checkout(void) {
@@ -6215,7 +7679,7 @@ CASADI_SYMBOL_EXPORT int hybrid_outputs_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* hybrid_jac:(x[4],u,p[9])->(jac[4x4]) */
-static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20;
   a00=0.;
@@ -6500,7 +7964,7 @@ static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f22(arg, res, iw, w, mem);
+  return casadi_f25(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_jac_checkout(void) {
@@ -6575,7 +8039,7 @@ CASADI_SYMBOL_EXPORT int hybrid_jac_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* hybrid_dp5_stages:(y[4],k1[4],h,u[6],p[9])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -7432,7 +8896,7 @@ static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f23(arg, res, iw, w, mem);
+  return casadi_f26(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_checkout(void) {

@@ -234,6 +234,7 @@ static double road(const qc_dp5_lanes *s, int64_t i, double t) {
     return xr;
 }
 
+
 /* One attempted step of every active lane of model passive (p has 5
  * columns): the road at the stage times, then the stages, error terms and
  * dense-output row in one CasADi function. Returns the number of lanes with an event. */
@@ -264,6 +265,7 @@ int64_t passive_dp5_step(qc_dp5_lanes *s) {
     }
     return events;
 }
+
 
 /* One attempted step of every active lane of model skyhook (p has 6
  * columns): the road at the stage times, then the stages, error terms and
@@ -296,6 +298,69 @@ int64_t skyhook_dp5_step(qc_dp5_lanes *s) {
     return events;
 }
 
+/* Filippov sliding of skyhook_onoff on s(x) = 0, where its law's force jumps.
+ * After an accepted step: a lane that crossed s = 0 where c_eq, the
+ * coefficient that keeps ds/dt = 0, lies strictly inside [cmin, cmax] (the
+ * motion on both sides heads into the surface) starts sliding; a sliding lane
+ * whose c_eq reaches cmin or cmax leaves the surface. Either way the branch of
+ * the right-hand side changes, so the derivative is restarted. */
+static void skyhook_onoff_slide_at(const qc_dp5_lanes *s, int64_t i, const double *x, double t,
+                                  double *surface, double *c_eq, double *a, double *b) {
+    const casadi_real *arg[skyhook_onoff_slide_SZ_ARG + 1] = {0};
+    casadi_real *res[skyhook_onoff_slide_SZ_RES + 1] = {0};
+    casadi_int iw[skyhook_onoff_slide_SZ_IW + 1];
+    casadi_real w[skyhook_onoff_slide_SZ_W + 1];
+    double xr = road(s, i, t);
+    arg[0] = x;
+    arg[1] = &xr;
+    arg[2] = s->p + i * 6;
+    res[0] = surface;
+    res[1] = c_eq;
+    res[2] = a;
+    res[3] = b;
+    skyhook_onoff_slide(arg, res, iw, w, 0);
+}
+
+static void skyhook_onoff_sliding_transition(qc_dp5_lanes *s, int64_t i, const double *y_old) {
+    const double *p = s->p + i * 6;
+    const double cmin = p[4], cmax = p[5];
+    double s_old, s_new, c_old, c_new, a, b, xr, rate;
+    int was = s->mode[i], now;
+    skyhook_onoff_slide_at(s, i, y_old, s->t_old[i], &s_old, &c_old, &a, &b);
+    skyhook_onoff_slide_at(s, i, s->y + i * 4, s->t[i], &s_new, &c_new, &a, &b);
+    if (was) {
+        now = c_new > cmin && c_new < cmax;
+    } else {
+        /* the law's branch here: cmax where s > 0, cmin elsewhere; it heads into the
+         * surface when s ds/dt < 0. Sliding starts on a crossing, or when the
+         * surface is within reach of the next step (|s| < |ds/dt h|): the steps
+         * that would cross it are the ones the error control rejects. */
+        rate = a + b * (s_new > 0.0 ? cmax : cmin);
+        now = c_new > cmin && c_new < cmax &&
+              (((s_old > 0.0) != (s_new > 0.0)) ||
+               (s_new * rate < 0.0 && fabs(s_new) < fabs(rate * s->h[i])));
+    }
+    if (now == was) return;
+    s->mode[i] = now;
+    s->nslide[i] += now;
+    {
+        const casadi_real *arg[skyhook_onoff_rhs_sliding_SZ_ARG + skyhook_onoff_rhs_SZ_ARG + 1] = {0};
+        casadi_real *res[skyhook_onoff_rhs_sliding_SZ_RES + skyhook_onoff_rhs_SZ_RES + 1] = {0};
+        casadi_int iw[skyhook_onoff_rhs_sliding_SZ_IW + skyhook_onoff_rhs_SZ_IW + 1];
+        casadi_real w[skyhook_onoff_rhs_sliding_SZ_W + skyhook_onoff_rhs_SZ_W + 1];
+        xr = road(s, i, s->t[i]);
+        arg[0] = s->y + i * 4;
+        arg[1] = &xr;
+        arg[2] = p;
+        res[0] = s->k + i * 28;
+        if (now)
+            skyhook_onoff_rhs_sliding(arg, res, iw, w, 0);
+        else
+            skyhook_onoff_rhs(arg, res, iw, w, 0);
+        s->nfev[i] += 1;
+    }
+}
+
 /* One attempted step of every active lane of model skyhook_onoff (p has 6
  * columns): the road at the stage times, then the stages, error terms and
  * dense-output row in one CasADi function. Returns the number of lanes with an event. */
@@ -303,10 +368,11 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
     const casadi_real *arg[skyhook_onoff_dp5_stages_SZ_ARG + 1] = {0};
     casadi_real *res[skyhook_onoff_dp5_stages_SZ_RES + 1] = {0};
     casadi_int iw[skyhook_onoff_dp5_stages_SZ_IW + 1];
-    casadi_real w[skyhook_onoff_dp5_stages_SZ_W + 1];
+    casadi_real w[skyhook_onoff_dp5_stages_SZ_W + skyhook_onoff_dp5_stages_sliding_SZ_W + 1];
     double u[6], h, err_terms[4], d5_terms[4];
     int64_t i, events = 0;
     int j;
+    double y_old[4];
     arg[2] = &h;
     arg[3] = u;
     res[2] = err_terms;
@@ -320,12 +386,18 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
         arg[4] = s->p + i * 6;
         res[0] = s->y_new + i * 4;
         res[1] = s->k + i * 28 + 4;
+        for (j = 0; j < 4; ++j) y_old[j] = s->y[i * 4 + j];
+        if (s->mode[i])
+            skyhook_onoff_dp5_stages_sliding(arg, res, iw, w, 0);
+        else
         skyhook_onoff_dp5_stages(arg, res, iw, w, 0);
         finish_step(s, i, 4, err_terms, d5_terms);
+        if (s->accepted[i] && s->event[i] >= 0) skyhook_onoff_sliding_transition(s, i, y_old);
         events += pending(s, i);
     }
     return events;
 }
+
 
 /* One attempted step of every active lane of model skyhook_clipped (p has 7
  * columns): the road at the stage times, then the stages, error terms and
@@ -358,6 +430,7 @@ int64_t skyhook_clipped_dp5_step(qc_dp5_lanes *s) {
     return events;
 }
 
+
 /* One attempted step of every active lane of model groundhook (p has 7
  * columns): the road at the stage times, then the stages, error terms and
  * dense-output row in one CasADi function. Returns the number of lanes with an event. */
@@ -388,6 +461,7 @@ int64_t groundhook_dp5_step(qc_dp5_lanes *s) {
     }
     return events;
 }
+
 
 /* One attempted step of every active lane of model hybrid (p has 9
  * columns): the road at the stage times, then the stages, error terms and

@@ -61,6 +61,7 @@ for _name in ("quartercar_dp5_prepare", "quartercar_dp5_finish"):
     getattr(LIB, _name).restype = ctypes.c_int64
 
 STATUS_SUCCESS = 0
+_COUNTERS = ("nfev", "nstep", "naccept", "nreject", "nslide")
 _FLAG_LAST = 2  # lane flag of the C kernels: the next step lands on t_stop
 _MESSAGES = {
     STATUS_SUCCESS: "The solver successfully reached the end of the integration interval.",
@@ -71,7 +72,8 @@ _MESSAGES = {
 
 # Lane arrays that follow their lane through compaction (name -> per-lane shape suffix).
 _PER_LANE = ("t", "h", "t_stop", "y", "k", "y_new", "facold", "flags", "event", "accepted",
-             "t_old", "h_old", "dense", "nstep", "naccept", "nreject", "nfev", "peaks",
+             "t_old", "h_old", "dense", "nstep", "naccept", "nreject", "nfev", "nslide", "mode",
+             "peaks",
              "next_eval", "lane_id", "stop_index", "p", "road_offset", "road_amp", "road_omega",
              "road_phase")
 
@@ -158,7 +160,10 @@ class Solution:
     sol : DenseSolution
         Dense output over the whole integration.
     nfev, nstep, naccept, nreject : int
-        Hairer's counters.
+        Hairer's counters (``nfev`` adds the restarts of the derivative where a
+        switching model starts or stops sliding).
+    nslide : int
+        Times the trajectory started sliding on a switching surface (on-off law).
     status : int
         0 success, -1 step too small, -2 ``max_steps`` reached, -3 non-finite derivative.
     message : str
@@ -171,6 +176,7 @@ class Solution:
     nstep: int
     naccept: int
     nreject: int
+    nslide: int
     status: int
     message: str
 
@@ -195,7 +201,7 @@ class LanesResult:
         States at ``t_eval`` (NaN past a lane's failure).
     peaks : ndarray, shape (L, P) or None
         Maxima of ``|W y(t)|`` over the run, on the dense output.
-    nfev, nstep, naccept, nreject, status : ndarray, shape (L,)
+    nfev, nstep, naccept, nreject, nslide, status : ndarray, shape (L,)
     message : list of str
     """
 
@@ -208,6 +214,7 @@ class LanesResult:
     nstep: np.ndarray
     naccept: np.ndarray
     nreject: np.ndarray
+    nslide: np.ndarray
     status: np.ndarray
     message: list[str] = field(default_factory=list)
 
@@ -403,7 +410,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     final = {
         "t_final": np.full(n_lanes, t0), "y_final": y0.copy(),
         "status": np.zeros(n_lanes, dtype=int), "peaks": lanes.peaks.copy(),
-        **{c: np.zeros(n_lanes, dtype=np.int64) for c in ("nfev", "nstep", "naccept", "nreject")},
+        **{c: np.zeros(n_lanes, dtype=np.int64) for c in _COUNTERS},
     }
     history = np.empty((1024 if keep_steps else 0, 3 + 6 * n))
     s.hist_capacity, s.hist_count, s.hist = len(history), 0, history.ctypes.data
@@ -474,7 +481,7 @@ def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction
     final["y_final"][out] = lanes.y[rows]
     final["status"][out] = np.where(at_end[rows], STATUS_SUCCESS, event[rows])
     final["peaks"][out] = lanes.peaks[rows]
-    for counter in ("nfev", "nstep", "naccept", "nreject"):
+    for counter in _COUNTERS:
         final[counter][out] = getattr(lanes, counter)[rows]
     lanes.event[rows] = EVENTS["RETIRED"]
     return len(rows)
@@ -578,7 +585,8 @@ def single_solution(out: dict, t0: float) -> Solution:
         y = np.column_stack([out["y0"][0], steps[:, 3:3 + n].T])
     return Solution(
         t=t, y=y, sol=dense, nfev=int(out["nfev"][0]), nstep=int(out["nstep"][0]),
-        naccept=int(out["naccept"][0]), nreject=int(out["nreject"][0]), status=status,
+        naccept=int(out["naccept"][0]), nreject=int(out["nreject"][0]),
+        nslide=int(out["nslide"][0]), status=status,
         message=_message(status, out["t_final"][0]),
     )
 
@@ -591,7 +599,7 @@ def lanes_result(out: dict) -> LanesResult:
         t=out["t_eval"] if has_eval else None, y=out["y_eval"] if has_eval else None,
         peaks=out["peaks"] if out["peaks"].shape[1] else None,
         nfev=out["nfev"], nstep=out["nstep"], naccept=out["naccept"], nreject=out["nreject"],
-        status=out["status"],
+        nslide=out["nslide"], status=out["status"],
         message=[_message(int(s), t) for s, t in zip(out["status"], out["t_final"])],
     )
 

@@ -163,7 +163,7 @@ class SweepResult:
 
     ``res[name]`` is a flat array for each grid name and each metric
     (``peak_xs``, ``peak_xu``, ``max_deflection`` [m], ``nfev``, ``naccept``,
-    ``nreject``, ``status``); ``.y`` holds the states at ``t_eval``
+    ``nreject``, ``nslide``, ``status``); ``.y`` holds the states at ``t_eval``
     (points, 4, len(t_eval)) when it was given.
     """
 
@@ -218,7 +218,7 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
                            np.zeros((p.shape[0], len(STATE_NAMES))), rtol=rtol, atol=atol,
                            t_eval=t_eval, tstops=road.breakpoints(), peak_weights=weights)
     result = {name: out["peaks"][:, i] for i, name in enumerate(PEAK_METRICS)}
-    result |= {c: out[c] for c in ("nfev", "naccept", "nreject", "status")}
+    result |= {c: out[c] for c in ("nfev", "naccept", "nreject", "nslide", "status")}
     if t_eval is not None:
         result["y"] = out["y_eval"]
     return result
@@ -314,7 +314,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
             if executor is None:
                 pool.shutdown()
     columns = {name: points[name] for name in points}
-    for key in (*PEAK_METRICS, "nfev", "naccept", "nreject", "status"):
+    for key in (*PEAK_METRICS, "nfev", "naccept", "nreject", "nslide", "status"):
         columns[key] = np.concatenate([r[key] for r in results])
     y = np.concatenate([r["y"] for r in results]) if t_eval is not None else None
     return SweepResult(model, tuple(points), columns, t_eval_array, y)

@@ -59,7 +59,8 @@ def test_model_description_names_values_and_structure(fmus):
 @pytest.mark.parametrize("model", runner.MODELS)
 def test_fmpy_simulates_each_fmu_as_runner_simulate(fmus, model):
     if model == "skyhook_onoff":
-        pytest.skip("the runner cannot yet integrate the on-off law's sliding (issue 5)")
+        pytest.skip("FMPy's CVode stalls (mxstep) on the on-off law's sliding: the FMU has "
+                    "no event indicators nor sliding mode yet")
     signal = np.array([(0.0, 0.1), (3.0, 0.1)], dtype=[("time", float), ("xr", float)])
     res = fmpy.simulate_fmu(str(fmus[model]), stop_time=3.0, input=signal,
                             output=["xs", "xu", "vs", "vu", "tire_force"], solver="CVode",

@@ -9,9 +9,6 @@ from derive import models
 from runner.roads import ISO8608, Bump, Step
 
 LAWS = ("skyhook_onoff", "skyhook_clipped", "groundhook", "hybrid")
-# on-off switching needs the runner's switching support (not yet): the continuous-force
-# laws are integrated here on the bump; the on-off law is checked on its law alone.
-INTEGRABLE = ("skyhook_clipped", "groundhook", "hybrid")
 
 
 @pytest.mark.parametrize("name", LAWS)
@@ -26,7 +23,7 @@ def test_the_law_stays_in_its_bounds_and_only_dissipates(name):
         assert force * (vs - vu) <= 0.0
 
 
-@pytest.mark.parametrize("name", INTEGRABLE)
+@pytest.mark.parametrize("name", LAWS)
 @pytest.mark.parametrize("road", [Bump(0.05, 1.0, 10.0, t0=0.1), ISO8608("C", 20.0, 100.0)],
                          ids=["bump", "iso8608-C"])
 def test_dissipativity_and_bounds_along_a_road(name, road):
@@ -53,3 +50,47 @@ def test_with_cmin_equal_to_cmax_the_model_is_the_passive_one(name):
 def test_cmin_above_cmax_is_refused():
     with pytest.raises(ValueError, match="cmin, cmax: expected cmin <= cmax"):
         runner.simulate("skyhook_onoff", Step(0.1), 1.0, params={"cmin": 5000.0, "cmax": 100.0})
+
+
+@pytest.mark.parametrize("road", [Step(0.1), Bump(0.05, 1.0, 10.0, t0=0.1),
+                                  ISO8608("C", 20.0, 200.0)], ids=["step", "bump", "iso-C"])
+@pytest.mark.parametrize("name", LAWS)
+def test_switching_models_integrate_without_step_size_collapse(name, road):
+    sol = runner.simulate(name, road, 3.0)
+    ideal = runner.simulate("skyhook", road, 3.0)
+    assert sol.success, sol.message
+    # rejections stay of the order of the smooth model's (measured: 1.2x to 9x)
+    assert sol.nreject <= 12 * max(ideal.nreject, 20)
+    assert sol.naccept <= 5 * ideal.naccept
+
+
+@pytest.mark.parametrize("name", LAWS)
+def test_switching_solutions_converge_with_the_tolerance(name):
+    road = Bump(0.05, 1.0, 10.0, t0=0.1)
+    t = np.linspace(0.05, 2.0, 40)
+    reference = runner.simulate(name, road, 2.0, t_eval=t, rtol=1e-11, atol=1e-14)
+    scale = np.abs(reference.y).max(axis=1, keepdims=True)
+    errors = [np.max(np.abs(runner.simulate(name, road, 2.0, t_eval=t, rtol=r,
+                                            atol=r * 1e-3).y - reference.y) / scale)
+              for r in (1e-6, 1e-9)]
+    # the continuous-force laws follow the tolerance; the on-off law's sliding
+    # starts within one step of the surface, an error of first order in the step
+    assert errors[0] < (2e-2 if name == "skyhook_onoff" else 1e-3)
+    assert errors[1] < errors[0] / 5
+
+
+def test_on_off_law_slides_on_the_surface_with_a_coefficient_in_range():
+    sol = runner.simulate("skyhook_onoff", Step(0.1), 3.0, t_eval=np.linspace(0, 3, 3001))
+    assert sol.nslide >= 1
+    v_rel = sol["vs"] - sol["vu"]
+    force = sol.outputs["damper_force"]
+    assert np.all(force * v_rel <= 1e-12)  # the law's outputs stay dissipative
+
+
+def test_switching_lanes_equal_single_runs():
+    road = Bump(0.05, 1.0, 10.0, t0=0.1)
+    res = runner.sweep("skyhook_onoff", road, 2.0, {"cmax": [3000.0, 10000.0]}, threads=1)
+    for i, cmax in enumerate([3000.0, 10000.0]):
+        single = runner.simulate("skyhook_onoff", road, 2.0, params={"cmax": cmax})
+        assert (res["nfev"][i], res["nreject"][i], res["nslide"][i]) == \
+            (single.nfev, single.nreject, single.nslide)

@@ -176,7 +176,7 @@ def test_sweep_table_and_csv(tmp_path):
     rows = res.table()
     assert [r["Cs"] for r in rows] == [1000.0, 2000.0]
     assert set(rows[0]) == {"Cs", "peak_xs", "peak_xu", "max_deflection", "nfev", "naccept",
-                            "nreject", "status"}
+                            "nreject", "nslide", "status"}
     path = tmp_path / "sweep.csv"
     res.to_csv(path)
     lines = path.read_text().splitlines()
