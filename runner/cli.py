@@ -112,10 +112,10 @@ def _simulate(args: argparse.Namespace) -> None:
 
 
 def _report(args: argparse.Namespace) -> None:
-    from .report import StudyConfig, build  # matplotlib and SymPy only when needed
+    from .report import BeyondConfig, StudyConfig, build  # matplotlib, SymPy: only here
 
     result = build(args.output, config=StudyConfig.quick() if args.quick else None,
-                   pdf=not args.no_pdf)
+                   beyond=BeyondConfig.quick() if args.quick else None, pdf=not args.no_pdf)
     print(f"report: wrote {result.folder} in {result.seconds:.1f} s; {result.pdf_note}")
 
 

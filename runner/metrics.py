@@ -8,6 +8,7 @@ from ._library import OUTPUT_NAMES
 from .comfort import weighted_rms
 from .compiled import outputs
 from .params import parameter_matrix
+from .roads import Road
 from .simulation import Solution
 
 G = 9.81  # m/s^2
@@ -40,12 +41,21 @@ def metrics(solution: Solution, *, sample_rate: float = 1000.0,
     t0, t1 = float(solution.sol.t_min), float(solution.sol.t_max)
     n = max(round((t1 - t0) * sample_rate) + 1, 2)
     t = np.linspace(t0, t1, n)
-    x = np.ascontiguousarray(solution.sol(t).T)
-    xr = solution.road.displacement(t)
-    p = parameter_matrix(solution.model, solution.params, 1)
-    y = outputs(solution.model)(x, xr[:, None], np.broadcast_to(p[0], (n, p.shape[1])))
+    return sampled_metrics(solution.model, solution.params, solution.road, t,
+                           solution.sol(t).T, settle_band=settle_band)
+
+
+def sampled_metrics(model: str, params: dict, road: Road, t: np.ndarray, x: np.ndarray, *,
+                    settle_band: float = 0.02) -> dict[str, float]:
+    """The metrics of :func:`metrics` from states ``x`` (n, 4) sampled uniformly at ``t`` (n,)."""
+    n = len(t)
+    x = np.ascontiguousarray(x)
+    t0 = float(t[0])
+    xr = road.displacement(t)
+    p = parameter_matrix(model, params, 1)
+    y = outputs(model)(x, xr[:, None], np.broadcast_to(p[0], (n, p.shape[1])))
     out = dict(zip(OUTPUT_NAMES, y.T))
-    values = solution.params
+    values = params
     static = (values["Ms"] + values["Mu"]) * G
     deflection = out["deflection"]
     excursion = x[:, 0] - xr[-1]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ctypes
+import dataclasses
 import math
 import os
 import sys
@@ -278,8 +279,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     n_points = len(next(iter(points.values())))
     road_points = {k: v for k, v in points.items() if k in road_names}
     try:
-        lanes_road = type(road)(**{**{n: getattr(road, n) for n in road.field_names},
-                                   **road_points})
+        lanes_road = dataclasses.replace(road, **road_points) if road_points else road
     except ValueError as error:
         raise ValueError(f"grid: {error}") from None
     p = parameter_matrix(model, values, n_points)

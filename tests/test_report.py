@@ -9,19 +9,21 @@ import sympy as sp
 
 from derive import models
 from runner.cli import main
-from runner.report import StudyConfig, build
+from runner.report import BeyondConfig, StudyConfig, build
 from runner.report import builder as build_module
 from runner.report.claims import CLAIMS, evaluate
 from runner.report.context import _grouped
 from runner.report.studies import run_studies
 
 QUICK = StudyConfig.quick()
+BEYOND = BeyondConfig.quick()
 
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     folder = tmp_path_factory.mktemp("report") / "report"
-    result = build(folder, config=QUICK, pdf=build_module.latex_engine() is not None)
+    result = build(folder, config=QUICK, beyond=BEYOND,
+                   pdf=build_module.latex_engine() is not None)
     return folder, result
 
 
@@ -36,11 +38,14 @@ def test_markdown_has_the_models_figures_claims_and_validity(report):
     assert len(links) >= 8
     for fig in ("fig4_sprung_1500", "fig5_unsprung_1500", "fig6_sprung_10000",
                 "fig8_unsprung_10000", "fig7_study3_csky", "study1_height", "study2_damping",
-                "study3_alpha"):
+                "study3_alpha", "bode", "trade_off"):
         assert f"figures/{fig}.png" in links
         assert (folder / "figures" / f"{fig}.png").stat().st_size > 1000
         assert (folder / "figures" / f"{fig}.pdf").read_bytes().startswith(b"%PDF")
     assert "## 6. The paper's claims" in md and "## 7. Validity of the linear model" in md
+    assert "## 8. Beyond the paper" in md
+    for m in models.MODELS:  # every model on every road of the table
+        assert md.count(f"| {m.name} |") >= 3
     for claim in CLAIMS:
         assert f"| {claim.key} |" in md
     assert md.count("**holds") + md.count("**does not hold**") == len(CLAIMS)
@@ -67,7 +72,8 @@ def test_csvs_hold_the_plotted_numbers(report):
     data = np.loadtxt(folder / "data" / "figures.csv", delimiter=",", skiprows=1)
     np.testing.assert_array_equal(data[:, 0], studies.figures[0].t)
     np.testing.assert_array_equal(data[:, 1], studies.figures[0].y[0, 0])  # passive xs, 1500
-    for name in ("study2_damping", "study3_csky", "study3_alpha"):
+    for name in ("study2_damping", "study3_csky", "study3_alpha", "bode", "roads",
+                 "trade_off"):
         assert (folder / "data" / f"{name}.csv").read_text().count("\n") > 2
 
 
@@ -91,7 +97,7 @@ def test_latex_compiles_to_pdf(report):
 def test_two_builds_are_byte_identical(report, tmp_path):
     folder, _ = report
     again = tmp_path / "again"
-    build(again, config=QUICK, pdf=False)
+    build(again, config=QUICK, beyond=BEYOND, pdf=False)
     for name in ("report.md", "report.tex", "figures/fig4_sprung_1500.pdf",
                  "figures/study2_damping.png", "data/study2_damping.csv"):
         assert (again / name).read_bytes() == (folder / name).read_bytes(), name
@@ -107,7 +113,7 @@ def test_a_failed_build_leaves_the_previous_report(tmp_path, monkeypatch):
 
     monkeypatch.setattr(build_module, "draw", broken)
     with pytest.raises(RuntimeError, match="figure failed"):
-        build(folder, config=QUICK, pdf=False)
+        build(folder, config=QUICK, beyond=BEYOND, pdf=False)
     assert (folder / "report.md").read_text() == "previous"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]
 

@@ -5,7 +5,8 @@
 Jinja templates of ``templates/`` from one context (:mod:`.context`).
 """
 
+from .beyond import BeyondConfig
 from .builder import BuildResult, build
 from .studies import StudyConfig
 
-__all__ = ["BuildResult", "StudyConfig", "build"]
+__all__ = ["BeyondConfig", "BuildResult", "StudyConfig", "build"]

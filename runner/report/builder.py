@@ -19,10 +19,12 @@ from pathlib import Path
 import jinja2
 import numpy as np
 
+from .. import MODELS
 from ..csvfile import write_csv
+from .beyond import TABLE_METRICS, Beyond, BeyondConfig, run_beyond
 from .claims import evaluate
 from .context import build_context
-from .figures import draw
+from .figures import draw, draw_beyond
 from .studies import Scenario, Studies, StudyConfig, run_studies
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
@@ -90,6 +92,24 @@ def _write_data(studies: Studies, folder: Path) -> None:
     write_csv(folder / "figures.csv", header, np.column_stack(columns))
 
 
+def _write_beyond(extra: Beyond, folder: Path) -> None:
+    header = ["frequency_hz"] + [f"{m}_{o}_gain" for m, o in extra.bode]
+    write_csv(folder / "bode.csv", header,
+              np.column_stack([extra.config.freqs, *extra.bode.values()]))
+    models = sorted({m for m, _ in extra.table}, key=MODELS.index)
+    header = ["model_index", "road_index", *TABLE_METRICS, "nreject"]
+    rows = [[MODELS.index(m), extra.roads.index(r),
+             *(extra.table[(m, r)][k] for k in (*TABLE_METRICS, "nreject"))]
+            for m in models for r in extra.roads]
+    write_csv(folder / "roads.csv", header, np.array(rows, dtype=float))
+    header, columns = [], []
+    for k, (_, data) in enumerate(extra.trade_off.items()):
+        header += [f"law{k}_{data['swept']}", f"law{k}_rms_body_acc_wk",
+                   f"law{k}_rms_dynamic_tire_load"]
+        columns += [data["values"], data["x"], data["y"]]
+    write_csv(folder / "trade_off.csv", header, np.column_stack(columns))
+
+
 def latex_engine() -> list[str] | None:
     """The command that turns report.tex into a PDF here, or None."""
     if shutil.which("latexmk"):
@@ -121,8 +141,8 @@ def _say(message: str, progress: bool) -> None:
 
 
 def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = None,
-          params: Mapping[str, float] | None = None, pdf: bool = True,
-          progress: bool | None = None) -> BuildResult:
+          beyond: BeyondConfig | None = None, params: Mapping[str, float] | None = None,
+          pdf: bool = True, progress: bool | None = None) -> BuildResult:
     """Run the studies and write the report into ``folder``.
 
     Parameters
@@ -131,6 +151,8 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
         Output folder (replaced as a whole when the build succeeds).
     config : StudyConfig, optional
         Grids of the studies (``StudyConfig.quick()`` for a fast, small report).
+    beyond : BeyondConfig, optional
+        Settings of the beyond-the-paper section (``BeyondConfig.quick()``).
     params : dict, optional
         Overrides of the paper's parameter values.
     pdf : bool
@@ -151,10 +173,14 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
         _say("running the studies", progress)
         studies = run_studies(config, params)
         verdicts = evaluate(studies)
+        _say("beyond the paper: roads, semi-active laws, frequency responses", progress)
+        extra = run_beyond(MODELS, beyond, params)
         _say("drawing the figures", progress)
         figures = draw(studies, work / "figures")
+        extra_figures = draw_beyond(extra, work / "figures")
         _write_data(studies, work / "data")
-        context = build_context(studies, verdicts, figures)
+        _write_beyond(extra, work / "data")
+        context = build_context(studies, verdicts, figures, extra, extra_figures)
         env = _environment()
         for name in ("report.md", "report.tex"):
             (work / name).write_text(env.get_template(name + ".j2").render(context))

@@ -16,6 +16,7 @@ from derive import models, parameters
 from derive.freebody import LinearDamper, force_on
 from derive.tableau import HAIRER
 
+from .beyond import Beyond
 from .claims import Verdict
 from .figures import Figure
 from .studies import SETTLING_BAND, Studies
@@ -110,7 +111,25 @@ def _study_rows(scenarios: list) -> list[Row]:
     return rows
 
 
-def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figure]) -> dict:
+def _beyond_context(extra: Beyond, figures: list[Figure]) -> dict:
+    order = [m.name for m in models.MODELS]
+    models_in = sorted({m for m, _ in extra.table}, key=order.index)
+    rows = []
+    for road in extra.roads:
+        for m in models_in:
+            v = extra.table[(m, road)]
+            rows.append(Row((road, m, _fmt(v["rms_body_acc_wk"], 3),
+                             _fmt(v["rms_deflection"] * 1000, 3),
+                             _fmt(v["rms_dynamic_tire_load"], 4),
+                             "yes" if v["lift_off"] else "no", str(int(v["nreject"])))))
+    return {"rows": rows, "figures": {f.name: f for f in figures},
+            "speed": _fmt(extra.config.speed), "iso_length": _fmt(extra.config.iso_length),
+            "trade_off_class": extra.config.trade_off_class,
+            "gains": ", ".join(_fmt(v) for v in extra.config.trade_off_values)}
+
+
+def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figure],
+                  extra: Beyond, extra_figures: list[Figure]) -> dict:
     """Everything the templates print, as plain strings and lists."""
     c = studies.config
     validity_rows, validity = _validity(studies)
@@ -151,4 +170,5 @@ def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figur
         "claim_counts": counts,
         "validity_rows": validity_rows,
         "validity": validity,
+        "beyond": _beyond_context(extra, extra_figures),
     }

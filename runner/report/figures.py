@@ -13,7 +13,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import numpy as np
 
+from .beyond import Beyond
 from .studies import Scenario, Studies
 
 _STYLE = {"passive": ("tab:red", "passive"), "skyhook": ("black", "sky-hook")}
@@ -73,6 +75,45 @@ def _peaks(scenarios: list[Scenario], xlabel: str, title: str, folder: Path, nam
     fig.suptitle(title)
     fig.tight_layout()
     _save(fig, folder, name)
+
+
+_OUTPUT_LABELS = {"body_acc": "body acceleration |xs''/xr| [1/s^2]",
+                  "deflection": "suspension deflection |(xs - xu)/xr| [-]",
+                  "tire_deflection": "tyre deflection |(xu - xr)/xr| [-]"}
+
+
+def draw_beyond(beyond: Beyond, folder: Path) -> list[Figure]:
+    """The frequency responses and the trade-off figure; returns them."""
+    freqs = np.asarray(beyond.config.freqs)
+    fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.4))
+    for ax, output in zip(axes, _OUTPUT_LABELS):
+        for model in ("passive", "skyhook"):
+            color, text = _STYLE[model]
+            ax.loglog(freqs, beyond.bode[(model, output)], color=color, label=text)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel(_OUTPUT_LABELS[output])
+        ax.grid(alpha=0.3, which="both")
+    axes[0].legend()
+    fig.suptitle("Frequency responses to the road displacement (paper parameters)")
+    fig.tight_layout()
+    _save(fig, folder, "bode")
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for k, (label, data) in enumerate(beyond.trade_off.items()):
+        ax.plot(data["x"], data["y"], "o-", ms=3, color=f"C{k}",
+                label=f"{label}: {data['swept']} {data['values'][0]:g}-{data['values'][-1]:g}")
+    ax.set_xlabel("ISO 2631-1 Wk weighted RMS body acceleration [m/s^2]")
+    ax.set_ylabel("RMS dynamic tyre load [N]")
+    ax.set_title(f"Comfort against road holding, ISO 8608 class {beyond.config.trade_off_class} "
+                 f"at {beyond.config.speed:g} m/s")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, folder, "trade_off")
+    return [Figure("bode", "Frequency responses of the passive and ideal sky-hook models: "
+                           "body acceleration, suspension deflection, tyre deflection."),
+            Figure("trade_off", "Comfort (Wk-weighted RMS body acceleration) against road "
+                                "holding (RMS dynamic tyre load) over a sweep of each law's "
+                                "gain; lower left is better.")]
 
 
 def draw(studies: Studies, folder: Path) -> list[Figure]:
