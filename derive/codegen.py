@@ -59,9 +59,13 @@ def _finite_or_none(value: float) -> float | None:
     return value if math.isfinite(value) else None
 
 
+def _functions(model: str) -> tuple[str, ...]:
+    """The functions of ``model`` with plain and batched C wrappers."""
+    return ("rhs", "outputs", "jac") + (("outputs_sliding",) if model in models.SLIDING else ())
+
+
 def manifest() -> dict:
     """The manifest: models, names, units, orders, tool versions and input hash."""
-    functions = ("rhs", "outputs", "jac")
     return {
         "format": 1,
         "tools": dict(PINNED_TOOLS),
@@ -93,9 +97,9 @@ def manifest() -> dict:
                 "description": m.description,
                 "parameters": [s.name for s in m.parameters],
                 "sliding": m.name in models.SLIDING,
-                "functions": {f: f"{m.name}_{f}" for f in functions},
-                "c_eval": {f: f"{m.name}_{f}_eval" for f in functions},
-                "c_batch": {f: f"{m.name}_{f}_batch" for f in functions},
+                "functions": {f: f"{m.name}_{f}" for f in _functions(m.name)},
+                "c_eval": {f: f"{m.name}_{f}_eval" for f in _functions(m.name)},
+                "c_batch": {f: f"{m.name}_{f}_batch" for f in _functions(m.name)},
             }
             for m in models.MODELS
         ],

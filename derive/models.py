@@ -220,13 +220,24 @@ class Sliding:
 def sliding(name: str) -> Sliding:
     """The sliding motion of ``name`` (one of :data:`SLIDING`)."""
     m = BY_NAME[name]
-    affine = _quarter_car(name, m.description,
-                          (LinearDamper("suspension damper", C_DAMPER, SPRUNG, UNSPRUNG),),
-                          (*m.parameters, C_DAMPER))
-    rhs_c = derive_model(affine).rhs
+    rhs_c = derive_model(_affine_model(name)).rhs
     surface = SLIDING[name]
     rate = sp.expand((sp.Matrix([surface]).jacobian(sp.Matrix(m.states)) * rhs_c)[0])
     a, b = rate.subs(C_DAMPER, 0), rate.coeff(C_DAMPER)
     c_eq = sp.simplify((-surface / SLIDING_TAU - a) / b)
     rhs = rhs_c.subs(C_DAMPER, sp.Min(sp.Max(c_eq, cmin), cmax))
     return Sliding(surface, (a, b), c_eq, rhs)
+
+
+def _affine_model(name: str) -> FreeBodyModel:
+    m = BY_NAME[name]
+    return _quarter_car(name, m.description,
+                        (LinearDamper("suspension damper", C_DAMPER, SPRUNG, UNSPRUNG),),
+                        (*m.parameters, C_DAMPER))
+
+
+def sliding_outputs(name: str) -> sp.Matrix:
+    """The outputs of ``name`` (:data:`OUTPUTS` order) while sliding: c = clip(c_eq)."""
+    d = derive_model(_affine_model(name))
+    c = sp.Min(sp.Max(sliding(name).coefficient, cmin), cmax)
+    return sp.Matrix([o.expression(d) for o in OUTPUTS]).subs(C_DAMPER, c)

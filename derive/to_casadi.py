@@ -160,6 +160,10 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
             names_in, ["s", "c_eq", "a", "b"])
         extra["rhs_sliding"] = ca.Function(f"{name}_rhs_sliding", args,
                                            [_matrix(slide.rhs, symbols)], names_in, ["xdot"])
+        extra["outputs_sliding"] = ca.Function(
+            f"{name}_outputs_sliding", args,
+            ca.vertsplit(_matrix(models.sliding_outputs(name), symbols)), names_in,
+            [o.name for o in models.OUTPUTS])
     return extra | {
         "rhs": ca.Function(f"{name}_rhs", args, [xdot], names_in, ["xdot"]),
         "outputs": ca.Function(

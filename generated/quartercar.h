@@ -78,9 +78,10 @@ typedef struct {
     int64_t *next_eval;  /* (L,) index of the next output time of each lane */
     int64_t *lane_id;  /* (L,) original index of each lane (row of y_eval) */
     double *y_eval;  /* (L_all, n, E) states at the output times */
+    int32_t *mode_eval;  /* (L_all, E) the lane's mode (1: sliding) at the output times */
     int64_t hist_capacity;  /* rows of hist (0: no history kept) */
     int64_t hist_count;  /* rows of hist written */
-    double *hist;  /* (capacity, 3 + 6 n) accepted steps of lane 0: t, t_old, h, y, dense */
+    double *hist;  /* (capacity, 4 + 6 n) accepted steps of lane 0: t, t_old, h, y, dense, mode */
     int64_t n_params;  /* model parameters per lane (generated models) */
     double *p;  /* (L, n_params) model parameters */
     int64_t n_road_terms;  /* cosine terms K of the road on the current segment */
@@ -145,6 +146,9 @@ int skyhook_onoff_jac_eval(const double *x, const double *u, const double *p, do
 int skyhook_onoff_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
 int skyhook_onoff_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
 int skyhook_onoff_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* The outputs while sliding on the switching surface (the Filippov coefficient). */
+int skyhook_onoff_outputs_sliding_eval(const double *x, const double *u, const double *p, double *y);
+int skyhook_onoff_outputs_sliding_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
 /* One Dormand-Prince attempt of every lane of the struct (its p and road). */
 int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s);
 

@@ -49,6 +49,7 @@ extern "C" {
 #define casadi_f24 CASADI_PREFIX(f24)
 #define casadi_f25 CASADI_PREFIX(f25)
 #define casadi_f26 CASADI_PREFIX(f26)
+#define casadi_f27 CASADI_PREFIX(f27)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
@@ -2412,8 +2413,212 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_work_bytes(casadi_int *sz_arg
   return 0;
 }
 
-/* skyhook_onoff_rhs:(x[4],u,p[6])->(xdot[4]) */
+/* skyhook_onoff_outputs_sliding:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
 static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19;
+  a00=arg[0]? arg[0][3] : 0;
+  a01=arg[2]? arg[2][5] : 0;
+  a02=arg[2]? arg[2][4] : 0;
+  a03=arg[0]? arg[0][2] : 0;
+  a04=arg[2]? arg[2][0] : 0;
+  a05=(a03*a04);
+  a06=arg[0]? arg[0][1] : 0;
+  a07=arg[2]? arg[2][2] : 0;
+  a08=(a06*a07);
+  a09=arg[2]? arg[2][3] : 0;
+  a10=(a06*a09);
+  a10=(a08+a10);
+  a11=arg[1]? arg[1][0] : 0;
+  a12=(a11*a09);
+  a10=(a10-a12);
+  a12=arg[0]? arg[0][0] : 0;
+  a13=(a12*a07);
+  a10=(a10-a13);
+  a05=(a05*a10);
+  a10=arg[2]? arg[2][1] : 0;
+  a14=(a07*a10);
+  a15=(a00*a12);
+  a16=(a00*a06);
+  a15=(a15-a16);
+  a16=-2.;
+  a17=(a16*a03);
+  a17=(a17*a12);
+  a15=(a15+a17);
+  a17=(2.*a03);
+  a17=(a17*a06);
+  a15=(a15+a17);
+  a14=(a14*a15);
+  a05=(a05+a14);
+  a14=1000.;
+  a15=(a14*a03);
+  a15=(a15*a04);
+  a15=(a15*a10);
+  a17=(a03-a00);
+  a15=(a15*a17);
+  a05=(a05+a15);
+  a15=casadi_sq(a00);
+  a18=casadi_sq(a03);
+  a18=(2.*a18);
+  a15=(a15+a18);
+  a18=-3.;
+  a19=(a18*a03);
+  a19=(a19*a00);
+  a15=(a15+a19);
+  a15=(a10*a15);
+  a19=(a03*a04);
+  a19=(a19*a17);
+  a15=(a15+a19);
+  a05=(a05/a15);
+  a05=casadi_fmax(a02,a05);
+  a05=casadi_fmin(a01,a05);
+  a15=(a00*a05);
+  a15=(a15+a08);
+  a05=(a03*a05);
+  a15=(a15-a05);
+  a15=(a15-a13);
+  a15=(a15/a04);
+  if (res[0]!=0) res[0][0]=a15;
+  a15=(a12-a06);
+  if (res[1]!=0) res[1][0]=a15;
+  a15=(a06-a11);
+  if (res[2]!=0) res[2][0]=a15;
+  a15=(a03-a00);
+  a13=(a03*a04);
+  a05=(a06*a07);
+  a08=(a06*a09);
+  a05=(a05+a08);
+  a08=(a11*a09);
+  a05=(a05-a08);
+  a08=(a12*a07);
+  a05=(a05-a08);
+  a13=(a13*a05);
+  a07=(a07*a10);
+  a05=(a00*a12);
+  a08=(a00*a06);
+  a05=(a05-a08);
+  a16=(a16*a03);
+  a16=(a16*a12);
+  a05=(a05+a16);
+  a16=(2.*a03);
+  a16=(a16*a06);
+  a05=(a05+a16);
+  a07=(a07*a05);
+  a13=(a13+a07);
+  a14=(a14*a03);
+  a14=(a14*a04);
+  a14=(a14*a10);
+  a14=(a14*a15);
+  a13=(a13+a14);
+  a14=casadi_sq(a00);
+  a07=casadi_sq(a03);
+  a07=(2.*a07);
+  a14=(a14+a07);
+  a18=(a18*a03);
+  a18=(a18*a00);
+  a14=(a14+a18);
+  a10=(a10*a14);
+  a03=(a03*a04);
+  a03=(a03*a15);
+  a10=(a10+a03);
+  a13=(a13/a10);
+  a02=casadi_fmax(a02,a13);
+  a01=casadi_fmin(a01,a02);
+  a15=(a15*a01);
+  a15=(-a15);
+  if (res[3]!=0) res[3][0]=a15;
+  a06=(a06-a11);
+  a09=(a09*a06);
+  a09=(-a09);
+  if (res[4]!=0) res[4][0]=a09;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f10(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_sliding_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_sliding_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_sliding_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_sliding_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_sliding_n_out(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_outputs_sliding_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_sliding_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_sliding_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_sliding_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_sliding_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 5;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 5*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_rhs:(x[4],u,p[6])->(xdot[4]) */
+static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0]? arg[0][2] : 0;
   if (res[0]!=0) res[0][0]=a00;
@@ -2475,7 +2680,7 @@ static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f10(arg, res, iw, w, mem);
+  return casadi_f11(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_checkout(void) {
@@ -2550,7 +2755,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* skyhook_onoff_outputs:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0]? arg[0][1] : 0;
   a01=arg[2]? arg[2][2] : 0;
@@ -2603,7 +2808,7 @@ static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f11(arg, res, iw, w, mem);
+  return casadi_f12(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_checkout(void) {
@@ -2686,7 +2891,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_work_bytes(casadi_int *sz_arg, ca
 }
 
 /* skyhook_onoff_jac:(x[4],u,p[6])->(jac[4x4]) */
-static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
   a0=0.;
   if (res[0]!=0) res[0][0]=a0;
@@ -2764,7 +2969,7 @@ static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f12(arg, res, iw, w, mem);
+  return casadi_f13(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_checkout(void) {
@@ -2839,7 +3044,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* skyhook_onoff_dp5_stages:(y[4],k1[4],h,u[6],p[6])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -3459,7 +3664,7 @@ static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f13(arg, res, iw, w, mem);
+  return casadi_f14(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_checkout(void) {
@@ -3544,7 +3749,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_work_bytes(casadi_int *sz_arg,
 }
 
 /* skyhook_onoff_dp5_stages_sliding:(y[4],k1[4],h,u[6],p[6])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -4526,7 +4731,7 @@ static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f14(arg, res, iw, w, mem);
+  return casadi_f15(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_checkout(void) {
@@ -4611,7 +4816,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_work_bytes(casadi_int 
 }
 
 /* skyhook_clipped_rhs:(x[4],u,p[7])->(xdot[4]) */
-static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -4684,7 +4889,7 @@ static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f15(arg, res, iw, w, mem);
+  return casadi_f16(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_checkout(void) {
@@ -4759,7 +4964,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_clipped_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][1] : 0;
@@ -4823,7 +5028,7 @@ static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f16(arg, res, iw, w, mem);
+  return casadi_f17(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_checkout(void) {
@@ -4906,7 +5111,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_work_bytes(casadi_int *sz_arg, 
 }
 
 /* skyhook_clipped_jac:(x[4],u,p[7])->(jac[4x4]) */
-static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=0.;
@@ -5119,7 +5324,7 @@ static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f17(arg, res, iw, w, mem);
+  return casadi_f18(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_checkout(void) {
@@ -5194,7 +5399,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_clipped_dp5_stages:(y[4],k1[4],h,u[6],p[7])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -5869,7 +6074,7 @@ static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f18(arg, res, iw, w, mem);
+  return casadi_f19(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_checkout(void) {
@@ -5954,7 +6159,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_work_bytes(casadi_int *sz_ar
 }
 
 /* groundhook_rhs:(x[4],u,p[7])->(xdot[4]) */
-static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -6029,7 +6234,7 @@ static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f19(arg, res, iw, w, mem);
+  return casadi_f20(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_rhs_checkout(void) {
@@ -6104,7 +6309,7 @@ CASADI_SYMBOL_EXPORT int groundhook_rhs_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* groundhook_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][1] : 0;
@@ -6170,7 +6375,7 @@ static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f20(arg, res, iw, w, mem);
+  return casadi_f21(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_outputs_checkout(void) {
@@ -6253,7 +6458,7 @@ CASADI_SYMBOL_EXPORT int groundhook_outputs_work_bytes(casadi_int *sz_arg, casad
 }
 
 /* groundhook_jac:(x[4],u,p[7])->(jac[4x4]) */
-static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=0.;
@@ -6476,7 +6681,7 @@ static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f21(arg, res, iw, w, mem);
+  return casadi_f22(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_jac_checkout(void) {
@@ -6551,7 +6756,7 @@ CASADI_SYMBOL_EXPORT int groundhook_jac_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* groundhook_dp5_stages:(y[4],k1[4],h,u[6],p[7])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -7238,7 +7443,7 @@ static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f22(arg, res, iw, w, mem);
+  return casadi_f23(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_checkout(void) {
@@ -7323,7 +7528,7 @@ CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_work_bytes(casadi_int *sz_arg, ca
 }
 
 /* hybrid_rhs:(x[4],u,p[9])->(xdot[4]) */
-static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][2] : 0;
@@ -7428,7 +7633,7 @@ static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f23(arg, res, iw, w, mem);
+  return casadi_f24(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_rhs_checkout(void) {
@@ -7503,7 +7708,7 @@ CASADI_SYMBOL_EXPORT int hybrid_rhs_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* hybrid_outputs:(x[4],u,p[9])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][1] : 0;
@@ -7596,7 +7801,7 @@ static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f24(arg, res, iw, w, mem);
+  return casadi_f25(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_outputs_checkout(void) {
@@ -7679,7 +7884,7 @@ CASADI_SYMBOL_EXPORT int hybrid_outputs_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* hybrid_jac:(x[4],u,p[9])->(jac[4x4]) */
-static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20;
   a00=0.;
@@ -7964,7 +8169,7 @@ static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f25(arg, res, iw, w, mem);
+  return casadi_f26(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_jac_checkout(void) {
@@ -8039,7 +8244,7 @@ CASADI_SYMBOL_EXPORT int hybrid_jac_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* hybrid_dp5_stages:(y[4],k1[4],h,u[6],p[9])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -8896,7 +9101,7 @@ static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f26(arg, res, iw, w, mem);
+  return casadi_f27(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_checkout(void) {

@@ -197,6 +197,24 @@ int skyhook_onoff_rhs_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res,
 #define skyhook_onoff_rhs_sliding_SZ_RES 1
 #define skyhook_onoff_rhs_sliding_SZ_IW 0
 #define skyhook_onoff_rhs_sliding_SZ_W 0
+int skyhook_onoff_outputs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_outputs_sliding_checkout(void);
+void skyhook_onoff_outputs_sliding_release(int mem);
+void skyhook_onoff_outputs_sliding_incref(void);
+void skyhook_onoff_outputs_sliding_decref(void);
+casadi_int skyhook_onoff_outputs_sliding_n_in(void);
+casadi_int skyhook_onoff_outputs_sliding_n_out(void);
+casadi_real skyhook_onoff_outputs_sliding_default_in(casadi_int i);
+const char* skyhook_onoff_outputs_sliding_name_in(casadi_int i);
+const char* skyhook_onoff_outputs_sliding_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_outputs_sliding_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_outputs_sliding_sparsity_out(casadi_int i);
+int skyhook_onoff_outputs_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_outputs_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_outputs_sliding_SZ_ARG 3
+#define skyhook_onoff_outputs_sliding_SZ_RES 5
+#define skyhook_onoff_outputs_sliding_SZ_IW 0
+#define skyhook_onoff_outputs_sliding_SZ_W 0
 int skyhook_onoff_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int skyhook_onoff_rhs_checkout(void);
 void skyhook_onoff_rhs_release(int mem);

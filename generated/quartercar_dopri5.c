@@ -181,6 +181,7 @@ static inline void finish_step(qc_dp5_lanes *s, int64_t i, const int64_t n,
              e < s->n_eval && (s->t_eval[e] - t_new) * s->direction <= 0.0; ++e) {
             double theta = (s->t_eval[e] - s->t_old[i]) / h, theta1 = 1.0 - theta;
             double *out = s->y_eval + s->lane_id[i] * n * s->n_eval + e;
+            s->mode_eval[s->lane_id[i] * s->n_eval + e] = s->mode[i];
             for (m = 0; m < n; ++m)
                 out[m * s->n_eval] = dense[m] + theta * (dense[n + m] + theta1 * (dense[2 * n + m]
                     + theta * (dense[3 * n + m] + theta1 * dense[4 * n + m])));
@@ -193,12 +194,13 @@ static inline void finish_step(qc_dp5_lanes *s, int64_t i, const int64_t n,
         s->t[i] = t_new;
         /* the history of a single trajectory (the caller keeps room for a row) */
         if (i == 0 && s->hist_count < s->hist_capacity) {
-            double *row = s->hist + s->hist_count * (3 + 6 * n);
+            double *row = s->hist + s->hist_count * (4 + 6 * n);
             row[0] = t_new;
             row[1] = s->t_old[i];
             row[2] = h;
             for (m = 0; m < n; ++m) row[3 + m] = y[m];
             for (m = 0; m < 5 * n; ++m) row[3 + n + m] = dense[m];
+            row[3 + 6 * n] = (double)s->mode[i];
             s->hist_count += 1;
         }
         if (fabs(hnew) > s->hmax) hnew = s->direction * s->hmax;

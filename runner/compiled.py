@@ -122,9 +122,26 @@ def rhs(model: str) -> CompiledFunction:
     return CompiledFunction(model, "rhs", (_N_X,))
 
 
-def outputs(model: str) -> CompiledFunction:
-    """The compiled outputs of ``model``: (L, 5) columns in ``runner.OUTPUT_NAMES`` order."""
-    return CompiledFunction(model, "outputs", (len(OUTPUT_NAMES),))
+def outputs(model: str, sliding: bool = False) -> CompiledFunction:
+    """The compiled outputs of ``model``: (L, 5) columns in ``runner.OUTPUT_NAMES`` order.
+
+    With ``sliding``, the outputs while sliding on the switching surface (the
+    models whose law's force jumps, ``skyhook_onoff``).
+    """
+    if sliding and "outputs_sliding" not in check_model(model)["c_batch"]:
+        raise ValueError(f"model: {model!r} has no sliding motion")
+    return CompiledFunction(model, "outputs_sliding" if sliding else "outputs",
+                            (len(OUTPUT_NAMES),))
+
+
+def outputs_by_mode(model: str, x: np.ndarray, u: np.ndarray, p: np.ndarray,
+                    mode: np.ndarray) -> np.ndarray:
+    """Outputs at lanes x (L, 4), u (L, 1), p (L, n_p), each in its mode (L,)."""
+    y = outputs(model)(x, u, p)
+    sliding = np.asarray(mode) != 0
+    if np.any(sliding):
+        y[sliding] = outputs(model, sliding=True)(x[sliding], u[sliding], p[sliding])
+    return y
 
 
 def jacobian(model: str) -> CompiledFunction:

@@ -121,8 +121,10 @@ class DenseSolution:
     returns shape (n,) or (n, len(t)), like scipy's ``OdeSolution``.
     """
 
-    def __init__(self, t_old: np.ndarray, h: np.ndarray, coefficients: np.ndarray) -> None:
+    def __init__(self, t_old: np.ndarray, h: np.ndarray, coefficients: np.ndarray,
+                 modes: np.ndarray | None = None) -> None:
         self.t_old, self.h, self.coefficients = t_old, h, coefficients
+        self.modes = np.zeros(len(h), dtype=int) if modes is None else modes
         self.ts = np.append(t_old, t_old[-1] + h[-1]) if len(t_old) else np.array([])
         self._ascending = len(h) == 0 or h[0] > 0
         self.t_min, self.t_max = (np.min(self.ts), np.max(self.ts)) if len(h) else (0.0, 0.0)
@@ -138,14 +140,21 @@ class DenseSolution:
             t > self.t_max + 1e-12 * abs(self.t_max)
         ):
             raise ValueError(f"t: expected times within [{self.t_min}, {self.t_max}]")
-        starts = self.t_old if self._ascending else -self.t_old
-        key = t if self._ascending else -t
-        idx = np.clip(np.searchsorted(starts, key, side="right") - 1, 0, len(self.h) - 1)
+        idx = self._steps(t)
         theta = (t - self.t_old[idx]) / self.h[idx]
         r = self.coefficients[idx]  # (len(t), 5, n)
         th, th1 = theta[:, None], 1.0 - theta[:, None]
         y = r[:, 0] + th * (r[:, 1] + th1 * (r[:, 2] + th * (r[:, 3] + th1 * r[:, 4])))
         return y[0] if scalar else y.T
+
+    def _steps(self, t: np.ndarray) -> np.ndarray:
+        starts = self.t_old if self._ascending else -self.t_old
+        key = t if self._ascending else -t
+        return np.clip(np.searchsorted(starts, key, side="right") - 1, 0, len(self.h) - 1)
+
+    def mode(self, t: np.ndarray) -> np.ndarray:
+        """The integration mode (1 while sliding on a switching surface) at times ``t``."""
+        return self.modes[self._steps(np.atleast_1d(np.asarray(t, dtype=float)))]
 
 
 @dataclass
@@ -167,6 +176,8 @@ class Solution:
     status : int
         0 success, -1 step too small, -2 ``max_steps`` reached, -3 non-finite derivative.
     message : str
+    mode : ndarray of int, shape (nt,)
+        1 where the trajectory slides on a switching surface (on-off law), else 0.
     """
 
     t: np.ndarray
@@ -179,6 +190,7 @@ class Solution:
     nslide: int
     status: int
     message: str
+    mode: np.ndarray
 
     @property
     def success(self) -> bool:
@@ -380,6 +392,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     lanes.t_stop[:] = stops[np.arange(n_lanes), lanes.stop_index]
     lanes.peaks[:] = np.abs(np.einsum("ln,pn->lp", y0, weights))
     y_eval = np.full((n_lanes, n, len(t_eval)), np.nan)
+    mode_eval = np.zeros((n_lanes, len(t_eval)), dtype=np.int32)
     at_start = (t_eval - t0) * direction <= 0
     y_eval[:, :, at_start] = y0[:, :, None]
     lanes.next_eval[:] = int(np.count_nonzero(at_start))
@@ -389,6 +402,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     s.max_steps = int(max_steps)
     s.n_peaks, s.peak_weights = weights.shape[0], weights.ctypes.data
     s.n_eval, s.t_eval, s.y_eval = len(t_eval), t_eval.ctypes.data, y_eval.ctypes.data
+    s.mode_eval = mode_eval.ctypes.data
     stepper.setup(lanes)
     stepper.enter_segment(lanes, np.arange(n_lanes))
     lanes.bind()
@@ -412,7 +426,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
         "status": np.zeros(n_lanes, dtype=int), "peaks": lanes.peaks.copy(),
         **{c: np.zeros(n_lanes, dtype=np.int64) for c in _COUNTERS},
     }
-    history = np.empty((1024 if keep_steps else 0, 3 + 6 * n))
+    history = np.empty((1024 if keep_steps else 0, 4 + 6 * n))
     s.hist_capacity, s.hist_count, s.hist = len(history), 0, history.ctypes.data
     step, pointer = stepper.step, lanes.pointer
     events = LIB.quartercar_dp5_prepare(pointer)
@@ -439,6 +453,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     final["y0"] = y0
     final["t_eval"] = t_eval
     final["y_eval"] = y_eval
+    final["mode_eval"] = mode_eval
     final["steps"] = history[:s.hist_count]
     return final
 
@@ -574,20 +589,23 @@ def single_solution(out: dict, t0: float) -> Solution:
     """The :class:`Solution` of lane 0 of an :func:`integrate` result started at ``t0``."""
     steps = out["steps"]
     n = out["y_final"].shape[1]
+    modes = steps[:, 3 + 6 * n].astype(int)
     dense = DenseSolution(steps[:, 1].copy(), steps[:, 2].copy(),
-                          steps[:, 3 + n:].reshape(-1, 5, n))
+                          steps[:, 3 + n:3 + 6 * n].reshape(-1, 5, n), modes)
     status = int(out["status"][0])
     if len(out["t_eval"]):
         reached = ~np.isnan(out["y_eval"][0, 0])  # output times before a failure
         t, y = out["t_eval"][reached], out["y_eval"][0][:, reached]
+        mode = out["mode_eval"][0][reached].astype(int)
     else:
         t = np.concatenate([[t0], steps[:, 0]])
         y = np.column_stack([out["y0"][0], steps[:, 3:3 + n].T])
+        mode = np.concatenate([[0], modes])  # a step's point carries that step's mode
     return Solution(
         t=t, y=y, sol=dense, nfev=int(out["nfev"][0]), nstep=int(out["nstep"][0]),
         naccept=int(out["naccept"][0]), nreject=int(out["nreject"][0]),
         nslide=int(out["nslide"][0]), status=status,
-        message=_message(status, out["t_final"][0]),
+        message=_message(status, out["t_final"][0]), mode=mode,
     )
 
 

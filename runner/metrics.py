@@ -6,7 +6,7 @@ import numpy as np
 
 from ._library import OUTPUT_NAMES
 from .comfort import weighted_rms
-from .compiled import outputs
+from .compiled import outputs_by_mode
 from .params import parameter_matrix
 from .roads import Road
 from .simulation import Solution
@@ -42,18 +42,21 @@ def metrics(solution: Solution, *, sample_rate: float = 1000.0,
     n = max(round((t1 - t0) * sample_rate) + 1, 2)
     t = np.linspace(t0, t1, n)
     return sampled_metrics(solution.model, solution.params, solution.road, t,
-                           solution.sol(t).T, settle_band=settle_band)
+                           solution.sol(t).T, solution.sol.mode(t), settle_band=settle_band)
 
 
-def sampled_metrics(model: str, params: dict, road: Road, t: np.ndarray, x: np.ndarray, *,
+def sampled_metrics(model: str, params: dict, road: Road, t: np.ndarray, x: np.ndarray,
+                    mode: np.ndarray | None = None, *,
                     settle_band: float = 0.02) -> dict[str, float]:
-    """The metrics of :func:`metrics` from states ``x`` (n, 4) sampled uniformly at ``t`` (n,)."""
+    """The metrics of :func:`metrics` from states ``x`` (n, 4) sampled uniformly at
+    ``t`` (n,), each in its integration ``mode`` (n,) (1: sliding; default all 0)."""
     n = len(t)
     x = np.ascontiguousarray(x)
     t0 = float(t[0])
     xr = road.displacement(t)
     p = parameter_matrix(model, params, 1)
-    y = outputs(model)(x, xr[:, None], np.broadcast_to(p[0], (n, p.shape[1])))
+    y = outputs_by_mode(model, x, xr[:, None], np.repeat(p, n, axis=0),
+                        np.zeros(n, dtype=int) if mode is None else mode)
     out = dict(zip(OUTPUT_NAMES, y.T))
     values = params
     static = (values["Ms"] + values["Mu"]) * G

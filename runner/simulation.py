@@ -15,7 +15,7 @@ import numpy as np
 
 from . import dopri5
 from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
-from .compiled import check_model, outputs, rhs
+from .compiled import check_model, outputs_by_mode, rhs
 from .csvfile import write_csv
 from .params import merged, parameter_matrix
 from .roads import Road
@@ -151,7 +151,7 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
     base = dopri5.single_solution(out, 0.0)
     x = np.ascontiguousarray(base.y.T)
     u = road.displacement(base.t)[:, None]
-    y_out = outputs(model)(x, u, np.broadcast_to(p[0], (len(base.t), p.shape[1])))
+    y_out = outputs_by_mode(model, x, u, np.repeat(p, len(base.t), axis=0), base.mode)
     return Solution(**vars(base), model=model, params=values, road=road,
                     outputs={name: y_out[:, i] for i, name in enumerate(OUTPUT_NAMES)})
 
@@ -165,7 +165,8 @@ class SweepResult:
     ``res[name]`` is a flat array for each grid name and each metric
     (``peak_xs``, ``peak_xu``, ``max_deflection`` [m], ``nfev``, ``naccept``,
     ``nreject``, ``nslide``, ``status``); ``.y`` holds the states at ``t_eval``
-    (points, 4, len(t_eval)) when it was given.
+    (points, 4, len(t_eval)) when it was given, ``.mode`` (points, len(t_eval))
+    1 where a point slides on a switching surface.
     """
 
     model: str
@@ -173,6 +174,7 @@ class SweepResult:
     columns: dict[str, np.ndarray]
     t: np.ndarray | None = None
     y: np.ndarray | None = None
+    mode: np.ndarray | None = None
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -222,6 +224,7 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
     result |= {c: out[c] for c in ("nfev", "naccept", "nreject", "nslide", "status")}
     if t_eval is not None:
         result["y"] = out["y_eval"]
+        result["mode"] = out["mode_eval"]
     return result
 
 
@@ -317,4 +320,5 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     for key in (*PEAK_METRICS, "nfev", "naccept", "nreject", "nslide", "status"):
         columns[key] = np.concatenate([r[key] for r in results])
     y = np.concatenate([r["y"] for r in results]) if t_eval is not None else None
-    return SweepResult(model, tuple(points), columns, t_eval_array, y)
+    mode = np.concatenate([r["mode"] for r in results]) if t_eval is not None else None
+    return SweepResult(model, tuple(points), columns, t_eval_array, y, mode)

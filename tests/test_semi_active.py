@@ -94,3 +94,30 @@ def test_switching_lanes_equal_single_runs():
         single = runner.simulate("skyhook_onoff", road, 2.0, params={"cmax": cmax})
         assert (res["nfev"][i], res["nreject"][i], res["nslide"][i]) == \
             (single.nfev, single.nreject, single.nslide)
+
+
+def test_outputs_follow_the_sliding_motion():
+    # while sliding, the force is the Filippov coefficient's, not the law's branch: the
+    # reported body acceleration is the derivative of the sprung velocity everywhere
+    road = ISO8608("C", 20.0, 100.0, seed=1)
+    sol = runner.simulate("skyhook_onoff", road, 5.0, t_eval=np.linspace(0, 5, 5001))
+    assert sol.mode.sum() > 100  # a good part of the run slides
+    dense = runner.simulate("skyhook_onoff", road, 5.0)
+    h = 1e-6
+    t = sol.t[1:-1]
+    derivative = (dense.sol(t + h)[2] - dense.sol(t - h)[2]) / (2 * h)
+    # (not across the instants where the motion starts or stops sliding, or where the
+    # law switches branch, vs (vs - vu) changing sign: the acceleration jumps there)
+    before, after = dense.sol(t - h), dense.sol(t + h)
+    branch = [np.sign(x[2] * (x[2] - x[3])) for x in (before, after)]
+    smooth = (dense.sol.mode(t - h) == dense.sol.mode(t + h)) & (branch[0] == branch[1])
+    assert smooth.mean() > 0.99
+    error = sol.outputs["body_acc"][1:-1][smooth] - derivative[smooth]
+    # the dense output's derivative is good to its interpolation error (a few % at most
+    # inside a step); the law's branch instead of the sliding force would be off by ~300 %
+    assert np.sqrt(np.mean(error**2)) < 0.01 * np.sqrt(np.mean(derivative[smooth] ** 2))
+    assert np.max(np.abs(error)) < 0.05 * np.max(np.abs(derivative))
+    v_rel = sol["vs"] - sol["vu"]
+    c = -sol.outputs["damper_force"] / np.where(np.abs(v_rel) > 1e-6, v_rel, np.nan)
+    c = c[np.isfinite(c)]
+    assert np.all(c >= 300.0 * (1 - 1e-9)) and np.all(c <= 10000.0 * (1 + 1e-9))

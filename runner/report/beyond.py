@@ -89,7 +89,7 @@ def run_beyond(models: tuple[str, ...], config: BeyondConfig | None = None,
     for label, model, swept in TRADE_OFF_LAWS:
         res = sweep(model, iso, t_end, {swept: c.trade_off_values}, params=base, t_eval=t,
                     progress=False)
-        m = [sampled_metrics(model, {**base, swept: v}, iso, t, res.y[i].T)
+        m = [sampled_metrics(model, {**base, swept: v}, iso, t, res.y[i].T, res.mode[i])
              for i, v in enumerate(c.trade_off_values)]
         trade_off[label] = {"x": np.array([k["rms_body_acc_wk"] for k in m]),
                             "y": np.array([k["rms_dynamic_tire_load"] for k in m]),
