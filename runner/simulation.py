@@ -213,16 +213,43 @@ def _grid_points(grid: Mapping[str, Sequence[float]]) -> dict[str, np.ndarray]:
     return {name: m.ravel() for name, m in zip(axes, mesh)}
 
 
+#: The metrics of runner.metrics that sweeps add with ``metrics=True`` (the peaks are
+#: the exact ones above).
+SAMPLED_METRICS = ("rms_body_acc", "rms_body_acc_wk", "rms_deflection", "rms_tire_deflection",
+                   "rms_dynamic_tire_load", "travel_exceeded", "lift_off", "min_tire_force",
+                   "settling_time")
+
+
 def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: float, atol: float,
-                 t_eval: object) -> dict[str, np.ndarray]:
-    """Integrate one batch of lanes (a module-level function, so executors can pickle it)."""
+                 t_eval: object, sample_rate: float | None = None,
+                 others: Mapping | None = None) -> dict[str, np.ndarray]:
+    """Integrate one batch of lanes (a module-level function, so executors can pickle it).
+
+    With ``sample_rate``, each lane is also sampled at that rate [Hz] and reduced
+    to :data:`SAMPLED_METRICS` here, so that only scalars leave the batch.
+    """
     weights = np.array(list(PEAK_METRICS.values()))
+    samples = None
+    if sample_rate is not None:
+        samples = np.linspace(0.0, t_end, max(round(t_end * sample_rate) + 1, 2))
     out = dopri5.integrate(CompiledStepper(model, road, p), (0.0, t_end),
                            np.zeros((p.shape[0], len(STATE_NAMES))), rtol=rtol, atol=atol,
-                           t_eval=t_eval, tstops=road.breakpoints(), peak_weights=weights)
+                           t_eval=samples if samples is not None else t_eval,
+                           tstops=road.breakpoints(), peak_weights=weights)
     result = {name: out["peaks"][:, i] for i, name in enumerate(PEAK_METRICS)}
     result |= {c: out[c] for c in ("nfev", "naccept", "nreject", "nslide", "status")}
-    if t_eval is not None:
+    if samples is not None:
+        from .metrics import sampled_metrics  # (metrics imports this module)
+
+        names = check_model(model)["parameters"]
+        rows = []
+        for i in range(p.shape[0]):
+            lane_road = road.take(np.array([i])) if road.n_lanes > 1 else road
+            values = {**(others or {}), **dict(zip(names, p[i].tolist()))}
+            rows.append(sampled_metrics(model, values, lane_road, samples,
+                                        out["y_eval"][i].T, out["mode_eval"][i]))
+        result |= {k: np.array([r[k] for r in rows]) for k in SAMPLED_METRICS}
+    elif t_eval is not None:
         result["y"] = out["y_eval"]
         result["mode"] = out["mode_eval"]
     return result
@@ -246,7 +273,8 @@ class _Progress:
 def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[float]], *,
           params: Mapping | None = None, rtol: float = 1e-6, atol: float = 1e-9,
           t_eval: object = None, executor: Executor | None = None, batch_size: int = 8192,
-          threads: int | None = None, progress: bool | None = None) -> SweepResult:
+          threads: int | None = None, progress: bool | None = None,
+          metrics: bool = False, sample_rate: float = 1000.0) -> SweepResult:
     """Simulate ``model`` at every point of ``grid`` (full Cartesian product), as lanes.
 
     Parameters
@@ -266,6 +294,11 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         release the GIL); default ``os.cpu_count()``. Use 1 for no threads.
     progress : bool, optional
         Progress on stderr; by default only when stderr is a terminal.
+    metrics : bool
+        Also the ride and road-holding metrics of :func:`runner.metrics`
+        (:data:`SAMPLED_METRICS`), from each lane sampled at ``sample_rate``
+        [Hz] inside its batch (batches then hold at most 256 lanes, so memory
+        stays bounded); not with ``t_eval``.
 
     Returns
     -------
@@ -287,6 +320,15 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         raise ValueError(f"grid: {error}") from None
     p = parameter_matrix(model, values, n_points)
     t_eval_array = None if t_eval is None else np.asarray(t_eval, dtype=float)
+    if metrics:
+        if t_eval is not None:
+            raise ValueError("t_eval: expected None with metrics=True (lanes are sampled "
+                             "at sample_rate)")
+        if not (np.isfinite(sample_rate) and sample_rate > 0):
+            raise ValueError(f"sample_rate: expected a value > 0 [Hz], got {sample_rate}")
+        batch_size = min(batch_size, 256)
+    others = {k: v for k, v in values.items()
+              if k not in check_model(model)["parameters"] and np.ndim(v) == 0}
 
     threads = (os.cpu_count() or 1) if threads is None else int(threads)
     if threads < 1:
@@ -297,7 +339,8 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
 
     def args(ids: np.ndarray) -> tuple:
         batch_road = lanes_road.take(ids) if lanes_road.n_lanes > 1 else lanes_road
-        return (model, batch_road, np.ascontiguousarray(p[ids]), t_end, rtol, atol, t_eval_array)
+        return (model, batch_road, np.ascontiguousarray(p[ids]), t_end, rtol, atol, t_eval_array,
+                sample_rate if metrics else None, others)
 
     bar = _Progress(n_points, progress)
     if executor is None and (threads == 1 or len(batches) == 1):
@@ -317,7 +360,8 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
             if executor is None:
                 pool.shutdown()
     columns = {name: points[name] for name in points}
-    for key in (*PEAK_METRICS, "nfev", "naccept", "nreject", "nslide", "status"):
+    for key in (*PEAK_METRICS, *(SAMPLED_METRICS if metrics else ()), "nfev", "naccept",
+                "nreject", "nslide", "status"):
         columns[key] = np.concatenate([r[key] for r in results])
     y = np.concatenate([r["y"] for r in results]) if t_eval is not None else None
     mode = np.concatenate([r["mode"] for r in results]) if t_eval is not None else None

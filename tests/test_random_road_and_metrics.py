@@ -162,3 +162,15 @@ def test_metrics_of_a_step_and_a_random_road():
         runner.PAPER_PARAMS["Kt"] * smooth["rms_tire_deflection"], rel=1e-3)
     with pytest.raises(ValueError, match=r"solution: expected the result of runner\.simulate"):
         runner.metrics("nope")
+
+
+def test_sweeps_report_the_metrics_of_each_point():
+    road = ISO8608("C", 20.0, 60.0, seed=2)
+    res = runner.sweep("hybrid", road, 3.0, {"Csky": [1000.0, 5000.0]}, metrics=True)
+    for i, csky in enumerate([1000.0, 5000.0]):
+        single = runner.metrics(runner.simulate("hybrid", road, 3.0, params={"Csky": csky}))
+        for name in ("rms_body_acc_wk", "rms_deflection", "rms_dynamic_tire_load", "lift_off",
+                     "travel_exceeded"):
+            assert res[name][i] == pytest.approx(single[name], rel=1e-9, abs=1e-12), name
+    with pytest.raises(ValueError, match="t_eval: expected None with metrics=True"):
+        runner.sweep("hybrid", road, 3.0, {"Csky": [1000.0]}, metrics=True, t_eval=[1.0])
