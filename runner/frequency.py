@@ -12,9 +12,6 @@ from collections.abc import Callable, Mapping
 from functools import cache
 
 import numpy as np
-import sympy as sp
-
-from derive import models
 
 from .compiled import check_model
 from .params import merged
@@ -24,8 +21,12 @@ OUTPUTS = ("body_acc", "deflection", "tire_deflection")
 
 
 @cache
-def transfer_function(model: str, output: str) -> sp.Expr:
+def transfer_function(model: str, output: str) -> object:
     """``H(s) = output / xr`` of ``model`` as a SymPy rational function of ``s``."""
+    import sympy as sp  # SymPy only when a frequency response is asked for
+
+    from derive import models
+
     d = models.derived(model)
     x = sp.Matrix(d.model.states)
     u = sp.Matrix(d.model.inputs)
@@ -40,6 +41,10 @@ def transfer_function(model: str, output: str) -> sp.Expr:
 
 @cache
 def _numeric(model: str, output: str) -> Callable:
+    import sympy as sp
+
+    from derive import models
+
     m = models.BY_NAME[model]
     return sp.lambdify([sp.Symbol("s"), m.parameters], transfer_function(model, output), "numpy")
 
@@ -63,8 +68,8 @@ def frequency_response(model: str, freqs_hz: object, *, params: Mapping | None =
     -------
     ndarray of complex, the shape of ``freqs_hz``
     """
-    check_model(model)
-    if model in models.SWITCHING:
+    info = check_model(model)
+    if "cmin" in info["parameters"]:  # a controllable damper: the law switches
         raise ValueError(f"model: expected a linear model (passive, skyhook); {model!r} "
                          "switches its damper, so it has no transfer function")
     if output not in OUTPUTS:
@@ -73,5 +78,5 @@ def frequency_response(model: str, freqs_hz: object, *, params: Mapping | None =
     if not np.all(np.isfinite(f)) or np.any(f < 0):
         raise ValueError("freqs_hz: expected finite frequencies >= 0 [Hz]")
     values = merged(params)
-    p = [values[s.name] for s in models.BY_NAME[model].parameters]
+    p = [values[name] for name in info["parameters"]]
     return np.asarray(_numeric(model, output)(2j * np.pi * f, p), dtype=complex) * np.ones_like(f)
