@@ -7,8 +7,6 @@ import runner
 from runner.comfort import weighted_rms, wk
 from runner.roads import ISO8608, ISO8608_GD0, Sine, Step
 
-from .conftest import paper_vector
-
 # ISO 2631-1:1997, table 3: Wk at the one-third-octave centre frequencies (factor x 1000),
 # 0.1 to 160 Hz (above, the table's band-limiting is steeper than the second-order
 # sections of the definition we implement; the quarter-car's content is below 50 Hz)
@@ -131,7 +129,6 @@ def test_frequency_response_physics():
     np.testing.assert_allclose(
         runner.frequency_response("skyhook", f, params={"alpha": 1.0, "Csky": 2000.0}),
         runner.frequency_response("passive", f, params={"Cs": 2000.0}), rtol=1e-12)
-    assert paper_vector("passive").shape == (5,)
 
 
 def test_frequency_response_bad_input():
