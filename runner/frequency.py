@@ -16,7 +16,7 @@ import numpy as np
 from .compiled import check_model
 from .params import merged
 
-#: output name -> (what it is, the SymPy expression of the output)
+#: the outputs that have a transfer function to the road displacement
 OUTPUTS = ("body_acc", "deflection", "tire_deflection")
 
 

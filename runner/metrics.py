@@ -11,7 +11,7 @@ from .params import parameter_matrix
 from .roads import Road
 from .simulation import Solution
 
-G = 9.81  # m/s^2
+G = 9.81  # m/s^2, for the static wheel load (Ms + Mu) g
 
 
 def metrics(solution: Solution, *, sample_rate: float = 1000.0,

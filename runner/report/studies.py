@@ -13,11 +13,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..metrics import G
 from ..params import merged
 from ..roads import Step
 from ..simulation import sweep
 
-G = 9.81  # m/s^2, for the static wheel load
 SETTLING_BAND = 0.02  # settled: within 2 % of the road step for good
 
 
