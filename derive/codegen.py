@@ -64,6 +64,15 @@ def _functions(model: str) -> tuple[str, ...]:
     return ("rhs", "outputs", "jac") + (("outputs_sliding",) if model in models.SLIDING else ())
 
 
+def _branch_parameters(model: str) -> list[str]:
+    """The parameters that are the law's coefficient below and above the switching surface."""
+    branches = models.sliding(model).branches
+    names = {s: s.name for s in models.BY_NAME[model].parameters}
+    if not all(b in names for b in branches):
+        raise ValueError(f"{model}: the law's branch coefficients {branches} must be parameters")
+    return [names[b] for b in branches]
+
+
 def manifest() -> dict:
     """The manifest: models, names, units, orders, tool versions and input hash."""
     return {
@@ -97,6 +106,7 @@ def manifest() -> dict:
                 "description": m.description,
                 "parameters": [s.name for s in m.parameters],
                 "sliding": m.name in models.SLIDING,
+                **({"branches": _branch_parameters(m.name)} if m.name in models.SLIDING else {}),
                 "functions": {f: f"{m.name}_{f}" for f in _functions(m.name)},
                 "c_eval": {f: f"{m.name}_{f}_eval" for f in _functions(m.name)},
                 "c_batch": {f: f"{m.name}_{f}_batch" for f in _functions(m.name)},
@@ -137,6 +147,8 @@ def render_sources() -> dict[str, str]:
         "ctl": HAIRER,
         "lanes_fields": kernels.LANES_FIELDS,
         "events": kernels.EVENTS,
+        "modes": kernels.MODES,
+        "n_indicators": kernels.N_INDICATORS,
     }
     files = {
         HEADER: env.get_template(HEADER + ".j2").render(context),
@@ -148,9 +160,10 @@ def render_sources() -> dict[str, str]:
     for m in models.MODELS:
         for function in casadi_functions(m.name).values():
             generator.add(function)
-        generator.add(dp5_stages_function(m.name))
-        if m.name in models.SLIDING:
-            generator.add(dp5_stages_function(m.name, sliding=True))
+        # a switching model is integrated mode by mode (see derive.models.Sliding)
+        variants = ("rhs_damper", "rhs_sliding") if m.name in models.SLIDING else ("rhs",)
+        for rhs in variants:
+            generator.add(dp5_stages_function(m.name, rhs))
     with tempfile.TemporaryDirectory() as tmp:
         generator.generate(tmp + "/")
         for suffix in (".c", ".h"):

@@ -38,7 +38,7 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("naccept", "int64_t *", "(L,) accepted steps"),
     ("nreject", "int64_t *", "(L,) rejected steps after the first accepted one"),
     ("nfev", "int64_t *", "(L,) right-hand-side evaluations, Hairer's count"),
-    ("mode", "int32_t *", "(L,) 1 while sliding on a switching surface (Filippov), else 0"),
+    ("mode", "int32_t *", "(L,) mode of a switching model (MODES: 1 sliding); 0 for the others"),
     ("nslide", "int64_t *", "(L,) times a lane entered a sliding motion"),
     ("n_peaks", "int64_t", "number P of peak quantities"),
     ("peak_weights", "double *", "(P, n) peak quantity k is |peak_weights[k] . y(t)|"),
@@ -48,7 +48,7 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("next_eval", "int64_t *", "(L,) index of the next output time of each lane"),
     ("lane_id", "int64_t *", "(L,) original index of each lane (row of y_eval)"),
     ("y_eval", "double *", "(L_all, n, E) states at the output times"),
-    ("mode_eval", "int32_t *", "(L_all, E) the lane's mode (1: sliding) at the output times"),
+    ("mode_eval", "int32_t *", "(L_all, E) the lane's mode at the output times"),
     ("hist_capacity", "int64_t", "rows of hist (0: no history kept)"),
     ("hist_count", "int64_t", "rows of hist written"),
     ("hist", "double *",
@@ -71,3 +71,10 @@ EVENTS: dict[str, int] = {
     "NONFINITE": -3,
     "RETIRED": 2,
 }
+
+#: Modes of the hybrid form of a switching law (see :class:`derive.models.Sliding`):
+#: below the switching surface (s <= 0), sliding on it, above it (s > 0);
+#: UNKNOWN before the first decision, at the start.
+MODES: dict[str, int] = {"UNKNOWN": -1, "BELOW": 0, "SLIDING": 1, "ABOVE": 2}
+#: Event indicators of the hybrid form: a mode holds while all of them are >= 0.
+N_INDICATORS = 3

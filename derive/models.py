@@ -180,12 +180,15 @@ def jacobian(name: str) -> sp.Matrix:
 
 
 # ---- sliding: where the on-off law's force jumps, the Filippov solution ----
-# The on-off sky-hook switches its force where vs = 0 with vs - vu != 0. When the
-# motion on both sides heads into that surface, the exact (Filippov) solution
-# slides along it with the coefficient c_eq in [cmin, cmax] that keeps it there:
-# the right-hand side is affine in the damper coefficient, so c_eq solves
-# d/dt s(x) = -s / SLIDING_TAU for s = vs (vs - vu): d s/dt = 0 on the surface,
-# and a lane that starts sliding a little off it is drawn onto it (Baumgarte).
+# The on-off sky-hook switches its force where s = vs (vs - vu) changes sign
+# (with vs - vu != 0). It is integrated as a hybrid system with three modes: below
+# the surface (s <= 0) with the law's coefficient there, above it (s > 0) with the
+# other, and sliding along it. When the motion on both sides heads into the
+# surface, the exact (Filippov) solution slides with the coefficient c_eq between
+# the two that keeps it there: the right-hand side is affine in the damper
+# coefficient, so c_eq solves d/dt s(x) = -s / SLIDING_TAU: d s/dt = 0 on the
+# surface, and a motion that starts sliding a little off it is drawn onto it
+# (Baumgarte). The mode logic itself is in derive/templates/quartercar_wrappers.c.j2.
 
 C_DAMPER = sp.Symbol("c_damper", real=True)
 SLIDING_TAU = sp.Rational(1, 1000)  # s
@@ -196,48 +199,52 @@ SLIDING: dict[str, sp.Expr] = {"skyhook_onoff": vs * v_rel}
 
 @dataclass(frozen=True)
 class Sliding:
-    """The sliding motion of a model on its switching surface s(x) = 0.
+    """The hybrid form of a model whose law switches on the surface s(x) = 0.
 
     Attributes
     ----------
     surface : sympy.Expr
         s(x).
+    branches : tuple of sympy.Expr
+        The law's damper coefficient below (s <= 0) and above (s > 0) the surface.
     rate : tuple of sympy.Expr
         (a, b) with d s / dt = a + b c for a damper coefficient c.
     coefficient : sympy.Expr
         c_eq(x), the coefficient with d s / dt = -s / SLIDING_TAU.
+    rhs_damper : sympy.Matrix
+        The right-hand side with the damper coefficient :data:`C_DAMPER` [N s/m].
+    outputs_damper : sympy.Matrix
+        The outputs (:data:`OUTPUTS` order) with the damper coefficient :data:`C_DAMPER`.
     rhs : sympy.Matrix
-        The right-hand side with c = clip(c_eq, cmin, cmax).
+        The right-hand side while sliding: c = clip(c_eq, cmin, cmax).
+    outputs : sympy.Matrix
+        The outputs while sliding.
     """
 
     surface: sp.Expr
+    branches: tuple[sp.Expr, sp.Expr]
     rate: tuple[sp.Expr, sp.Expr]
     coefficient: sp.Expr
+    rhs_damper: sp.Matrix
+    outputs_damper: sp.Matrix
     rhs: sp.Matrix
+    outputs: sp.Matrix
 
 
 @cache
 def sliding(name: str) -> Sliding:
-    """The sliding motion of ``name`` (one of :data:`SLIDING`)."""
+    """The hybrid form of ``name`` (one of :data:`SLIDING`)."""
     m = BY_NAME[name]
-    rhs_c = derive_model(_affine_model(name)).rhs
+    affine = derive_model(_quarter_car(
+        name, m.description, (LinearDamper("suspension damper", C_DAMPER, SPRUNG, UNSPRUNG),),
+        (*m.parameters, C_DAMPER)))
     surface = SLIDING[name]
-    rate = sp.expand((sp.Matrix([surface]).jacobian(sp.Matrix(m.states)) * rhs_c)[0])
+    law = SWITCHING[name]
+    branches = (law.xreplace({surface > 0: sp.false}), law.xreplace({surface > 0: sp.true}))
+    rate = sp.expand((sp.Matrix([surface]).jacobian(sp.Matrix(m.states)) * affine.rhs)[0])
     a, b = rate.subs(C_DAMPER, 0), rate.coeff(C_DAMPER)
     c_eq = sp.simplify((-surface / SLIDING_TAU - a) / b)
-    rhs = rhs_c.subs(C_DAMPER, sp.Min(sp.Max(c_eq, cmin), cmax))
-    return Sliding(surface, (a, b), c_eq, rhs)
-
-
-def _affine_model(name: str) -> FreeBodyModel:
-    m = BY_NAME[name]
-    return _quarter_car(name, m.description,
-                        (LinearDamper("suspension damper", C_DAMPER, SPRUNG, UNSPRUNG),),
-                        (*m.parameters, C_DAMPER))
-
-
-def sliding_outputs(name: str) -> sp.Matrix:
-    """The outputs of ``name`` (:data:`OUTPUTS` order) while sliding: c = clip(c_eq)."""
-    d = derive_model(_affine_model(name))
-    c = sp.Min(sp.Max(sliding(name).coefficient, cmin), cmax)
-    return sp.Matrix([o.expression(d) for o in OUTPUTS]).subs(C_DAMPER, c)
+    outputs_damper = sp.Matrix([o.expression(affine) for o in OUTPUTS])
+    c_sliding = {C_DAMPER: sp.Min(sp.Max(c_eq, cmin), cmax)}
+    return Sliding(surface, branches, (a, b), c_eq, affine.rhs, outputs_damper,
+                   affine.rhs.subs(c_sliding), outputs_damper.subs(c_sliding))

@@ -133,10 +133,13 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
         ``"outputs"``: ``M_outputs(x, u, p) -> (body_acc, deflection,
         tire_deflection, damper_force, tire_force)``, each a scalar;
         ``"jac"``: ``M_jac(x, u, p) -> jac[4x4]`` (dense, d xdot / d x); for
-        the models of :data:`derive.models.SLIDING` also ``"slide"``:
-        ``M_slide(x, u, p) -> (s, c_eq, a, b)`` (ds/dt = a + b c) and
-        ``"rhs_sliding"``: the right-hand
-        side while sliding on s = 0.
+        the models of :data:`derive.models.SLIDING` also (see
+        :class:`derive.models.Sliding`) ``"slide"``: ``M_slide(x, u, p) -> (s,
+        c_eq, a, b, c_below, c_above)`` (ds/dt = a + b c; the law's coefficients
+        on either side of s = 0); ``"rhs_damper"`` and ``"outputs_damper"``:
+        ``M_rhs_damper(x, u, p, c)`` and ``M_outputs_damper(x, u, p, c)``, the
+        model with the damper coefficient c; ``"rhs_sliding"`` and
+        ``"outputs_sliding"``: the model while sliding on s = 0.
     """
     d = models.derived(name)
     m = d.model
@@ -150,20 +153,28 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
     xdot = _matrix(d.rhs, symbols)
     outputs = _matrix(models.outputs(name), symbols)
     jac = _matrix(models.jacobian(name), symbols)
+    output_names = [o.name for o in models.OUTPUTS]
     extra = {}
     if name in models.SLIDING:
         slide = models.sliding(name)
         extra["slide"] = ca.Function(
             f"{name}_slide", args,
-            [to_casadi(slide.surface, symbols), to_casadi(slide.coefficient, symbols),
-             to_casadi(slide.rate[0], symbols), to_casadi(slide.rate[1], symbols)],
-            names_in, ["s", "c_eq", "a", "b"])
+            [to_casadi(e, symbols) for e in (slide.surface, slide.coefficient, *slide.rate,
+                                             *slide.branches)],
+            names_in, ["s", "c_eq", "a", "b", "c_below", "c_above"])
+        c = ca.SX.sym("c")
+        with_c = symbols | {models.C_DAMPER: c}
+        extra["rhs_damper"] = ca.Function(f"{name}_rhs_damper", [*args, c],
+                                          [_matrix(slide.rhs_damper, with_c)],
+                                          [*names_in, "c"], ["xdot"])
+        extra["outputs_damper"] = ca.Function(
+            f"{name}_outputs_damper", [*args, c],
+            ca.vertsplit(_matrix(slide.outputs_damper, with_c)), [*names_in, "c"], output_names)
         extra["rhs_sliding"] = ca.Function(f"{name}_rhs_sliding", args,
                                            [_matrix(slide.rhs, symbols)], names_in, ["xdot"])
         extra["outputs_sliding"] = ca.Function(
             f"{name}_outputs_sliding", args,
-            ca.vertsplit(_matrix(models.sliding_outputs(name), symbols)), names_in,
-            [o.name for o in models.OUTPUTS])
+            ca.vertsplit(_matrix(slide.outputs, symbols)), names_in, output_names)
     return extra | {
         "rhs": ca.Function(f"{name}_rhs", args, [xdot], names_in, ["xdot"]),
         "outputs": ca.Function(
@@ -174,35 +185,38 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
     }
 
 
-def dp5_stages_function(name: str, sliding: bool = False) -> ca.Function:
+def dp5_stages_function(name: str, rhs: str = "rhs") -> ca.Function:
     """One Dormand-Prince attempt of model ``name`` as a single straight-line function.
 
     ``M_dp5_stages(y[4], k1[4], h, u[6], p) -> (y_new[4], k[24], err[4], d5[4])``:
     ``u`` is the road at the stages 2..7 (t + c_j h), ``k`` the stages 2..7
     (row-major, 6 x 4), ``err = h sum_j e_j k_j`` and ``d5 = h sum_j d_j k_j``
-    (Shampine's fifth dense-output row). Zero tableau entries drop out. With
-    ``sliding``, the stages use the sliding right-hand side
-    (``M_dp5_stages_sliding``).
+    (Shampine's fifth dense-output row). Zero tableau entries drop out. ``rhs``
+    names the right-hand side among :func:`casadi_functions`: ``"rhs"``, or for
+    the sliding models ``"rhs_sliding"`` (``M_dp5_stages_sliding``) and
+    ``"rhs_damper"`` (``M_dp5_stages_damper``, with the damper coefficient ``c``
+    as a last argument).
     """
-    rhs = casadi_functions(name)["rhs_sliding" if sliding else "rhs"]
-    n = rhs.size1_in(0)
+    f = casadi_functions(name)[rhs]
+    n = f.size1_in(0)
     y, k1 = ca.SX.sym("y", n), ca.SX.sym("k1", n)
     h = ca.SX.sym("h")
     u = ca.SX.sym("u", DOPRI5.stages - 1)
-    p = ca.SX.sym("p", rhs.size1_in(2))
+    p = ca.SX.sym("p", f.size1_in(2))
+    extra = [ca.SX.sym(f.name_in(i)) for i in range(3, f.n_in())]
     a = DOPRI5.a_
     stages = [k1]
     y_stage = y
     for j in range(1, DOPRI5.stages):
         acc = reduce(operator.add, [a[j, m] * stages[m] for m in range(j) if a[j, m] != 0])
         y_stage = y + h * acc
-        stages.append(rhs(y_stage, u[j - 1], p))
+        stages.append(f(y_stage, u[j - 1], p, *extra))
 
     def weighted(weights: np.ndarray) -> ca.SX:
         return h * reduce(operator.add, [w * s for w, s in zip(weights, stages) if w != 0])
 
     return ca.Function(
-        f"{name}_dp5_stages" + ("_sliding" if sliding else ""), [y, k1, h, u, p],
+        f"{name}_dp5_stages" + rhs.removeprefix("rhs"), [y, k1, h, u, p, *extra],
         [y_stage, ca.vertcat(*stages[1:]), weighted(DOPRI5.e_), weighted(DOPRI5.d_)],
-        ["y", "k1", "h", "u", "p"], ["y_new", "k", "err", "d5"],
+        ["y", "k1", "h", "u", "p", *(e.name() for e in extra)], ["y_new", "k", "err", "d5"],
     )

@@ -30,6 +30,14 @@ extern "C" {
 #define QUARTERCAR_NONFINITE_U 3  /* u holds a NaN or an infinity */
 #define QUARTERCAR_NONFINITE_P 4  /* p holds a NaN or an infinity */
 
+/* Modes of the hybrid form of a switching law (the models with *_mode_eval):
+ * below the switching surface s(x) = 0 (s <= 0), sliding on it, above it (s > 0). */
+#define QUARTERCAR_MODE_UNKNOWN (-1)
+#define QUARTERCAR_MODE_BELOW (0)
+#define QUARTERCAR_MODE_SLIDING (1)
+#define QUARTERCAR_MODE_ABOVE (2)
+#define QUARTERCAR_N_INDICATORS 3
+
 /* The manifest (models, names, units, orders, tool versions) as JSON. */
 const char *quartercar_manifest(void);
 /* ---- Dormand-Prince 5(4) lane kernels (quartercar_dopri5.c) ---- */
@@ -68,7 +76,7 @@ typedef struct {
     int64_t *naccept;  /* (L,) accepted steps */
     int64_t *nreject;  /* (L,) rejected steps after the first accepted one */
     int64_t *nfev;  /* (L,) right-hand-side evaluations, Hairer's count */
-    int32_t *mode;  /* (L,) 1 while sliding on a switching surface (Filippov), else 0 */
+    int32_t *mode;  /* (L,) mode of a switching model (MODES: 1 sliding); 0 for the others */
     int64_t *nslide;  /* (L,) times a lane entered a sliding motion */
     int64_t n_peaks;  /* number P of peak quantities */
     double *peak_weights;  /* (P, n) peak quantity k is |peak_weights[k] . y(t)| */
@@ -78,7 +86,7 @@ typedef struct {
     int64_t *next_eval;  /* (L,) index of the next output time of each lane */
     int64_t *lane_id;  /* (L,) original index of each lane (row of y_eval) */
     double *y_eval;  /* (L_all, n, E) states at the output times */
-    int32_t *mode_eval;  /* (L_all, E) the lane's mode (1: sliding) at the output times */
+    int32_t *mode_eval;  /* (L_all, E) the lane's mode at the output times */
     int64_t hist_capacity;  /* rows of hist (0: no history kept) */
     int64_t hist_count;  /* rows of hist written */
     double *hist;  /* (capacity, 4 + 6 n) accepted steps of lane 0: t, t_old, h, y, dense, mode */
@@ -149,8 +157,24 @@ int skyhook_onoff_jac_batch(int64_t n, const double *x, const double *u, const d
 /* The outputs while sliding on the switching surface (the Filippov coefficient). */
 int skyhook_onoff_outputs_sliding_eval(const double *x, const double *u, const double *p, double *y);
 int skyhook_onoff_outputs_sliding_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
+/* The hybrid form of the law, to integrate it mode by mode (QUARTERCAR_MODE_*):
+ * a smooth right-hand side per mode, and a new mode where an event indicator
+ * of the current one crosses zero.
+ * mode: the mode at (x, u) given the current one (QUARTERCAR_MODE_UNKNOWN at the start). */
+int skyhook_onoff_mode_eval(const double *x, const double *u, const double *p, int current, int *mode);
+/* z[QUARTERCAR_N_INDICATORS]: the mode holds while every z >= 0 (NaN: it does not). */
+int skyhook_onoff_indicators_eval(const double *x, const double *u, const double *p, int mode, double *z);
+/* xdot[4] and y[5] of the model in a given mode. */
+int skyhook_onoff_rhs_mode_eval(const double *x, const double *u, const double *p, int mode, double *xdot);
+int skyhook_onoff_outputs_mode_eval(const double *x, const double *u, const double *p, int mode, double *y);
+/* The outputs of n lanes, each in its mode: x (n, 4), u (n, 1), p (n, 6), mode (n,) -> y (n, 5). */
+int skyhook_onoff_outputs_mode_batch(int64_t n, const double *x, const double *u, const double *p,
+                                    const int32_t *mode, double *y);
 /* One Dormand-Prince attempt of every lane of the struct (its p and road). */
 int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s);
+/* The mode and the derivative k[:, 0] of the lanes rows[0..n_rows) at their
+ * current time and road segment (at the start, and after a stop). */
+void skyhook_onoff_dp5_restart(qc_dp5_lanes *s, int64_t n_rows, const int64_t *rows);
 
 /* Model skyhook_clipped: clipped sky-hook: c = clip(Csky vs / (vs - vu), cmin, cmax) when vs (vs - vu) > 0, else cmin.
  * p = (Ms, Mu, Ks, Kt, cmin, cmax, Csky), 7 values. */

@@ -50,6 +50,8 @@ extern "C" {
 #define casadi_f25 CASADI_PREFIX(f25)
 #define casadi_f26 CASADI_PREFIX(f26)
 #define casadi_f27 CASADI_PREFIX(f27)
+#define casadi_f28 CASADI_PREFIX(f28)
+#define casadi_f29 CASADI_PREFIX(f29)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
@@ -2019,7 +2021,7 @@ CASADI_SYMBOL_EXPORT int skyhook_dp5_stages_work_bytes(casadi_int *sz_arg, casad
   return 0;
 }
 
-/* skyhook_onoff_slide:(x[4],u,p[6])->(s,c_eq,a,b) */
+/* skyhook_onoff_slide:(x[4],u,p[6])->(s,c_eq,a,b,c_below,c_above) */
 static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
@@ -2129,6 +2131,10 @@ static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a03=(a03/a02);
   a12=(a12+a03);
   if (res[3]!=0) res[3][0]=a12;
+  a12=arg[2]? arg[2][4] : 0;
+  if (res[4]!=0) res[4][0]=a12;
+  a12=arg[2]? arg[2][5] : 0;
+  if (res[5]!=0) res[5][0]=a12;
   return 0;
 }
 
@@ -2151,7 +2157,7 @@ CASADI_SYMBOL_EXPORT void skyhook_onoff_slide_decref(void) {
 
 CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_slide_n_in(void) { return 3;}
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_slide_n_out(void) { return 4;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_slide_n_out(void) { return 6;}
 
 CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_slide_default_in(casadi_int i) {
   switch (i) {
@@ -2174,6 +2180,8 @@ CASADI_SYMBOL_EXPORT const char* skyhook_onoff_slide_name_out(casadi_int i) {
     case 1: return "c_eq";
     case 2: return "a";
     case 3: return "b";
+    case 4: return "c_below";
+    case 5: return "c_above";
     default: return 0;
   }
 }
@@ -2193,13 +2201,15 @@ CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_slide_sparsity_out(casadi_i
     case 1: return casadi_s1;
     case 2: return casadi_s1;
     case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
     default: return 0;
   }
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3;
-  if (sz_res) *sz_res = 4;
+  if (sz_res) *sz_res = 6;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
   return 0;
@@ -2207,14 +2217,252 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_work(casadi_int *sz_arg, casadi_int
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_res) *sz_res = 6*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_rhs_damper:(x[4],u,p[6],c)->(xdot[4]) */
+static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4, a5, a6, a7;
+  a0=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a0;
+  a1=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a1;
+  a2=arg[3]? arg[3][0] : 0;
+  a3=(a2*a1);
+  a4=arg[0]? arg[0][1] : 0;
+  a5=arg[2]? arg[2][2] : 0;
+  a6=(a4*a5);
+  a3=(a3+a6);
+  a6=(a2*a0);
+  a3=(a3-a6);
+  a6=arg[0]? arg[0][0] : 0;
+  a7=(a6*a5);
+  a3=(a3-a7);
+  a7=arg[2]? arg[2][0] : 0;
+  a3=(a3/a7);
+  if (res[0]!=0) res[0][2]=a3;
+  a0=(a2*a0);
+  a3=arg[1]? arg[1][0] : 0;
+  a7=arg[2]? arg[2][3] : 0;
+  a3=(a3*a7);
+  a0=(a0+a3);
+  a6=(a6*a5);
+  a0=(a0+a6);
+  a2=(a2*a1);
+  a0=(a0-a2);
+  a5=(a4*a5);
+  a0=(a0-a5);
+  a4=(a4*a7);
+  a0=(a0-a4);
+  a4=arg[2]? arg[2][1] : 0;
+  a0=(a0/a4);
+  if (res[0]!=0) res[0][3]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f9(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_damper_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_damper_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_damper_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_damper_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_damper_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_rhs_damper_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_damper_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "c";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_damper_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_damper_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    case 3: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_damper_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_outputs_damper:(x[4],u,p[6],c)->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
+static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4, a5, a6;
+  a0=arg[3]? arg[3][0] : 0;
+  a1=arg[0]? arg[0][3] : 0;
+  a2=(a0*a1);
+  a3=arg[0]? arg[0][1] : 0;
+  a4=arg[2]? arg[2][2] : 0;
+  a5=(a3*a4);
+  a2=(a2+a5);
+  a5=arg[0]? arg[0][2] : 0;
+  a6=(a0*a5);
+  a2=(a2-a6);
+  a6=arg[0]? arg[0][0] : 0;
+  a4=(a6*a4);
+  a2=(a2-a4);
+  a4=arg[2]? arg[2][0] : 0;
+  a2=(a2/a4);
+  if (res[0]!=0) res[0][0]=a2;
+  a6=(a6-a3);
+  if (res[1]!=0) res[1][0]=a6;
+  a6=arg[1]? arg[1][0] : 0;
+  a2=(a3-a6);
+  if (res[2]!=0) res[2][0]=a2;
+  a5=(a5-a1);
+  a0=(a0*a5);
+  a0=(-a0);
+  if (res[3]!=0) res[3][0]=a0;
+  a0=arg[2]? arg[2][3] : 0;
+  a3=(a3-a6);
+  a0=(a0*a3);
+  a0=(-a0);
+  if (res[4]!=0) res[4][0]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f10(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_damper_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_damper_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_damper_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_damper_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_damper_n_out(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_outputs_damper_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_damper_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "c";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_damper_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_damper_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    case 3: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_damper_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 5;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 5*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;
 }
 
 /* skyhook_onoff_rhs_sliding:(x[4],u,p[6])->(xdot[4]) */
-static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19;
   a00=arg[0]? arg[0][2] : 0;
@@ -2339,7 +2587,7 @@ static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f9(arg, res, iw, w, mem);
+  return casadi_f11(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_checkout(void) {
@@ -2414,7 +2662,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_work_bytes(casadi_int *sz_arg
 }
 
 /* skyhook_onoff_outputs_sliding:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19;
   a00=arg[0]? arg[0][3] : 0;
@@ -2535,7 +2783,7 @@ static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f10(arg, res, iw, w, mem);
+  return casadi_f12(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding_checkout(void) {
@@ -2618,7 +2866,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding_work_bytes(casadi_int *sz
 }
 
 /* skyhook_onoff_rhs:(x[4],u,p[6])->(xdot[4]) */
-static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0]? arg[0][2] : 0;
   if (res[0]!=0) res[0][0]=a00;
@@ -2680,7 +2928,7 @@ static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f11(arg, res, iw, w, mem);
+  return casadi_f13(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_checkout(void) {
@@ -2755,7 +3003,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* skyhook_onoff_outputs:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0]? arg[0][1] : 0;
   a01=arg[2]? arg[2][2] : 0;
@@ -2808,7 +3056,7 @@ static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f12(arg, res, iw, w, mem);
+  return casadi_f14(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_checkout(void) {
@@ -2891,7 +3139,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_work_bytes(casadi_int *sz_arg, ca
 }
 
 /* skyhook_onoff_jac:(x[4],u,p[6])->(jac[4x4]) */
-static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
   a0=0.;
   if (res[0]!=0) res[0][0]=a0;
@@ -2969,7 +3217,7 @@ static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f13(arg, res, iw, w, mem);
+  return casadi_f15(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_checkout(void) {
@@ -3043,13 +3291,12 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_work_bytes(casadi_int *sz_arg, casadi
   return 0;
 }
 
-/* skyhook_onoff_dp5_stages:(y[4],k1[4],h,u[6],p[6])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* skyhook_onoff_dp5_stages_damper:(y[4],k1[4],h,u[6],p[6],c)->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
   casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
-  casadi_real a48, a49, a50, a51;
   a00=arg[0]? arg[0][0] : 0;
   a01=arg[2]? arg[2][0] : 0;
   a02=9.1145833333333329e-02;
@@ -3061,647 +3308,526 @@ static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw
   a08=arg[1]? arg[1][2] : 0;
   a09=(a07*a08);
   a10=2.2500000000000001e-01;
-  a11=arg[0]? arg[0][1] : 0;
-  a12=2.0000000000000001e-01;
-  a13=arg[1]? arg[1][1] : 0;
-  a14=(a12*a13);
-  a14=(a01*a14);
-  a14=(a11+a14);
-  a15=arg[4]? arg[4][2] : 0;
-  a16=(a14*a15);
-  a17=arg[4]? arg[4][0] : 0;
-  a16=(a16/a17);
-  a18=arg[0]? arg[0][3] : 0;
-  a19=arg[1]? arg[1][3] : 0;
-  a20=(a12*a19);
-  a20=(a01*a20);
-  a20=(a18+a20);
-  a21=(a12*a08);
+  a11=arg[5]? arg[5][0] : 0;
+  a12=arg[0]? arg[0][3] : 0;
+  a13=2.0000000000000001e-01;
+  a14=arg[1]? arg[1][3] : 0;
+  a15=(a13*a14);
+  a15=(a01*a15);
+  a15=(a12+a15);
+  a16=(a11*a15);
+  a17=arg[0]? arg[0][1] : 0;
+  a18=arg[1]? arg[1][1] : 0;
+  a19=(a13*a18);
+  a19=(a01*a19);
+  a19=(a17+a19);
+  a20=arg[4]? arg[4][2] : 0;
+  a21=(a19*a20);
+  a16=(a16+a21);
+  a21=(a13*a08);
   a21=(a01*a21);
   a21=(a06+a21);
-  a22=(a20-a21);
-  a22=(a22/a17);
-  a23=0.;
-  a24=casadi_sq(a21);
-  a25=(a21*a20);
-  a24=(a24-a25);
-  a24=(a23<a24);
-  a25=arg[4]? arg[4][5] : 0;
-  a26=(a24?a25:0);
-  a24=(!a24);
-  a27=arg[4]? arg[4][4] : 0;
-  a24=(a24?a27:0);
-  a26=(a26+a24);
-  a22=(a22*a26);
-  a16=(a16+a22);
-  a12=(a12*a03);
-  a12=(a01*a12);
-  a12=(a00+a12);
-  a22=(a12*a15);
-  a22=(a22/a17);
+  a22=(a11*a21);
   a16=(a16-a22);
-  a22=(a10*a16);
-  a09=(a09+a22);
+  a13=(a13*a03);
+  a13=(a01*a13);
+  a13=(a00+a13);
+  a22=(a13*a20);
+  a16=(a16-a22);
+  a22=arg[4]? arg[4][0] : 0;
+  a16=(a16/a22);
+  a23=(a10*a16);
+  a09=(a09+a23);
   a09=(a01*a09);
   a09=(a06+a09);
-  a22=(a05*a09);
-  a04=(a04+a22);
-  a22=6.5104166666666663e-01;
-  a26=9.7777777777777775e-01;
-  a24=(a26*a08);
-  a28=-3.7333333333333334e+00;
-  a29=(a28*a16);
-  a24=(a24+a29);
-  a29=3.5555555555555554e+00;
-  a30=(a07*a13);
-  a31=(a10*a20);
-  a30=(a30+a31);
+  a23=(a05*a09);
+  a04=(a04+a23);
+  a23=6.5104166666666663e-01;
+  a24=9.7777777777777775e-01;
+  a25=(a24*a08);
+  a26=-3.7333333333333334e+00;
+  a27=(a26*a16);
+  a25=(a25+a27);
+  a27=3.5555555555555554e+00;
+  a28=(a07*a14);
+  a29=(a11*a21);
+  a30=arg[3]? arg[3][0] : 0;
+  a31=arg[4]? arg[4][3] : 0;
+  a30=(a30*a31);
+  a29=(a29+a30);
+  a13=(a13*a20);
+  a29=(a29+a13);
+  a13=(a11*a15);
+  a29=(a29-a13);
+  a13=(a19*a20);
+  a29=(a29-a13);
+  a19=(a19*a31);
+  a29=(a29-a19);
+  a19=arg[4]? arg[4][1] : 0;
+  a29=(a29/a19);
+  a13=(a10*a29);
+  a28=(a28+a13);
+  a28=(a01*a28);
+  a28=(a12+a28);
+  a13=(a11*a28);
+  a30=(a07*a18);
+  a32=(a10*a15);
+  a30=(a30+a32);
   a30=(a01*a30);
-  a30=(a11+a30);
-  a31=(a30*a15);
-  a31=(a31/a17);
-  a32=(a07*a19);
-  a33=arg[3]? arg[3][0] : 0;
-  a34=arg[4]? arg[4][3] : 0;
-  a33=(a33*a34);
-  a35=arg[4]? arg[4][1] : 0;
-  a33=(a33/a35);
-  a12=(a12*a15);
-  a12=(a12/a35);
-  a33=(a33+a12);
-  a12=(a21-a20);
-  a12=(a12/a35);
-  a36=casadi_sq(a21);
-  a37=(a21*a20);
-  a36=(a36-a37);
-  a36=(a23<a36);
-  a37=(a36?a25:0);
-  a36=(!a36);
-  a36=(a36?a27:0);
-  a37=(a37+a36);
-  a12=(a12*a37);
-  a33=(a33+a12);
-  a12=(a14*a15);
-  a12=(a12/a35);
-  a33=(a33-a12);
-  a14=(a14*a34);
-  a14=(a14/a35);
-  a33=(a33-a14);
-  a14=(a10*a33);
-  a32=(a32+a14);
-  a32=(a01*a32);
-  a32=(a18+a32);
-  a14=(a32-a09);
-  a14=(a14/a17);
-  a12=casadi_sq(a09);
-  a37=(a09*a32);
-  a12=(a12-a37);
-  a12=(a23<a12);
-  a37=(a12?a25:0);
-  a12=(!a12);
-  a12=(a12?a27:0);
-  a37=(a37+a12);
-  a14=(a14*a37);
-  a31=(a31+a14);
+  a30=(a17+a30);
+  a32=(a30*a20);
+  a13=(a13+a32);
+  a32=(a11*a09);
+  a13=(a13-a32);
   a07=(a07*a03);
   a10=(a10*a21);
   a07=(a07+a10);
   a07=(a01*a07);
   a07=(a00+a07);
-  a10=(a07*a15);
-  a10=(a10/a17);
-  a31=(a31-a10);
-  a10=(a29*a31);
-  a24=(a24+a10);
-  a24=(a01*a24);
-  a24=(a06+a24);
-  a10=(a22*a24);
+  a10=(a07*a20);
+  a13=(a13-a10);
+  a13=(a13/a22);
+  a10=(a27*a13);
+  a25=(a25+a10);
+  a25=(a01*a25);
+  a25=(a06+a25);
+  a10=(a23*a25);
   a04=(a04+a10);
   a10=-3.2237617924528300e-01;
-  a14=2.9525986892242035e+00;
-  a37=(a14*a08);
-  a12=-1.1595793324188385e+01;
-  a36=(a12*a16);
-  a37=(a37+a36);
-  a36=9.8228928516994358e+00;
-  a38=(a36*a31);
+  a32=2.9525986892242035e+00;
+  a33=(a32*a08);
+  a34=-1.1595793324188385e+01;
+  a35=(a34*a16);
+  a33=(a33+a35);
+  a35=9.8228928516994358e+00;
+  a36=(a35*a13);
+  a33=(a33+a36);
+  a36=-2.9080932784636487e-01;
+  a37=(a24*a14);
+  a38=(a26*a29);
   a37=(a37+a38);
-  a38=-2.9080932784636487e-01;
-  a39=(a26*a13);
-  a40=(a28*a20);
-  a39=(a39+a40);
-  a40=(a29*a32);
-  a39=(a39+a40);
-  a39=(a01*a39);
-  a39=(a11+a39);
-  a40=(a39*a15);
-  a40=(a40/a17);
-  a41=(a26*a19);
-  a42=(a28*a33);
-  a41=(a41+a42);
-  a42=arg[3]? arg[3][1] : 0;
-  a42=(a42*a34);
-  a42=(a42/a35);
-  a07=(a07*a15);
-  a07=(a07/a35);
-  a42=(a42+a07);
-  a07=(a09-a32);
-  a07=(a07/a35);
-  a43=casadi_sq(a09);
-  a44=(a09*a32);
-  a43=(a43-a44);
-  a43=(a23<a43);
-  a44=(a43?a25:0);
-  a43=(!a43);
-  a43=(a43?a27:0);
-  a44=(a44+a43);
-  a07=(a07*a44);
-  a42=(a42+a07);
-  a07=(a30*a15);
-  a07=(a07/a35);
-  a42=(a42-a07);
-  a30=(a30*a34);
-  a30=(a30/a35);
-  a42=(a42-a30);
-  a30=(a29*a42);
-  a41=(a41+a30);
-  a41=(a01*a41);
-  a41=(a18+a41);
-  a30=(a41-a24);
-  a30=(a30/a17);
-  a07=casadi_sq(a24);
-  a44=(a24*a41);
-  a07=(a07-a44);
-  a07=(a23<a07);
-  a44=(a07?a25:0);
-  a07=(!a07);
-  a07=(a07?a27:0);
-  a44=(a44+a07);
-  a30=(a30*a44);
-  a40=(a40+a30);
-  a26=(a26*a03);
-  a28=(a28*a21);
-  a26=(a26+a28);
-  a29=(a29*a09);
-  a26=(a26+a29);
-  a26=(a01*a26);
-  a26=(a00+a26);
-  a29=(a26*a15);
-  a29=(a29/a17);
-  a40=(a40-a29);
-  a29=(a38*a40);
-  a37=(a37+a29);
+  a38=(a11*a09);
+  a39=arg[3]? arg[3][1] : 0;
+  a39=(a39*a31);
+  a38=(a38+a39);
+  a07=(a07*a20);
+  a38=(a38+a07);
+  a07=(a11*a28);
+  a38=(a38-a07);
+  a07=(a30*a20);
+  a38=(a38-a07);
+  a30=(a30*a31);
+  a38=(a38-a30);
+  a38=(a38/a19);
+  a30=(a27*a38);
+  a37=(a37+a30);
   a37=(a01*a37);
-  a37=(a06+a37);
-  a29=(a10*a37);
-  a04=(a04+a29);
-  a29=1.3095238095238096e-01;
-  a28=2.8462752525252526e+00;
-  a30=(a28*a08);
-  a44=-1.0757575757575758e+01;
-  a07=(a44*a16);
-  a30=(a30+a07);
-  a07=8.9064227177434727e+00;
-  a43=(a07*a31);
-  a30=(a30+a43);
-  a43=2.7840909090909088e-01;
-  a45=(a43*a40);
-  a30=(a30+a45);
-  a45=-2.7353130360205830e-01;
-  a46=(a14*a13);
-  a47=(a12*a20);
-  a46=(a46+a47);
-  a47=(a36*a32);
-  a46=(a46+a47);
-  a47=(a38*a41);
-  a46=(a46+a47);
-  a46=(a01*a46);
-  a46=(a11+a46);
-  a47=(a46*a15);
-  a47=(a47/a17);
-  a48=(a14*a19);
-  a49=(a12*a33);
-  a48=(a48+a49);
-  a49=(a36*a42);
-  a48=(a48+a49);
-  a49=arg[3]? arg[3][2] : 0;
-  a49=(a49*a34);
-  a49=(a49/a35);
-  a26=(a26*a15);
-  a26=(a26/a35);
-  a49=(a49+a26);
-  a26=(a24-a41);
-  a26=(a26/a35);
-  a50=casadi_sq(a24);
-  a51=(a24*a41);
-  a50=(a50-a51);
-  a50=(a23<a50);
-  a51=(a50?a25:0);
-  a50=(!a50);
-  a50=(a50?a27:0);
-  a51=(a51+a50);
-  a26=(a26*a51);
-  a49=(a49+a26);
-  a26=(a39*a15);
-  a26=(a26/a35);
-  a49=(a49-a26);
-  a39=(a39*a34);
-  a39=(a39/a35);
-  a49=(a49-a39);
-  a39=(a38*a49);
-  a48=(a48+a39);
-  a48=(a01*a48);
-  a48=(a18+a48);
-  a39=(a48-a37);
-  a39=(a39/a17);
-  a26=casadi_sq(a37);
-  a51=(a37*a48);
-  a26=(a26-a51);
-  a26=(a23<a26);
-  a51=(a26?a25:0);
-  a26=(!a26);
-  a26=(a26?a27:0);
-  a51=(a51+a26);
-  a39=(a39*a51);
-  a47=(a47+a39);
-  a14=(a14*a03);
-  a12=(a12*a21);
-  a14=(a14+a12);
-  a36=(a36*a09);
-  a14=(a14+a36);
-  a38=(a38*a24);
-  a14=(a14+a38);
-  a14=(a01*a14);
-  a14=(a00+a14);
-  a38=(a14*a15);
-  a38=(a38/a17);
-  a47=(a47-a38);
-  a38=(a45*a47);
-  a30=(a30+a38);
-  a30=(a01*a30);
-  a30=(a06+a30);
-  a38=(a29*a30);
-  a04=(a04+a38);
+  a37=(a12+a37);
+  a30=(a11*a37);
+  a07=(a24*a18);
+  a39=(a26*a15);
+  a07=(a07+a39);
+  a39=(a27*a28);
+  a07=(a07+a39);
+  a07=(a01*a07);
+  a07=(a17+a07);
+  a39=(a07*a20);
+  a30=(a30+a39);
+  a39=(a11*a25);
+  a30=(a30-a39);
+  a24=(a24*a03);
+  a26=(a26*a21);
+  a24=(a24+a26);
+  a27=(a27*a09);
+  a24=(a24+a27);
+  a24=(a01*a24);
+  a24=(a00+a24);
+  a27=(a24*a20);
+  a30=(a30-a27);
+  a30=(a30/a22);
+  a27=(a36*a30);
+  a33=(a33+a27);
+  a33=(a01*a33);
+  a33=(a06+a33);
+  a27=(a10*a33);
+  a04=(a04+a27);
+  a27=1.3095238095238096e-01;
+  a26=2.8462752525252526e+00;
+  a39=(a26*a08);
+  a40=-1.0757575757575758e+01;
+  a41=(a40*a16);
+  a39=(a39+a41);
+  a41=8.9064227177434727e+00;
+  a42=(a41*a13);
+  a39=(a39+a42);
+  a42=2.7840909090909088e-01;
+  a43=(a42*a30);
+  a39=(a39+a43);
+  a43=-2.7353130360205830e-01;
+  a44=(a32*a14);
+  a45=(a34*a29);
+  a44=(a44+a45);
+  a45=(a35*a38);
+  a44=(a44+a45);
+  a45=(a11*a25);
+  a46=arg[3]? arg[3][2] : 0;
+  a46=(a46*a31);
+  a45=(a45+a46);
+  a24=(a24*a20);
+  a45=(a45+a24);
+  a24=(a11*a37);
+  a45=(a45-a24);
+  a24=(a07*a20);
+  a45=(a45-a24);
+  a07=(a07*a31);
+  a45=(a45-a07);
+  a45=(a45/a19);
+  a07=(a36*a45);
+  a44=(a44+a07);
+  a44=(a01*a44);
+  a44=(a12+a44);
+  a07=(a11*a44);
+  a24=(a32*a18);
+  a46=(a34*a15);
+  a24=(a24+a46);
+  a46=(a35*a28);
+  a24=(a24+a46);
+  a46=(a36*a37);
+  a24=(a24+a46);
+  a24=(a01*a24);
+  a24=(a17+a24);
+  a46=(a24*a20);
+  a07=(a07+a46);
+  a46=(a11*a33);
+  a07=(a07-a46);
+  a32=(a32*a03);
+  a34=(a34*a21);
+  a32=(a32+a34);
+  a35=(a35*a09);
+  a32=(a32+a35);
+  a36=(a36*a25);
+  a32=(a32+a36);
+  a32=(a01*a32);
+  a32=(a00+a32);
+  a36=(a32*a20);
+  a07=(a07-a36);
+  a07=(a07/a22);
+  a36=(a43*a07);
+  a39=(a39+a36);
+  a39=(a01*a39);
+  a39=(a06+a39);
+  a36=(a27*a39);
+  a04=(a04+a36);
   a04=(a01*a04);
   a04=(a00+a04);
   if (res[0]!=0) res[0][0]=a04;
-  a38=(a02*a13);
-  a36=(a05*a32);
-  a38=(a38+a36);
-  a36=(a22*a41);
-  a38=(a38+a36);
-  a36=(a10*a48);
-  a38=(a38+a36);
-  a36=(a28*a19);
-  a12=(a44*a33);
-  a36=(a36+a12);
-  a12=(a07*a42);
-  a36=(a36+a12);
-  a12=(a43*a49);
-  a36=(a36+a12);
-  a12=arg[3]? arg[3][3] : 0;
-  a12=(a12*a34);
-  a12=(a12/a35);
-  a14=(a14*a15);
-  a14=(a14/a35);
-  a12=(a12+a14);
-  a14=(a37-a48);
-  a14=(a14/a35);
-  a39=casadi_sq(a37);
-  a51=(a37*a48);
-  a39=(a39-a51);
-  a39=(a23<a39);
-  a51=(a39?a25:0);
-  a39=(!a39);
-  a39=(a39?a27:0);
-  a51=(a51+a39);
-  a14=(a14*a51);
-  a12=(a12+a14);
-  a14=(a46*a15);
-  a14=(a14/a35);
-  a12=(a12-a14);
-  a46=(a46*a34);
-  a46=(a46/a35);
-  a12=(a12-a46);
-  a46=(a45*a12);
-  a36=(a36+a46);
+  a36=(a02*a18);
+  a35=(a05*a28);
+  a36=(a36+a35);
+  a35=(a23*a37);
+  a36=(a36+a35);
+  a35=(a10*a44);
+  a36=(a36+a35);
+  a35=(a26*a14);
+  a34=(a40*a29);
+  a35=(a35+a34);
+  a34=(a41*a38);
+  a35=(a35+a34);
+  a34=(a42*a45);
+  a35=(a35+a34);
+  a34=(a11*a33);
+  a46=arg[3]? arg[3][3] : 0;
+  a46=(a46*a31);
+  a34=(a34+a46);
+  a32=(a32*a20);
+  a34=(a34+a32);
+  a32=(a11*a44);
+  a34=(a34-a32);
+  a32=(a24*a20);
+  a34=(a34-a32);
+  a24=(a24*a31);
+  a34=(a34-a24);
+  a34=(a34/a19);
+  a24=(a43*a34);
+  a35=(a35+a24);
+  a35=(a01*a35);
+  a35=(a12+a35);
+  a24=(a27*a35);
+  a36=(a36+a24);
   a36=(a01*a36);
-  a36=(a18+a36);
-  a46=(a29*a36);
-  a38=(a38+a46);
-  a38=(a01*a38);
-  a38=(a11+a38);
-  if (res[0]!=0) res[0][1]=a38;
-  a46=(a02*a08);
-  a14=(a05*a31);
-  a46=(a46+a14);
-  a14=(a22*a40);
-  a46=(a46+a14);
-  a14=(a10*a47);
-  a46=(a46+a14);
-  a14=(a28*a13);
-  a51=(a44*a20);
-  a14=(a14+a51);
-  a51=(a07*a32);
-  a14=(a14+a51);
-  a51=(a43*a41);
-  a14=(a14+a51);
-  a51=(a45*a48);
-  a14=(a14+a51);
-  a14=(a01*a14);
-  a11=(a11+a14);
-  a14=(a11*a15);
-  a14=(a14/a17);
-  a51=(a36-a30);
-  a51=(a51/a17);
-  a39=casadi_sq(a30);
-  a26=(a30*a36);
-  a39=(a39-a26);
-  a39=(a23<a39);
-  a26=(a39?a25:0);
-  a39=(!a39);
-  a39=(a39?a27:0);
-  a26=(a26+a39);
-  a51=(a51*a26);
-  a14=(a14+a51);
-  a28=(a28*a03);
-  a44=(a44*a21);
-  a28=(a28+a44);
-  a07=(a07*a09);
-  a28=(a28+a07);
-  a43=(a43*a24);
-  a28=(a28+a43);
-  a45=(a45*a37);
-  a28=(a28+a45);
-  a28=(a01*a28);
-  a00=(a00+a28);
-  a28=(a00*a15);
-  a28=(a28/a17);
-  a14=(a14-a28);
-  a28=(a29*a14);
-  a46=(a46+a28);
+  a36=(a17+a36);
+  if (res[0]!=0) res[0][1]=a36;
+  a24=(a02*a08);
+  a32=(a05*a13);
+  a24=(a24+a32);
+  a32=(a23*a30);
+  a24=(a24+a32);
+  a32=(a10*a07);
+  a24=(a24+a32);
+  a32=(a11*a35);
+  a46=(a26*a18);
+  a47=(a40*a15);
+  a46=(a46+a47);
+  a47=(a41*a28);
+  a46=(a46+a47);
+  a47=(a42*a37);
+  a46=(a46+a47);
+  a47=(a43*a44);
+  a46=(a46+a47);
   a46=(a01*a46);
-  a06=(a06+a46);
+  a17=(a17+a46);
+  a46=(a17*a20);
+  a32=(a32+a46);
+  a46=(a11*a39);
+  a32=(a32-a46);
+  a26=(a26*a03);
+  a40=(a40*a21);
+  a26=(a26+a40);
+  a41=(a41*a09);
+  a26=(a26+a41);
+  a42=(a42*a25);
+  a26=(a26+a42);
+  a43=(a43*a33);
+  a26=(a26+a43);
+  a26=(a01*a26);
+  a00=(a00+a26);
+  a26=(a00*a20);
+  a32=(a32-a26);
+  a32=(a32/a22);
+  a26=(a27*a32);
+  a24=(a24+a26);
+  a24=(a01*a24);
+  a06=(a06+a24);
   if (res[0]!=0) res[0][2]=a06;
-  a02=(a02*a19);
-  a05=(a05*a42);
+  a02=(a02*a14);
+  a05=(a05*a38);
   a02=(a02+a05);
-  a22=(a22*a49);
-  a02=(a02+a22);
-  a10=(a10*a12);
-  a02=(a02+a10);
-  a10=arg[3]? arg[3][4] : 0;
+  a23=(a23*a45);
+  a02=(a02+a23);
   a10=(a10*a34);
-  a10=(a10/a35);
-  a00=(a00*a15);
-  a00=(a00/a35);
+  a02=(a02+a10);
+  a10=(a11*a39);
+  a23=arg[3]? arg[3][4] : 0;
+  a23=(a23*a31);
+  a10=(a10+a23);
+  a00=(a00*a20);
   a10=(a10+a00);
-  a00=(a30-a36);
-  a00=(a00/a35);
-  a22=casadi_sq(a30);
-  a05=(a30*a36);
-  a22=(a22-a05);
-  a22=(a23<a22);
-  a05=(a22?a25:0);
-  a22=(!a22);
-  a22=(a22?a27:0);
-  a05=(a05+a22);
-  a00=(a00*a05);
-  a10=(a10+a00);
-  a00=(a11*a15);
-  a00=(a00/a35);
+  a00=(a11*a35);
   a10=(a10-a00);
-  a11=(a11*a34);
-  a11=(a11/a35);
-  a10=(a10-a11);
-  a29=(a29*a10);
-  a02=(a02+a29);
+  a00=(a17*a20);
+  a10=(a10-a00);
+  a17=(a17*a31);
+  a10=(a10-a17);
+  a10=(a10/a19);
+  a27=(a27*a10);
+  a02=(a02+a27);
   a02=(a01*a02);
-  a18=(a18+a02);
-  if (res[0]!=0) res[0][3]=a18;
+  a12=(a12+a02);
+  if (res[0]!=0) res[0][3]=a12;
   if (res[1]!=0) res[1][0]=a21;
-  if (res[1]!=0) res[1][1]=a20;
+  if (res[1]!=0) res[1][1]=a15;
   if (res[1]!=0) res[1][2]=a16;
-  if (res[1]!=0) res[1][3]=a33;
+  if (res[1]!=0) res[1][3]=a29;
   if (res[1]!=0) res[1][4]=a09;
-  if (res[1]!=0) res[1][5]=a32;
-  if (res[1]!=0) res[1][6]=a31;
-  if (res[1]!=0) res[1][7]=a42;
-  if (res[1]!=0) res[1][8]=a24;
-  if (res[1]!=0) res[1][9]=a41;
-  if (res[1]!=0) res[1][10]=a40;
-  if (res[1]!=0) res[1][11]=a49;
-  if (res[1]!=0) res[1][12]=a37;
-  if (res[1]!=0) res[1][13]=a48;
-  if (res[1]!=0) res[1][14]=a47;
-  if (res[1]!=0) res[1][15]=a12;
-  if (res[1]!=0) res[1][16]=a30;
-  if (res[1]!=0) res[1][17]=a36;
-  if (res[1]!=0) res[1][18]=a14;
+  if (res[1]!=0) res[1][5]=a28;
+  if (res[1]!=0) res[1][6]=a13;
+  if (res[1]!=0) res[1][7]=a38;
+  if (res[1]!=0) res[1][8]=a25;
+  if (res[1]!=0) res[1][9]=a37;
+  if (res[1]!=0) res[1][10]=a30;
+  if (res[1]!=0) res[1][11]=a45;
+  if (res[1]!=0) res[1][12]=a33;
+  if (res[1]!=0) res[1][13]=a44;
+  if (res[1]!=0) res[1][14]=a07;
+  if (res[1]!=0) res[1][15]=a34;
+  if (res[1]!=0) res[1][16]=a39;
+  if (res[1]!=0) res[1][17]=a35;
+  if (res[1]!=0) res[1][18]=a32;
   if (res[1]!=0) res[1][19]=a10;
   if (res[1]!=0) res[1][20]=a06;
-  if (res[1]!=0) res[1][21]=a18;
-  a33=(a38*a15);
-  a33=(a33/a17);
-  a16=(a18-a06);
-  a16=(a16/a17);
-  a20=casadi_sq(a06);
-  a21=(a06*a18);
-  a20=(a20-a21);
-  a20=(a23<a20);
-  a21=(a20?a25:0);
-  a20=(!a20);
-  a20=(a20?a27:0);
-  a21=(a21+a20);
-  a16=(a16*a21);
-  a33=(a33+a16);
-  a16=(a04*a15);
-  a16=(a16/a17);
-  a33=(a33-a16);
-  if (res[1]!=0) res[1][22]=a33;
+  if (res[1]!=0) res[1][21]=a12;
+  a29=(a11*a12);
+  a16=(a36*a20);
+  a29=(a29+a16);
+  a16=(a11*a06);
+  a29=(a29-a16);
+  a16=(a04*a20);
+  a29=(a29-a16);
+  a29=(a29/a22);
+  if (res[1]!=0) res[1][22]=a29;
+  a22=(a11*a06);
   a16=arg[3]? arg[3][5] : 0;
-  a16=(a16*a34);
-  a16=(a16/a35);
-  a04=(a04*a15);
-  a04=(a04/a35);
-  a16=(a16+a04);
-  a04=(a06-a18);
-  a04=(a04/a35);
-  a17=casadi_sq(a06);
-  a21=(a06*a18);
-  a17=(a17-a21);
-  a23=(a23<a17);
-  a25=(a23?a25:0);
-  a23=(!a23);
-  a23=(a23?a27:0);
-  a25=(a25+a23);
-  a04=(a04*a25);
-  a16=(a16+a04);
-  a15=(a38*a15);
-  a15=(a15/a35);
-  a16=(a16-a15);
-  a38=(a38*a34);
-  a38=(a38/a35);
-  a16=(a16-a38);
-  if (res[1]!=0) res[1][23]=a16;
-  a38=1.2326388888888888e-03;
-  a35=(a38*a03);
-  a34=-4.2527702905061394e-03;
-  a15=(a34*a09);
-  a35=(a35+a15);
-  a15=3.6979166666666667e-02;
-  a04=(a15*a24);
-  a35=(a35+a04);
-  a04=-5.0863797169811320e-02;
-  a25=(a04*a37);
-  a35=(a35+a25);
-  a25=4.1904761904761903e-02;
-  a23=(a25*a30);
-  a35=(a35+a23);
-  a23=-2.5000000000000001e-02;
-  a27=(a23*a06);
-  a35=(a35+a27);
-  a35=(a01*a35);
-  if (res[2]!=0) res[2][0]=a35;
-  a35=(a38*a13);
-  a27=(a34*a32);
-  a35=(a35+a27);
-  a27=(a15*a41);
-  a35=(a35+a27);
-  a27=(a04*a48);
-  a35=(a35+a27);
-  a27=(a25*a36);
-  a35=(a35+a27);
-  a27=(a23*a18);
-  a35=(a35+a27);
-  a35=(a01*a35);
-  if (res[2]!=0) res[2][1]=a35;
-  a35=(a38*a08);
-  a27=(a34*a31);
-  a35=(a35+a27);
-  a27=(a15*a40);
-  a35=(a35+a27);
-  a27=(a04*a47);
-  a35=(a35+a27);
-  a27=(a25*a14);
-  a35=(a35+a27);
-  a27=(a23*a33);
-  a35=(a35+a27);
-  a35=(a01*a35);
-  if (res[2]!=0) res[2][2]=a35;
-  a38=(a38*a19);
-  a34=(a34*a42);
-  a38=(a38+a34);
-  a15=(a15*a49);
-  a38=(a38+a15);
-  a04=(a04*a12);
-  a38=(a38+a04);
-  a25=(a25*a10);
-  a38=(a38+a25);
-  a23=(a23*a16);
-  a38=(a38+a23);
-  a38=(a01*a38);
-  if (res[2]!=0) res[2][3]=a38;
-  a38=-1.1270175653862835e+00;
-  a03=(a38*a03);
-  a23=2.6754244843515980e+00;
-  a09=(a23*a09);
+  a16=(a16*a31);
+  a22=(a22+a16);
+  a04=(a04*a20);
+  a22=(a22+a04);
+  a11=(a11*a12);
+  a22=(a22-a11);
+  a20=(a36*a20);
+  a22=(a22-a20);
+  a36=(a36*a31);
+  a22=(a22-a36);
+  a22=(a22/a19);
+  if (res[1]!=0) res[1][23]=a22;
+  a19=1.2326388888888888e-03;
+  a36=(a19*a03);
+  a31=-4.2527702905061394e-03;
+  a20=(a31*a09);
+  a36=(a36+a20);
+  a20=3.6979166666666667e-02;
+  a11=(a20*a25);
+  a36=(a36+a11);
+  a11=-5.0863797169811320e-02;
+  a04=(a11*a33);
+  a36=(a36+a04);
+  a04=4.1904761904761903e-02;
+  a16=(a04*a39);
+  a36=(a36+a16);
+  a16=-2.5000000000000001e-02;
+  a15=(a16*a06);
+  a36=(a36+a15);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][0]=a36;
+  a36=(a19*a18);
+  a15=(a31*a28);
+  a36=(a36+a15);
+  a15=(a20*a37);
+  a36=(a36+a15);
+  a15=(a11*a44);
+  a36=(a36+a15);
+  a15=(a04*a35);
+  a36=(a36+a15);
+  a15=(a16*a12);
+  a36=(a36+a15);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][1]=a36;
+  a36=(a19*a08);
+  a15=(a31*a13);
+  a36=(a36+a15);
+  a15=(a20*a30);
+  a36=(a36+a15);
+  a15=(a11*a07);
+  a36=(a36+a15);
+  a15=(a04*a32);
+  a36=(a36+a15);
+  a15=(a16*a29);
+  a36=(a36+a15);
+  a36=(a01*a36);
+  if (res[2]!=0) res[2][2]=a36;
+  a19=(a19*a14);
+  a31=(a31*a38);
+  a19=(a19+a31);
+  a20=(a20*a45);
+  a19=(a19+a20);
+  a11=(a11*a34);
+  a19=(a19+a11);
+  a04=(a04*a10);
+  a19=(a19+a04);
+  a16=(a16*a22);
+  a19=(a19+a16);
+  a19=(a01*a19);
+  if (res[2]!=0) res[2][3]=a19;
+  a19=-1.1270175653862835e+00;
+  a03=(a19*a03);
+  a16=2.6754244843515980e+00;
+  a09=(a16*a09);
   a03=(a03+a09);
   a09=-5.6855269615885042e+00;
-  a24=(a09*a24);
-  a03=(a03+a24);
-  a24=3.5219323679207912e+00;
-  a37=(a24*a37);
-  a03=(a03+a37);
-  a37=-1.7672812570757455e+00;
-  a30=(a37*a30);
-  a03=(a03+a30);
-  a30=2.3824689317781438e+00;
-  a06=(a30*a06);
+  a25=(a09*a25);
+  a03=(a03+a25);
+  a25=3.5219323679207912e+00;
+  a33=(a25*a33);
+  a03=(a03+a33);
+  a33=-1.7672812570757455e+00;
+  a39=(a33*a39);
+  a03=(a03+a39);
+  a39=2.3824689317781438e+00;
+  a06=(a39*a06);
   a03=(a03+a06);
   a03=(a01*a03);
   if (res[3]!=0) res[3][0]=a03;
-  a13=(a38*a13);
-  a32=(a23*a32);
-  a13=(a13+a32);
-  a41=(a09*a41);
-  a13=(a13+a41);
-  a48=(a24*a48);
-  a13=(a13+a48);
-  a36=(a37*a36);
-  a13=(a13+a36);
-  a18=(a30*a18);
-  a13=(a13+a18);
-  a13=(a01*a13);
-  if (res[3]!=0) res[3][1]=a13;
-  a08=(a38*a08);
-  a31=(a23*a31);
-  a08=(a08+a31);
-  a40=(a09*a40);
-  a08=(a08+a40);
-  a47=(a24*a47);
-  a08=(a08+a47);
-  a14=(a37*a14);
-  a08=(a08+a14);
-  a33=(a30*a33);
-  a08=(a08+a33);
+  a18=(a19*a18);
+  a28=(a16*a28);
+  a18=(a18+a28);
+  a37=(a09*a37);
+  a18=(a18+a37);
+  a44=(a25*a44);
+  a18=(a18+a44);
+  a35=(a33*a35);
+  a18=(a18+a35);
+  a12=(a39*a12);
+  a18=(a18+a12);
+  a18=(a01*a18);
+  if (res[3]!=0) res[3][1]=a18;
+  a08=(a19*a08);
+  a13=(a16*a13);
+  a08=(a08+a13);
+  a30=(a09*a30);
+  a08=(a08+a30);
+  a07=(a25*a07);
+  a08=(a08+a07);
+  a32=(a33*a32);
+  a08=(a08+a32);
+  a29=(a39*a29);
+  a08=(a08+a29);
   a08=(a01*a08);
   if (res[3]!=0) res[3][2]=a08;
-  a38=(a38*a19);
-  a23=(a23*a42);
-  a38=(a38+a23);
-  a09=(a09*a49);
-  a38=(a38+a09);
-  a24=(a24*a12);
-  a38=(a38+a24);
-  a37=(a37*a10);
-  a38=(a38+a37);
-  a30=(a30*a16);
-  a38=(a38+a30);
-  a01=(a01*a38);
+  a19=(a19*a14);
+  a16=(a16*a38);
+  a19=(a19+a16);
+  a09=(a09*a45);
+  a19=(a19+a09);
+  a25=(a25*a34);
+  a19=(a19+a25);
+  a33=(a33*a10);
+  a19=(a19+a33);
+  a39=(a39*a22);
+  a19=(a19+a39);
+  a01=(a01*a19);
   if (res[3]!=0) res[3][3]=a01;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f14(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f16(arg, res, iw, w, mem);
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_checkout(void) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper_checkout(void) {
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_release(int mem) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_damper_release(int mem) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_incref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_damper_incref(void) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_decref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_damper_decref(void) {
 }
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_n_in(void) { return 5;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_damper_n_in(void) { return 6;}
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_n_out(void) { return 4;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_damper_n_out(void) { return 4;}
 
-CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_dp5_stages_default_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_dp5_stages_damper_default_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_damper_name_in(casadi_int i) {
   switch (i) {
     case 0: return "y";
     case 1: return "k1";
     case 2: return "h";
     case 3: return "u";
     case 4: return "p";
+    case 5: return "c";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_damper_name_out(casadi_int i) {
   switch (i) {
     case 0: return "y_new";
     case 1: return "k";
@@ -3711,18 +3837,19 @@ CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_name_out(casadi_int i)
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s0;
     case 2: return casadi_s1;
     case 3: return casadi_s4;
     case 4: return casadi_s4;
+    case 5: return casadi_s1;
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_out(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s5;
@@ -3732,16 +3859,16 @@ CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sparsity_out(cas
   }
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 5;
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 6;
   if (sz_res) *sz_res = 4;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 6*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 4*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
@@ -3749,7 +3876,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_work_bytes(casadi_int *sz_arg,
 }
 
 /* skyhook_onoff_dp5_stages_sliding:(y[4],k1[4],h,u[6],p[6])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -4731,7 +4858,7 @@ static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f15(arg, res, iw, w, mem);
+  return casadi_f17(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_checkout(void) {
@@ -4816,7 +4943,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_work_bytes(casadi_int 
 }
 
 /* skyhook_clipped_rhs:(x[4],u,p[7])->(xdot[4]) */
-static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -4889,7 +5016,7 @@ static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f16(arg, res, iw, w, mem);
+  return casadi_f18(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_checkout(void) {
@@ -4964,7 +5091,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_clipped_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][1] : 0;
@@ -5028,7 +5155,7 @@ static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f17(arg, res, iw, w, mem);
+  return casadi_f19(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_checkout(void) {
@@ -5111,7 +5238,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_work_bytes(casadi_int *sz_arg, 
 }
 
 /* skyhook_clipped_jac:(x[4],u,p[7])->(jac[4x4]) */
-static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=0.;
@@ -5324,7 +5451,7 @@ static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f18(arg, res, iw, w, mem);
+  return casadi_f20(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_checkout(void) {
@@ -5399,7 +5526,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_clipped_dp5_stages:(y[4],k1[4],h,u[6],p[7])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -6074,7 +6201,7 @@ static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f19(arg, res, iw, w, mem);
+  return casadi_f21(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_checkout(void) {
@@ -6159,7 +6286,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_work_bytes(casadi_int *sz_ar
 }
 
 /* groundhook_rhs:(x[4],u,p[7])->(xdot[4]) */
-static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -6234,7 +6361,7 @@ static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f20(arg, res, iw, w, mem);
+  return casadi_f22(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_rhs_checkout(void) {
@@ -6309,7 +6436,7 @@ CASADI_SYMBOL_EXPORT int groundhook_rhs_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* groundhook_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][1] : 0;
@@ -6375,7 +6502,7 @@ static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f21(arg, res, iw, w, mem);
+  return casadi_f23(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_outputs_checkout(void) {
@@ -6458,7 +6585,7 @@ CASADI_SYMBOL_EXPORT int groundhook_outputs_work_bytes(casadi_int *sz_arg, casad
 }
 
 /* groundhook_jac:(x[4],u,p[7])->(jac[4x4]) */
-static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=0.;
@@ -6681,7 +6808,7 @@ static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f22(arg, res, iw, w, mem);
+  return casadi_f24(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_jac_checkout(void) {
@@ -6756,7 +6883,7 @@ CASADI_SYMBOL_EXPORT int groundhook_jac_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* groundhook_dp5_stages:(y[4],k1[4],h,u[6],p[7])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -7443,7 +7570,7 @@ static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f23(arg, res, iw, w, mem);
+  return casadi_f25(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_checkout(void) {
@@ -7528,7 +7655,7 @@ CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_work_bytes(casadi_int *sz_arg, ca
 }
 
 /* hybrid_rhs:(x[4],u,p[9])->(xdot[4]) */
-static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][2] : 0;
@@ -7633,7 +7760,7 @@ static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f24(arg, res, iw, w, mem);
+  return casadi_f26(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_rhs_checkout(void) {
@@ -7708,7 +7835,7 @@ CASADI_SYMBOL_EXPORT int hybrid_rhs_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* hybrid_outputs:(x[4],u,p[9])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][1] : 0;
@@ -7801,7 +7928,7 @@ static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f25(arg, res, iw, w, mem);
+  return casadi_f27(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_outputs_checkout(void) {
@@ -7884,7 +8011,7 @@ CASADI_SYMBOL_EXPORT int hybrid_outputs_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* hybrid_jac:(x[4],u,p[9])->(jac[4x4]) */
-static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f28(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20;
   a00=0.;
@@ -8169,7 +8296,7 @@ static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f26(arg, res, iw, w, mem);
+  return casadi_f28(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_jac_checkout(void) {
@@ -8244,7 +8371,7 @@ CASADI_SYMBOL_EXPORT int hybrid_jac_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* hybrid_dp5_stages:(y[4],k1[4],h,u[6],p[9])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f29(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -9101,7 +9228,7 @@ static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f27(arg, res, iw, w, mem);
+  return casadi_f29(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_checkout(void) {

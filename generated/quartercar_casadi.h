@@ -176,9 +176,45 @@ const casadi_int* skyhook_onoff_slide_sparsity_out(casadi_int i);
 int skyhook_onoff_slide_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int skyhook_onoff_slide_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 #define skyhook_onoff_slide_SZ_ARG 3
-#define skyhook_onoff_slide_SZ_RES 4
+#define skyhook_onoff_slide_SZ_RES 6
 #define skyhook_onoff_slide_SZ_IW 0
 #define skyhook_onoff_slide_SZ_W 0
+int skyhook_onoff_rhs_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_rhs_damper_checkout(void);
+void skyhook_onoff_rhs_damper_release(int mem);
+void skyhook_onoff_rhs_damper_incref(void);
+void skyhook_onoff_rhs_damper_decref(void);
+casadi_int skyhook_onoff_rhs_damper_n_in(void);
+casadi_int skyhook_onoff_rhs_damper_n_out(void);
+casadi_real skyhook_onoff_rhs_damper_default_in(casadi_int i);
+const char* skyhook_onoff_rhs_damper_name_in(casadi_int i);
+const char* skyhook_onoff_rhs_damper_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_rhs_damper_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_rhs_damper_sparsity_out(casadi_int i);
+int skyhook_onoff_rhs_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_rhs_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_rhs_damper_SZ_ARG 4
+#define skyhook_onoff_rhs_damper_SZ_RES 1
+#define skyhook_onoff_rhs_damper_SZ_IW 0
+#define skyhook_onoff_rhs_damper_SZ_W 0
+int skyhook_onoff_outputs_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_outputs_damper_checkout(void);
+void skyhook_onoff_outputs_damper_release(int mem);
+void skyhook_onoff_outputs_damper_incref(void);
+void skyhook_onoff_outputs_damper_decref(void);
+casadi_int skyhook_onoff_outputs_damper_n_in(void);
+casadi_int skyhook_onoff_outputs_damper_n_out(void);
+casadi_real skyhook_onoff_outputs_damper_default_in(casadi_int i);
+const char* skyhook_onoff_outputs_damper_name_in(casadi_int i);
+const char* skyhook_onoff_outputs_damper_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_outputs_damper_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_outputs_damper_sparsity_out(casadi_int i);
+int skyhook_onoff_outputs_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_outputs_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_outputs_damper_SZ_ARG 4
+#define skyhook_onoff_outputs_damper_SZ_RES 5
+#define skyhook_onoff_outputs_damper_SZ_IW 0
+#define skyhook_onoff_outputs_damper_SZ_W 0
 int skyhook_onoff_rhs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int skyhook_onoff_rhs_sliding_checkout(void);
 void skyhook_onoff_rhs_sliding_release(int mem);
@@ -269,24 +305,24 @@ int skyhook_onoff_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_
 #define skyhook_onoff_jac_SZ_RES 1
 #define skyhook_onoff_jac_SZ_IW 0
 #define skyhook_onoff_jac_SZ_W 0
-int skyhook_onoff_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int skyhook_onoff_dp5_stages_checkout(void);
-void skyhook_onoff_dp5_stages_release(int mem);
-void skyhook_onoff_dp5_stages_incref(void);
-void skyhook_onoff_dp5_stages_decref(void);
-casadi_int skyhook_onoff_dp5_stages_n_in(void);
-casadi_int skyhook_onoff_dp5_stages_n_out(void);
-casadi_real skyhook_onoff_dp5_stages_default_in(casadi_int i);
-const char* skyhook_onoff_dp5_stages_name_in(casadi_int i);
-const char* skyhook_onoff_dp5_stages_name_out(casadi_int i);
-const casadi_int* skyhook_onoff_dp5_stages_sparsity_in(casadi_int i);
-const casadi_int* skyhook_onoff_dp5_stages_sparsity_out(casadi_int i);
-int skyhook_onoff_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int skyhook_onoff_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_onoff_dp5_stages_SZ_ARG 5
-#define skyhook_onoff_dp5_stages_SZ_RES 4
-#define skyhook_onoff_dp5_stages_SZ_IW 0
-#define skyhook_onoff_dp5_stages_SZ_W 0
+int skyhook_onoff_dp5_stages_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_dp5_stages_damper_checkout(void);
+void skyhook_onoff_dp5_stages_damper_release(int mem);
+void skyhook_onoff_dp5_stages_damper_incref(void);
+void skyhook_onoff_dp5_stages_damper_decref(void);
+casadi_int skyhook_onoff_dp5_stages_damper_n_in(void);
+casadi_int skyhook_onoff_dp5_stages_damper_n_out(void);
+casadi_real skyhook_onoff_dp5_stages_damper_default_in(casadi_int i);
+const char* skyhook_onoff_dp5_stages_damper_name_in(casadi_int i);
+const char* skyhook_onoff_dp5_stages_damper_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_out(casadi_int i);
+int skyhook_onoff_dp5_stages_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_dp5_stages_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_dp5_stages_damper_SZ_ARG 6
+#define skyhook_onoff_dp5_stages_damper_SZ_RES 4
+#define skyhook_onoff_dp5_stages_damper_SZ_IW 0
+#define skyhook_onoff_dp5_stages_damper_SZ_W 0
 int skyhook_onoff_dp5_stages_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int skyhook_onoff_dp5_stages_sliding_checkout(void);
 void skyhook_onoff_dp5_stages_sliding_release(int mem);

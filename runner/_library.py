@@ -42,9 +42,9 @@ OUTPUT_NAMES: tuple[str, ...] = tuple(o["name"] for o in MANIFEST["outputs"])
 PARAMETER_INFO: dict[str, dict[str, Any]] = {p["name"]: p for p in MANIFEST["parameters"]}
 
 
-def c_function(name: str) -> Any:
-    """The generated batched ``int name(int64_t n, x, u, p, out)`` (double pointers)."""
+def c_function(name: str, n_arrays: int = 4) -> Any:
+    """The generated batched ``int name(int64_t n, x, u, p, out)`` (``n_arrays`` pointers)."""
     function = getattr(LIB, name)
-    function.argtypes = [ctypes.c_int64] + [ctypes.c_void_p] * 4
+    function.argtypes = [ctypes.c_int64] + [ctypes.c_void_p] * n_arrays
     function.restype = ctypes.c_int
     return function

@@ -135,12 +135,23 @@ def outputs(model: str, sliding: bool = False) -> CompiledFunction:
 
 
 def outputs_by_mode(model: str, x: np.ndarray, u: np.ndarray, p: np.ndarray,
-                    mode: np.ndarray) -> np.ndarray:
-    """Outputs at lanes x (L, 4), u (L, 1), p (L, n_p), each in its mode (L,)."""
-    y = outputs(model)(x, u, p)
-    sliding = np.asarray(mode) != 0
-    if np.any(sliding):
-        y[sliding] = outputs(model, sliding=True)(x[sliding], u[sliding], p[sliding])
+                    mode: np.ndarray | None) -> np.ndarray:
+    """Outputs at lanes x (L, 4), u (L, 1), p (L, n_p), each in its mode (L,).
+
+    The mode is that of :attr:`runner.Solution.mode`: for the hybrid form of a
+    switching model (``skyhook_onoff``) 0 below the switching surface, 1
+    sliding on it, 2 above it; ignored for the other models. Without a mode,
+    the outputs of the law itself.
+    """
+    if mode is None or not check_model(model)["sliding"]:
+        return outputs(model)(x, u, p)
+    x, u, p = (np.ascontiguousarray(a, dtype=float) for a in (x, u, p))
+    mode = np.ascontiguousarray(mode, dtype=np.int32)
+    y = np.empty((len(x), len(OUTPUT_NAMES)))
+    status = c_function(f"{model}_outputs_mode_batch", n_arrays=5)(
+        len(x), *(_byref(_from_buffer(a)) for a in (x, u, p, mode, y)))
+    if status:
+        raise ValueError(f"{STATUS_NONFINITE.get(status, 'x, u, p')}: expected finite values")
     return y
 
 

@@ -153,7 +153,7 @@ class DenseSolution:
         return np.clip(np.searchsorted(starts, key, side="right") - 1, 0, len(self.h) - 1)
 
     def mode(self, t: np.ndarray) -> np.ndarray:
-        """The integration mode (1 while sliding on a switching surface) at times ``t``."""
+        """The integration mode (see :attr:`Solution.mode`) at times ``t``."""
         return self.modes[self._steps(np.atleast_1d(np.asarray(t, dtype=float)))]
 
 
@@ -170,14 +170,16 @@ class Solution:
         Dense output over the whole integration.
     nfev, nstep, naccept, nreject : int
         Hairer's counters (``nfev`` adds the restarts of the derivative where a
-        switching model starts or stops sliding).
+        switching model changes mode).
     nslide : int
         Times the trajectory started sliding on a switching surface (on-off law).
     status : int
         0 success, -1 step too small, -2 ``max_steps`` reached, -3 non-finite derivative.
     message : str
     mode : ndarray of int, shape (nt,)
-        1 where the trajectory slides on a switching surface (on-off law), else 0.
+        The mode of a switching model integrated in its hybrid form (on-off law,
+        ``derive.kernels.MODES``): 0 below its switching surface, 1 sliding on
+        it, 2 above it. 0 for the other models.
     """
 
     t: np.ndarray
@@ -240,11 +242,12 @@ class Stepper:
     """How one attempted step of the active lanes is computed.
 
     ``rhs(t, y, lanes)`` evaluates the derivative (t (m,), y (m, n), lanes:
-    original lane indices), used for the initial step and after stops;
-    ``step(lanes)`` computes the stages of every active lane and finishes
-    the step in C, returning the number of lanes with an event. Steppers of
-    generated models also fill the lanes' parameters (``n_params``,
-    ``setup``) and their road segment after each stop (``enter_segment``).
+    original lane indices), used for the initial step; ``restart(lanes,
+    rows)`` sets ``k[rows, 0]`` at the start and after stops; ``step(lanes)``
+    computes the stages of every active lane and finishes the step in C,
+    returning the number of lanes with an event. Steppers of generated models
+    also fill the lanes' parameters (``n_params``, ``setup``) and their road
+    segment after each stop (``enter_segment``).
     """
 
     n_params = 0
@@ -263,6 +266,10 @@ class Stepper:
 
     def enter_segment(self, lanes: _Lanes, rows: np.ndarray) -> None:
         """Prepare ``rows`` for the stretch after their current time (none by default)."""
+
+    def restart(self, lanes: _Lanes, rows: np.ndarray) -> None:
+        """The derivative ``k[rows, 0]`` at the current time and state of ``rows``."""
+        lanes.k[rows, 0] = self.rhs(lanes.t[rows], lanes.y[rows], lanes.lane_id[rows])
 
 
 class NumpyStepper(Stepper):
@@ -407,8 +414,9 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     stepper.enter_segment(lanes, np.arange(n_lanes))
     lanes.bind()
 
-    f0 = stepper.rhs(lanes.t, lanes.y, lanes.lane_id)
-    lanes.k[:, 0] = f0
+    stepper.restart(lanes, np.arange(n_lanes))
+    f0 = lanes.k[:, 0].copy()
+    mode_eval[:, at_start] = lanes.mode[:, None]
     if first_step is None:
         lanes.h[:] = initial_step(stepper.rhs, t0, y0, f0, direction, rtol, atol, hmax,
                                   lanes.lane_id)
@@ -484,8 +492,8 @@ def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction
         lanes.stop_index[rows] = nxt
         lanes.t_stop[rows] = stops[ids[rows], nxt]
         # the input may jump at a stop: restart from the derivative just after it
-        lanes.k[rows, 0] = stepper.rhs(lanes.t[rows], lanes.y[rows], ids[rows])
         stepper.enter_segment(lanes, rows)
+        stepper.restart(lanes, rows)
         lanes.event[rows] = EVENTS["NONE"]
     finished = at_end | failed
     if not np.any(finished):
@@ -600,7 +608,8 @@ def single_solution(out: dict, t0: float) -> Solution:
     else:
         t = np.concatenate([[t0], steps[:, 0]])
         y = np.column_stack([out["y0"][0], steps[:, 3:3 + n].T])
-        mode = np.concatenate([[0], modes])  # a step's point carries that step's mode
+        # a step's end point carries that step's mode, the start the first step's
+        mode = np.concatenate([modes[:1] if len(modes) else [0], modes])
     return Solution(
         t=t, y=y, sol=dense, nfev=int(out["nfev"][0]), nstep=int(out["nstep"][0]),
         naccept=int(out["naccept"][0]), nreject=int(out["nreject"][0]),

@@ -49,14 +49,14 @@ def sampled_metrics(model: str, params: dict, road: Road, t: np.ndarray, x: np.n
                     mode: np.ndarray | None = None, *,
                     settle_band: float = 0.02) -> dict[str, float]:
     """The metrics of :func:`metrics` from states ``x`` (n, 4) sampled uniformly at
-    ``t`` (n,), each in its integration ``mode`` (n,) (1: sliding; default all 0)."""
+    ``t`` (n,), each in its integration ``mode`` (n,) (:attr:`runner.Solution.mode`;
+    by default the outputs of the law itself)."""
     n = len(t)
     x = np.ascontiguousarray(x)
     t0 = float(t[0])
     xr = road.displacement(t)
     p = parameter_matrix(model, params, 1)
-    y = outputs_by_mode(model, x, xr[:, None], np.repeat(p, n, axis=0),
-                        np.zeros(n, dtype=int) if mode is None else mode)
+    y = outputs_by_mode(model, x, xr[:, None], np.repeat(p, n, axis=0), mode)
     out = dict(zip(OUTPUT_NAMES, y.T))
     values = params
     static = (values["Ms"] + values["Mu"]) * G

@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from derive.kernels import MODES
+
 from . import dopri5
 from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
 from .compiled import check_model, outputs_by_mode, rhs
@@ -50,6 +52,11 @@ class CompiledStepper(dopri5.Stepper):
         self._kernel.argtypes = [ctypes.c_void_p]
         self._kernel.restype = ctypes.c_int64
         self._per_lane_road = road.n_lanes > 1
+        self._hybrid = check_model(model)["sliding"]
+        if self._hybrid:  # integrated mode by mode: C chooses the mode of each lane
+            self._restart = getattr(LIB, f"{model}_dp5_restart")
+            self._restart.argtypes = [ctypes.c_void_p, ctypes.c_int64, ctypes.c_void_p]
+            self._restart.restype = None
 
     def rhs(self, t: np.ndarray, y: np.ndarray, lanes: np.ndarray) -> np.ndarray:
         road = self.road.take(lanes) if self._per_lane_road else self.road
@@ -58,6 +65,15 @@ class CompiledStepper(dopri5.Stepper):
 
     def setup(self, lanes: dopri5._Lanes) -> None:
         lanes.p[:] = self.p[lanes.lane_id]
+        if self._hybrid:
+            lanes.mode[:] = MODES["UNKNOWN"]
+
+    def restart(self, lanes: dopri5._Lanes, rows: np.ndarray) -> None:
+        if not self._hybrid:
+            super().restart(lanes, rows)
+            return
+        rows = np.ascontiguousarray(rows, dtype=np.int64)
+        self._restart(lanes.pointer, len(rows), rows.ctypes.data)
 
     def enter_segment(self, lanes: dopri5._Lanes, rows: np.ndarray) -> None:
         table = self.road.table

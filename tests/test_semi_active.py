@@ -6,6 +6,7 @@ import sympy as sp
 
 import runner
 from derive import models
+from derive.kernels import MODES
 from runner.roads import ISO8608, Bump, Step
 
 LAWS = ("skyhook_onoff", "skyhook_clipped", "groundhook", "hybrid")
@@ -73,10 +74,44 @@ def test_switching_solutions_converge_with_the_tolerance(name):
     errors = [np.max(np.abs(runner.simulate(name, road, 2.0, t_eval=t, rtol=r,
                                             atol=r * 1e-3).y - reference.y) / scale)
               for r in (1e-6, 1e-9)]
-    # the continuous-force laws follow the tolerance; the on-off law's sliding
-    # starts within one step of the surface, an error of first order in the step
-    assert errors[0] < (2e-2 if name == "skyhook_onoff" else 1e-3)
+    # the continuous-force laws through step-size control, the on-off law mode by
+    # mode with its switches located on the dense output
+    assert errors[0] < 1e-3
     assert errors[1] < errors[0] / 5
+
+
+@pytest.mark.parametrize("road", [Step(0.1), Bump(0.05, 1.0, 10.0, t0=0.1)], ids=["step", "bump"])
+def test_on_off_law_converges_like_a_smooth_model(road):
+    # mode by mode, each smooth, with the switches located to 1e-12 of a step: the
+    # error follows the tolerance (measured 4e-6 and 5e-10 of the largest excursion)
+    t = np.linspace(0.05, 2.0, 40)
+    reference = runner.simulate("skyhook_onoff", road, 2.0, t_eval=t, rtol=1e-12, atol=1e-15)
+    assert reference.nslide >= 2
+    scale = np.abs(reference.y).max(axis=1, keepdims=True)
+    for rtol in (1e-6, 1e-10):
+        sol = runner.simulate("skyhook_onoff", road, 2.0, t_eval=t, rtol=rtol, atol=rtol * 1e-3)
+        assert np.max(np.abs(sol.y - reference.y) / scale) < 50 * rtol
+
+
+def test_on_off_modes_agree_with_the_side_of_the_switching_surface():
+    road = ISO8608("C", 20.0, 100.0, seed=1)
+    sol = runner.simulate("skyhook_onoff", road, 5.0, t_eval=np.linspace(0, 5, 5001))
+    s = sol["vs"] * (sol["vs"] - sol["vu"])
+    scale = np.max(np.abs(s))
+    below, sliding, above = (sol.mode == MODES[k] for k in ("BELOW", "SLIDING", "ABOVE"))
+    assert below.any() and sliding.any() and above.any()
+    assert np.all(below | sliding | above)
+    # on the wrong side by no more than the residue a sliding motion leaves (its
+    # velocities are good to the tolerance, rtol 1e-6; measured 2e-6 of the largest s)
+    assert np.all(s[below] <= 1e-5 * scale) and np.all(s[above] >= -1e-5 * scale)
+    assert np.all(np.abs(s[sliding]) <= 1e-5 * scale)
+    # and the law's own branch agrees away from the surface
+    y = runner.outputs("skyhook_onoff")(sol.y.T, road.displacement(sol.t)[:, None],
+                                        [sol.params[n] for n in
+                                         runner.rhs("skyhook_onoff").parameter_names])
+    away = (below | above) & (np.abs(s) > 1e-4 * scale)
+    np.testing.assert_allclose(sol.outputs["damper_force"][away], y[away, 3], rtol=1e-12,
+                               atol=1e-9)
 
 
 def test_on_off_law_slides_on_the_surface_with_a_coefficient_in_range():
@@ -101,7 +136,7 @@ def test_outputs_follow_the_sliding_motion():
     # reported body acceleration is the derivative of the sprung velocity everywhere
     road = ISO8608("C", 20.0, 100.0, seed=1)
     sol = runner.simulate("skyhook_onoff", road, 5.0, t_eval=np.linspace(0, 5, 5001))
-    assert sol.mode.sum() > 100  # a good part of the run slides
+    assert np.sum(sol.mode == MODES["SLIDING"]) > 100  # a good part of the run slides
     dense = runner.simulate("skyhook_onoff", road, 5.0)
     h = 1e-6
     t = sol.t[1:-1]
