@@ -1,5 +1,6 @@
 """FMI 2.0 Model Exchange FMUs (validated and simulated by FMPy) and the plain-C example."""
 
+import ctypes
 import shutil
 import subprocess
 import zipfile
@@ -58,17 +59,28 @@ def test_model_description_names_values_and_structure(fmus):
 
 @pytest.mark.parametrize("model", runner.MODELS)
 def test_fmpy_simulates_each_fmu_as_runner_simulate(fmus, model):
-    if model == "skyhook_onoff":
-        pytest.skip("FMPy's CVode stalls (mxstep) on the on-off law's sliding: the FMU has "
-                    "no event indicators nor sliding mode yet")
     signal = np.array([(0.0, 0.1), (3.0, 0.1)], dtype=[("time", float), ("xr", float)])
     res = fmpy.simulate_fmu(str(fmus[model]), stop_time=3.0, input=signal,
-                            output=["xs", "xu", "vs", "vu", "tire_force"], solver="CVode",
-                            relative_tolerance=1e-10, output_interval=0.01)
+                            output=["xs", "xu", "vs", "vu", "body_acc", "tire_force"],
+                            solver="CVode", relative_tolerance=1e-10, output_interval=0.01)
     sol = runner.simulate(model, Step(0.1), 3.0, t_eval=res["time"], rtol=1e-10, atol=1e-13)
-    for name in ("xs", "xu"):
+    for name in ("xs", "xu"):  # measured: within 3e-9 m
         assert np.max(np.abs(res[name] - sol[name])) < 1e-6, name
     assert np.max(np.abs(res["tire_force"] - sol.outputs["tire_force"])) < 1e-6 * 210000
+    # FMPy reports an event time twice (before and after it): the on-off FMU's mode
+    # changes where the runner's does, and its outputs follow the mode in between
+    t = res["time"]
+    events = t[1:][np.diff(t) == 0]
+    runner_switches = runner.simulate(model, Step(0.1), 3.0, rtol=1e-10, atol=1e-13).sol
+    changes = runner_switches.t_old[1:][np.diff(runner_switches.modes) != 0]
+    if model == "skyhook_onoff":
+        assert len(events) >= 1 and len(events) == len(changes)
+        np.testing.assert_allclose(events, changes, rtol=0, atol=1e-8)
+    else:
+        assert len(events) == len(changes) == 0
+    away = ~np.isin(t, events)
+    acc = np.abs(res["body_acc"][away] - sol.outputs["body_acc"][away])
+    assert np.max(acc) < 1e-6 * np.max(np.abs(sol.outputs["body_acc"]))
 
 
 def test_fmu_archives_are_reproducible(fmus, tmp_path):
@@ -87,3 +99,54 @@ def test_plain_c_example_matches_runner_simulate(tmp_path):
     data = np.loadtxt(run.stdout.splitlines()[1:], delimiter=",")
     sol = runner.simulate("passive", Step(0.1), 3.0, t_eval=data[:, 0], rtol=1e-11, atol=1e-14)
     np.testing.assert_allclose(data[:, 1:], sol.y.T, rtol=0, atol=1e-8)
+
+
+def test_on_off_fmu_changes_mode_at_its_event_indicators_and_restores_it(fmus, tmp_path):
+    from fmpy.fmi2 import FMU2Model
+
+    path = fmus["skyhook_onoff"]
+    md = fmpy.read_model_description(str(path))
+    assert md.numberOfEventIndicators == 3
+    assert fmpy.read_model_description(str(fmus["passive"])).numberOfEventIndicators == 0
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=fmpy.extract(str(path), str(tmp_path)),
+                    modelIdentifier=md.modelExchange.modelIdentifier, instanceName="onoff")
+    fmu.instantiate()
+    p = {n: runner.PAPER_PARAMS[n] for n in runner.rhs("skyhook_onoff").parameter_names}
+    f = runner.rhs("skyhook_onoff")
+    try:
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        above = [0.01, 0.0, 0.5, 0.2]  # s = vs (vs - vu) > 0: the law's cmax branch
+        for name, value in zip(("xs", "xu", "vs", "vu"), above):
+            fmu.setReal([vr[name]], [value])
+        fmu.exitInitializationMode()
+        fmu.enterContinuousTimeMode()
+        z, dx = (np.empty(3), np.empty(4))
+        fmu.getEventIndicators(z.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 3)
+        assert z[0] == pytest.approx(0.5 * 0.3) and z[0] > 0
+        derivative = np.array(fmu.getReal([vr[f"der({n})"] for n in ("xs", "xu", "vs", "vu")]))
+        np.testing.assert_allclose(derivative, f(above, [0.0], list(p.values())), rtol=1e-14)
+        state = fmu.serializeFMUState(fmu.getFMUState())
+        # the state crosses the surface: the frozen branch holds until event mode
+        below = np.array([0.01, 0.0, 0.1, 0.5])  # s = -0.04
+        fmu.setContinuousStates(below.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 4)
+        fmu.getEventIndicators(z.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 3)
+        assert z[0] < 0  # a crossing for the integrator to locate
+        cmax_branch = f(below, [0.0], [*list(p.values())[:4], p["cmax"], p["cmax"]])
+        fmu.getDerivatives(dx.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 4)
+        np.testing.assert_allclose(dx, cmax_branch, rtol=1e-14)
+        fmu.enterEventMode()
+        fmu.newDiscreteStates()
+        fmu.enterContinuousTimeMode()
+        fmu.getDerivatives(dx.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 4)
+        np.testing.assert_allclose(dx, f(below, [0.0], list(p.values())), rtol=1e-14)  # cmin
+        fmu.getEventIndicators(z.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 3)
+        assert z[0] > 0
+        # the serialized state brings back the states and the mode above the surface
+        fmu.setFMUState(fmu.deSerializeFMUstate(state))
+        fmu.getDerivatives(dx.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 4)
+        np.testing.assert_allclose(dx, derivative, rtol=1e-14)
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()

@@ -23,6 +23,7 @@ import jinja2
 import sympy as sp
 
 from derive import models
+from derive.kernels import N_INDICATORS
 
 from .._library import MANIFEST
 
@@ -106,6 +107,8 @@ def _description(model: str) -> dict:
         "starts": [repr(params[n]["paper_value"]) for n in info["parameters"]],
         "outputs": [{"name": n, "column": output_names.index(n)} for n in FMU_OUTPUTS],
         "refs": [f"{v['vr']} {v['name']}" for v in variables],
+        "hybrid": info["sliding"],
+        "n_indicators": N_INDICATORS if info["sliding"] else 0,
     }
     return context
 
