@@ -21,6 +21,8 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("hmax", "double", "largest step magnitude"),
     ("direction", "double", "+1 forward, -1 backward"),
     ("max_steps", "int64_t", "largest number of attempted steps per lane"),
+    ("t_end", "double", "end of the integration interval: a lane that lands on it finishes"),
+    ("n_finished", "int64_t", "lanes that finished (event 3) so far; the caller collects them"),
     ("t", "double *", "(L,) current time"),
     ("h", "double *", "(L,) next step to attempt, signed"),
     ("t_stop", "double *", "(L,) end of the current segment (next stop)"),
@@ -29,7 +31,8 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("y_new", "double *", "(L, n) fifth-order solution of the attempted step"),
     ("facold", "double *", "(L,) controller memory FACOLD"),
     ("flags", "int32_t *", "(L,) bit 0: last step rejected, bit 1: step lands on t_stop"),
-    ("event", "int32_t *", "(L,) 0 none, 1 reached t_stop, <0 failure, 2 retired (skipped)"),
+    ("event", "int32_t *",
+     "(L,) 0 none, 1 reached t_stop, <0 failure, 2 retired, 3 finished (both skipped)"),
     ("accepted", "int32_t *", "(L,) out: 1 when the last attempt was accepted"),
     ("t_old", "double *", "(L,) out: start of the last accepted step"),
     ("h_old", "double *", "(L,) out: length of the last accepted step"),
@@ -70,6 +73,7 @@ EVENTS: dict[str, int] = {
     "MAX_STEPS": -2,
     "NONFINITE": -3,
     "RETIRED": 2,
+    "FINISHED": 3,
 }
 
 #: Modes of the hybrid form of a switching law (see :class:`derive.models.Sliding`):

@@ -49,6 +49,7 @@ const char *quartercar_manifest(void);
 #define QC_DP5_MAX_STEPS (-2)
 #define QC_DP5_NONFINITE (-3)
 #define QC_DP5_RETIRED (2)
+#define QC_DP5_FINISHED (3)
 
 /* The state of L lanes integrated together; arrays are row-major. */
 typedef struct {
@@ -59,6 +60,8 @@ typedef struct {
     double hmax;  /* largest step magnitude */
     double direction;  /* +1 forward, -1 backward */
     int64_t max_steps;  /* largest number of attempted steps per lane */
+    double t_end;  /* end of the integration interval: a lane that lands on it finishes */
+    int64_t n_finished;  /* lanes that finished (event 3) so far; the caller collects them */
     double *t;  /* (L,) current time */
     double *h;  /* (L,) next step to attempt, signed */
     double *t_stop;  /* (L,) end of the current segment (next stop) */
@@ -67,7 +70,7 @@ typedef struct {
     double *y_new;  /* (L, n) fifth-order solution of the attempted step */
     double *facold;  /* (L,) controller memory FACOLD */
     int32_t *flags;  /* (L,) bit 0: last step rejected, bit 1: step lands on t_stop */
-    int32_t *event;  /* (L,) 0 none, 1 reached t_stop, <0 failure, 2 retired (skipped) */
+    int32_t *event;  /* (L,) 0 none, 1 reached t_stop, <0 failure, 2 retired, 3 finished (both skipped) */
     int32_t *accepted;  /* (L,) out: 1 when the last attempt was accepted */
     double *t_old;  /* (L,) out: start of the last accepted step */
     double *h_old;  /* (L,) out: length of the last accepted step */

@@ -53,9 +53,10 @@ static void top_of_step(qc_dp5_lanes *s, int64_t i) {
     }
 }
 
-/* 1 for an event the caller must handle (not none, not a retired lane). */
+/* 1 for an event the caller must handle now (not none, not a retired or finished lane). */
 static int pending(const qc_dp5_lanes *s, int64_t i) {
-    return s->event[i] != QC_DP5_NONE && s->event[i] != QC_DP5_RETIRED;
+    return s->event[i] != QC_DP5_NONE && s->event[i] != QC_DP5_RETIRED &&
+           s->event[i] != QC_DP5_FINISHED;
 }
 
 int64_t quartercar_dp5_prepare(qc_dp5_lanes *s) {
@@ -89,6 +90,9 @@ static double dpoly(const double q[5], double x) {
 static double abs_max(const double q[5], double end) {
     double best = fabs(poly(q, end)), lo, hi, flo, mid, fmid;
     int j, it;
+    /* |p'| >= |q1| - (2 |q2| + 3 |q3| end + 4 |q4| end^2) end > 0: p is monotonic */
+    if (fabs(q[1]) > (2.0 * fabs(q[2]) + (3.0 * fabs(q[3]) + 4.0 * fabs(q[4]) * end) * end) * end)
+        return max2(best, fabs(q[0]));
     for (j = 0; j < 8; ++j) {
         lo = j / 8.0 * end;
         hi = (j + 1) / 8.0 * end;
@@ -228,7 +232,14 @@ static inline void accept_step(qc_dp5_lanes *s, int64_t i, const int64_t n, doub
     }
     if (fabs(hnew) > s->hmax) hnew = s->direction * s->hmax;
     if (s->flags[i] & FLAG_REJECTED) hnew = s->direction * min2(fabs(hnew), fabs(h));
-    if (last) s->event[i] = QC_DP5_REACHED_STOP;
+    if (last) {
+        if (t_new == s->t_end) {
+            s->event[i] = QC_DP5_FINISHED;
+            s->n_finished += 1;
+        } else {
+            s->event[i] = QC_DP5_REACHED_STOP;
+        }
+    }
     s->flags[i] = 0;
     s->h[i] = hnew;
     if (s->event[i] == QC_DP5_NONE) top_of_step(s, i);

@@ -437,27 +437,30 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     history = np.empty((1024 if keep_steps else 0, 4 + 6 * n))
     s.hist_capacity, s.hist_count, s.hist = len(history), 0, history.ctypes.data
     step, pointer = stepper.step, lanes.pointer
+    s.t_end, s.n_finished = t1, 0
     events = LIB.quartercar_dp5_prepare(pointer)
-    done = 0  # retired lanes
+    failed = done = 0  # lanes that failed; lanes finished or failed
     while True:
         if events:
-            retired = _handle_events(lanes, stepper, stops, direction, final)
-            if retired:
-                done += retired
-                if progress is not None:
-                    progress(done, n_lanes)
-                if done == n_lanes:
-                    break
-                waiting = lanes.t.shape[0] - (n_lanes - done)  # retired, not yet dropped
-                if stepper.compact_eagerly or waiting > max(64, lanes.t.shape[0] // 4):
-                    lanes.compact()
+            failed += _handle_events(lanes, stepper, stops, direction, final)
             events = LIB.quartercar_dp5_prepare(pointer)
             if events:
                 continue
+        if s.n_finished + failed != done:  # C finishes lanes on its own: collect in bulk
+            done = s.n_finished + failed
+            if progress is not None:
+                progress(done, n_lanes)
+            if done == n_lanes:
+                break
+            waiting = lanes.t.shape[0] - (n_lanes - done)  # done, not yet dropped
+            if stepper.compact_eagerly or waiting > max(64, lanes.t.shape[0] // 4):
+                _collect_finished(lanes, final)
+                lanes.compact()
         events = step(lanes)
         if s.hist_count == s.hist_capacity and keep_steps:
             history = np.concatenate([history, np.empty_like(history)])
             s.hist_capacity, s.hist = len(history), history.ctypes.data
+    _collect_finished(lanes, final)
     final["y0"] = y0
     final["t_eval"] = t_eval
     final["y_eval"] = y_eval
@@ -475,19 +478,16 @@ def _first_stop_index(stops: np.ndarray, t: np.ndarray | float, direction: float
 
 def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction: float,
                    final: dict) -> int:
-    """Move lanes that reached a stop on to the next one; retire finished or failed lanes
-    (their results go to ``final``; the C kernels skip them until compaction).
+    """Move lanes that reached a stop on to the next one; retire failed lanes (their
+    results go to ``final``; the C kernels skip them until compaction).
 
     Returns the number of lanes retired.
     """
     event = lanes.event
     reached = event == EVENTS["REACHED_STOP"]
-    failed = (event < 0)
     ids = lanes.lane_id
-    at_end = reached & (lanes.t == stops[0, -1])  # t lands exactly on each stop
-    moving = reached & ~at_end
-    if np.any(moving):
-        rows = np.flatnonzero(moving)
+    if np.any(reached):
+        rows = np.flatnonzero(reached)
         nxt = _first_stop_index(stops[ids[rows]], lanes.t[rows], direction)
         lanes.stop_index[rows] = nxt
         lanes.t_stop[rows] = stops[ids[rows], nxt]
@@ -495,19 +495,26 @@ def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction
         stepper.enter_segment(lanes, rows)
         stepper.restart(lanes, rows)
         lanes.event[rows] = EVENTS["NONE"]
-    finished = at_end | failed
-    if not np.any(finished):
-        return 0
-    rows = np.flatnonzero(finished)
-    out = ids[rows]
+    rows = np.flatnonzero(event < 0)
+    _retire(lanes, rows, event[rows], final)
+    return len(rows)
+
+
+def _collect_finished(lanes: _Lanes, final: dict) -> None:
+    """Retire the lanes that reached the end of the interval, with their results."""
+    rows = np.flatnonzero(lanes.event == EVENTS["FINISHED"])
+    _retire(lanes, rows, STATUS_SUCCESS, final)
+
+
+def _retire(lanes: _Lanes, rows: np.ndarray, status: np.ndarray | int, final: dict) -> None:
+    out = lanes.lane_id[rows]
     final["t_final"][out] = lanes.t[rows]
     final["y_final"][out] = lanes.y[rows]
-    final["status"][out] = np.where(at_end[rows], STATUS_SUCCESS, event[rows])
+    final["status"][out] = status
     final["peaks"][out] = lanes.peaks[rows]
     for counter in _COUNTERS:
         final[counter][out] = getattr(lanes, counter)[rows]
     lanes.event[rows] = EVENTS["RETIRED"]
-    return len(rows)
 
 
 def _check_span(t_span: Sequence[float]) -> tuple[float, float]:
