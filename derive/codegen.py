@@ -20,7 +20,7 @@ import sympy as sp
 
 from . import kernels, models, parameters
 from .tableau import DOPRI5, HAIRER
-from .to_casadi import casadi_functions, dp5_stages_function
+from .to_casadi import casadi_functions, dp5_stages_function, reciprocal_parameters
 
 #: The tool versions that write ``generated/``; ``make derive`` refuses others.
 PINNED_TOOLS = {"sympy": "1.14.0", "casadi": "3.8.2"}
@@ -107,6 +107,7 @@ def manifest() -> dict:
                 "parameters": [s.name for s in m.parameters],
                 "sliding": m.name in models.SLIDING,
                 **({"branches": _branch_parameters(m.name)} if m.name in models.SLIDING else {}),
+                "reciprocals": [s.name for s in reciprocal_parameters(m.name)],
                 "functions": {f: f"{m.name}_{f}" for f in _functions(m.name)},
                 "c_eval": {f: f"{m.name}_{f}_eval" for f in _functions(m.name)},
                 "c_batch": {f: f"{m.name}_{f}_batch" for f in _functions(m.name)},

@@ -47,7 +47,8 @@ def to_casadi(expr: sp.Basic, symbols: dict[sp.Symbol, ca.SX]) -> ca.SX:
     expr : sympy.Basic
         Scalar expression (or boolean/relational inside a ``Piecewise``).
     symbols : dict
-        Every free symbol of ``expr`` -> the SX it stands for.
+        Every free symbol of ``expr`` -> the SX it stands for (a subexpression
+        such as ``1/Ms`` may stand for an SX too).
 
     Returns
     -------
@@ -62,6 +63,8 @@ def to_casadi(expr: sp.Basic, symbols: dict[sp.Symbol, ca.SX]) -> ca.SX:
         return out
 
     def convert(e: sp.Basic) -> ca.SX:
+        if e in symbols:
+            return symbols[e]
         if isinstance(e, sp.Symbol):
             if e not in symbols:
                 raise ValueError(f"symbol {e} has no CasADi counterpart")
@@ -185,38 +188,65 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
     }
 
 
+def reciprocal_parameters(name: str) -> tuple[sp.Symbol, ...]:
+    """The parameters of ``name`` its right-hand side divides by (the masses).
+
+    The step kernels pass their reciprocals to the stage functions, computed
+    once per attempt: the stages then multiply instead of dividing 12 times.
+    """
+    d = models.derived(name)
+    found = {a.base for a in d.rhs.atoms(sp.Pow) if a.exp == -1}
+    return tuple(s for s in d.model.parameters if s in found)
+
+
+def _stage_rhs(name: str, rhs: str) -> sp.Matrix:
+    if rhs == "rhs":
+        return models.derived(name).rhs
+    return {"rhs_sliding": models.sliding(name).rhs,
+            "rhs_damper": models.sliding(name).rhs_damper}[rhs]
+
+
 def dp5_stages_function(name: str, rhs: str = "rhs") -> ca.Function:
     """One Dormand-Prince attempt of model ``name`` as a single straight-line function.
 
-    ``M_dp5_stages(y[4], k1[4], h, u[6], p) -> (y_new[4], k[24], err[4], d5[4])``:
-    ``u`` is the road at the stages 2..7 (t + c_j h), ``k`` the stages 2..7
-    (row-major, 6 x 4), ``err = h sum_j e_j k_j`` and ``d5 = h sum_j d_j k_j``
-    (Shampine's fifth dense-output row). Zero tableau entries drop out. ``rhs``
-    names the right-hand side among :func:`casadi_functions`: ``"rhs"``, or for
-    the sliding models ``"rhs_sliding"`` (``M_dp5_stages_sliding``) and
-    ``"rhs_damper"`` (``M_dp5_stages_damper``, with the damper coefficient ``c``
-    as a last argument).
+    ``M_dp5_stages(y[4], k1[4], h, u[6], p, q) -> (y_new[4], k[24], err[4], d5[4])``:
+    ``u`` is the road at the stages 2..7 (t + c_j h), ``q`` the reciprocals of
+    :func:`reciprocal_parameters`, ``k`` the stages 2..7 (row-major, 6 x 4),
+    ``err = h sum_j e_j k_j`` and ``d5 = h sum_j d_j k_j`` (Shampine's fifth
+    dense-output row). Zero tableau entries drop out. ``rhs`` names the
+    right-hand side: ``"rhs"``, or for the sliding models ``"rhs_sliding"``
+    (``M_dp5_stages_sliding``) and ``"rhs_damper"`` (``M_dp5_stages_damper``,
+    with the damper coefficient ``c`` as a last argument).
     """
-    f = casadi_functions(name)[rhs]
-    n = f.size1_in(0)
+    model = models.derived(name).model
+    n = len(model.states)
     y, k1 = ca.SX.sym("y", n), ca.SX.sym("k1", n)
     h = ca.SX.sym("h")
     u = ca.SX.sym("u", DOPRI5.stages - 1)
-    p = ca.SX.sym("p", f.size1_in(2))
-    extra = [ca.SX.sym(f.name_in(i)) for i in range(3, f.n_in())]
+    p = ca.SX.sym("p", len(model.parameters))
+    reciprocals = reciprocal_parameters(name)
+    q = ca.SX.sym("q", len(reciprocals))
+    extra = [ca.SX.sym("c")] if rhs == "rhs_damper" else []
+    x, xr = ca.SX.sym("x", n), ca.SX.sym("xr")
+    symbols = {s: x[i] for i, s in enumerate(model.states)} | {model.inputs[0]: xr}
+    symbols |= {s: p[i] for i, s in enumerate(model.parameters)}
+    symbols |= {sp.Pow(s, -1): q[i] for i, s in enumerate(reciprocals)}
+    symbols |= {models.C_DAMPER: extra[0]} if extra else {}
+    f = ca.Function("f", [x, xr, p, q, *extra], [_matrix(_stage_rhs(name, rhs), symbols)])
     a = DOPRI5.a_
     stages = [k1]
     y_stage = y
     for j in range(1, DOPRI5.stages):
         acc = reduce(operator.add, [a[j, m] * stages[m] for m in range(j) if a[j, m] != 0])
         y_stage = y + h * acc
-        stages.append(f(y_stage, u[j - 1], p, *extra))
+        stages.append(f(y_stage, u[j - 1], p, q, *extra))
 
     def weighted(weights: np.ndarray) -> ca.SX:
         return h * reduce(operator.add, [w * s for w, s in zip(weights, stages) if w != 0])
 
     return ca.Function(
-        f"{name}_dp5_stages" + rhs.removeprefix("rhs"), [y, k1, h, u, p, *extra],
+        f"{name}_dp5_stages" + rhs.removeprefix("rhs"), [y, k1, h, u, p, q, *extra],
         [y_stage, ca.vertcat(*stages[1:]), weighted(DOPRI5.e_), weighted(DOPRI5.d_)],
-        ["y", "k1", "h", "u", "p", *(e.name() for e in extra)], ["y_new", "k", "err", "d5"],
+        ["y", "k1", "h", "u", "p", "q", *(e.name() for e in extra)],
+        ["y_new", "k", "err", "d5"],
     )

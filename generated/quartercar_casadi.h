@@ -85,7 +85,7 @@ const casadi_int* passive_dp5_stages_sparsity_in(casadi_int i);
 const casadi_int* passive_dp5_stages_sparsity_out(casadi_int i);
 int passive_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int passive_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define passive_dp5_stages_SZ_ARG 5
+#define passive_dp5_stages_SZ_ARG 6
 #define passive_dp5_stages_SZ_RES 4
 #define passive_dp5_stages_SZ_IW 0
 #define passive_dp5_stages_SZ_W 0
@@ -157,7 +157,7 @@ const casadi_int* skyhook_dp5_stages_sparsity_in(casadi_int i);
 const casadi_int* skyhook_dp5_stages_sparsity_out(casadi_int i);
 int skyhook_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int skyhook_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_dp5_stages_SZ_ARG 5
+#define skyhook_dp5_stages_SZ_ARG 6
 #define skyhook_dp5_stages_SZ_RES 4
 #define skyhook_dp5_stages_SZ_IW 0
 #define skyhook_dp5_stages_SZ_W 0
@@ -319,7 +319,7 @@ const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_in(casadi_int i);
 const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_out(casadi_int i);
 int skyhook_onoff_dp5_stages_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int skyhook_onoff_dp5_stages_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_onoff_dp5_stages_damper_SZ_ARG 6
+#define skyhook_onoff_dp5_stages_damper_SZ_ARG 7
 #define skyhook_onoff_dp5_stages_damper_SZ_RES 4
 #define skyhook_onoff_dp5_stages_damper_SZ_IW 0
 #define skyhook_onoff_dp5_stages_damper_SZ_W 0
@@ -337,7 +337,7 @@ const casadi_int* skyhook_onoff_dp5_stages_sliding_sparsity_in(casadi_int i);
 const casadi_int* skyhook_onoff_dp5_stages_sliding_sparsity_out(casadi_int i);
 int skyhook_onoff_dp5_stages_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int skyhook_onoff_dp5_stages_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_onoff_dp5_stages_sliding_SZ_ARG 5
+#define skyhook_onoff_dp5_stages_sliding_SZ_ARG 6
 #define skyhook_onoff_dp5_stages_sliding_SZ_RES 4
 #define skyhook_onoff_dp5_stages_sliding_SZ_IW 0
 #define skyhook_onoff_dp5_stages_sliding_SZ_W 0
@@ -409,7 +409,7 @@ const casadi_int* skyhook_clipped_dp5_stages_sparsity_in(casadi_int i);
 const casadi_int* skyhook_clipped_dp5_stages_sparsity_out(casadi_int i);
 int skyhook_clipped_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int skyhook_clipped_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_clipped_dp5_stages_SZ_ARG 5
+#define skyhook_clipped_dp5_stages_SZ_ARG 6
 #define skyhook_clipped_dp5_stages_SZ_RES 4
 #define skyhook_clipped_dp5_stages_SZ_IW 0
 #define skyhook_clipped_dp5_stages_SZ_W 0
@@ -481,7 +481,7 @@ const casadi_int* groundhook_dp5_stages_sparsity_in(casadi_int i);
 const casadi_int* groundhook_dp5_stages_sparsity_out(casadi_int i);
 int groundhook_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int groundhook_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define groundhook_dp5_stages_SZ_ARG 5
+#define groundhook_dp5_stages_SZ_ARG 6
 #define groundhook_dp5_stages_SZ_RES 4
 #define groundhook_dp5_stages_SZ_IW 0
 #define groundhook_dp5_stages_SZ_W 0
@@ -553,7 +553,7 @@ const casadi_int* hybrid_dp5_stages_sparsity_in(casadi_int i);
 const casadi_int* hybrid_dp5_stages_sparsity_out(casadi_int i);
 int hybrid_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int hybrid_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define hybrid_dp5_stages_SZ_ARG 5
+#define hybrid_dp5_stages_SZ_ARG 6
 #define hybrid_dp5_stages_SZ_RES 4
 #define hybrid_dp5_stages_SZ_IW 0
 #define hybrid_dp5_stages_SZ_W 0

@@ -339,10 +339,13 @@ int64_t passive_dp5_step(qc_dp5_lanes *s) {
     casadi_int iw[passive_dp5_stages_SZ_IW + 1];
     casadi_real w[passive_dp5_stages_SZ_W + 1];
     double u[6], h, err_terms[4], d5_terms[4];
+    double q[2];  /* 1 / Ms, 1 / Mu */
+    const double *p;
     int64_t i, events = 0;
     int j;
     arg[2] = &h;
     arg[3] = u;
+    arg[5] = q;
     res[2] = err_terms;
     res[3] = d5_terms;
     for (i = 0; i < s->n_lanes; ++i) {
@@ -351,7 +354,9 @@ int64_t passive_dp5_step(qc_dp5_lanes *s) {
         for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
         arg[0] = s->y + i * 4;
         arg[1] = s->k + i * 28;
-        arg[4] = s->p + i * 5;
+        arg[4] = p = s->p + i * 5;
+        q[0] = 1.0 / p[0];
+        q[1] = 1.0 / p[1];
         res[0] = s->y_new + i * 4;
         res[1] = s->k + i * 28 + 4;
         passive_dp5_stages(arg, res, iw, w, 0);
@@ -371,10 +376,13 @@ int64_t skyhook_dp5_step(qc_dp5_lanes *s) {
     casadi_int iw[skyhook_dp5_stages_SZ_IW + 1];
     casadi_real w[skyhook_dp5_stages_SZ_W + 1];
     double u[6], h, err_terms[4], d5_terms[4];
+    double q[2];  /* 1 / Ms, 1 / Mu */
+    const double *p;
     int64_t i, events = 0;
     int j;
     arg[2] = &h;
     arg[3] = u;
+    arg[5] = q;
     res[2] = err_terms;
     res[3] = d5_terms;
     for (i = 0; i < s->n_lanes; ++i) {
@@ -383,7 +391,9 @@ int64_t skyhook_dp5_step(qc_dp5_lanes *s) {
         for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
         arg[0] = s->y + i * 4;
         arg[1] = s->k + i * 28;
-        arg[4] = s->p + i * 6;
+        arg[4] = p = s->p + i * 6;
+        q[0] = 1.0 / p[0];
+        q[1] = 1.0 / p[1];
         res[0] = s->y_new + i * 4;
         res[1] = s->k + i * 28 + 4;
         skyhook_dp5_stages(arg, res, iw, w, 0);
@@ -403,6 +413,8 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
     casadi_int iw[skyhook_onoff_dp5_stages_damper_SZ_IW + skyhook_onoff_dp5_stages_sliding_SZ_IW + 1];
     casadi_real w[skyhook_onoff_dp5_stages_damper_SZ_W + skyhook_onoff_dp5_stages_sliding_SZ_W + 1];
     double u[6], h, err_terms[4], d5_terms[4];
+    double q[2];  /* 1 / Ms, 1 / Mu */
+    const double *p;
     int64_t i, events = 0;
     int j;
     /* the law's coefficient below and above the surface: these parameters */
@@ -411,6 +423,7 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
     int mode;
     arg[2] = &h;
     arg[3] = u;
+    arg[5] = q;
     res[2] = err_terms;
     res[3] = d5_terms;
     for (i = 0; i < s->n_lanes; ++i) {
@@ -419,14 +432,16 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
         for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
         arg[0] = s->y + i * 4;
         arg[1] = s->k + i * 28;
-        arg[4] = s->p + i * 6;
+        arg[4] = p = s->p + i * 6;
+        q[0] = 1.0 / p[0];
+        q[1] = 1.0 / p[1];
         res[0] = s->y_new + i * 4;
         res[1] = s->k + i * 28 + 4;
         mode = s->mode[i];
         if (mode == QUARTERCAR_MODE_SLIDING) {
             skyhook_onoff_dp5_stages_sliding(arg, res, iw, w, 0);
         } else {
-            arg[5] = s->p + i * 6 + (mode == QUARTERCAR_MODE_ABOVE ? above : below);
+            arg[6] = p + (mode == QUARTERCAR_MODE_ABOVE ? above : below);
             skyhook_onoff_dp5_stages_damper(arg, res, iw, w, 0);
         }
         if (control_step(s, i, 4, err_terms, d5_terms, &hnew)) {
@@ -439,9 +454,9 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
             accept_step(s, i, 4, hnew, end, g < 0.0);
             if (g < 0.0) {
                 xr = road(s, i, s->t[i]);
-                skyhook_onoff_mode_eval(s->y + i * 4, &xr, arg[4], mode, s->mode + i);
+                skyhook_onoff_mode_eval(s->y + i * 4, &xr, p, mode, s->mode + i);
                 s->nslide[i] += s->mode[i] == QUARTERCAR_MODE_SLIDING;
-                if (skyhook_onoff_rhs_mode_eval(s->y + i * 4, &xr, arg[4], s->mode[i],
+                if (skyhook_onoff_rhs_mode_eval(s->y + i * 4, &xr, p, s->mode[i],
                                              s->k + i * 28))
                     s->event[i] = QC_DP5_NONFINITE;
                 s->nfev[i] += 1;
@@ -479,10 +494,13 @@ int64_t skyhook_clipped_dp5_step(qc_dp5_lanes *s) {
     casadi_int iw[skyhook_clipped_dp5_stages_SZ_IW + 1];
     casadi_real w[skyhook_clipped_dp5_stages_SZ_W + 1];
     double u[6], h, err_terms[4], d5_terms[4];
+    double q[2];  /* 1 / Ms, 1 / Mu */
+    const double *p;
     int64_t i, events = 0;
     int j;
     arg[2] = &h;
     arg[3] = u;
+    arg[5] = q;
     res[2] = err_terms;
     res[3] = d5_terms;
     for (i = 0; i < s->n_lanes; ++i) {
@@ -491,7 +509,9 @@ int64_t skyhook_clipped_dp5_step(qc_dp5_lanes *s) {
         for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
         arg[0] = s->y + i * 4;
         arg[1] = s->k + i * 28;
-        arg[4] = s->p + i * 7;
+        arg[4] = p = s->p + i * 7;
+        q[0] = 1.0 / p[0];
+        q[1] = 1.0 / p[1];
         res[0] = s->y_new + i * 4;
         res[1] = s->k + i * 28 + 4;
         skyhook_clipped_dp5_stages(arg, res, iw, w, 0);
@@ -511,10 +531,13 @@ int64_t groundhook_dp5_step(qc_dp5_lanes *s) {
     casadi_int iw[groundhook_dp5_stages_SZ_IW + 1];
     casadi_real w[groundhook_dp5_stages_SZ_W + 1];
     double u[6], h, err_terms[4], d5_terms[4];
+    double q[2];  /* 1 / Ms, 1 / Mu */
+    const double *p;
     int64_t i, events = 0;
     int j;
     arg[2] = &h;
     arg[3] = u;
+    arg[5] = q;
     res[2] = err_terms;
     res[3] = d5_terms;
     for (i = 0; i < s->n_lanes; ++i) {
@@ -523,7 +546,9 @@ int64_t groundhook_dp5_step(qc_dp5_lanes *s) {
         for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
         arg[0] = s->y + i * 4;
         arg[1] = s->k + i * 28;
-        arg[4] = s->p + i * 7;
+        arg[4] = p = s->p + i * 7;
+        q[0] = 1.0 / p[0];
+        q[1] = 1.0 / p[1];
         res[0] = s->y_new + i * 4;
         res[1] = s->k + i * 28 + 4;
         groundhook_dp5_stages(arg, res, iw, w, 0);
@@ -543,10 +568,13 @@ int64_t hybrid_dp5_step(qc_dp5_lanes *s) {
     casadi_int iw[hybrid_dp5_stages_SZ_IW + 1];
     casadi_real w[hybrid_dp5_stages_SZ_W + 1];
     double u[6], h, err_terms[4], d5_terms[4];
+    double q[2];  /* 1 / Ms, 1 / Mu */
+    const double *p;
     int64_t i, events = 0;
     int j;
     arg[2] = &h;
     arg[3] = u;
+    arg[5] = q;
     res[2] = err_terms;
     res[3] = d5_terms;
     for (i = 0; i < s->n_lanes; ++i) {
@@ -555,7 +583,9 @@ int64_t hybrid_dp5_step(qc_dp5_lanes *s) {
         for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
         arg[0] = s->y + i * 4;
         arg[1] = s->k + i * 28;
-        arg[4] = s->p + i * 9;
+        arg[4] = p = s->p + i * 9;
+        q[0] = 1.0 / p[0];
+        q[1] = 1.0 / p[1];
         res[0] = s->y_new + i * 4;
         res[1] = s->k + i * 28 + 4;
         hybrid_dp5_stages(arg, res, iw, w, 0);

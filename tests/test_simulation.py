@@ -42,15 +42,50 @@ def test_dense_output_and_step_points_equal_the_matrix_exponential(model, exact)
 
 @pytest.mark.parametrize("model", MODELS)
 def test_compiled_kernels_take_the_steps_of_the_numpy_path(model):
-    """The generated C stages and the numpy stages over the same compiled rhs:
-    the same steps, the same counters, the same numbers to rounding."""
+    """The generated C stages and the numpy stages over the same compiled rhs take
+    the same steps. (The stages multiply by the reciprocal masses where the rhs
+    divides: rounding differs by an ulp, and the error estimate, a difference of
+    nearly equal sums, turns that into step sizes 1e-8 apart, relatively.)"""
     p = paper_vector(model)
     f = runner.rhs(model)
     compiled = runner.simulate(model, Step(0.1), 3.0)
     numpy_path = dopri5.solve(lambda t, y: f(y, np.array([0.1]), p), (0, 3.0), np.zeros(4))
     assert (compiled.nfev, compiled.naccept, compiled.nreject) == \
         (numpy_path.nfev, numpy_path.naccept, numpy_path.nreject)
-    np.testing.assert_allclose(compiled.y, numpy_path.y, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(compiled.t, numpy_path.t, rtol=1e-6, atol=0)
+    scale = np.abs(numpy_path.y).max(axis=1, keepdims=True)
+    assert np.max(np.abs(compiled.y - numpy_path.y) / scale) < 1e-6  # the tolerance
+
+
+@pytest.mark.parametrize("name, rhs", [(m, "rhs") for m in ("passive", "skyhook", "hybrid")]
+                         + [("skyhook_onoff", "rhs_sliding"), ("skyhook_onoff", "rhs_damper")])
+def test_stage_functions_are_one_dormand_prince_step_of_the_model(name, rhs):
+    """M_dp5_stages against the tableau applied in numpy to the model's rhs."""
+    from derive.tableau import DOPRI5
+    from derive.to_casadi import casadi_functions, dp5_stages_function, reciprocal_parameters
+
+    stages = dp5_stages_function(name, rhs)
+    f = casadi_functions(name)[rhs]
+    names = runner.rhs(name).parameter_names
+    p = paper_vector(name)
+    q = [1 / p[names.index(s.name)] for s in reciprocal_parameters(name)]
+    extra = [4321.0] if rhs == "rhs_damper" else []
+    rng = np.random.default_rng(3)
+    a, h = DOPRI5.a_, 2e-3
+    for _ in range(20):
+        y, road = rng.normal(0, 0.05, 4), rng.normal(0, 0.05, 7)
+        k = [np.array(f(y, road[0], p, *extra)).ravel()]
+        for j in range(1, DOPRI5.stages):
+            y_stage = y + h * sum(a[j, m] * k[m] for m in range(j))
+            k.append(np.array(f(y_stage, road[j], p, *extra)).ravel())
+        y_new, k_out, err, d5 = (np.array(v).ravel()
+                                 for v in stages(y, k[0], h, road[1:], p, q, *extra))
+        size = np.abs(np.array(k)).max(axis=0)  # rounding is relative to the stages
+        np.testing.assert_allclose(y_new, y_stage, rtol=0, atol=1e-14 * (np.abs(y).max() + 1))
+        np.testing.assert_allclose(k_out.reshape(6, 4), k[1:], rtol=1e-12, atol=1e-13 * size.max())
+        for out, weights in ((err, DOPRI5.e_), (d5, DOPRI5.d_)):
+            expected = h * sum(w * kj for w, kj in zip(weights, k))
+            assert np.all(np.abs(out - expected) <= 1e-13 * h * size)
 
 
 @pytest.mark.parametrize("model", MODELS)
