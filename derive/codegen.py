@@ -18,7 +18,7 @@ import casadi as ca
 import jinja2
 import sympy as sp
 
-from . import kernels, models, parameters
+from . import blocks, kernels, models, parameters
 from .tableau import DOPRI5, HAIRER
 from .to_casadi import casadi_functions, dp5_stages_function, reciprocal_parameters
 
@@ -117,6 +117,19 @@ def manifest() -> dict:
     }
 
 
+def _stage_blocks() -> dict[str, str]:
+    """Model -> the lane-blocked C of its stage function, for the models that have one.
+
+    (Not the models integrated mode by mode: their lanes need different functions.)
+    """
+    out = {}
+    for m in models.MODELS:
+        stages = dp5_stages_function(m.name)
+        if m.name not in models.SLIDING and blocks.supported(stages):
+            out[m.name] = blocks.lane_block_c(stages, f"{m.name}_dp5_stages_block", "QC_DP5_BLOCK")
+    return out
+
+
 def _byte_rows(text: str, per_row: int = 16) -> list[list[int]]:
     data = text.encode()
     return [list(data[i:i + per_row]) for i in range(0, len(data), per_row)]
@@ -148,6 +161,8 @@ def render_sources() -> dict[str, str]:
         "ctl": HAIRER,
         "lanes_fields": kernels.LANES_FIELDS,
         "events": kernels.EVENTS,
+        "block_lanes": kernels.BLOCK_LANES,
+        "blocks": _stage_blocks(),
         "modes": kernels.MODES,
         "n_indicators": kernels.N_INDICATORS,
     }

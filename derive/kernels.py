@@ -27,7 +27,8 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("h", "double *", "(L,) next step to attempt, signed"),
     ("t_stop", "double *", "(L,) end of the current segment (next stop)"),
     ("y", "double *", "(L, n) current state"),
-    ("k", "double *", "(L, 7, n) stages; k[:, 0] is f(t, y) (FSAL)"),
+    ("k", "double *",
+     "(L, 7, n) stages; k[:, 0] is f(t, y) (FSAL); blocked kernels write k[:, 6] only"),
     ("y_new", "double *", "(L, n) fifth-order solution of the attempted step"),
     ("facold", "double *", "(L,) controller memory FACOLD"),
     ("flags", "int32_t *", "(L,) bit 0: last step rejected, bit 1: step lands on t_stop"),
@@ -82,3 +83,6 @@ EVENTS: dict[str, int] = {
 MODES: dict[str, int] = {"UNKNOWN": -1, "BELOW": 0, "SLIDING": 1, "ABOVE": 2}
 #: Event indicators of the hybrid form: a mode holds while all of them are >= 0.
 N_INDICATORS = 3
+
+#: Lanes whose stages are computed together (SIMD) by the blocked step kernels.
+BLOCK_LANES = 8

@@ -66,7 +66,7 @@ typedef struct {
     double *h;  /* (L,) next step to attempt, signed */
     double *t_stop;  /* (L,) end of the current segment (next stop) */
     double *y;  /* (L, n) current state */
-    double *k;  /* (L, 7, n) stages; k[:, 0] is f(t, y) (FSAL) */
+    double *k;  /* (L, 7, n) stages; k[:, 0] is f(t, y) (FSAL); blocked kernels write k[:, 6] only */
     double *y_new;  /* (L, n) fifth-order solution of the attempted step */
     double *facold;  /* (L,) controller memory FACOLD */
     int32_t *flags;  /* (L,) bit 0: last step rejected, bit 1: step lands on t_stop */

@@ -36,6 +36,7 @@ def test_every_model_has_a_valid_fmu(fmus):
             xml = archive.read("modelDescription.xml").decode()
         assert f"binaries/linux64/{model}.so" in names
         assert f"sources/{model}_fmi2.c" in names and "sources/quartercar.h" in names
+        assert "sources/quartercar_dopri5.c" not in names  # the runner's kernels
         assert guid(model) in xml
 
 

@@ -149,7 +149,8 @@ def build_fmu(model: str, outdir: Path, compiler: str | None = None) -> Path:
         sources = root / "sources"
         sources.mkdir(parents=True)
         for path in sorted(GENERATED.iterdir()):
-            if path.suffix in {".c", ".h"}:
+            # the model's C; not the runner's Dormand-Prince kernels (an FMU's solver is the tool's)
+            if path.suffix in {".c", ".h"} and path.name != "quartercar_dopri5.c":
                 shutil.copyfile(path, sources / path.name)
         wrapper = f"{model}_fmi2.c"
         (sources / wrapper).write_text(env.get_template("fmi2_model.c.j2").render(context))
