@@ -66,35 +66,41 @@ def single_trajectory(repeats: int = 21) -> None:
     print(f"   end states differ by {np.max(np.abs(sol.y[:, -1] - ref.y[:, -1])):.1e}")
 
 
-def sweep(sample: int = 16) -> None:
+def sweep(sample: int = 16, rounds: int = 5) -> None:
     grid = {"Csky": np.linspace(500, 10000, 64), "alpha": np.linspace(0, 1, 64)}
     road = Step(HEIGHT)
     runner.sweep("skyhook", road, T_END, {"Csky": [1500.0]}, progress=False)  # warm up
-    rows = []
-    for threads in (1, None):
-        elapsed = _time(lambda th=threads: runner.sweep("skyhook", road, T_END, grid, rtol=RTOL,
-                                                        atol=ATOL, threads=th, progress=False))
-        rows.append((threads, elapsed / 4096))
     res = runner.sweep("skyhook", road, T_END, grid, progress=False)
     picks = np.random.default_rng(0).choice(4096, size=sample, replace=False)
-    scipy_times, worst = [], 0.0
-    for i in picks:
-        params = {**runner.PAPER_PARAMS, "Csky": res["Csky"][i], "alpha": res["alpha"][i]}
-        f = paper_skyhook(params)
-        start = time.perf_counter()
+    problems = [paper_skyhook({**runner.PAPER_PARAMS, "Csky": res["Csky"][i],
+                               "alpha": res["alpha"][i]}) for i in picks]
+    worst = 0.0
+    for i, f in zip(picks, problems):
         ref = solve_ivp(f, (0, T_END), np.zeros(4), method="RK45", rtol=RTOL, atol=ATOL,
                         dense_output=True)
-        scipy_times.append(time.perf_counter() - start)
         dense = ref.sol(np.linspace(0, T_END, 30001))
         worst = max(worst, abs(np.max(np.abs(dense[0])) - res["peak_xs"][i]))
-    per_scipy = statistics.median(scipy_times)
-    print("2. sweep 64 x 64 (Csky 500-10000, alpha 0-1), sky-hook Step(0.1), 0-3 s")
+    # rounds alternate the runner's sweeps and scipy on the sample, so that drifts of
+    # the machine hit both; the ratio is the median of the rounds' ratios
+    times = {1: [], None: [], "scipy": []}
+    for _ in range(rounds):
+        for threads in (1, None):
+            elapsed = _time(lambda th=threads: runner.sweep(
+                "skyhook", road, T_END, grid, rtol=RTOL, atol=ATOL, threads=th, progress=False))
+            times[threads].append(elapsed / 4096)
+        times["scipy"].append(statistics.median(
+            _time(lambda f=f: solve_ivp(f, (0, T_END), np.zeros(4), method="RK45", rtol=RTOL,
+                                        atol=ATOL)) for f in problems))
+    print("2. sweep 64 x 64 (Csky 500-10000, alpha 0-1), sky-hook Step(0.1), 0-3 s "
+          f"({rounds} alternating rounds)")
     print(f"   scipy RK45 (median of {sample} sampled points)  "
-          f"{per_scipy * 1e3:8.2f} ms/trajectory")
-    for threads, per in rows:
+          f"{statistics.median(times['scipy']) * 1e3:8.2f} ms/trajectory")
+    for threads in (1, None):
         label = "1 thread" if threads == 1 else "default threads"
-        print(f"   runner.sweep, {label:<16} {per * 1e6:8.1f} us/trajectory"
-              f"   ratio {per_scipy / per:7.0f}x")
+        ratios = [s / o for s, o in zip(times["scipy"], times[threads])]
+        print(f"   runner.sweep, {label:<16} {statistics.median(times[threads]) * 1e6:8.1f} "
+              f"us/trajectory   ratio {statistics.median(ratios):5.0f}x "
+              f"(rounds: {min(ratios):.0f}-{max(ratios):.0f}x)")
     print(f"   peak_xs vs scipy's dense output on the sample: max difference {worst:.1e} m")
 
 
