@@ -14,6 +14,31 @@ from .simulation import Solution
 G = 9.81  # m/s^2, for the static wheel load (Ms + Mu) g
 
 
+def settling_time(t: np.ndarray, excursion: np.ndarray, band: np.ndarray | float) -> np.ndarray:
+    """When a sampled excursion settles: the first time after which it stays within the band.
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Sample times [s].
+    excursion : ndarray, shape (n,) or (L, n)
+        The quantity's distance from its final value, per lane.
+    band : float or ndarray, shape (L,)
+        Half-width of the band, in the units of ``excursion``.
+
+    Returns
+    -------
+    ndarray, shape () or (L,)
+        The settling time [s]: ``t[0]`` if the excursion never leaves the band,
+        ``inf`` if it is outside at the last sample.
+    """
+    excursion = np.asarray(excursion)
+    outside = np.abs(excursion) > np.expand_dims(band, -1)
+    last = np.where(outside.any(axis=-1),
+                    outside.shape[-1] - 1 - np.argmax(outside[..., ::-1], axis=-1), -1)
+    return np.where(last + 1 < len(t), t[np.minimum(last + 1, len(t) - 1)], np.inf)
+
+
 def metrics(solution: Solution, *, sample_rate: float = 1000.0,
             settle_band: float = 0.02) -> dict[str, float]:
     """Metrics of a :func:`runner.simulate` solution, from its dense output.
@@ -32,7 +57,7 @@ def metrics(solution: Solution, *, sample_rate: float = 1000.0,
         tyre force falls below minus the static load (Ms + Mu) g, else 0.0);
         ``min_tire_force`` and ``static_load`` [N]; ``settling_time`` [s]
         (when xs stays within ``settle_band`` of its largest excursion around
-        the final road displacement).
+        the final road displacement; inf if it has not by the end).
     """
     if not isinstance(solution, Solution) or solution.road is None:
         raise ValueError("solution: expected the result of runner.simulate")
@@ -53,7 +78,6 @@ def sampled_metrics(model: str, params: dict, road: Road, t: np.ndarray, x: np.n
     by default the outputs of the law itself)."""
     n = len(t)
     x = np.ascontiguousarray(x)
-    t0 = float(t[0])
     xr = road.displacement(t)
     p = parameter_matrix(model, params, 1)
     y = outputs_by_mode(model, x, xr[:, None], np.repeat(p, n, axis=0), mode)
@@ -62,8 +86,6 @@ def sampled_metrics(model: str, params: dict, road: Road, t: np.ndarray, x: np.n
     static = (values["Ms"] + values["Mu"]) * G
     deflection = out["deflection"]
     excursion = x[:, 0] - xr[-1]
-    band = settle_band * np.max(np.abs(excursion))
-    outside = np.flatnonzero(np.abs(excursion) > band)
     return {
         "peak_xs": float(np.max(np.abs(x[:, 0]))),
         "peak_xu": float(np.max(np.abs(x[:, 1]))),
@@ -77,5 +99,6 @@ def sampled_metrics(model: str, params: dict, road: Road, t: np.ndarray, x: np.n
         "lift_off": float(np.min(out["tire_force"]) < -static),
         "min_tire_force": float(np.min(out["tire_force"])),
         "static_load": float(static),
-        "settling_time": float(t[min(outside[-1] + 1, n - 1)] if len(outside) else t0),
+        "settling_time": float(settling_time(
+            t, excursion, settle_band * np.max(np.abs(excursion)))),
     }

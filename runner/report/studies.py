@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..metrics import G
+from ..metrics import G, settling_time
 from ..params import merged
 from ..roads import Step
 from ..simulation import sweep
@@ -90,8 +90,8 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
         "peak_xu": columns["peak_xu"],
         "max_deflection": columns["max_deflection"],
         "overshoot_xs": np.max(y[:, 0], axis=1) / heights - 1.0,
-        "settling_xs": _settling(t, y[:, 0], heights),
-        "settling_xu": _settling(t, y[:, 1], heights),
+        "settling_xs": settling_time(t, y[:, 0] - heights[:, None], SETTLING_BAND * heights),
+        "settling_xu": settling_time(t, y[:, 1] - heights[:, None], SETTLING_BAND * heights),
         "min_tire_force": np.min(tire_force, axis=1),
         "static_load": np.full(len(values), static),
         "nfev": columns["nfev"],
@@ -99,13 +99,6 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
     metrics["lift_off"] = (metrics["min_tire_force"] < -static).astype(float)
     metrics["travel_exceeded"] = (metrics["max_deflection"] > values_all["x_def_max"]).astype(float)
     return Scenario(study, model, varied, values, dict(fixed), height, metrics, t, y)
-
-
-def _settling(t: np.ndarray, x: np.ndarray, heights: np.ndarray) -> np.ndarray:
-    """First sampled time after which |x - h| stays within SETTLING_BAND * h [s]."""
-    outside = np.abs(x - heights[:, None]) > SETTLING_BAND * heights[:, None]
-    last = np.where(outside.any(axis=1), len(t) - 1 - np.argmax(outside[:, ::-1], axis=1), -1)
-    return np.where(last + 1 < len(t), t[np.minimum(last + 1, len(t) - 1)], np.inf)
 
 
 @dataclass
