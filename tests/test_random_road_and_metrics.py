@@ -171,3 +171,17 @@ def test_sweeps_report_the_metrics_of_each_point():
             assert res[name][i] == pytest.approx(single[name], rel=1e-9, abs=1e-12), name
     with pytest.raises(ValueError, match="t_eval: expected None with metrics=True"):
         runner.sweep("hybrid", road, 3.0, {"Csky": [1000.0]}, metrics=True, t_eval=[1.0])
+
+
+def test_settling_time_is_the_first_sample_after_which_the_excursion_stays_in_band():
+    from runner.metrics import settling_time
+
+    t = np.linspace(0.0, 10.0, 10001)
+    decay = np.exp(-t) * np.cos(3 * t)  # last outside 2 %: a little before -ln(0.02) = 3.91 s
+    lanes = np.stack([decay, np.full_like(t, 0.01), np.sin(t)])
+    settled = settling_time(t, lanes, np.array([0.02, 0.02, 0.02]))
+    outside = np.flatnonzero(np.abs(decay) > 0.02)
+    assert settled[0] == t[outside[-1] + 1] and 3.0 < settled[0] < 3.91
+    assert settled[1] == 0.0  # never leaves the band
+    assert settled[2] == np.inf  # still outside at the end
+    assert settling_time(t, decay, 0.02) == settled[0]
