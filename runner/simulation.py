@@ -242,7 +242,8 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
     """Integrate one batch of lanes (a module-level function, so executors can pickle it).
 
     With ``sample_rate``, each lane is also sampled at that rate [Hz] and reduced
-    to :data:`SAMPLED_METRICS` here, so that only scalars leave the batch.
+    to :data:`SAMPLED_METRICS` here, so that only scalars leave the batch;
+    ``others`` holds the other values they use (``x_def_max``), per lane.
     """
     weights = np.array(list(PEAK_METRICS.values()))
     samples = None
@@ -261,7 +262,8 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
         rows = []
         for i in range(p.shape[0]):
             lane_road = road.take(np.array([i])) if road.n_lanes > 1 else road
-            values = {**(others or {}), **dict(zip(names, p[i].tolist()))}
+            values = {**{k: float(v[i]) for k, v in (others or {}).items()},
+                      **dict(zip(names, p[i].tolist()))}
             rows.append(sampled_metrics(model, values, lane_road, samples,
                                         out["y_eval"][i].T, out["mode_eval"][i]))
         result |= {k: np.array([r[k] for r in rows]) for k in SAMPLED_METRICS}
@@ -343,8 +345,9 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         if not (np.isfinite(sample_rate) and sample_rate > 0):
             raise ValueError(f"sample_rate: expected a value > 0 [Hz], got {sample_rate}")
         batch_size = min(batch_size, 256)
-    others = {k: v for k, v in values.items()
-              if k not in check_model(model)["parameters"] and np.ndim(v) == 0}
+    # the values the metrics use beside the model's parameters (x_def_max), per point
+    others = {k: np.broadcast_to(v, (n_points,)) for k, v in values.items()
+              if k not in check_model(model)["parameters"]}
 
     threads = (os.cpu_count() or 1) if threads is None else int(threads)
     if threads < 1:
@@ -356,7 +359,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     def args(ids: np.ndarray) -> tuple:
         batch_road = lanes_road.take(ids) if lanes_road.n_lanes > 1 else lanes_road
         return (model, batch_road, np.ascontiguousarray(p[ids]), t_end, rtol, atol, t_eval_array,
-                sample_rate if metrics else None, others)
+                sample_rate if metrics else None, {k: v[ids] for k, v in others.items()})
 
     bar = _Progress(n_points, progress)
     if executor is None and (threads == 1 or len(batches) == 1):

@@ -173,6 +173,18 @@ def test_sweeps_report_the_metrics_of_each_point():
         runner.sweep("hybrid", road, 3.0, {"Csky": [1000.0]}, metrics=True, t_eval=[1.0])
 
 
+def test_sweep_metrics_over_a_grid_of_the_travel_limit():
+    limits = [0.05, 0.2]
+    res = runner.sweep("passive", Step(0.1), 1.0, {"x_def_max": limits, "Cs": [1500.0, 3000.0]},
+                       metrics=True)
+    for i in range(len(res)):
+        params = {"x_def_max": res["x_def_max"][i], "Cs": res["Cs"][i]}
+        single = runner.metrics(runner.simulate("passive", Step(0.1), 1.0, params=params))
+        assert res["travel_exceeded"][i] == pytest.approx(single["travel_exceeded"], abs=1e-12)
+    assert np.all(res["travel_exceeded"][res["x_def_max"] == 0.2] == 0)
+    assert np.all(res["travel_exceeded"][res["x_def_max"] == 0.05] > 0)
+
+
 def test_settling_time_is_the_first_sample_after_which_the_excursion_stays_in_band():
     from runner.metrics import settling_time
 
