@@ -221,16 +221,23 @@ static inline void accept_step(qc_dp5_lanes *s, int64_t i, const int64_t n, doub
     int64_t m, j, e;
     s->t_old[i] = s->t[i];
     s->h_old[i] = h;
-    /* peaks of |w . y(t)| over the step; the search is skipped when the bound
-     * sum |q_j| >= max |p| on [0, 1] shows the step cannot raise the peak */
+    /* peaks of |w . y(t)| over the step, p(theta) = r0 + theta (r1 + (1 - theta) (r2
+     * + theta (r3 + (1 - theta) r4))); the search is skipped when the bound
+     * |r0| + |r1| + |r2| / 4 + 4 |r3| / 27 + |r4| / 16 >= max |p| on [0, 1]
+     * (the maxima of theta (1 - theta), theta^2 (1 - theta), theta^2 (1 - theta)^2)
+     * shows the step cannot raise the peak */
     for (e = 0; e < s->n_peaks; ++e) {
         double r[5] = {0, 0, 0, 0, 0}, q[5], *peak = s->peaks + i * s->n_peaks + e;
         const double *w = s->peak_weights + e * n;
-        for (j = 0; j < 5; ++j)
-            for (m = 0; m < n; ++m) r[j] += w[m] * dense[j * n + m];
-        power_basis(r, q);
-        if (fabs(q[0]) + fabs(q[1]) + fabs(q[2]) + fabs(q[3]) + fabs(q[4]) > *peak)
+        for (m = 0; m < n; ++m) {
+            if (w[m] == 0.0) continue;  /* (weights pick states: most are 0) */
+            for (j = 0; j < 5; ++j) r[j] += w[m] * dense[j * n + m];
+        }
+        if (fabs(r[0]) + fabs(r[1]) + 0.25 * fabs(r[2]) + (4.0 / 27.0) * fabs(r[3])
+            + 0.0625 * fabs(r[4]) > *peak) {
+            power_basis(r, q);
             *peak = raised_peak(q, end, *peak);
+        }
     }
     /* states at the output times in (t_old, t_new] */
     for (e = s->next_eval[i];
