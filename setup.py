@@ -17,7 +17,8 @@ setup(
             "runner._quartercar",
             sources=SOURCES,
             include_dirs=["generated"],
-            extra_compile_args=["-std=c99", "-O3", "-fno-math-errno"],
+            # no FMA contraction: every kernel's lanes give the scalar functions' numbers
+            extra_compile_args=["-std=c99", "-O3", "-fno-math-errno", "-ffp-contract=off"],
         )
     ]
 )

@@ -44,8 +44,8 @@ def supported(function: ca.Function) -> bool:
     return all(function.instruction_id(k) in known for k in range(function.n_instructions()))
 
 
-def lane_block_c(function: ca.Function, name: str, width: str) -> str:
-    """C99 of ``static void name(in0, ..., out0, ...)`` over ``width`` lanes.
+def lane_block_c(function: ca.Function, name: str, width: str, prefix: str = "") -> str:
+    """C99 of ``prefix static void name(in0, ..., out0, ...)`` over ``width`` lanes.
 
     Parameters
     ----------
@@ -55,6 +55,8 @@ def lane_block_c(function: ca.Function, name: str, width: str) -> str:
         Name of the C function.
     width : str
         The C constant (a macro) for the number of lanes of a block.
+    prefix : str
+        Written before the definition (a macro of attributes).
     """
     if not supported(function):
         raise ValueError(f"{function.name()}: an instruction has no lane-blocked form")
@@ -75,7 +77,7 @@ def lane_block_c(function: ca.Function, name: str, width: str) -> str:
     params = [f"const double *restrict in{i}" for i in range(function.n_in())]
     params += [f"double *restrict out{i}" for i in range(function.n_out())]
     lines = [f"/* {function.name()} over a block of {width} lanes (derive/blocks.py). */",
-             f"static void {name}({', '.join(params)}) {{",
+             f"{prefix}static void {name}({', '.join(params)}) {{".lstrip(),
              "    int l;",
              f"    for (l = 0; l < {width}; ++l) {{"]
     for i in range(0, n_work, 12):

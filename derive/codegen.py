@@ -126,7 +126,8 @@ def _stage_blocks() -> dict[str, str]:
     for m in models.MODELS:
         stages = dp5_stages_function(m.name)
         if m.name not in models.SLIDING and blocks.supported(stages):
-            out[m.name] = blocks.lane_block_c(stages, f"{m.name}_dp5_stages_block", "QC_DP5_BLOCK")
+            out[m.name] = blocks.lane_block_c(stages, f"{m.name}_dp5_stages_block", "QC_DP5_BLOCK",
+                                              "QC_DP5_CLONES ")
     return out
 
 

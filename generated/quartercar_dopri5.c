@@ -30,6 +30,18 @@ static const double STRETCH = 1.01;
 /* lanes whose stages the blocked kernels compute together (derive/blocks.py) */
 #define QC_DP5_BLOCK 8
 
+/* On x86-64 Linux with GCC or Clang the blocked kernels are also compiled for
+ * AVX2, chosen at load time where the CPU has it (4 lanes per instruction
+ * instead of SSE2's 2). Without FMA contraction (AVX2 has none; build with
+ * -ffp-contract=off where it would) each lane's results stay those of the
+ * scalar functions, bit for bit. Define QC_DP5_NO_CLONES to leave them out. */
+#if defined(__x86_64__) && defined(__linux__) && (defined(__GNUC__) || defined(__clang__)) && \
+    !defined(QC_DP5_NO_CLONES)
+#define QC_DP5_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define QC_DP5_CLONES
+#endif
+
 int64_t quartercar_dp5_lanes_size(void) { return (int64_t)sizeof(qc_dp5_lanes); }
 
 /* min and max without libm calls (the operands are finite where they are used) */
@@ -403,7 +415,7 @@ static int passive_lane_step(qc_dp5_lanes *s, int64_t i) {
 }
 
 /* passive_dp5_stages over a block of QC_DP5_BLOCK lanes (derive/blocks.py). */
-static void passive_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
+QC_DP5_CLONES static void passive_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
     int l;
     for (l = 0; l < QC_DP5_BLOCK; ++l) {
         double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11;
@@ -904,7 +916,7 @@ static void passive_dp5_stages_block(const double *restrict in0, const double *r
 /* One attempt of the QC_DP5_BLOCK lanes rows[] of model passive with the blocked
  * stages (their arrays lane-interleaved), then each lane's controller.
  * Returns the number of lanes with an event. */
-static int64_t passive_block_step(qc_dp5_lanes *s, const int64_t *rows) {
+QC_DP5_CLONES static int64_t passive_block_step(qc_dp5_lanes *s, const int64_t *rows) {
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
     double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[5 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
@@ -1004,7 +1016,7 @@ static int skyhook_lane_step(qc_dp5_lanes *s, int64_t i) {
 }
 
 /* skyhook_dp5_stages over a block of QC_DP5_BLOCK lanes (derive/blocks.py). */
-static void skyhook_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
+QC_DP5_CLONES static void skyhook_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
     int l;
     for (l = 0; l < QC_DP5_BLOCK; ++l) {
         double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11;
@@ -1510,7 +1522,7 @@ static void skyhook_dp5_stages_block(const double *restrict in0, const double *r
 /* One attempt of the QC_DP5_BLOCK lanes rows[] of model skyhook with the blocked
  * stages (their arrays lane-interleaved), then each lane's controller.
  * Returns the number of lanes with an event. */
-static int64_t skyhook_block_step(qc_dp5_lanes *s, const int64_t *rows) {
+QC_DP5_CLONES static int64_t skyhook_block_step(qc_dp5_lanes *s, const int64_t *rows) {
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
     double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[6 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
@@ -1691,7 +1703,7 @@ static int skyhook_clipped_lane_step(qc_dp5_lanes *s, int64_t i) {
 }
 
 /* skyhook_clipped_dp5_stages over a block of QC_DP5_BLOCK lanes (derive/blocks.py). */
-static void skyhook_clipped_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
+QC_DP5_CLONES static void skyhook_clipped_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
     int l;
     for (l = 0; l < QC_DP5_BLOCK; ++l) {
         double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11;
@@ -2370,7 +2382,7 @@ static void skyhook_clipped_dp5_stages_block(const double *restrict in0, const d
 /* One attempt of the QC_DP5_BLOCK lanes rows[] of model skyhook_clipped with the blocked
  * stages (their arrays lane-interleaved), then each lane's controller.
  * Returns the number of lanes with an event. */
-static int64_t skyhook_clipped_block_step(qc_dp5_lanes *s, const int64_t *rows) {
+QC_DP5_CLONES static int64_t skyhook_clipped_block_step(qc_dp5_lanes *s, const int64_t *rows) {
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
     double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[7 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
@@ -2470,7 +2482,7 @@ static int groundhook_lane_step(qc_dp5_lanes *s, int64_t i) {
 }
 
 /* groundhook_dp5_stages over a block of QC_DP5_BLOCK lanes (derive/blocks.py). */
-static void groundhook_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
+QC_DP5_CLONES static void groundhook_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
     int l;
     for (l = 0; l < QC_DP5_BLOCK; ++l) {
         double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11;
@@ -3161,7 +3173,7 @@ static void groundhook_dp5_stages_block(const double *restrict in0, const double
 /* One attempt of the QC_DP5_BLOCK lanes rows[] of model groundhook with the blocked
  * stages (their arrays lane-interleaved), then each lane's controller.
  * Returns the number of lanes with an event. */
-static int64_t groundhook_block_step(qc_dp5_lanes *s, const int64_t *rows) {
+QC_DP5_CLONES static int64_t groundhook_block_step(qc_dp5_lanes *s, const int64_t *rows) {
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
     double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[7 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
@@ -3261,7 +3273,7 @@ static int hybrid_lane_step(qc_dp5_lanes *s, int64_t i) {
 }
 
 /* hybrid_dp5_stages over a block of QC_DP5_BLOCK lanes (derive/blocks.py). */
-static void hybrid_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
+QC_DP5_CLONES static void hybrid_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
     int l;
     for (l = 0; l < QC_DP5_BLOCK; ++l) {
         double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11;
@@ -4092,7 +4104,7 @@ static void hybrid_dp5_stages_block(const double *restrict in0, const double *re
 /* One attempt of the QC_DP5_BLOCK lanes rows[] of model hybrid with the blocked
  * stages (their arrays lane-interleaved), then each lane's controller.
  * Returns the number of lanes with an event. */
-static int64_t hybrid_block_step(qc_dp5_lanes *s, const int64_t *rows) {
+QC_DP5_CLONES static int64_t hybrid_block_step(qc_dp5_lanes *s, const int64_t *rows) {
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
     double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[9 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
