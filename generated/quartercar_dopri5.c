@@ -101,10 +101,11 @@ static double dpoly(const double q[5], double x) {
 }
 
 /* max |p(theta)| over theta in (0, end]: the end point and the interior
- * critical points, bracketed on 8 sub-intervals and bisected until p, which
- * departs from its value at a critical point by at most max |p''| d^2 / 2 at
- * a distance d, is known there to 1e-14 of the maximum (curvature: a bound
- * of |p''| on [0, end]). */
+ * critical points, bracketed on 8 sub-intervals (a zero of p' at a
+ * sub-interval's start counts there) and bisected until p, which departs from
+ * its value at a critical point by at most max |p''| d^2 / 2 at a distance d,
+ * is known there to 1e-14 of the maximum (curvature: a bound of |p''| on
+ * [0, end]). */
 static double abs_max(const double q[5], double end, double curvature) {
     double best = max2(fabs(q[0]), fabs(poly(q, end))), lo, hi, flo, mid, fmid;
     int j, it;
@@ -112,7 +113,10 @@ static double abs_max(const double q[5], double end, double curvature) {
         lo = j / 8.0 * end;
         hi = (j + 1) / 8.0 * end;
         flo = dpoly(q, lo);
-        if (flo * dpoly(q, hi) > 0.0) continue;
+        if (!(flo * dpoly(q, hi) < 0.0)) {  /* no sign change inside; p' may vanish at lo */
+            if (flo == 0.0) best = max2(best, fabs(poly(q, lo)));
+            continue;
+        }
         for (it = 0; it < 60 && curvature * (hi - lo) * (hi - lo) > 2e-14 * best; ++it) {
             mid = 0.5 * (lo + hi);
             fmid = dpoly(q, mid);
