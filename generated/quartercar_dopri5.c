@@ -8,6 +8,7 @@
  * call advances every active lane by one attempt.
  */
 #include <math.h>
+#include <string.h>
 
 #include "quartercar.h"
 
@@ -47,6 +48,65 @@ int64_t quartercar_dp5_lanes_size(void) { return (int64_t)sizeof(qc_dp5_lanes); 
 /* min and max without libm calls (the operands are finite where they are used) */
 static double min2(double a, double b) { return a < b ? a : b; }
 static double max2(double a, double b) { return a > b ? a : b; }
+
+/* x^y for the controller (err^EXPO1, facold^BETA; DOPCOR's ERR**EXPO1 and
+ * FACOLD**BETA): exp(y log x) in branch-free arithmetic that a compiler
+ * vectorises over a block of lanes, for normal x > 0 (pow_applies;
+ * controller_pow sends the others to pow). Against libm's pow: within 5 ulp
+ * for the controller's errors (|log x| <= 30), growing as |y log x| / 2 ulp
+ * beyond (the rounding of exp's argument); tests/test_dopri5.py measures it.
+ * log: x = 2^e m with m in [sqrt(1/2), sqrt(2)), log m = 2 atanh(s),
+ * s = (m - 1) / (m + 1), |s| < 0.172, its series to s^23; exp: y log x =
+ * k log 2 + r, |r| <= log(2) / 2, Taylor to r^13, 2^k from the bits. */
+static double as_double(uint64_t bits) {
+    double x;
+    memcpy(&x, &bits, sizeof x);
+    return x;
+}
+
+static uint64_t as_bits(double x) {
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    return bits;
+}
+
+static inline double qc_pow(double x, double y) {
+    const double LN2_HI = 6.93147180369123816490e-01, LN2_LO = 1.90821492927058770002e-10;
+    const double SHIFT = 6755399441055744.0; /* 1.5 * 2^52: adding it rounds to an integer */
+    const uint64_t bits = as_bits(x);
+    /* exponent e (as a double) and mantissa m in [1, 2), then in [sqrt(1/2), sqrt(2)) */
+    double e = as_double(as_bits(SHIFT) | (bits >> 52)) - (SHIFT + 1023.0);
+    double m = as_double((bits & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);
+    const double big = (double)(m > 1.41421356237309504880);
+    double s, s2, log_m, z, k, r, p;
+    uint64_t k_bits;
+    m = m - 0.5 * big * m;
+    e = e + big;
+    s = (m - 1.0) / (m + 1.0);
+    s2 = s * s;
+    log_m = 2.0 * s * (1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9
+        + s2 * (1.0 / 11 + s2 * (1.0 / 13 + s2 * (1.0 / 15 + s2 * (1.0 / 17 + s2 * (1.0 / 19
+        + s2 * (1.0 / 21 + s2 * (1.0 / 23))))))))))));
+    z = y * (e * LN2_HI + (log_m + e * LN2_LO));
+    k_bits = as_bits(z * 1.44269504088896340736 + SHIFT);  /* SHIFT + k, k = round(z / log 2) */
+    k = as_double(k_bits) - SHIFT;
+    r = (z - k * LN2_HI) - k * LN2_LO;
+    p = 1.0 + r * (1.0 + r * (1.0 / 2 + r * (1.0 / 6 + r * (1.0 / 24 + r * (1.0 / 120
+        + r * (1.0 / 720 + r * (1.0 / 5040 + r * (1.0 / 40320 + r * (1.0 / 362880
+        + r * (1.0 / 3628800 + r * (1.0 / 39916800 + r * (1.0 / 479001600
+        + r * (1.0 / 6227020800.0)))))))))))));
+    /* 2^k: |y log x| <= 745 |y|, within the normal exponents for |y| < 1 */
+    return p * as_double((k_bits - as_bits(SHIFT) + 1023) << 52);
+}
+
+/* 1 where qc_pow applies: normal x > 0 (not 0, subnormal, infinite or NaN). */
+static int pow_applies(double x) {
+    return x >= 2.2250738585072014e-308 && x <= 1.7976931348623157e308;
+}
+
+static double controller_pow(double x, double y) {
+    return pow_applies(x) ? qc_pow(x, y) : pow(x, y);
+}
 
 #define FLAG_REJECTED 1
 #define FLAG_LAST 2
@@ -301,7 +361,8 @@ static inline void accept_step(qc_dp5_lanes *s, int64_t i, const int64_t n, doub
 static inline int control_step(qc_dp5_lanes *s, int64_t i, const int64_t n,
                                const double *err_terms, const double *d5_terms, double *hnew) {
     const double err = error_norm(s, i, n, err_terms);
-    return decide_step(s, i, n, err, pow(err, EXPO1), pow(s->facold[i], BETA), d5_terms, hnew);
+    return decide_step(s, i, n, err, controller_pow(err, EXPO1),
+                       controller_pow(s->facold[i], BETA), d5_terms, hnew);
 }
 
 /* One whole step of lane i after its stages (no events inside steps). */
@@ -924,7 +985,7 @@ QC_DP5_CLONES static int64_t passive_block_step(qc_dp5_lanes *s, const int64_t *
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
     double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[5 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
-    double norm[W], fac11[W], facold_beta[W], hnew;
+    double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
     int64_t i, events = 0;
     int l, j;
     for (l = 0; l < W; ++l) {
@@ -950,9 +1011,14 @@ QC_DP5_CLONES static int64_t passive_block_step(qc_dp5_lanes *s, const int64_t *
         }
     }
     for (l = 0; l < W; ++l) norm[l] = sqrt(norm[l] / (double)N);
+    for (l = 0; l < W; ++l) facold[l] = s->facold[rows[l]];
+    for (l = 0; l < W; ++l) {  /* controller_pow: vectorised, then the rare others */
+        fac11[l] = qc_pow(norm[l], EXPO1);
+        facold_beta[l] = qc_pow(facold[l], BETA);
+    }
     for (l = 0; l < W; ++l) {
-        fac11[l] = pow(norm[l], EXPO1);
-        facold_beta[l] = pow(s->facold[rows[l]], BETA);
+        if (!pow_applies(norm[l])) fac11[l] = pow(norm[l], EXPO1);
+        if (!pow_applies(facold[l])) facold_beta[l] = pow(facold[l], BETA);
     }
     for (l = 0; l < W; ++l) {
         i = rows[l];
@@ -1530,7 +1596,7 @@ QC_DP5_CLONES static int64_t skyhook_block_step(qc_dp5_lanes *s, const int64_t *
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
     double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[6 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
-    double norm[W], fac11[W], facold_beta[W], hnew;
+    double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
     int64_t i, events = 0;
     int l, j;
     for (l = 0; l < W; ++l) {
@@ -1556,9 +1622,14 @@ QC_DP5_CLONES static int64_t skyhook_block_step(qc_dp5_lanes *s, const int64_t *
         }
     }
     for (l = 0; l < W; ++l) norm[l] = sqrt(norm[l] / (double)N);
+    for (l = 0; l < W; ++l) facold[l] = s->facold[rows[l]];
+    for (l = 0; l < W; ++l) {  /* controller_pow: vectorised, then the rare others */
+        fac11[l] = qc_pow(norm[l], EXPO1);
+        facold_beta[l] = qc_pow(facold[l], BETA);
+    }
     for (l = 0; l < W; ++l) {
-        fac11[l] = pow(norm[l], EXPO1);
-        facold_beta[l] = pow(s->facold[rows[l]], BETA);
+        if (!pow_applies(norm[l])) fac11[l] = pow(norm[l], EXPO1);
+        if (!pow_applies(facold[l])) facold_beta[l] = pow(facold[l], BETA);
     }
     for (l = 0; l < W; ++l) {
         i = rows[l];
@@ -2390,7 +2461,7 @@ QC_DP5_CLONES static int64_t skyhook_clipped_block_step(qc_dp5_lanes *s, const i
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
     double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[7 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
-    double norm[W], fac11[W], facold_beta[W], hnew;
+    double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
     int64_t i, events = 0;
     int l, j;
     for (l = 0; l < W; ++l) {
@@ -2416,9 +2487,14 @@ QC_DP5_CLONES static int64_t skyhook_clipped_block_step(qc_dp5_lanes *s, const i
         }
     }
     for (l = 0; l < W; ++l) norm[l] = sqrt(norm[l] / (double)N);
+    for (l = 0; l < W; ++l) facold[l] = s->facold[rows[l]];
+    for (l = 0; l < W; ++l) {  /* controller_pow: vectorised, then the rare others */
+        fac11[l] = qc_pow(norm[l], EXPO1);
+        facold_beta[l] = qc_pow(facold[l], BETA);
+    }
     for (l = 0; l < W; ++l) {
-        fac11[l] = pow(norm[l], EXPO1);
-        facold_beta[l] = pow(s->facold[rows[l]], BETA);
+        if (!pow_applies(norm[l])) fac11[l] = pow(norm[l], EXPO1);
+        if (!pow_applies(facold[l])) facold_beta[l] = pow(facold[l], BETA);
     }
     for (l = 0; l < W; ++l) {
         i = rows[l];
@@ -3181,7 +3257,7 @@ QC_DP5_CLONES static int64_t groundhook_block_step(qc_dp5_lanes *s, const int64_
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
     double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[7 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
-    double norm[W], fac11[W], facold_beta[W], hnew;
+    double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
     int64_t i, events = 0;
     int l, j;
     for (l = 0; l < W; ++l) {
@@ -3207,9 +3283,14 @@ QC_DP5_CLONES static int64_t groundhook_block_step(qc_dp5_lanes *s, const int64_
         }
     }
     for (l = 0; l < W; ++l) norm[l] = sqrt(norm[l] / (double)N);
+    for (l = 0; l < W; ++l) facold[l] = s->facold[rows[l]];
+    for (l = 0; l < W; ++l) {  /* controller_pow: vectorised, then the rare others */
+        fac11[l] = qc_pow(norm[l], EXPO1);
+        facold_beta[l] = qc_pow(facold[l], BETA);
+    }
     for (l = 0; l < W; ++l) {
-        fac11[l] = pow(norm[l], EXPO1);
-        facold_beta[l] = pow(s->facold[rows[l]], BETA);
+        if (!pow_applies(norm[l])) fac11[l] = pow(norm[l], EXPO1);
+        if (!pow_applies(facold[l])) facold_beta[l] = pow(facold[l], BETA);
     }
     for (l = 0; l < W; ++l) {
         i = rows[l];
@@ -4112,7 +4193,7 @@ QC_DP5_CLONES static int64_t hybrid_block_step(qc_dp5_lanes *s, const int64_t *r
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
     double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[9 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
-    double norm[W], fac11[W], facold_beta[W], hnew;
+    double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
     int64_t i, events = 0;
     int l, j;
     for (l = 0; l < W; ++l) {
@@ -4138,9 +4219,14 @@ QC_DP5_CLONES static int64_t hybrid_block_step(qc_dp5_lanes *s, const int64_t *r
         }
     }
     for (l = 0; l < W; ++l) norm[l] = sqrt(norm[l] / (double)N);
+    for (l = 0; l < W; ++l) facold[l] = s->facold[rows[l]];
+    for (l = 0; l < W; ++l) {  /* controller_pow: vectorised, then the rare others */
+        fac11[l] = qc_pow(norm[l], EXPO1);
+        facold_beta[l] = qc_pow(facold[l], BETA);
+    }
     for (l = 0; l < W; ++l) {
-        fac11[l] = pow(norm[l], EXPO1);
-        facold_beta[l] = pow(s->facold[rows[l]], BETA);
+        if (!pow_applies(norm[l])) fac11[l] = pow(norm[l], EXPO1);
+        if (!pow_applies(facold[l])) facold_beta[l] = pow(facold[l], BETA);
     }
     for (l = 0; l < W; ++l) {
         i = rows[l];

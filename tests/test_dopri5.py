@@ -162,3 +162,65 @@ def test_bad_input_is_refused_with_the_argument_named(kwargs, message):
     f, t_span, y0 = args.pop("f"), args.pop("t_span"), args.pop("y0")
     with pytest.raises(ValueError, match=message):
         dopri5.solve(f, t_span, y0, **args)
+
+
+CONTROLLER_POW_PROGRAM = r"""
+#include <stdio.h>
+#include <stdlib.h>
+#include "quartercar_dopri5.c"
+
+/* ulps between a and b (both finite, same sign) */
+static double ulps(double a, double b) {
+    return fabs(a - b) / (nextafter(fabs(b), INFINITY) - fabs(b));
+}
+
+/* the worst ulps of controller_pow(x, y) against pow over log-uniform x, |log x| <= span */
+static double worst(double y, double span) {
+    double out = 0.0, x, w;
+    int i;
+    for (i = 0; i < 200000; ++i) {
+        x = exp((rand() / (double)RAND_MAX * 2.0 - 1.0) * span);
+        w = ulps(controller_pow(x, y), pow(x, y));
+        if (w > out) out = w;
+    }
+    return out;
+}
+
+int main(void) {
+    int mismatch = 0;
+    srand(7);
+    /* the controller's errors (|log err| <= 30), then the whole normal range */
+    printf("%.1f %.1f %.1f %.1f ", worst(EXPO1, 30.0), worst(BETA, 30.0),
+           worst(EXPO1, 708.0), worst(0.999, 1.0));
+    /* outside qc_pow's domain it is pow itself */
+    mismatch += controller_pow(0.0, EXPO1) != pow(0.0, EXPO1);
+    mismatch += controller_pow(4e-320, BETA) != pow(4e-320, BETA);
+    mismatch += controller_pow(INFINITY, BETA) != pow(INFINITY, BETA);
+    mismatch += !isnan(controller_pow(NAN, EXPO1));
+    printf("%d\n", mismatch);
+    return 0;
+}
+"""
+
+
+def test_controller_power_is_libm_pow_to_a_few_ulp(tmp_path):
+    """The vectorisable x^y of the C controller against libm's pow."""
+    import shutil
+    import subprocess
+    from pathlib import Path
+
+    compiler = shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        pytest.skip("no C compiler on this machine")
+    generated = Path(__file__).resolve().parents[1] / "generated"
+    (tmp_path / "main.c").write_text(CONTROLLER_POW_PROGRAM)
+    exe = tmp_path / "pow_check"
+    sources = [str(p) for p in sorted(generated.glob("*.c")) if p.name != "quartercar_dopri5.c"]
+    subprocess.run([compiler, "-std=c99", "-O2", "-ffp-contract=off", f"-I{generated}",
+                    str(tmp_path / "main.c"), *sources, "-lm", "-o", str(exe)], check=True)
+    out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split()
+    expo1, beta, expo1_all, near_one = map(float, out[:4])
+    # measured: 5, 2, 64 and 1 ulp; the error grows as |y log x| / 2 ulp (exp's argument)
+    assert expo1 <= 8 and beta <= 4 and near_one <= 2
+    assert expo1_all <= 0.17 * 708 / 2 + 8
+    assert int(out[4]) == 0
