@@ -156,3 +156,71 @@ def test_outputs_follow_the_sliding_motion():
     c = -sol.outputs["damper_force"] / np.where(np.abs(v_rel) > 1e-6, v_rel, np.nan)
     c = c[np.isfinite(c)]
     assert np.all(c >= 300.0 * (1 - 1e-9)) and np.all(c <= 10000.0 * (1 + 1e-9))
+
+
+def test_on_off_hybrid_agrees_with_an_event_driven_scipy_reference():
+    """scipy's DOP853 with terminal events, the modes decided here from the Filippov
+    condition and the right-hand sides lambdified from the derivation: the runner's
+    hybrid integration (C mode logic, events on the dense output) against it."""
+    from scipy.integrate import solve_ivp
+
+    sl = models.sliding("skyhook_onoff")
+    m = models.BY_NAME["skyhook_onoff"]
+    args = (list(m.states), models.xr, list(m.parameters))
+    damped = sp.lambdify((*args, models.C_DAMPER), list(sl.rhs_damper))
+    sliding = sp.lambdify(args, list(sl.rhs))
+    surface, coefficient = (sp.lambdify(args, e) for e in (sl.surface, sl.coefficient))
+    rate = sp.lambdify((*args, models.C_DAMPER), sl.rate[0] + sl.rate[1] * models.C_DAMPER)
+    p = [runner.PAPER_PARAMS[s.name] for s in m.parameters]
+    cmin, cmax, xr = runner.PAPER_PARAMS["cmin"], runner.PAPER_PARAMS["cmax"], 0.1
+
+    def f(mode):
+        if mode == "sliding":
+            return lambda t, x: sliding(x, xr, p)
+        c = cmax if mode == "above" else cmin
+        return lambda t, x: damped(x, xr, p, c)
+
+    def events(mode):
+        # each leaves its mode's region: s rises through 0 below the surface, falls
+        # through it above; the sliding coefficient leaves (cmin, cmax)
+        sign = {"below": 1.0, "above": -1.0, "sliding": -1.0}[mode]
+        if mode == "sliding":
+            crossings = [lambda t, x: coefficient(x, xr, p) - cmin,
+                         lambda t, x: cmax - coefficient(x, xr, p)]
+        else:
+            crossings = [lambda t, x: surface(x, xr, p)]
+        for e in crossings:
+            e.terminal, e.direction = True, sign
+        return crossings
+
+    def next_mode(mode, x, crossed):
+        if mode == "sliding":  # the coefficient leaves through cmin (index 0) or cmax
+            return "below" if crossed == 0 else "above"
+        if rate(x, xr, p, cmin) > 0 > rate(x, xr, p, cmax):
+            return "sliding"  # both sides head into the surface
+        return "above" if mode == "below" else "below"  # straight across
+
+    t, x, mode, switches = 0.0, np.zeros(4), "below", []
+    times, states = [], []
+    while t < 2.0 and len(switches) < 50:
+        sol = solve_ivp(f(mode), (t, 2.0), x, method="DOP853", rtol=1e-12, atol=1e-15,
+                        events=events(mode), dense_output=True)
+        t_end = sol.t[-1]
+        grid = np.linspace(0.0, 2.0, 401)
+        inside = (grid >= t) & (grid <= t_end)
+        if inside.any():
+            times.append(grid[inside])
+            states.append(sol.sol(grid[inside]))
+        t, x = t_end, sol.y[:, -1]
+        if sol.status == 1:
+            mode = next_mode(mode, x, [len(e) > 0 for e in sol.t_events].index(True))
+            switches.append(t)
+    t_ref = np.concatenate(times)
+    y_ref = np.concatenate(states, axis=1)
+    ours = runner.simulate("skyhook_onoff", Step(xr), 2.0, t_eval=t_ref, rtol=1e-11, atol=1e-14)
+    scale = np.abs(y_ref).max(axis=1, keepdims=True)
+    dense = runner.simulate("skyhook_onoff", Step(xr), 2.0, rtol=1e-11, atol=1e-14).sol
+    changes = dense.t_old[1:][np.diff(dense.modes) != 0]
+    assert len(switches) >= 7 and len(changes) == len(switches)  # measured: 7 on [0, 2] s
+    np.testing.assert_allclose(changes, switches, rtol=0, atol=1e-9)
+    assert np.max(np.abs(ours.y - y_ref) / scale) < 1e-8  # measured: 6e-11
