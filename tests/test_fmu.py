@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import runner
+from derive.kernels import MODES
 from runner.fmu import build_all, guid
 from runner.roads import Step
 
@@ -123,6 +124,7 @@ def test_on_off_fmu_changes_mode_at_its_event_indicators_and_restores_it(fmus, t
             fmu.setReal([vr[name]], [value])
         fmu.exitInitializationMode()
         fmu.enterContinuousTimeMode()
+        assert fmu.getInteger([vr["mode"]]) == [MODES["ABOVE"]]
         z, dx = (np.empty(3), np.empty(4))
         fmu.getEventIndicators(z.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 3)
         assert z[0] == pytest.approx(0.5 * 0.3) and z[0] > 0
@@ -140,12 +142,14 @@ def test_on_off_fmu_changes_mode_at_its_event_indicators_and_restores_it(fmus, t
         fmu.enterEventMode()
         fmu.newDiscreteStates()
         fmu.enterContinuousTimeMode()
+        assert fmu.getInteger([vr["mode"]]) == [MODES["BELOW"]]
         fmu.getDerivatives(dx.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 4)
         np.testing.assert_allclose(dx, f(below, [0.0], list(p.values())), rtol=1e-14)  # cmin
         fmu.getEventIndicators(z.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 3)
         assert z[0] > 0
         # the serialized state brings back the states and the mode above the surface
         fmu.setFMUState(fmu.deSerializeFMUstate(state))
+        assert fmu.getInteger([vr["mode"]]) == [MODES["ABOVE"]]
         fmu.getDerivatives(dx.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 4)
         np.testing.assert_allclose(dx, derivative, rtol=1e-14)
     finally:

@@ -81,7 +81,14 @@ def _description(model: str) -> dict:
                           "initial": "calculated", "unit": _unit(outputs[name]["unit"]),
                           "start": None, "derivative": None})
     for vr, v in enumerate(variables):
-        v["vr"] = vr
+        v["vr"], v["type"] = vr, "Real"
+    if info["sliding"]:  # the discrete mode of the hybrid form, Integer value reference 0
+        variables.append({"name": "mode", "type": "Integer", "vr": 0,
+                          "description": "damper mode: 0 below the switching surface "
+                                         "(cmin), 1 sliding on it, 2 above it (cmax)",
+                          "causality": "local", "variability": "discrete",
+                          "initial": "calculated", "unit": None, "start": None,
+                          "derivative": None})
     index = {v["name"]: i + 1 for i, v in enumerate(variables)}
     knowns = dict(zip(m.states, names)) | {models.xr: "xr"}
 
