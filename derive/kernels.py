@@ -6,8 +6,10 @@ controller, dense output, peaks, output at ``t_eval``) and, per model, a step
 kernel that computes the seven stages with the model's CasADi right-hand
 side and the road of the lane's current segment (a constant plus a sum of
 cosines, see :mod:`runner.roads`), so a step needs no Python arithmetic.
-Python (:mod:`runner.dopri5`) builds a ``ctypes.Structure`` from
-:data:`LANES_FIELDS`, the same list the template declares the C struct from.
+Whole blocks of :data:`BLOCK_LANES` lanes compute their stages together
+(:mod:`derive.blocks`); a switching model's lanes each step in their mode
+(:data:`MODES`). Python (:mod:`runner.dopri5`) builds a ``ctypes.Structure``
+from :data:`LANES_FIELDS`, the same list the template declares the C struct from.
 """
 
 from __future__ import annotations

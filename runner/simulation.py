@@ -69,6 +69,7 @@ class CompiledStepper(dopri5.Stepper):
             lanes.mode[:] = MODES["UNKNOWN"]
 
     def restart(self, lanes: dopri5._Lanes, rows: np.ndarray) -> None:
+        """``k[rows, 0]``; for a switching model C also decides each row's mode first."""
         if not self._hybrid:
             super().restart(lanes, rows)
             return
