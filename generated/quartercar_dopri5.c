@@ -160,14 +160,14 @@ static double dpoly(const double q[5], double x) {
     return q[1] + x * (2.0 * q[2] + x * (3.0 * q[3] + x * 4.0 * q[4]));
 }
 
-/* max |p(theta)| over theta in (0, end]: the end point and the interior
+/* max |p(theta)| over theta in [0, end]: the end points and the interior
  * critical points, bracketed on 8 sub-intervals (a zero of p' at a
  * sub-interval's start counts there) and bisected until p, which departs from
  * its value at a critical point by at most max |p''| d^2 / 2 at a distance d,
  * is known there to 1e-14 of the maximum (curvature: a bound of |p''| on
- * [0, end]). */
-static double abs_max(const double q[5], double end, double curvature) {
-    double best = max2(fabs(q[0]), fabs(poly(q, end))), lo, hi, flo, mid, fmid;
+ * [0, end]; ends: max(|p(0)|, |p(end)|)). */
+static double abs_max(const double q[5], double end, double curvature, double ends) {
+    double best = ends, lo, hi, flo, mid, fmid;
     int j, it;
     for (j = 0; j < 8; ++j) {
         lo = j / 8.0 * end;
@@ -206,7 +206,7 @@ static double raised_peak(const double q[5], double end, double peak) {
     curvature = 2.0 * a2 + (6.0 * a3 + 12.0 * a4 * end) * end;
     chord = curvature * end * end / 8.0;
     if (ends + chord <= peak || chord <= 1e-13 * ends) return peak;
-    return max2(peak, abs_max(q, end, curvature));
+    return max2(peak, abs_max(q, end, curvature, ends));
 }
 
 /* The error estimate of lane i, once its seven stages k[i] and y_new[i] are
@@ -283,7 +283,7 @@ static inline int decide_step(qc_dp5_lanes *s, int64_t i, const int64_t n, doubl
     return 1;
 }
 
-/* The end of the step lane i's control_step accepted: outputs over (t, t_new]
+/* The end of the step lane i's decide_step accepted: outputs over (t, t_new]
  * (theta in (0, end]: a step cut short at an event ends before 1), the state
  * y_new[i] at t_new becomes y[i], and k[i, 0] the last stage (FSAL) unless the
  * caller restarts the derivative (cut). */
@@ -293,7 +293,7 @@ static inline void accept_step(qc_dp5_lanes *s, int64_t i, const int64_t n, doub
     const double *dense = s->dense + i * 5 * n;
     const double h = s->h[i];
     const int last = (s->flags[i] & FLAG_LAST) && !cut;
-    const double t_new = last ? s->t_stop[i] : (cut ? s->t[i] + end * h : s->t[i] + h);
+    const double t_new = last ? s->t_stop[i] : s->t[i] + end * h;  /* (end * h is h at 1) */
     int64_t m, j, e;
     s->t_old[i] = s->t[i];
     s->h_old[i] = h;

@@ -348,7 +348,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         batch_size = min(batch_size, 256)
     # the values the metrics use beside the model's parameters (x_def_max), per point
     others = {k: np.broadcast_to(v, (n_points,)) for k, v in values.items()
-              if k not in check_model(model)["parameters"]}
+              if metrics and k not in check_model(model)["parameters"]}
 
     threads = (os.cpu_count() or 1) if threads is None else int(threads)
     if threads < 1:
