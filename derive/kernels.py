@@ -4,8 +4,9 @@
 ``templates/quartercar_dopri5.c.j2``: one model-independent part (error norm,
 controller, dense output, peaks, output at ``t_eval``) and, per model, a step
 kernel that computes the seven stages with the model's CasADi right-hand
-side and the road of the lane's current segment (a constant plus a sum of
-cosines, see :mod:`runner.roads`), so a step needs no Python arithmetic.
+side and the road, as pieces (:mod:`runner.roads.pieces`: a cubic, and for the
+closed-form roads a cosine, on each piece; a per-lane cursor finds the piece
+in O(1)), so a step needs no Python arithmetic.
 Whole blocks of :data:`BLOCK_LANES` lanes compute their stages together
 (:mod:`derive.blocks`); a switching model's lanes each step in their mode
 (:data:`MODES`). Python (:mod:`runner.dopri5`) builds a ``ctypes.Structure``
@@ -61,11 +62,19 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
      "(capacity, 4 + 6 n) accepted steps of lane 0: t, t_old, h, y, dense, mode"),
     ("n_params", "int64_t", "model parameters per lane (generated models)"),
     ("p", "double *", "(L, n_params) model parameters"),
-    ("n_road_terms", "int64_t", "cosine terms K of the road on the current segment"),
-    ("road_offset", "double *", "(L,) road: xr(t) = offset + sum_k amp_k cos(omega_k t + phase_k)"),
-    ("road_amp", "double *", "(L, K) amplitudes [m]"),
-    ("road_omega", "double *", "(L, K) angular frequencies [rad/s]"),
-    ("road_phase", "double *", "(L, K) phases [rad]"),
+    ("road_knots", "double *",
+     "(P,) road pieces (runner/roads/pieces.py): start of each piece in the road argument a"),
+    ("road_coef", "double *",
+     "(P, 4) c0..c3 of each piece: c0 + c1 d + c2 d^2 + c3 d^3, d = a - knot"),
+    ("road_wave", "double *",
+     "(P, 3) or NULL: amp, omega, phase of each piece's term amp cos(omega a + phase)"),
+    ("road_lo", "int64_t *", "(L,) first piece of the lane's current road segment"),
+    ("road_hi", "int64_t *", "(L,) last piece of the lane's current road segment"),
+    ("road_piece", "int64_t *", "(L,) the cursor: piece of the lane's last road evaluation"),
+    ("road_scale", "double *", "(L,) road argument a = scale t + shift (1 for time, a speed)"),
+    ("road_shift", "double *", "(L,) [s or m]"),
+    ("road_period", "double *", "(L,) the road repeats after this much of a (0: it does not)"),
+    ("road_level", "double *", "(L,) subtracted from the piece's value: xr [m]"),
 )
 
 #: Lane events reported by the kernels (``event`` field).

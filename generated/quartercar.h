@@ -95,11 +95,16 @@ typedef struct {
     double *hist;  /* (capacity, 4 + 6 n) accepted steps of lane 0: t, t_old, h, y, dense, mode */
     int64_t n_params;  /* model parameters per lane (generated models) */
     double *p;  /* (L, n_params) model parameters */
-    int64_t n_road_terms;  /* cosine terms K of the road on the current segment */
-    double *road_offset;  /* (L,) road: xr(t) = offset + sum_k amp_k cos(omega_k t + phase_k) */
-    double *road_amp;  /* (L, K) amplitudes [m] */
-    double *road_omega;  /* (L, K) angular frequencies [rad/s] */
-    double *road_phase;  /* (L, K) phases [rad] */
+    double *road_knots;  /* (P,) road pieces (runner/roads/pieces.py): start of each piece in the road argument a */
+    double *road_coef;  /* (P, 4) c0..c3 of each piece: c0 + c1 d + c2 d^2 + c3 d^3, d = a - knot */
+    double *road_wave;  /* (P, 3) or NULL: amp, omega, phase of each piece's term amp cos(omega a + phase) */
+    int64_t *road_lo;  /* (L,) first piece of the lane's current road segment */
+    int64_t *road_hi;  /* (L,) last piece of the lane's current road segment */
+    int64_t *road_piece;  /* (L,) the cursor: piece of the lane's last road evaluation */
+    double *road_scale;  /* (L,) road argument a = scale t + shift (1 for time, a speed) */
+    double *road_shift;  /* (L,) [s or m] */
+    double *road_period;  /* (L,) the road repeats after this much of a (0: it does not) */
+    double *road_level;  /* (L,) subtracted from the piece's value: xr [m] */
 } qc_dp5_lanes;
 
 /* sizeof(qc_dp5_lanes), for callers that mirror the struct (Python's ctypes). */

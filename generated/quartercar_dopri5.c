@@ -381,14 +381,57 @@ int64_t quartercar_dp5_finish(qc_dp5_lanes *s) {
     }
     return events;
 }
-/* Road displacement of lane i at time t: its current segment's constant plus cosines. */
-static double road(const qc_dp5_lanes *s, int64_t i, double t) {
-    const int64_t K = s->n_road_terms;
-    double xr = s->road_offset[i];
+/* The piece of lane i's current road segment [lo, hi] that holds argument a
+ * (the last one whose knot is <= a; lo before the first knot): a walk of a few
+ * pieces from the cursor, where the previous evaluation was (lanes move
+ * forward, rejected steps a little back), else a bisection. */
+static int64_t road_piece(const qc_dp5_lanes *s, int64_t i, double a) {
+    const double *knot = s->road_knots;
+    const int64_t lo = s->road_lo[i], hi = s->road_hi[i];
+    int64_t j = s->road_piece[i], walk, top;
+    if (j < lo || j > hi) j = lo;
+    for (walk = 0; walk < 8; ++walk) {
+        if (j < hi && a >= knot[j + 1]) {
+            ++j;
+        } else if (j > lo && a < knot[j]) {
+            --j;
+        } else {
+            return j;
+        }
+    }
+    j = lo;  /* knot[j] <= a < knot[top + 1] (or j = lo, top = hi) */
+    top = hi;
+    while (j < top) {
+        const int64_t mid = j + (top - j + 1) / 2;
+        if (a >= knot[mid]) {
+            j = mid;
+        } else {
+            top = mid - 1;
+        }
+    }
+    return j;
+}
+
+/* Road displacement xr [m] of lane i at time t: on the piece of its current
+ * segment at the road argument a = scale t + shift (wrapped into one period),
+ * c0 + c1 d + c2 d^2 + c3 d^3 (d = a - knot) plus the piece's cosine, minus
+ * the lane's level (runner/roads/pieces.py evaluates the same in numpy). */
+static double road(qc_dp5_lanes *s, int64_t i, double t) {
+    const double period = s->road_period[i];
+    double a = s->road_scale[i] * t + s->road_shift[i], d, xr;
+    const double *c;
     int64_t j;
-    for (j = 0; j < K; ++j)
-        xr += s->road_amp[i * K + j] * cos(s->road_omega[i * K + j] * t + s->road_phase[i * K + j]);
-    return xr;
+    if (period > 0.0) a = a - period * floor((a - s->road_knots[s->road_lo[i]]) / period);
+    j = road_piece(s, i, a);
+    s->road_piece[i] = j;
+    d = a - s->road_knots[j];
+    c = s->road_coef + 4 * j;
+    xr = c[0] + d * (c[1] + d * (c[2] + d * c[3]));
+    if (s->road_wave) {
+        const double *w = s->road_wave + 3 * j;
+        xr += w[0] * cos(w[1] * a + w[2]);
+    }
+    return xr - s->road_level[i];
 }
 
 /* ---- hybrid models: integrated mode by mode (see M_mode_eval in quartercar.h) ---- */
@@ -406,7 +449,7 @@ static void dense_state(const qc_dp5_lanes *s, int64_t i, double theta, double *
 
 /* The smallest event indicator of lane i's mode at state x and time t; NaN
  * and failures count as crossed (-1). */
-static double lowest_indicator(const qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
+static double lowest_indicator(qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
                                const double *x, double t) {
     double z[QUARTERCAR_N_INDICATORS], xr = road(s, i, t), lowest;
     int m;
@@ -421,7 +464,7 @@ static double lowest_indicator(const qc_dp5_lanes *s, int64_t i, qc_indicators_f
  * crosses zero, given that one is negative at the end (g_end): Illinois
  * regula falsi on the dense output, to 1e-12 of the step. Returns the theta
  * just past the crossing, with the state there in x. */
-static double locate_event(const qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
+static double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
                            double g_end, double *x) {
     const double t = s->t[i], h = s->h[i];
     double lo = 0.0, hi = 1.0, g_hi = g_end, g_lo, mid, g;

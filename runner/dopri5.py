@@ -74,26 +74,23 @@ _MESSAGES = {
 _PER_LANE = ("t", "h", "t_stop", "y", "k", "y_new", "facold", "flags", "event", "accepted",
              "t_old", "h_old", "dense", "nstep", "naccept", "nreject", "nfev", "nslide", "mode",
              "peaks",
-             "next_eval", "lane_id", "stop_index", "p", "road_offset", "road_amp", "road_omega",
-             "road_phase")
+             "next_eval", "lane_id", "stop_index", "p", "road_lo", "road_hi", "road_piece",
+             "road_scale", "road_shift", "road_period", "road_level")
 
 
 class _Lanes:
     """The active lanes: numpy arrays and the C struct that points at them."""
 
-    def __init__(self, n_lanes: int, n_states: int, n_peaks: int, n_params: int = 0,
-                 n_road_terms: int = 0) -> None:
+    def __init__(self, n_lanes: int, n_states: int, n_peaks: int, n_params: int = 0) -> None:
         stages = DOPRI5.stages
         shapes = {"y": (n_states,), "k": (stages, n_states), "y_new": (n_states,),
-                  "dense": (5, n_states), "peaks": (n_peaks,), "p": (n_params,),
-                  "road_amp": (n_road_terms,), "road_omega": (n_road_terms,),
-                  "road_phase": (n_road_terms,)}
+                  "dense": (5, n_states), "peaks": (n_peaks,), "p": (n_params,)}
         kinds = dict((name, ctype) for name, ctype, _ in LANES_FIELDS)
         for name in _PER_LANE:
             dtype = _ARRAY_DTYPES.get(kinds.get(name, "int64_t *"))
             setattr(self, name, np.zeros((n_lanes, *shapes.get(name, ())), dtype=dtype))
         self.struct = _LanesStruct()
-        self.struct.n_params, self.struct.n_road_terms = n_params, n_road_terms
+        self.struct.n_params = n_params
         self.pointer = ctypes.byref(self.struct)
 
     def bind(self) -> None:
@@ -251,7 +248,6 @@ class Stepper:
     """
 
     n_params = 0
-    n_road_terms = 0
     #: retired lanes are dropped at once (True) or in bulk (False, when C skips them)
     compact_eagerly = False
 
@@ -390,7 +386,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
         np.ascontiguousarray(peak_weights, dtype=float)
     stops = _stops_table(tstops, t0, t1, n_lanes)
 
-    lanes = _Lanes(n_lanes, n, weights.shape[0], stepper.n_params, stepper.n_road_terms)
+    lanes = _Lanes(n_lanes, n, weights.shape[0], stepper.n_params)
     lanes.lane_id[:] = np.arange(n_lanes)
     lanes.t[:] = t0
     lanes.y[:] = y0

@@ -5,7 +5,8 @@ derivation (:func:`derive.to_casadi.casadi_functions`), not the generated C;
 the integrator is CasADi's (``cvodes``, SUNDIALS' variable-order BDF/Adams
 code, or ``rk``, fixed-step classical Runge-Kutta). The road enters as a CasADi
 expression of time, one segment between breakpoints at a time, so its jumps
-are honoured exactly.
+are honoured exactly: the closed-form roads (each segment one piece of
+:mod:`runner.roads.pieces`).
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ def casadi_simulate(model: str, road: Road, t_eval: np.ndarray, *,
     ----------
     model : str
     road : Road
-        Numbers only (one lane).
+        Numbers only (one lane), a closed-form road (Step, Pothole, Bump, Sine).
     t_eval : ndarray, shape (E,)
         Increasing output times [s] > 0.
     params : dict, optional
@@ -55,17 +56,24 @@ def casadi_simulate(model: str, road: Road, t_eval: np.ndarray, *,
         raise ValueError("t_eval: expected increasing times > 0")
     rhs = casadi_functions(model)["rhs"]
     p = parameter_matrix(model, merged(params), 1)[0]
-    table = road.table
-    breaks = [b for b in table.breaks[0] if 0 < b < t_eval[-1]]
+    pieces = road.pieces
+    if pieces.n_lanes != 1 or np.any(pieces.seg_hi != pieces.seg_lo):
+        raise ValueError("road: expected a closed-form road of one lane (Step, Pothole, Bump, "
+                         "Sine), one piece per segment")
+    breaks = [b for b in pieces.breaks[0] if 0 < b < t_eval[-1]]
     edges = [0.0, *breaks, float(t_eval[-1])]
     t, x, pp = ca.SX.sym("t"), ca.SX.sym("x", 4), ca.SX.sym("p", len(p))
     state = np.zeros(4)
     out = np.empty((4, t_eval.size))
     for a, b in itertools.pairwise(edges):
-        j = int(np.searchsorted(table.breaks[0], a, side="right"))  # segment right after a
-        xr = float(table.offset[0, j])
-        for amp, omega, phase in zip(table.amp[0, j], table.omega[0, j], table.phase[0, j]):
-            xr = xr + amp * ca.cos(omega * t + phase)
+        j = int(pieces.seg_lo[0, pieces.segment(np.array([[a]]), np.array([0]))[0, 0]])
+        arg = float(pieces.scale[0]) * t + float(pieces.shift[0])
+        d = arg - float(pieces.knots[j])
+        c0, c1, c2, c3 = (float(c) for c in pieces.coef[j])
+        xr = c0 + d * (c1 + d * (c2 + d * c3)) - float(pieces.level[0])
+        if pieces.wave is not None:
+            amp, omega, phase = (float(w) for w in pieces.wave[j])
+            xr = xr + amp * ca.cos(omega * arg + phase)
         inside = (t_eval > a) & (t_eval <= b)
         grid = [*t_eval[inside], *([] if inside.any() and t_eval[inside][-1] == b else [b])]
         dae = {"t": t, "x": x, "p": pp, "ode": rhs(x, xr, pp)}

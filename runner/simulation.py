@@ -44,9 +44,9 @@ class CompiledStepper(dopri5.Stepper):
     def __init__(self, model: str, road: Road, p: np.ndarray) -> None:
         self.model = model
         self.road = road
+        self.pieces = road.pieces
         self.p = p
         self.n_params = p.shape[1]
-        self.n_road_terms = road.table.amp.shape[-1]
         self._rhs = rhs(model)
         self._kernel = getattr(LIB, f"{model}_dp5_step")
         self._kernel.argtypes = [ctypes.c_void_p]
@@ -58,13 +58,23 @@ class CompiledStepper(dopri5.Stepper):
             self._restart.argtypes = [ctypes.c_void_p, ctypes.c_int64, ctypes.c_void_p]
             self._restart.restype = None
 
+    def _road_rows(self, lanes: np.ndarray) -> np.ndarray:
+        """The road's lane of each of ``lanes`` (0 for a road of one lane)."""
+        return lanes if self._per_lane_road else np.zeros(len(lanes), dtype=np.int64)
+
     def rhs(self, t: np.ndarray, y: np.ndarray, lanes: np.ndarray) -> np.ndarray:
-        road = self.road.take(lanes) if self._per_lane_road else self.road
-        u = road.displacement(np.broadcast_to(t, (len(lanes),)))[:, None]
+        u = self.pieces.evaluate(np.asarray(t, dtype=float).reshape(-1, 1) *
+                                 np.ones((len(lanes), 1)), self._road_rows(lanes))
         return self._rhs(y, u, self.p[lanes])
 
     def setup(self, lanes: dopri5._Lanes) -> None:
         lanes.p[:] = self.p[lanes.lane_id]
+        pieces, rows = self.pieces, self._road_rows(lanes.lane_id)
+        for name in ("scale", "shift", "period", "level"):
+            getattr(lanes, f"road_{name}")[:] = getattr(pieces, name)[rows]
+        s = lanes.struct
+        s.road_knots, s.road_coef = pieces.knots.ctypes.data, pieces.coef.ctypes.data
+        s.road_wave = None if pieces.wave is None else pieces.wave.ctypes.data
         if self._hybrid:
             lanes.mode[:] = MODES["UNKNOWN"]
 
@@ -77,15 +87,10 @@ class CompiledStepper(dopri5.Stepper):
         self._restart(lanes.pointer, len(rows), rows.ctypes.data)
 
     def enter_segment(self, lanes: dopri5._Lanes, rows: np.ndarray) -> None:
-        table = self.road.table
-        road_rows = lanes.lane_id[rows] if self._per_lane_road else np.zeros(len(rows), int)
-        t = lanes.t[rows][:, None]
-        breaks = table.breaks[road_rows]
-        j = (breaks <= t).sum(axis=1)  # the segment right after t
-        lanes.road_offset[rows] = table.offset[road_rows, j]
-        lanes.road_amp[rows] = table.amp[road_rows, j]
-        lanes.road_omega[rows] = table.omega[road_rows, j]
-        lanes.road_phase[rows] = table.phase[road_rows, j]
+        road_rows = self._road_rows(lanes.lane_id[rows])
+        j = self.pieces.segment(lanes.t[rows][:, None], road_rows)[:, 0]  # the one after t
+        lanes.road_lo[rows] = lanes.road_piece[rows] = self.pieces.seg_lo[road_rows, j]
+        lanes.road_hi[rows] = self.pieces.seg_hi[road_rows, j]
 
     def step(self, lanes: dopri5._Lanes) -> int:
         return self._kernel(lanes.pointer)

@@ -1,0 +1,172 @@
+"""ISO 8608 random roads: defined as a sum of cosines, realised as a sampled profile."""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import ClassVar
+
+import numpy as np
+
+from .base import Road, Value
+from .pieces import RoadPieces, concatenated, spline_table
+
+#: ISO 8608 geometric class means of Gd(n0) [m^3], n0 = 0.1 cycles/m.
+ISO8608_GD0: dict[str, float] = {c: 16e-6 * 4**i for i, c in enumerate("ABCDEFGH")}
+ISO8608_N0 = 0.1  # cycles/m
+ISO8608_BAND = (0.011, 2.83)  # cycles/m
+#: the largest spacing [m] of the samples of the realised profile
+ISO8608_SPACING = 0.05
+#: memory [bytes] per sample while a realisation is built (spectrum, samples, the
+#: spline's solve and its table), and the most a realisation may take
+BUILD_BYTES_PER_SAMPLE = 160
+MAX_REALISATION_BYTES = 2 * 2**30
+
+
+class ProfileRepeatsWarning(UserWarning):
+    """A run is longer than one period of its (periodic) ISO 8608 profile."""
+
+
+def _lines(road_class: str, length: float, seed: int) -> tuple[np.ndarray, np.ndarray,
+                                                                   np.ndarray, np.ndarray]:
+    """Line numbers k, spatial frequencies n_k [cycles/m], amplitudes [m], phases [rad]."""
+    k = np.arange(math.ceil(ISO8608_BAND[0] * length), math.floor(ISO8608_BAND[1] * length) + 1)
+    n = k / length
+    gd = ISO8608_GD0[road_class] * (n / ISO8608_N0) ** -2.0
+    amp = np.sqrt(2.0 * gd / length)
+    phase = np.random.default_rng(seed).uniform(0.0, 2 * np.pi, len(n))
+    return k, n, amp, phase
+
+
+def n_samples(length: float) -> int:
+    """Samples of one period of a realised profile of ``length`` [m]: spacing <= ISO8608_SPACING."""
+    return math.ceil(length / ISO8608_SPACING)
+
+
+@lru_cache(maxsize=8)
+def _realisation(road_class: str, length: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """Knots and coefficients of the periodic spline through one period of the profile.
+
+    The samples are the exact sum of cosines at x_m = m length / N: with n_k =
+    k / length, that sum is an inverse real DFT (O(N log N), not O(N K)).
+    """
+    k, _, amp, phase = _lines(road_class, length, seed)
+    n = n_samples(length)
+    spectrum = np.zeros(n // 2 + 1, dtype=complex)
+    spectrum[k] = amp * np.exp(1j * phase)
+    h = np.fft.irfft(spectrum, n) * (n / 2)  # irfft divides by n and halves each line
+    x = np.arange(n + 1) * (length / n)
+    knots, coef = spline_table(x, np.append(h, h[0]), periodic=True)
+    knots.flags.writeable = coef.flags.writeable = False
+    return knots, coef
+
+
+@dataclass(frozen=True)
+class ISO8608(Road):
+    """A random road of ISO 8608 class ``road_class`` ("A".."H") driven at ``speed`` [m/s].
+
+    **Definition.** Displacement PSD ``Gd(n) = Gd(n0) (n / n0)^-2`` with the
+    class's geometric mean Gd(n0) and n0 = 0.1 cycles/m, on the band
+    0.011-2.83 cycles/m, as a sum of cosines with random phases (seeded: the
+    same seed gives the same road) at the spatial frequencies ``n_k = k /
+    length``, amplitudes ``sqrt(2 Gd(n_k) / length)`` (:meth:`spectrum`). The
+    road is shifted so that xr(0) = 0 (the car starts level), and it is
+    smooth in time (no breakpoints).
+
+    **Realisation.** The runner evaluates it at constant cost, whatever the
+    length: the sum of cosines is sampled exactly at N = ceil(length / 0.05)
+    points of one period (spacing <= 0.05 m, :data:`ISO8608_SPACING`; an
+    inverse FFT), and the road is the periodic C2 cubic spline through them
+    (:mod:`runner.roads.pieces`). Measured against the exact sum on classes
+    A-H, lengths 100-5000 m and several seeds, the largest difference at any
+    point is 1.9e-4 of the road's RMS (tests/test_roads.py bounds it by 1e-3).
+    Building one costs about 160 bytes per sample, 10 ms for 1200 m; a
+    length that would need more than 2 GiB (about 670 km) is refused.
+
+    **Length.** The lines start at the first multiple of 1/length in the band,
+    ceil(0.011 length) / length, so the profile's RMS departs from the band
+    integral of the PSD: by -16 % at 100 m, -6.8 % at 200 m, -1.1 % at 1200 m
+    and +2.3 % at 1000 m (and tends to 0 as the length grows). The profile
+    repeats after ``length``: 200 m at 20 m/s repeats every 10 s. A run longer
+    than one period gets a :class:`ProfileRepeatsWarning`.
+
+    Parameters
+    ----------
+    road_class : str
+        "A" (smoothest) to "H".
+    speed : float or ndarray, shape (L,)
+        [m/s], > 0; a grid name of a sweep.
+    length : float or ndarray, shape (L,)
+        Length of the profile [m] (one period); a grid name too.
+    seed : int or ndarray, shape (L,)
+        Seed of the phases, an integer >= 0; a grid name (Monte Carlo over
+        realisations: each batch of a sweep builds only its own).
+    """
+
+    road_class: str
+    speed: Value
+    length: Value
+    seed: Value = 0
+    positive_fields: ClassVar[tuple[str, ...]] = ("speed", "length")
+    other_fields: ClassVar[tuple[str, ...]] = ("road_class",)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.road_class, str) or self.road_class.upper() not in ISO8608_GD0:
+            raise ValueError(f"road_class: expected one of {', '.join(ISO8608_GD0)}, "
+                             f"got {self.road_class!r}")
+        object.__setattr__(self, "road_class", self.road_class.upper())
+        super().__post_init__()
+        seed = self.lane_values("seed")
+        if np.any(seed != np.floor(seed)) or np.any(seed < 0) or np.any(seed >= 2**63):
+            raise ValueError(f"seed: expected an integer >= 0 (one per lane), got {self.seed!r}")
+        length = self.lane_values("length")
+        if np.any(np.floor(ISO8608_BAND[1] * length) < np.ceil(ISO8608_BAND[0] * length)):
+            raise ValueError(f"length: expected a profile long enough to hold a frequency of "
+                             f"the band, got {self.length!r} m")
+        longest = float(np.max(length))
+        need = BUILD_BYTES_PER_SAMPLE * float(n_samples(longest))
+        if need > MAX_REALISATION_BYTES:
+            most = MAX_REALISATION_BYTES / BUILD_BYTES_PER_SAMPLE * ISO8608_SPACING
+            raise ValueError(
+                f"length: a profile of {longest:g} m, sampled every {ISO8608_SPACING:g} m, "
+                f"needs about {need / 2**30:.3g} GiB; expected at most {most:.3g} m "
+                f"({MAX_REALISATION_BYTES / 2**30:g} GiB)")
+
+    def spectrum(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The definition: spatial frequencies n_k [cycles/m], amplitudes [m], phases [rad].
+
+        The profile is ``sum_k amp_k cos(2 pi n_k x + phase_k)`` at distance x [m].
+        """
+        if self.n_lanes > 1:
+            raise ValueError("spectrum: expected a road of one lane (numbers for length and "
+                             "seed), not per-lane arrays")
+        _, n, amp, phase = _lines(self.road_class, float(self.length), int(self.seed))
+        return n, amp, phase
+
+    def _build_pieces(self) -> RoadPieces:
+        length, seed = self.lane_values("length"), self.lane_values("seed")
+        lane_keys = list(zip(length.tolist(), seed.tolist()))
+        index = {key: i for i, key in enumerate(dict.fromkeys(lane_keys))}  # realisations
+        knots, coef, starts = concatenated(
+            [_realisation(self.road_class, k_length, int(k_seed)) for k_length, k_seed in index])
+        table = np.array([index[key] for key in lane_keys])
+        lo = starts[table]
+        return RoadPieces(
+            knots=knots, coef=coef, wave=None, breaks=np.empty((self.n_lanes, 0)),
+            seg_lo=lo[:, None], seg_hi=(starts[table + 1] - 1)[:, None],
+            scale=self.lane_values("speed").copy(), shift=np.zeros(self.n_lanes),
+            period=length.copy(), level=coef[lo, 0].copy())  # z(0): xr(0) = 0
+
+    def check_span(self, t_end: float) -> None:
+        """Warn (:class:`ProfileRepeatsWarning`) when the run is longer than one period."""
+        covered = self.lane_values("speed") * t_end
+        length = self.lane_values("length")
+        worst = int(np.argmax(covered / length))
+        if covered[worst] > length[worst]:
+            warnings.warn(
+                f"ISO8608: the run covers {covered[worst]:g} m of a profile that repeats every "
+                f"{length[worst]:g} m ({length[worst] / self.lane_values('speed')[worst]:g} s "
+                f"at {self.lane_values('speed')[worst]:g} m/s); give a longer length for a road "
+                "that does not repeat", ProfileRepeatsWarning, stacklevel=3)

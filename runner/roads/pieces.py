@@ -1,0 +1,142 @@
+"""Roads as pieces: the one representation that numpy and the C step kernels evaluate.
+
+A road of L lanes is a table of P pieces. On piece j, from its knot ``knot_j``
+to the next knot, the road under the tyre is
+
+    xr = c0 + c1 d + c2 d^2 + c3 d^3  [+ amp cos(omega a + phase)]  - level,   d = a - knot_j,
+
+of the lane's road argument ``a = scale t + shift``: time for the analytic
+roads (scale 1, shift 0 [s]), distance along a sampled profile (scale = the
+speed [m/s], shift = the start [m]). A periodic road is wrapped into one
+period, ``a - period floor((a - knot_lo) / period)``. The cosine term is
+there for the exact analytic roads (Bump, Sine); sampled roads have none.
+
+The stops of a lane (its jumps and kinks, in time, which the integrator lands
+on) cut its run into segments; each segment owns a contiguous range of
+pieces ``[lo, hi]``, and an evaluation never leaves the range of the current
+segment. So a step that lands on a jump sees the piece before it (the left
+limit), and the piece of any argument costs O(1): the C kernels walk a
+per-lane cursor from the piece of the previous evaluation (each lane only
+moves forward, a rejected step a little back), numpy searches the knots
+with ``searchsorted``. Nothing sums over the lines of a spectrum.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class RoadPieces:
+    """A road as pieces (see the module docstring), shared knots, lanes first.
+
+    Attributes
+    ----------
+    knots : ndarray, shape (P,)
+        Start of each piece in the road argument (sorted within each segment).
+    coef : ndarray, shape (P, 4)
+        c0..c3 of each piece [m, m per unit of a, ...].
+    wave : ndarray, shape (P, 3), or None
+        amp [m], omega [rad per unit of a], phase [rad] of each piece's cosine.
+    breaks : ndarray, shape (L, S)
+        Stops [s]: segment s of a lane runs from ``breaks[s - 1]`` to ``breaks[s]``.
+    seg_lo, seg_hi : ndarray of int64, shape (L, S + 1)
+        First and last piece of each segment of each lane.
+    scale, shift, period, level : ndarray, shape (L,)
+        ``a = scale t + shift``; the period of ``a`` (0: not periodic); the
+        value subtracted from each lane's road [m].
+    extent : (float, float) or None
+        The arguments the pieces describe (a sampled profile's first and last
+        distance [m]); None for all.
+    """
+
+    knots: np.ndarray
+    coef: np.ndarray
+    wave: np.ndarray | None
+    breaks: np.ndarray
+    seg_lo: np.ndarray
+    seg_hi: np.ndarray
+    scale: np.ndarray
+    shift: np.ndarray
+    period: np.ndarray
+    level: np.ndarray
+    extent: tuple[float, float] | None = None
+
+    @property
+    def n_lanes(self) -> int:
+        """Lanes L the per-lane arrays describe."""
+        return self.scale.shape[0]
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the arrays [bytes]."""
+        return sum(value.nbytes for value in self.__dict__.values()
+                   if isinstance(value, np.ndarray))
+
+    def segment(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
+        """Segment of each time t (m, k) of lanes (m,): the one starting at t, or
+        with ``left`` the one ending at t. Shape (m, k)."""
+        breaks = self.breaks[lanes][:, None, :]
+        below = breaks < t[:, :, None] if left else breaks <= t[:, :, None]
+        return below.sum(axis=-1)
+
+    def evaluate(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
+        """The road at times ``t`` (m, k) [s] of ``lanes`` (m,) (indices of lanes): (m, k) [m].
+
+        With ``left``, the left limit (different only at a jump).
+        """
+        t = np.asarray(t, dtype=float)
+        rows = lanes[:, None]
+        j = self.segment(t, lanes, left)
+        lo, hi = self.seg_lo[rows, j], self.seg_hi[rows, j]
+        a = self.scale[rows] * t + self.shift[rows]
+        period = self.period[rows]
+        if np.any(period > 0):  # as the C kernels: a - period floor((a - knot_lo) / period)
+            periodic = np.broadcast_to(period > 0, a.shape)
+            wrapped = a - period * np.floor((a - self.knots[lo]) / np.where(period > 0, period, 1))
+            a = np.where(periodic, wrapped, a)
+        if self.extent is not None and a.size:
+            lowest, highest = self.extent
+            slack = 1e-12 * max(abs(lowest), abs(highest), 1.0)
+            if a.min() < lowest - slack or a.max() > highest + slack:
+                outside = a.min() if a.min() < lowest - slack else a.max()
+                raise ValueError(f"t: expected times within the profile, which covers "
+                                 f"{lowest:g} to {highest:g} m; got one at {outside:g} m")
+        piece = lo.copy()
+        search = hi > lo
+        for first in np.unique(lo[search]):  # one table of knots at a time
+            inside = search & (lo == first)
+            last = hi[inside][0]
+            piece[inside] = first + np.searchsorted(self.knots[first + 1:last + 1], a[inside],
+                                                    side="right")
+        d = a - self.knots[piece]
+        c = self.coef[piece]
+        value = c[..., 0] + d * (c[..., 1] + d * (c[..., 2] + d * c[..., 3]))
+        if self.wave is not None:
+            w = self.wave[piece]
+            value = value + w[..., 0] * np.cos(w[..., 1] * a + w[..., 2])
+        return value - self.level[rows]
+
+
+def spline_table(x: np.ndarray, y: np.ndarray, periodic: bool = False) -> tuple[np.ndarray,
+                                                                                 np.ndarray]:
+    """Knots (n - 1,) and coefficients (n - 1, 4) of the C2 cubic spline through (x, y).
+
+    ``periodic``: the spline of a profile that repeats after ``x[-1] - x[0]``
+    (``y[-1]`` must equal ``y[0]``); otherwise scipy's not-a-knot end conditions.
+    """
+    from scipy.interpolate import CubicSpline
+
+    spline = CubicSpline(x, y, bc_type="periodic" if periodic else "not-a-knot")
+    return np.ascontiguousarray(x[:-1]), np.ascontiguousarray(spline.c[::-1].T)
+
+
+def concatenated(tables: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray,
+                                                                         np.ndarray]:
+    """The knots and coefficients of several tables end to end, and where each starts."""
+    starts = np.cumsum([0, *(len(k) for k, _ in tables)])
+    knots = np.concatenate([k for k, _ in tables])
+    coef = np.concatenate([c for _, c in tables])
+    return knots, coef, starts

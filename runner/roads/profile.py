@@ -1,0 +1,152 @@
+"""A measured or tabulated longitudinal road profile, driven at a speed."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import os
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from .base import Road, Value
+from .pieces import RoadPieces, spline_table
+
+#: fewest samples of a profile (a cubic spline needs four)
+MIN_SAMPLES = 4
+
+
+def _samples(name: str, value: object) -> np.ndarray:
+    """``value`` as a read-only 1-D array of finite floats, or a ValueError naming ``name``."""
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a 1-D array of numbers [m]") from None
+    if array.ndim != 1:
+        raise ValueError(f"{name}: expected a 1-D array of numbers [m], got shape {array.shape}")
+    bad = np.flatnonzero(~np.isfinite(array))
+    if bad.size:
+        raise ValueError(f"{name}: expected finite values, got {array[bad[0]]} at index {bad[0]}")
+    array.flags.writeable = False
+    return array
+
+
+def _first_decrease(distance: np.ndarray) -> int | None:
+    """Index of the first distance that does not exceed the one before it."""
+    bad = np.flatnonzero(np.diff(distance) <= 0)
+    return int(bad[0]) + 1 if bad.size else None
+
+
+@dataclass(frozen=True, eq=False)
+class Profile(Road):
+    """A longitudinal profile z(x) driven at ``speed`` [m/s] from ``start`` [m].
+
+    The road under the tyre is ``xr(t) = z(start + speed t) - z(start)`` [m],
+    so the car starts level; z is the C2 cubic spline through the samples
+    (scipy's ``CubicSpline``, not-a-knot ends), evaluated in O(1) per point
+    (:mod:`runner.roads.pieces`). A run that needs the profile beyond its
+    last sample is refused before it starts.
+
+    Parameters
+    ----------
+    distance : array_like, shape (n,)
+        Strictly increasing distances along the road [m], n >= 4.
+    elevation : array_like, shape (n,)
+        Elevation at each distance [m].
+    speed : float or ndarray, shape (L,)
+        Forward speed [m/s], > 0; one per lane in a sweep (a grid name).
+    start : float or ndarray, shape (L,)
+        Distance [m] under the tyre at t = 0, within the profile; a grid name too.
+    """
+
+    distance: np.ndarray
+    elevation: np.ndarray
+    speed: Value
+    start: Value = 0.0
+    positive_fields: ClassVar[tuple[str, ...]] = ("speed",)
+    other_fields: ClassVar[tuple[str, ...]] = ("distance", "elevation")
+
+    def __post_init__(self) -> None:
+        x = _samples("distance", self.distance)
+        z = _samples("elevation", self.elevation)
+        if x.shape != z.shape:
+            raise ValueError(f"distance, elevation: expected arrays of one length, got "
+                             f"{x.size} and {z.size}")
+        if x.size < MIN_SAMPLES:
+            raise ValueError(f"distance: expected at least {MIN_SAMPLES} samples, got {x.size}")
+        i = _first_decrease(x)
+        if i is not None:
+            raise ValueError(f"distance: expected strictly increasing values, got "
+                             f"{x[i]:g} m at index {i} after {x[i - 1]:g} m")
+        object.__setattr__(self, "distance", x)
+        object.__setattr__(self, "elevation", z)
+        super().__post_init__()
+        start = self.lane_values("start")
+        if np.any(start < x[0]) or np.any(start >= x[-1]):
+            raise ValueError(f"start: expected a distance within the profile, "
+                             f"[{x[0]:g}, {x[-1]:g}) m, got {self.start!r}")
+
+    @classmethod
+    def from_csv(cls, path: str | os.PathLike, speed: Value, start: Value = 0.0) -> Profile:
+        """The profile of a CSV file: two columns, distance and elevation [m].
+
+        An optional first line of column names is skipped, and so are blank
+        lines. A line that is not two numbers, a NaN, a distance that does
+        not increase, or fewer than four samples is a ValueError naming the
+        file (and the line).
+        """
+        distance, elevation = [], []
+        first = True  # the first line that is not blank may be a header
+        with open(path, newline="") as handle:
+            for number, row in enumerate(csv.reader(handle), start=1):
+                if all(not cell.strip() for cell in row):
+                    continue
+                try:
+                    if len(row) != 2:
+                        raise ValueError
+                    x, z = float(row[0]), float(row[1])
+                except ValueError:
+                    if first:  # a header line
+                        first = False
+                        continue
+                    raise ValueError(f"{path}, line {number}: expected two numbers "
+                                     f"(distance, elevation [m]), got {','.join(row)!r}") \
+                        from None
+                if not (np.isfinite(x) and np.isfinite(z)):
+                    raise ValueError(f"{path}, line {number}: expected finite numbers, got "
+                                     f"{','.join(row)!r}")
+                if distance and x <= distance[-1]:
+                    raise ValueError(f"{path}, line {number}: expected distances that "
+                                     f"increase, got {x:g} m after {distance[-1]:g} m")
+                distance.append(x)
+                elevation.append(z)
+                first = False
+        if len(distance) < MIN_SAMPLES:
+            raise ValueError(f"{path}: expected at least {MIN_SAMPLES} samples of distance, "
+                             f"elevation; found {len(distance)}")
+        return cls(np.array(distance), np.array(elevation), speed, start)
+
+    def _build_pieces(self) -> RoadPieces:
+        knots, coef = spline_table(self.distance, self.elevation)
+        n = self.n_lanes
+        first = np.zeros((n, 1), dtype=np.int64)
+        start = self.lane_values("start").copy()
+        # at t = 0 with scale 0: the profile at the start, the level to subtract
+        at_start = RoadPieces(knots=knots, coef=coef, wave=None, breaks=np.empty((n, 0)),
+                              seg_lo=first, seg_hi=first + len(knots) - 1, scale=np.zeros(n),
+                              shift=start, period=np.zeros(n), level=np.zeros(n),
+                              extent=(float(self.distance[0]), float(self.distance[-1])))
+        level = at_start.evaluate(np.zeros((n, 1)), np.arange(n))[:, 0]
+        return dataclasses.replace(at_start, scale=self.lane_values("speed").copy(), level=level)
+
+    def check_span(self, t_end: float) -> None:
+        """Refuse a run of [0, t_end] that needs the profile beyond its last sample."""
+        start, speed = self.lane_values("start"), self.lane_values("speed")
+        needed = start + speed * t_end
+        worst = int(np.argmax(needed))
+        if needed[worst] > self.distance[-1]:
+            raise ValueError(
+                f"road: the run needs the profile up to {needed[worst]:g} m (start "
+                f"{start[worst]:g} m + {speed[worst]:g} m/s x {t_end:g} s); it has "
+                f"{self.distance[0]:g} to {self.distance[-1]:g} m")
