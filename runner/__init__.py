@@ -4,7 +4,9 @@
 parameter values, ``runner.rhs(model)`` evaluates a model's generated C
 right-hand side over many lanes at once, ``runner.simulate`` and
 ``runner.sweep`` integrate them with the Dormand-Prince runner
-(:mod:`runner.dopri5`) over the roads of :mod:`runner.roads`.
+(:mod:`runner.dopri5`) over the roads of :mod:`runner.roads`, ``runner.metrics``
+reduces a run to ride and road-holding metrics, and ``runner.stationary_metrics``
+gives the exact stationary values of the linear models on an ISO 8608 road.
 """
 
 from . import dopri5, roads
@@ -14,6 +16,7 @@ from .frequency import frequency_response
 from .metrics import metrics
 from .params import PAPER_PARAMS
 from .simulation import Solution, SweepResult, simulate, sweep
+from .stationary import stationary_metrics
 
 MODELS: tuple[str, ...] = tuple(m["name"] for m in MANIFEST["models"])
 
@@ -33,5 +36,6 @@ __all__ = [
     "rhs",
     "roads",
     "simulate",
+    "stationary_metrics",
     "sweep",
 ]

@@ -1,7 +1,8 @@
 """Command line: ``python -m runner simulate ...`` and ``python -m runner report``.
 
 Bad input (argparse's usage errors included) exits with status 2 and one
-line on stderr, and writes no output file.
+line on stderr, and writes no output file. Warnings (a run longer than its
+repeating ISO 8608 profile) are one line each on stderr.
 """
 
 from __future__ import annotations
@@ -9,14 +10,17 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 from . import MODELS, OUTPUT_NAMES, STATE_NAMES, roads
-from .csvfile import write_csv
-from .simulation import simulate
+from .compiled import check_model
+from .csvfile import write_csv, write_rows
+from .params import PAPER_PARAMS
+from .simulation import MAX_STEPS, simulate
 
 
 class UsageError(Exception):
@@ -38,6 +42,16 @@ def _number(text: str) -> float:
     return value
 
 
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return value
+
+
 def _assignment(text: str) -> tuple[str, float]:
     name, sep, value = text.partition("=")
     if not sep or not name:
@@ -45,12 +59,39 @@ def _assignment(text: str) -> tuple[str, float]:
     return name.strip(), _number(value)
 
 
-#: road name -> (CLI options it takes, in the road's field order)
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
+    return value
+
+
+#: road name -> the CLI options it takes (its fields); the last ones may be omitted
 _ROAD_OPTIONS = {
     "step": ("height", "t0"),
     "pothole": ("depth", "length", "speed", "t0"),
     "bump": ("height", "length", "speed", "t0"),
     "sine": ("amplitude", "frequency", "t0"),
+    "iso8608": ("road_class", "speed", "length", "seed"),
+    "profile": ("profile", "speed", "start"),
+}
+_OPTIONAL = ("t0", "seed", "start")
+#: every road option: its type and help
+_ROAD_ARGUMENTS = {
+    "height": (_number, "step or bump height [m]"),
+    "depth": (_number, "pothole depth [m]"),
+    "length": (_number, "pothole or bump length, or the ISO 8608 profile's length [m]"),
+    "speed": (_number, "forward speed [m/s]"),
+    "amplitude": (_number, "sine amplitude [m]"),
+    "frequency": (_number, "sine frequency [Hz]"),
+    "t0": (_number, "time the step, pothole, bump or sine starts [s] (default 0)"),
+    "road_class": (str, "ISO 8608 class, A to H"),
+    "seed": (_seed, "ISO 8608 seed of the random phases (default 0)"),
+    "profile": (str, "CSV file of distance, elevation [m] (an optional header line)"),
+    "start": (_number, "distance along the profile under the tyre at t = 0 [m] (default 0)"),
 }
 
 
@@ -60,17 +101,19 @@ def _parser() -> _Parser:
     sim = commands.add_parser("simulate", help="simulate one model over one road, write CSV")
     sim.add_argument("--model", required=True, choices=MODELS)
     sim.add_argument("--road", required=True, choices=tuple(_ROAD_OPTIONS))
-    for name, unit in (("height", "m"), ("depth", "m"), ("length", "m"), ("speed", "m/s"),
-                       ("amplitude", "m"), ("frequency", "Hz"), ("t0", "s")):
-        sim.add_argument(f"--{name.replace('_', '-')}", type=_number, help=f"road {name} [{unit}]")
+    for name, (kind, text) in _ROAD_ARGUMENTS.items():
+        sim.add_argument(f"--{name.replace('_', '-')}", type=kind, help=text)
     sim.add_argument("--t-end", required=True, type=_number, help="end time [s]")
     sim.add_argument("--set", action="append", type=_assignment, default=[], metavar="NAME=VALUE",
-                     help="override a parameter of runner.PAPER_PARAMS (repeatable)")
+                     help="set a parameter of the model (repeatable)")
     sim.add_argument("--rtol", type=_number, default=1e-6)
     sim.add_argument("--atol", type=_number, default=1e-9)
+    sim.add_argument("--max-steps", type=_count, default=MAX_STEPS,
+                     help=f"largest number of attempted steps (default {MAX_STEPS})")
     sim.add_argument("--dt", type=_number,
-                     help="output interval [s] (default: every accepted step)")
-    sim.add_argument("-o", "--output", required=True, help="CSV file to write")
+                     help="output interval [s]: rows at every multiple of dt, and t-end "
+                          "(default: every accepted step)")
+    sim.add_argument("-o", "--output", required=True, help="CSV file to write, - for stdout")
     rep = commands.add_parser("report", help="run the paper's studies, write the report folder")
     rep.add_argument("-o", "--output", default="report", help="folder to write (default: report)")
     rep.add_argument("--quick", action="store_true", help="small grids (a fast preview)")
@@ -81,34 +124,64 @@ def _parser() -> _Parser:
 def _road(args: argparse.Namespace) -> roads.Road:
     fields = _ROAD_OPTIONS[args.road]
     given = {f: getattr(args, f) for f in fields if getattr(args, f) is not None}
-    missing = [f for f in fields if f != "t0" and f not in given]
+    missing = [f for f in fields if f not in _OPTIONAL and f not in given]
     if missing:
-        raise UsageError(f"--road {args.road} needs --{' --'.join(missing)}")
-    extra = [f for f in ("height", "depth", "length", "speed", "amplitude", "frequency")
-             if f not in fields and getattr(args, f) is not None]
+        raise UsageError(f"--road {args.road} needs --{' --'.join(missing)}".replace("_", "-"))
+    extra = [f for f in _ROAD_ARGUMENTS if f not in fields and getattr(args, f) is not None]
     if extra:
-        raise UsageError(f"--road {args.road} does not take --{' --'.join(extra)}")
+        raise UsageError(f"--road {args.road} does not take --{' --'.join(extra)}"
+                         .replace("_", "-"))
+    if args.road == "iso8608":
+        return roads.ISO8608(**given)
+    if args.road == "profile":
+        path = given.pop("profile")
+        try:
+            return roads.Profile.from_csv(path, **given)
+        except OSError as error:
+            raise UsageError(f"--profile: cannot read {path!r}: {error.strerror}") from None
     return roads.ROADS[args.road](**given)
 
 
+def _output_times(t_end: float, dt: float | None) -> np.ndarray | None:
+    """Every multiple of ``dt`` up to ``t_end`` [s], and ``t_end``."""
+    if dt is None:
+        return None
+    if dt <= 0:
+        raise UsageError(f"--dt: expected a value > 0 [s], got {dt:g}")
+    count = math.floor(t_end / dt * (1 + 1e-12)) + 1
+    t = np.arange(count) * dt
+    t = t[t <= t_end]
+    return t if t_end - t[-1] <= 1e-12 * t_end else np.append(t, t_end)
+
+
 def _simulate(args: argparse.Namespace) -> None:
-    if not Path(args.output).resolve().parent.is_dir():
+    to_stdout = args.output == "-"
+    if not to_stdout and not Path(args.output).resolve().parent.is_dir():
         raise UsageError(f"-o: the folder of {args.output!r} does not exist")
+    used = check_model(args.model)["parameters"]
+    unused = [name for name, _ in args.set if name not in used and name in PAPER_PARAMS]
+    if unused:
+        raise UsageError(f"--set {unused[0]}: the model {args.model} does not use it (its "
+                         f"parameters: {', '.join(used)})")
     road = _road(args)
     if args.t_end <= 0:
         raise UsageError(f"--t-end: expected a value > 0 [s], got {args.t_end:g}")
-    t_eval = None
-    if args.dt is not None:
-        if args.dt <= 0:
-            raise UsageError(f"--dt: expected a value > 0 [s], got {args.dt:g}")
-        t_eval = np.linspace(0.0, args.t_end, round(args.t_end / args.dt) + 1)
-    sol = simulate(args.model, road, args.t_end, params=dict(args.set), rtol=args.rtol,
-                   atol=args.atol, t_eval=t_eval)
+    t_eval = _output_times(args.t_end, args.dt)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", roads.ProfileRepeatsWarning)
+        sol = simulate(args.model, road, args.t_end, params=dict(args.set), rtol=args.rtol,
+                       atol=args.atol, t_eval=t_eval, max_steps=args.max_steps)
+    for warning in caught:
+        print(f"python -m runner: warning: {warning.message}", file=sys.stderr)
     if not sol.success:
         raise RuntimeError(sol.message)
     header = ("t", *STATE_NAMES, "xr", *OUTPUT_NAMES)
     columns = [sol.t, *sol.y, road.displacement(sol.t), *(sol.outputs[n] for n in OUTPUT_NAMES)]
-    write_csv(args.output, header, np.column_stack(columns))
+    rows = np.column_stack(columns)
+    if to_stdout:
+        write_rows(sys.stdout, header, rows)
+    else:
+        write_csv(args.output, header, rows)
 
 
 def _report(args: argparse.Namespace) -> None:

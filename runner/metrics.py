@@ -1,6 +1,8 @@
-"""Ride, road-holding and validity metrics of a simulated trajectory."""
+"""Ride, road-holding and validity metrics of simulated trajectories, vectorised over lanes."""
 
 from __future__ import annotations
+
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -9,7 +11,6 @@ from .comfort import weighted_rms
 from .compiled import outputs_by_mode
 from .params import parameter_matrix
 from .roads import Road
-from .simulation import Solution
 
 G = 9.81  # m/s^2, for the static wheel load (Ms + Mu) g
 
@@ -39,11 +40,51 @@ def settling_time(t: np.ndarray, excursion: np.ndarray, band: np.ndarray | float
     return np.where(last + 1 < len(t), t[np.minimum(last + 1, len(t) - 1)], np.inf)
 
 
-def metrics(solution: Solution, *, sample_rate: float = 1000.0,
-            settle_band: float = 0.02) -> dict[str, float]:
+def _check_positive(name: str, value: object, unit: str) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a number [{unit}], got {value!r}") from None
+    if not (np.isfinite(number) and number > 0):
+        raise ValueError(f"{name}: expected a finite value > 0 [{unit}], got {value!r}")
+    return number
+
+
+def metric_samples(t0: float, t1: float, sample_rate: object, t_start: object = None
+                   ) -> np.ndarray:
+    """Uniform sample times [s] at ``sample_rate`` [Hz] over [t_start, t1] of a run of [t0, t1]
+    (t_start = t0 by default): those of :func:`metrics` and of ``sweep(metrics=True)``."""
+    sample_rate = _check_positive("sample_rate", sample_rate, "Hz")
+    if t_start is not None:
+        try:
+            start = float(t_start)
+        except (TypeError, ValueError):
+            raise ValueError(f"t_start: expected a time [s], got {t_start!r}") from None
+        if not t0 <= start < t1:
+            raise ValueError(f"t_start: expected a time in [{t0:g}, {t1:g}) s, the span of "
+                             f"the run, got {t_start!r}")
+        t0 = start
+    return np.linspace(t0, t1, max(round((t1 - t0) * sample_rate) + 1, 2))
+
+
+def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float = 0.02,
+            t_start: float | None = None) -> dict[str, float]:
     """Metrics of a :func:`runner.simulate` solution, from its dense output.
 
-    The run is sampled uniformly at ``sample_rate`` [Hz] over its whole span.
+    The run is sampled uniformly at ``sample_rate`` [Hz] from ``t_start`` to
+    its end.
+
+    Parameters
+    ----------
+    solution : runner.Solution
+    sample_rate : float
+        [Hz], > 0.
+    settle_band : float
+        Half-width of the settling band, a fraction (> 0) of the largest excursion.
+    t_start : float, optional
+        Start of the window [s] (default: the start of the run): leaves out
+        the start-up transient, so that on a random road the RMS values
+        estimate the stationary ones (:func:`runner.stationary_metrics`).
 
     Returns
     -------
@@ -59,46 +100,90 @@ def metrics(solution: Solution, *, sample_rate: float = 1000.0,
         (when xs stays within ``settle_band`` of its largest excursion around
         the final road displacement; inf if it has not by the end).
     """
+    from .simulation import Solution  # (simulation imports this module)
+
     if not isinstance(solution, Solution) or solution.road is None:
         raise ValueError("solution: expected the result of runner.simulate")
-    if not (np.isfinite(sample_rate) and sample_rate > 0):
-        raise ValueError(f"sample_rate: expected a value > 0 [Hz], got {sample_rate}")
-    t0, t1 = float(solution.sol.t_min), float(solution.sol.t_max)
-    n = max(round((t1 - t0) * sample_rate) + 1, 2)
-    t = np.linspace(t0, t1, n)
-    return sampled_metrics(solution.model, solution.params, solution.road, t,
-                           solution.sol(t).T, solution.sol.mode(t), settle_band=settle_band)
+    settle_band = _check_positive("settle_band", settle_band, "-")
+    t = metric_samples(float(solution.sol.t_min), float(solution.sol.t_max), sample_rate,
+                       t_start)
+    values = lanes_metrics(solution.model, solution.params, solution.road, t,
+                           solution.sol(t)[None], solution.sol.mode(t)[None],
+                           settle_band=settle_band)
+    return {name: float(value[0]) for name, value in values.items()}
 
 
-def sampled_metrics(model: str, params: dict, road: Road, t: np.ndarray, x: np.ndarray,
-                    mode: np.ndarray | None = None, *,
-                    settle_band: float = 0.02) -> dict[str, float]:
-    """The metrics of :func:`metrics` from states ``x`` (n, 4) sampled uniformly at
-    ``t`` (n,), each in its integration ``mode`` (n,) (:attr:`runner.Solution.mode`;
-    by default the outputs of the law itself)."""
-    n = len(t)
-    x = np.ascontiguousarray(x)
-    xr = road.displacement(t)
-    p = parameter_matrix(model, params, 1)
-    y = outputs_by_mode(model, x, xr[:, None], np.repeat(p, n, axis=0), mode)
-    out = dict(zip(OUTPUT_NAMES, y.T))
-    values = params
-    static = (values["Ms"] + values["Mu"]) * G
-    deflection = out["deflection"]
-    excursion = x[:, 0] - xr[-1]
-    return {
-        "peak_xs": float(np.max(np.abs(x[:, 0]))),
-        "peak_xu": float(np.max(np.abs(x[:, 1]))),
-        "max_deflection": float(np.max(np.abs(deflection))),
-        "rms_body_acc": float(np.sqrt(np.mean(out["body_acc"] ** 2))),
-        "rms_body_acc_wk": weighted_rms(out["body_acc"], t[1] - t[0]),
-        "rms_deflection": float(np.sqrt(np.mean(deflection**2))),
-        "rms_tire_deflection": float(np.sqrt(np.mean(out["tire_deflection"] ** 2))),
-        "rms_dynamic_tire_load": float(np.sqrt(np.mean(out["tire_force"] ** 2))),
-        "travel_exceeded": float(max(0.0, np.max(np.abs(deflection)) - values["x_def_max"])),
-        "lift_off": float(np.min(out["tire_force"]) < -static),
-        "min_tire_force": float(np.min(out["tire_force"])),
-        "static_load": float(static),
-        "settling_time": float(settling_time(
-            t, excursion, settle_band * np.max(np.abs(excursion)))),
-    }
+#: the metrics of :func:`metrics` and :func:`lanes_metrics`, in order
+METRIC_NAMES = ("peak_xs", "peak_xu", "max_deflection", "rms_body_acc", "rms_body_acc_wk",
+                "rms_deflection", "rms_tire_deflection", "rms_dynamic_tire_load",
+                "travel_exceeded", "lift_off", "min_tire_force", "static_load", "settling_time")
+#: working memory [bytes] of one chunk of lanes in :func:`lanes_metrics`
+CHUNK_BYTES = 32 * 2**20
+
+
+def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.ndarray,
+                  x: np.ndarray, mode: np.ndarray | None = None, *,
+                  settle_band: float = 0.02) -> dict[str, np.ndarray]:
+    """The metrics of :func:`metrics` of L lanes, vectorised over them.
+
+    Parameters
+    ----------
+    model : str
+    params : dict
+        Merged parameter values: numbers, or arrays of shape (L,) per lane.
+    road : Road
+        Of one lane, or of the L lanes.
+    t : ndarray, shape (n,)
+        Uniform sample times [s].
+    x : ndarray, shape (L, 4, n)
+        The states at ``t``.
+    mode : ndarray of int, shape (L, n), optional
+        The integration mode at each sample (:attr:`runner.Solution.mode`); by
+        default the outputs of the law itself.
+    settle_band : float
+
+    Returns
+    -------
+    dict of name -> ndarray, shape (L,)
+        :data:`METRIC_NAMES`.
+    """
+    n_lanes, n_states, n = x.shape
+    p = parameter_matrix(model, params, n_lanes)
+    lane_values = {name: np.broadcast_to(np.asarray(params[name], dtype=float), (n_lanes,))
+                   for name in ("Ms", "Mu", "x_def_max")}
+    static = (lane_values["Ms"] + lane_values["Mu"]) * G
+    out = {name: np.empty(n_lanes) for name in METRIC_NAMES}
+    # the states, road, parameters and outputs of every sample, and the FFT of one signal
+    per_lane = n * 8 * (2 * n_states + 2 + p.shape[1] + 2 * len(OUTPUT_NAMES) + 4)
+    chunk = max(1, CHUNK_BYTES // per_lane)
+    road_rows = np.arange(n_lanes) if road.n_lanes > 1 else np.zeros(n_lanes, dtype=np.int64)
+    for first in range(0, n_lanes, chunk):
+        rows = np.arange(first, min(first + chunk, n_lanes))
+        xr = road.pieces.evaluate(np.broadcast_to(t, (len(rows), n)), road_rows[rows])
+        states = np.ascontiguousarray(x[rows].transpose(0, 2, 1)).reshape(-1, n_states)
+        y = outputs_by_mode(model, states, xr.reshape(-1, 1), np.repeat(p[rows], n, axis=0),
+                            None if mode is None else mode[rows].reshape(-1))
+        y = y.reshape(len(rows), n, len(OUTPUT_NAMES))
+        o = {name: y[:, :, i] for i, name in enumerate(OUTPUT_NAMES)}
+        xs, deflection, tire_force = x[rows, 0], o["deflection"], o["tire_force"]
+        excursion = xs - xr[:, -1:]
+        band = settle_band * np.max(np.abs(excursion), axis=1)
+        values = {
+            "peak_xs": np.max(np.abs(xs), axis=1),
+            "peak_xu": np.max(np.abs(x[rows, 1]), axis=1),
+            "max_deflection": np.max(np.abs(deflection), axis=1),
+            "rms_body_acc": np.sqrt(np.mean(o["body_acc"] ** 2, axis=1)),
+            "rms_body_acc_wk": weighted_rms(o["body_acc"], t[1] - t[0]),
+            "rms_deflection": np.sqrt(np.mean(deflection**2, axis=1)),
+            "rms_tire_deflection": np.sqrt(np.mean(o["tire_deflection"] ** 2, axis=1)),
+            "rms_dynamic_tire_load": np.sqrt(np.mean(tire_force**2, axis=1)),
+            "min_tire_force": np.min(tire_force, axis=1),
+            "settling_time": settling_time(t, excursion, band),
+        }
+        values["travel_exceeded"] = np.maximum(
+            0.0, values["max_deflection"] - lane_values["x_def_max"][rows])
+        values["lift_off"] = (values["min_tire_force"] < -static[rows]).astype(float)
+        values["static_load"] = static[rows]
+        for name, value in values.items():
+            out[name][rows] = value
+    return out

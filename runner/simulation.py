@@ -13,12 +13,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from derive.kernels import MODES
+from derive.kernels import BLOCK_LANES, MODES
 
 from . import dopri5
 from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
 from .compiled import check_model, outputs_by_mode, rhs
 from .csvfile import write_csv
+from .metrics import lanes_metrics, metric_samples
 from .params import merged, parameter_matrix
 from .roads import Road
 
@@ -96,6 +97,15 @@ class CompiledStepper(dopri5.Stepper):
         return self._kernel(lanes.pointer)
 
 
+#: default largest number of attempted steps of a lane
+MAX_STEPS = 1_000_000
+#: memory [bytes] the batches of a sweep in flight may hold together (each lane's states
+#: at its output or sample times, its road pieces, its integration state): batches are
+#: sized from it
+BATCH_MEMORY = 1 << 30
+_LANE_BYTES = 1024  # a lane's integration state (stages, dense output, counters)
+
+
 def _check_t_end(t_end: object) -> float:
     try:
         value = float(t_end)
@@ -139,7 +149,7 @@ class Solution(dopri5.Solution):
 def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = None,
              rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
              max_step: float = math.inf, first_step: float | None = None,
-             max_steps: int = 100_000) -> Solution:
+             max_steps: int = MAX_STEPS) -> Solution:
     """Simulate ``model`` from rest over ``road`` on [0, t_end].
 
     Parameters
@@ -147,13 +157,18 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
     model : str
         One of ``runner.MODELS``.
     road : Road
-        The road displacement xr(t); its breakpoints become stops.
+        The road displacement xr(t); its breakpoints become stops. A run that
+        needs a profile beyond its end is refused before it starts; one longer
+        than a period of an ISO 8608 profile gets a warning.
     t_end : float
         End time [s], > 0.
     params : dict, optional
         Overrides of ``runner.PAPER_PARAMS`` by name.
-    rtol, atol, t_eval, max_step, first_step, max_steps
+    rtol, atol, t_eval, max_step, first_step
         As for :func:`runner.dopri5.solve`.
+    max_steps : int
+        Largest number of attempted steps (default 10^6, about 2500 s of
+        an ISO 8608 road at 20 m/s); then ``status`` -2.
 
     Returns
     -------
@@ -164,6 +179,7 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
     if road.n_lanes > 1:
         raise ValueError("road: expected numbers, not per-lane arrays (use sweep for many lanes)")
     t_end = _check_t_end(t_end)
+    road.check_span(t_end)
     values = merged(params)
     p = parameter_matrix(model, values, 1)
     stepper = CompiledStepper(model, road, p)
@@ -243,40 +259,49 @@ SAMPLED_METRICS = ("rms_body_acc", "rms_body_acc_wk", "rms_deflection", "rms_tir
 
 
 def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: float, atol: float,
-                 t_eval: object, sample_rate: float | None = None,
+                 t_eval: object, max_steps: int, samples: np.ndarray | None = None,
                  others: Mapping | None = None) -> dict[str, np.ndarray]:
     """Integrate one batch of lanes (a module-level function, so executors can pickle it).
 
-    With ``sample_rate``, each lane is also sampled at that rate [Hz] and reduced
-    to :data:`SAMPLED_METRICS` here, so that only scalars leave the batch;
-    ``others`` holds the other values they use (``x_def_max``), per lane.
+    With ``samples`` (uniform times), each lane is also sampled there and reduced
+    to :data:`SAMPLED_METRICS` here, vectorised over the batch, so that only
+    scalars leave it; ``others`` holds the other values they use
+    (``x_def_max``), per lane. Lanes that failed get NaN metrics.
     """
     weights = np.array(list(PEAK_METRICS.values()))
-    samples = None
-    if sample_rate is not None:
-        samples = np.linspace(0.0, t_end, max(round(t_end * sample_rate) + 1, 2))
     out = dopri5.integrate(CompiledStepper(model, road, p), (0.0, t_end),
                            np.zeros((p.shape[0], len(STATE_NAMES))), rtol=rtol, atol=atol,
                            t_eval=samples if samples is not None else t_eval,
-                           tstops=road.breakpoints(), peak_weights=weights)
+                           tstops=road.breakpoints(), peak_weights=weights, max_steps=max_steps)
     result = {name: out["peaks"][:, i] for i, name in enumerate(PEAK_METRICS)}
     result |= {c: out[c] for c in ("nfev", "naccept", "nreject", "nslide", "status")}
     if samples is not None:
-        from .metrics import sampled_metrics  # (metrics imports this module)
-
-        names = check_model(model)["parameters"]
-        rows = []
-        for i in range(p.shape[0]):
-            lane_road = road.take(np.array([i])) if road.n_lanes > 1 else road
-            values = {**{k: float(v[i]) for k, v in (others or {}).items()},
-                      **dict(zip(names, p[i].tolist()))}
-            rows.append(sampled_metrics(model, values, lane_road, samples,
-                                        out["y_eval"][i].T, out["mode_eval"][i]))
-        result |= {k: np.array([r[k] for r in rows]) for k in SAMPLED_METRICS}
+        ok = np.flatnonzero(out["status"] == dopri5.STATUS_SUCCESS)
+        every = slice(None) if len(ok) == p.shape[0] else ok  # (a view, not a copy)
+        values = {**{k: v[every] for k, v in (others or {}).items()},
+                  **{name: p[every, i] for i, name in
+                     enumerate(check_model(model)["parameters"])}}
+        lane_road = road.take(ok) if road.n_lanes > 1 and len(ok) < p.shape[0] else road
+        reduced = lanes_metrics(model, values, lane_road, samples, out["y_eval"][every],
+                                out["mode_eval"][every]) if len(ok) else {}
+        for name in SAMPLED_METRICS:
+            result[name] = np.full(p.shape[0], np.nan)
+            if len(ok):
+                result[name][ok] = reduced[name]
     elif t_eval is not None:
         result["y"] = out["y_eval"]
         result["mode"] = out["mode_eval"]
     return result
+
+
+def _batch_size(n_points: int, per_lane: int, batch_size: int, workers: int) -> int:
+    """Lanes per batch: at most ``batch_size``, within :data:`BATCH_MEMORY` shared by the
+    ``workers``, enough batches to keep every worker busy, and of equal sizes."""
+    size = min(batch_size, max(1, BATCH_MEMORY // workers // per_lane))
+    if workers > 1:
+        size = min(size, max(BLOCK_LANES, -(-n_points // workers)))
+    n_batches = -(-n_points // size)
+    return -(-n_points // n_batches)
 
 
 class _Progress:
@@ -298,21 +323,26 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
           params: Mapping | None = None, rtol: float = 1e-6, atol: float = 1e-9,
           t_eval: object = None, executor: Executor | None = None, batch_size: int = 8192,
           threads: int | None = None, progress: bool | None = None,
-          metrics: bool = False, sample_rate: float = 1000.0) -> SweepResult:
+          metrics: bool = False, sample_rate: float = 1000.0, t_start: float | None = None,
+          max_steps: int = MAX_STEPS) -> SweepResult:
     """Simulate ``model`` at every point of ``grid`` (full Cartesian product), as lanes.
 
     Parameters
     ----------
-    model, road, t_end, params, rtol, atol, t_eval
+    model, road, t_end, params, rtol, atol, t_eval, max_steps
         As for :func:`simulate`.
     grid : dict
         Name -> values. Names are model parameters (``"Csky"``) or fields of
-        the road (``"height"``); the last name varies fastest.
+        the road (``"height"``; ``"speed"``, ``"seed"`` of an ISO 8608 road:
+        Monte Carlo over realisations; ``"speed"``, ``"start"`` of a
+        profile); the last name varies fastest.
     executor : concurrent.futures.Executor, optional
         Spreads the batches (``ProcessPoolExecutor``, a Dask client's
         ``get_executor()``, ...); the results do not depend on it.
     batch_size : int
-        Largest number of lanes integrated together in one batch.
+        Largest number of lanes integrated together in one batch. Batches
+        are also sized so that those in flight (one per thread) hold at most
+        :data:`BATCH_MEMORY` together, and so that every thread has one.
     threads : int, optional
         Without an executor, batches run on this many threads (the C kernels
         release the GIL); default ``os.cpu_count()``. Use 1 for no threads.
@@ -320,9 +350,12 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         Progress on stderr; by default only when stderr is a terminal.
     metrics : bool
         Also the ride and road-holding metrics of :func:`runner.metrics`
-        (:data:`SAMPLED_METRICS`), from each lane sampled at ``sample_rate``
-        [Hz] inside its batch (batches then hold at most 256 lanes, so memory
-        stays bounded); not with ``t_eval``.
+        (:data:`SAMPLED_METRICS`): each lane is sampled at ``sample_rate`` [Hz]
+        from ``t_start`` (as :func:`runner.metrics`) inside its batch and
+        reduced there, vectorised over the batch, so that only the metrics
+        leave it. A lane's metrics equal ``runner.metrics`` of its single run;
+        a lane that failed has NaN metrics (and its ``status``). Not with
+        ``t_eval``.
 
     Returns
     -------
@@ -342,15 +375,20 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         lanes_road = dataclasses.replace(road, **road_points) if road_points else road
     except ValueError as error:
         raise ValueError(f"grid: {error}") from None
+    if lanes_road.n_lanes not in (1, n_points):
+        raise ValueError(f"road: per-lane fields must have one value per grid point "
+                         f"({n_points}), got {lanes_road.n_lanes}; make them grid names")
+    lanes_road.check_span(t_end)
     p = parameter_matrix(model, values, n_points)
     t_eval_array = None if t_eval is None else np.asarray(t_eval, dtype=float)
+    samples = None
     if metrics:
         if t_eval is not None:
             raise ValueError("t_eval: expected None with metrics=True (lanes are sampled "
                              "at sample_rate)")
-        if not (np.isfinite(sample_rate) and sample_rate > 0):
-            raise ValueError(f"sample_rate: expected a value > 0 [Hz], got {sample_rate}")
-        batch_size = min(batch_size, 256)
+        samples = metric_samples(0.0, t_end, sample_rate, t_start)
+    elif t_start is not None:
+        raise ValueError("t_start: expected None without metrics=True")
     # the values the metrics use beside the model's parameters (x_def_max), per point
     others = {k: np.broadcast_to(v, (n_points,)) for k, v in values.items()
               if metrics and k not in check_model(model)["parameters"]}
@@ -358,14 +396,16 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     threads = (os.cpu_count() or 1) if threads is None else int(threads)
     if threads < 1:
         raise ValueError(f"threads: expected an integer >= 1, got {threads}")
-    if executor is None and threads > 1:
-        batch_size = min(batch_size, max(256, -(-n_points // threads)))
-    batches = [np.arange(i, min(i + batch_size, n_points)) for i in range(0, n_points, batch_size)]
+    n_out = len(samples) if samples is not None else (
+        0 if t_eval_array is None else t_eval_array.size)
+    per_lane = _LANE_BYTES + n_out * (8 * len(STATE_NAMES) + 4) + lanes_road.bytes_per_lane()
+    size = _batch_size(n_points, per_lane, int(batch_size), threads)
+    batches = [np.arange(i, min(i + size, n_points)) for i in range(0, n_points, size)]
 
     def args(ids: np.ndarray) -> tuple:
         batch_road = lanes_road.take(ids) if lanes_road.n_lanes > 1 else lanes_road
         return (model, batch_road, np.ascontiguousarray(p[ids]), t_end, rtol, atol, t_eval_array,
-                sample_rate if metrics else None, {k: v[ids] for k, v in others.items()})
+                max_steps, samples, {k: v[ids] for k, v in others.items()})
 
     bar = _Progress(n_points, progress)
     if executor is None and (threads == 1 or len(batches) == 1):
@@ -391,3 +431,4 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     y = np.concatenate([r["y"] for r in results]) if t_eval is not None else None
     mode = np.concatenate([r["mode"] for r in results]) if t_eval is not None else None
     return SweepResult(model, tuple(points), columns, t_eval_array, y, mode)
+

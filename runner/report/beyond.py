@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..frequency import OUTPUTS, frequency_response
-from ..metrics import metrics, sampled_metrics
+from ..metrics import metrics
 from ..params import merged
 from ..roads import ISO8608, Bump, Road, Step
 from ..simulation import simulate, sweep
@@ -84,14 +84,10 @@ def run_beyond(models: tuple[str, ...], config: BeyondConfig | None = None,
             table[(model, name)] = {k: m[k] for k in TABLE_METRICS} | {"nreject": sol.nreject}
     iso = ISO8608(c.trade_off_class, c.speed, c.iso_length, seed=1)
     t_end = c.iso_length / c.speed
-    t = np.linspace(0.0, t_end, round(t_end * 1000) + 1)  # 1 kHz, as runner.metrics
     trade_off = {}
     for label, model, swept in TRADE_OFF_LAWS:
-        res = sweep(model, iso, t_end, {swept: c.trade_off_values}, params=base, t_eval=t,
+        res = sweep(model, iso, t_end, {swept: c.trade_off_values}, params=base, metrics=True,
                     progress=False)
-        m = [sampled_metrics(model, {**base, swept: v}, iso, t, res.y[i].T, res.mode[i])
-             for i, v in enumerate(c.trade_off_values)]
-        trade_off[label] = {"x": np.array([k["rms_body_acc_wk"] for k in m]),
-                            "y": np.array([k["rms_dynamic_tire_load"] for k in m]),
+        trade_off[label] = {"x": res["rms_body_acc_wk"], "y": res["rms_dynamic_tire_load"],
                             "values": np.asarray(c.trade_off_values), "swept": swept}
     return Beyond(c, bode, list(roads), table, trade_off)

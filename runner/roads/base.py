@@ -115,6 +115,12 @@ class Road:
         breaks = self.pieces.breaks
         return breaks if self.n_lanes > 1 else breaks[0]
 
+    def bytes_per_lane(self) -> int:
+        """Memory [bytes] of the pieces that each lane adds, when the lanes do not share
+        them (a sweep sizes its batches with it); 0 for the closed-form roads, whose
+        few pieces per lane are counted in the lane's own state."""
+        return 0
+
     def check_span(self, t_end: float) -> None:
         """Before a run of [0, t_end] [s]: refuse (ValueError) or warn about what the
         road cannot give it; nothing for a road defined for all times."""

@@ -159,6 +159,13 @@ class ISO8608(Road):
             scale=self.lane_values("speed").copy(), shift=np.zeros(self.n_lanes),
             period=length.copy(), level=coef[lo, 0].copy())  # z(0): xr(0) = 0
 
+    def bytes_per_lane(self) -> int:
+        """The pieces of one realisation (40 bytes a sample) when lanes differ in length or
+        seed, else 0 (the lanes share one)."""
+        if np.size(self.length) == 1 and np.size(self.seed) == 1:
+            return 0
+        return 40 * n_samples(float(np.max(self.length)))
+
     def check_span(self, t_end: float) -> None:
         """Warn (:class:`ProfileRepeatsWarning`) when the run is longer than one period."""
         covered = self.lane_values("speed") * t_end

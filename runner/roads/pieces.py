@@ -106,11 +106,14 @@ class RoadPieces:
                                  f"{lowest:g} to {highest:g} m; got one at {outside:g} m")
         piece = lo.copy()
         search = hi > lo
-        for first in np.unique(lo[search]):  # one table of knots at a time
-            inside = search & (lo == first)
-            last = hi[inside][0]
-            piece[inside] = first + np.searchsorted(self.knots[first + 1:last + 1], a[inside],
-                                                    side="right")
+        if search.any():
+            starts = lo[search]
+            tables = [starts.flat[0]] if starts.min() == starts.max() else np.unique(starts)
+            for first in tables:  # one table of knots at a time
+                inside = search & (lo == first) if len(tables) > 1 else search
+                last = hi[inside].flat[0]
+                piece[inside] = first + np.searchsorted(self.knots[first + 1:last + 1],
+                                                        a[inside], side="right")
         d = a - self.knots[piece]
         c = self.coef[piece]
         value = c[..., 0] + d * (c[..., 1] + d * (c[..., 2] + d * c[..., 3]))

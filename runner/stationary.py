@@ -1,0 +1,116 @@
+"""Exact stationary RMS values of the linear models on an ISO 8608 road.
+
+On the ISO 8608 PSD with w = 2, ``Gd(n) = Gd(n0) n0^2 / n^2``, a road driven
+at speed v has a white velocity: one-sided PSD ``Gv = 4 pi^2 Gd(n0) n0^2 v``
+[m^2/s^2/Hz] on the band ``f = n v``, n in 0.011-2.83 cycles/m. Each output's
+response to the road velocity is ``H(s) / s = C (s I - A)^-1 A^-1 B`` (every
+output vanishes at DC, ``H(0) = D - C A^-1 B = 0``), and the Wk-weighted body
+acceleration is the same in series with the Wk filter
+(:func:`runner.comfort.wk_state_space`). One system F, G of both holds
+every output. Its variance over the band is exact: with the controllability
+Gramian P (``F P + P F' + q G G' = 0``, q = Gv / 2 the two-sided intensity),
+the frequency-limited Gramian of the band [w1, w2] (Gawronski, *Advanced
+Structural Dynamics and Active Control of Structures*, 2004, sec. 4.4) is
+
+    P_band = S P + P S',  S = S(w2) - S(w1),
+    S(w) = (j / 2 pi) log((F + j w I) (F - j w I)^-1),
+
+and an output row c has variance ``c P_band c'``. The logarithm is taken in
+the eigenbasis of F (``np.linalg.eig``), or by ``scipy.linalg.logm`` when the
+eigenvectors are ill-conditioned. Against adaptive quadrature of |H|^2 Gd
+over the band the values agree to 1e-12 relative (tests/test_stationary.py).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from ._library import OUTPUT_NAMES
+from .comfort import wk_state_space
+from .frequency import check_linear, state_space
+from .params import merged
+from .roads import ISO8608, ISO8608_BAND, ISO8608_GD0, ISO8608_N0
+
+#: The stationary metrics: name -> the output whose RMS it is (body_acc_wk: Wk-weighted).
+STATIONARY_METRICS: dict[str, str] = {
+    "rms_body_acc": "body_acc",
+    "rms_body_acc_wk": "body_acc_wk",
+    "rms_deflection": "deflection",
+    "rms_tire_deflection": "tire_deflection",
+    "rms_dynamic_tire_load": "tire_force",
+}
+#: largest condition number of F's eigenvectors for the logarithm in their basis
+_MAX_EIGENVECTOR_CONDITION = 1e8
+
+
+def _log_ratio(F: np.ndarray, w: float, eig: tuple[np.ndarray, np.ndarray] | None) -> np.ndarray:
+    """S(w) = (j / 2 pi) log((F + j w I) (F - j w I)^-1), real for a real F."""
+    if eig is not None:
+        lam, vectors = eig
+        diagonal = np.log((lam + 1j * w) / (lam - 1j * w))
+        log = (vectors * diagonal) @ np.linalg.inv(vectors)
+    else:
+        from scipy.linalg import logm
+
+        eye = np.eye(len(F))
+        log = logm((F + 1j * w * eye) @ np.linalg.inv(F - 1j * w * eye))
+    return np.real(1j / (2 * np.pi) * log)
+
+
+def stationary_metrics(model: str, road: ISO8608, *,
+                       params: Mapping | None = None) -> dict[str, float]:
+    """Exact stationary RMS values of a linear model on the continuous ISO 8608 PSD.
+
+    Parameters
+    ----------
+    model : str
+        A linear model (``"passive"``, ``"skyhook"``); a switching one is a ValueError.
+    road : ISO8608
+        Its class and speed set the PSD (its length and seed do not matter:
+        the values are those of the continuous spectrum on the band
+        0.011-2.83 cycles/m, which a long time-domain run approaches).
+    params : dict, optional
+        Overrides of ``runner.PAPER_PARAMS``.
+
+    Returns
+    -------
+    dict
+        ``rms_body_acc``, ``rms_body_acc_wk`` [m/s^2] (ISO 2631-1 Wk
+        weighted), ``rms_deflection``, ``rms_tire_deflection`` [m],
+        ``rms_dynamic_tire_load`` [N]. Exact to rounding (1e-12 relative
+        against quadrature); inf when the model is not asymptotically stable
+        (an undamped suspension). A call takes about 0.3 ms.
+    """
+    check_linear(model)
+    if not isinstance(road, ISO8608) or road.n_lanes > 1:
+        raise ValueError(f"road: expected an ISO8608 road of one lane (numbers for its "
+                         f"fields), got {road!r}")
+    values = merged(params)
+    A, B, C, D = state_space(model, values)
+    G0 = np.linalg.solve(A, B)  # H(s) / s = C (s I - A)^-1 A^-1 B when H(0) = 0
+    if np.any(np.abs(D - C @ G0) > 1e-9 * (np.abs(D) + np.abs(C) @ np.abs(G0) + 1e-300)):
+        raise ValueError(f"model: {model!r} has an output that does not vanish at DC")
+    # the model, then Wk driven by its body acceleration: states (x, x_wk)
+    Aw, Bw, Cw, Dw = wk_state_space()
+    acc = C[OUTPUT_NAMES.index("body_acc")][None, :]
+    n, m = A.shape[0], Aw.shape[0]
+    F = np.block([[A, np.zeros((n, m))], [Bw @ acc, Aw]])
+    G = np.vstack([G0, np.zeros((m, 1))])
+    rows = {name: np.hstack([C[i], np.zeros(m)]) for i, name in enumerate(OUTPUT_NAMES)}
+    rows["body_acc_wk"] = np.hstack([(Dw @ acc)[0], Cw[0]])
+    lam, vectors = np.linalg.eig(F)
+    if not np.all(lam.real < 0):
+        return dict.fromkeys(STATIONARY_METRICS, np.inf)
+    v = road.speed
+    q = 2 * np.pi**2 * ISO8608_GD0[road.road_class] * ISO8608_N0**2 * v  # Gv / 2
+    from scipy.linalg import solve_continuous_lyapunov
+
+    P = solve_continuous_lyapunov(F, -q * (G @ G.T))
+    eig = (lam, vectors) if np.linalg.cond(vectors) < _MAX_EIGENVECTOR_CONDITION else None
+    w1, w2 = (2 * np.pi * n_band * v for n_band in ISO8608_BAND)
+    S = _log_ratio(F, w2, eig) - _log_ratio(F, w1, eig)
+    P_band = S @ P + P @ S.T
+    return {metric: float(np.sqrt(max(rows[out] @ P_band @ rows[out], 0.0)))
+            for metric, out in STATIONARY_METRICS.items()}
