@@ -326,17 +326,20 @@ def _check_tolerance(name: str, value: float) -> float:
 
 def initial_step(rhs: Callable, t0: float, y0: np.ndarray, f0: np.ndarray, direction: float,
                  rtol: float, atol: float, hmax: float, lanes: np.ndarray) -> np.ndarray:
-    """Hairer's HINIT for every lane: signed first step, shape (L,)."""
-    sk = atol + rtol * np.abs(y0)
-    dnf = np.sum((f0 / sk) ** 2, axis=1)
-    dny = np.sum((y0 / sk) ** 2, axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    """Hairer's HINIT for every lane: signed first step, shape (L,).
+
+    A lane whose derivatives overflow gets a step that is not finite, or one
+    that is too small: it fails on its first step, alone (the others go on).
+    """
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        sk = atol + rtol * np.abs(y0)
+        dnf = np.sum((f0 / sk) ** 2, axis=1)
+        dny = np.sum((y0 / sk) ** 2, axis=1)
         h = np.where((dnf <= 1e-10) | (dny <= 1e-10), 1e-6, np.sqrt(dny / dnf) * 0.01)
-    h = np.minimum(h, hmax) * direction
-    f1 = rhs(t0 + h, y0 + h[:, None] * f0, lanes)
-    der2 = np.sqrt(np.sum(((f1 - f0) / sk) ** 2, axis=1)) / np.abs(h)
-    der12 = np.maximum(der2, np.sqrt(dnf))
-    with np.errstate(divide="ignore"):
+        h = np.minimum(h, hmax) * direction
+        f1 = rhs(t0 + h, y0 + h[:, None] * f0, lanes)
+        der2 = np.sqrt(np.sum(((f1 - f0) / sk) ** 2, axis=1)) / np.abs(h)
+        der12 = np.maximum(der2, np.sqrt(dnf))
         h1 = np.where(der12 <= 1e-15, np.maximum(1e-6, np.abs(h) * 1e-3),
                       (0.01 / der12) ** (1.0 / DOPRI5.order))
     return np.minimum(np.minimum(100 * np.abs(h), h1), hmax) * direction

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from derive.kernels import BLOCK_LANES, MODES
+from derive.kernels import MODES
 
 from . import dopri5
 from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
@@ -296,12 +296,11 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
 
 def _batch_size(n_points: int, per_lane: int, batch_size: int, workers: int) -> int:
     """Lanes per batch: at most ``batch_size``, within :data:`BATCH_MEMORY` shared by the
-    ``workers``, enough batches to keep every worker busy, and of equal sizes."""
+    ``workers``, and of equal sizes in a number of batches that keeps every worker busy
+    (a multiple of ``workers``, or one batch a point)."""
     size = min(batch_size, max(1, BATCH_MEMORY // workers // per_lane))
-    if workers > 1:
-        size = min(size, max(BLOCK_LANES, -(-n_points // workers)))
-    n_batches = -(-n_points // size)
-    return -(-n_points // n_batches)
+    n_batches = min(math.ceil(math.ceil(n_points / size) / workers) * workers, n_points)
+    return math.ceil(n_points / n_batches)
 
 
 class _Progress:

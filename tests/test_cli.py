@@ -8,7 +8,7 @@ import pytest
 
 import runner
 from runner.cli import main
-from runner.roads import Step
+from runner.roads import ISO8608, Step
 
 
 def test_simulate_writes_the_csv_of_runner_simulate(tmp_path):
@@ -48,6 +48,22 @@ BAD = [
     (["--road", "step", "--speed", "3"], "--road step does not take --speed"),
     (["--rtol", "0"], "rtol: expected a finite value > 0"),
     (["--height", "nan"], "expected a finite number"),
+    (["--road", "iso8608", "--road-class", "C", "--speed", "20", "--length", "100"],
+     "--road iso8608 does not take --height"),
+    (["--road", "iso8608", "--height", None, "--speed", "20"],
+     "--road iso8608 needs --road-class --length"),
+    (["--road", "iso8608", "--height", None, "--road-class", "Q", "--speed", "20", "--length",
+      "100"], "road_class: expected one of A, B"),
+    (["--road", "iso8608", "--height", None, "--road-class", "C", "--speed", "20", "--length",
+      "1e9"], "needs about 2.98e.03 GiB"),
+    (["--road", "iso8608", "--height", None, "--road-class", "C", "--speed", "20", "--length",
+      "100", "--seed", "-1"], "--seed: expected an integer >= 0"),
+    (["--road", "profile", "--height", None, "--speed", "20"], "--road profile needs --profile"),
+    (["--road", "profile", "--height", None, "--profile", "/no/such.csv", "--speed", "20"],
+     "--profile: cannot read '/no/such.csv'"),
+    (["--max-steps", "0"], "--max-steps: expected an integer >= 1"),
+    (["--max-steps", "2.5"], "--max-steps: expected an integer"),
+    (["--set", "Cs=1000"], "--set Cs: the model skyhook does not use it"),
 ]
 
 
@@ -59,6 +75,8 @@ def test_bad_input_exits_2_with_one_line_and_no_file(tmp_path, capsys, change, m
     while i < len(change):
         if change[i] == "--set":
             extra += change[i:i + 2]
+        elif change[i + 1] is None:
+            del args[change[i]]
         else:
             args[change[i]] = change[i + 1]
         i += 2
@@ -90,3 +108,42 @@ def test_module_entry_point_and_usage_errors_in_one_line(tmp_path):
                           "--road", "step", "--height", "0.1", "--t-end", "1",
                           "-o", str(tmp_path / "no" / "x.csv")], capture_output=True, text=True)
     assert run.returncode == 2 and "does not exist" in run.stderr
+
+
+def test_iso8608_road_and_max_steps(tmp_path, capsys):
+    out = tmp_path / "iso.csv"
+    argv = ["simulate", "--model", "passive", "--road", "iso8608", "--road-class", "C",
+            "--speed", "20", "--length", "1200", "--seed", "1", "--t-end", "2", "--dt", "0.5"]
+    assert main([*argv, "-o", str(out)]) == 0
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    road = ISO8608("C", 20.0, 1200.0, seed=1)
+    sol = runner.simulate("passive", road, 2.0, t_eval=[0.0, 0.5, 1.0, 1.5, 2.0])
+    np.testing.assert_array_equal(data[:, 1:5], sol.y.T)
+    np.testing.assert_array_equal(data[:, 5], road(sol.t))
+    assert main([*argv, "--max-steps", "5", "-o", str(out)]) == 1
+    assert "Reached max_steps" in capsys.readouterr().err
+
+
+def test_profile_road_from_a_file_and_csv_to_stdout(tmp_path, capsys):
+    profile = tmp_path / "road.csv"
+    x = np.linspace(0.0, 50.0, 501)
+    profile.write_text("distance,elevation\n" + "".join(
+        f"{a!r},{0.01 * float(np.sin(a))!r}\n" for a in x.tolist()))
+    argv = ["simulate", "--model", "skyhook", "--road", "profile", "--profile", str(profile),
+            "--speed", "20", "--start", "5", "--t-end", "2", "--dt", "0.25", "-o", "-"]
+    assert main(argv) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith("t,xs,xu") and len(lines) == 1 + 9
+    road = runner.roads.Profile.from_csv(profile, 20.0, start=5.0)
+    sol = runner.simulate("skyhook", road, 2.0, t_eval=np.arange(9) * 0.25)
+    np.testing.assert_array_equal([float(v) for v in lines[-1].split(",")[1:5]], sol.y[:, -1])
+    argv[argv.index("--t-end") + 1] = "3"  # 5 m + 20 m/s x 3 s = 65 m > 50 m
+    assert main(argv) == 2
+    assert "needs the profile up to 65 m" in capsys.readouterr().err
+
+
+def test_output_rows_at_multiples_of_dt_and_the_end(tmp_path):
+    out = tmp_path / "out.csv"
+    assert main(["simulate", "--model", "passive", "--road", "step", "--height", "0.1",
+                 "--t-end", "3", "--dt", "2", "-o", str(out)]) == 0
+    assert np.loadtxt(out, delimiter=",", skiprows=1)[:, 0].tolist() == [0.0, 2.0, 3.0]

@@ -5,7 +5,8 @@ import pytest
 
 import runner
 from runner.comfort import weighted_rms, wk
-from runner.roads import ISO8608, ISO8608_GD0, Sine, Step
+from runner.roads import ISO8608, ISO8608_GD0, ProfileRepeatsWarning, Sine, Step
+from runner.simulation import SAMPLED_METRICS
 
 # ISO 2631-1:1997, table 3: Wk at the one-third-octave centre frequencies (factor x 1000),
 # 0.1 to 160 Hz (above, the table's band-limiting is steeper than the second-order
@@ -65,6 +66,67 @@ def test_iso8608_is_reproducible_smooth_and_starts_level():
     assert ratio == pytest.approx(4.0, rel=1e-9)
 
 
+def _exact_sum(road, t):
+    """The definition, summed line by line: sum_k amp_k cos(2 pi n_k v t + phase_k) - h(0)."""
+    n, amp, phase = road.spectrum()
+    x = np.asarray(t) * road.speed
+    return np.cos(2 * np.pi * np.outer(x, n) + phase) @ amp - np.sum(amp * np.cos(phase))
+
+
+@pytest.mark.parametrize(("road_class", "length", "seed"),
+                         [("A", 100.0, 0), ("C", 1200.0, 1), ("F", 333.3, 7), ("H", 5000.0, 11)])
+def test_iso8608_realisation_is_the_exact_sum_within_the_stated_bound(road_class, length, seed):
+    road = ISO8608(road_class, 20.0, length, seed=seed)
+    _, amp, _ = road.spectrum()
+    rms = np.sqrt(np.sum(amp**2) / 2)
+    # between the samples (every 0.05 m at most), over more than one period (wrapped)
+    rng = np.random.default_rng(seed)
+    t = np.sort(rng.uniform(0.0, 1.3 * length / 20.0, 3000))
+    t = np.concatenate([t, (np.arange(1000) + 0.5) * road.pieces.knots[1] / 20.0])
+    error = np.max(np.abs(road(t) - _exact_sum(road, t))) / rms
+    assert error < 1e-3  # measured: at most 1.9e-4 over classes, lengths and seeds
+    assert road.pieces.knots[1] <= 0.05  # the spacing
+
+
+def test_iso8608_realisation_has_the_standards_slope_and_the_discrete_rms():
+    from scipy.signal import welch
+
+    road = ISO8608("D", speed=1.0, length=2000.0, seed=4)
+    dx = 0.01
+    h = road(np.arange(0.0, 2000.0, dx))  # one period, at speed 1 m/s: t is the distance
+    _, amp, _ = road.spectrum()
+    assert np.sqrt(np.mean((h - h.mean()) ** 2)) == pytest.approx(np.sqrt(np.sum(amp**2) / 2),
+                                                                  rel=1e-5)
+    freqs, psd = welch(h, fs=1 / dx, nperseg=2**14)
+    band = (freqs >= 0.05) & (freqs <= 2.0)
+    slope = np.polyfit(np.log(freqs[band]), np.log(psd[band]), 1)[0]
+    assert slope == pytest.approx(-2.0, abs=0.1)
+
+
+def test_iso8608_speed_seed_and_length_per_lane():
+    lanes = ISO8608("C", np.array([10.0, 20.0, 20.0]), np.array([200.0, 200.0, 300.0]),
+                    seed=np.array([1, 1, 2]))
+    t = np.tile(np.linspace(0.0, 9.0, 50), (3, 1))
+    for i, (v, length, seed) in enumerate([(10.0, 200.0, 1), (20.0, 200.0, 1),
+                                           (20.0, 300.0, 2)]):
+        np.testing.assert_array_equal(lanes(t)[i], ISO8608("C", v, length, seed)(t[i]))
+    assert len(lanes.pieces.knots) == 4000 + 6000  # one realisation per (length, seed)
+
+
+def test_a_run_longer_than_the_profile_warns_and_one_period_does_not(recwarn):
+    road = ISO8608("C", 20.0, 100.0, seed=1)
+    runner.simulate("passive", road, 5.0)
+    assert not [w for w in recwarn if issubclass(w.category, ProfileRepeatsWarning)]
+    with pytest.warns(ProfileRepeatsWarning, match="covers 110 m"):
+        runner.sweep("passive", ISO8608("C", 20.0, 100.0), 5.0, {"speed": [10.0, 22.0]})
+
+
+def test_an_absurd_length_is_refused_at_once_with_the_memory_it_needs():
+    with pytest.raises(ValueError, match=r"length: a profile of 1e\+09 m, sampled every 0.05 "
+                                         r"m, needs about 2.98e\+03 GiB; expected at most"):
+        ISO8608("C", 20.0, 1e9)
+
+
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
@@ -86,8 +148,10 @@ def test_random_road_rms_matches_the_spectral_integral_of_the_transfer_function(
     road = ISO8608("C", speed=20.0, length=200.0, seed=5)
     n, amp, _ = road.spectrum()
     t_end = 30.0  # the profile repeats every 10 s: transients die in the first period
-    sol = runner.simulate("passive", road, t_end, t_eval=np.linspace(10.0, t_end, 20001),
-                          rtol=1e-8, atol=1e-11)
+    with pytest.warns(ProfileRepeatsWarning, match="covers 600 m of a profile that repeats "
+                                                   r"every 200 m \(10 s at 20 m/s\)"):
+        sol = runner.simulate("passive", road, t_end, t_eval=np.linspace(10.0, t_end, 20001),
+                              rtol=1e-8, atol=1e-11)
     for output, series in (("deflection", sol["xs"] - sol["xu"]),
                            ("tire_deflection", sol["xu"] - road(sol.t))):
         h = runner.frequency_response("passive", n * 20.0, output=output)
@@ -197,3 +261,66 @@ def test_settling_time_is_the_first_sample_after_which_the_excursion_stays_in_ba
     assert settled[1] == 0.0  # never leaves the band
     assert settled[2] == np.inf  # still outside at the end
     assert settling_time(t, decay, 0.02) == settled[0]
+
+
+def test_sweep_metrics_over_seeds_and_speeds_equal_single_runs_lane_by_lane():
+    road = ISO8608("C", 20.0, 200.0)
+    grid = {"seed": [1, 2, 3], "speed": [10.0, 20.0], "Csky": [800.0, 4000.0]}
+    res = runner.sweep("skyhook", road, 6.0, grid, metrics=True, t_start=1.0, threads=2)
+    assert len(res) == 12 and np.all(res["status"] == 0)
+    for i in range(len(res)):
+        lane_road = ISO8608("C", res["speed"][i], 200.0, seed=int(res["seed"][i]))
+        single = runner.metrics(runner.simulate("skyhook", lane_road, 6.0,
+                                                params={"Csky": res["Csky"][i]}), t_start=1.0)
+        for name in SAMPLED_METRICS:
+            assert res[name][i] == pytest.approx(single[name], rel=1e-9, abs=1e-12), name
+
+
+def test_a_failed_lane_keeps_the_others_and_has_nan_metrics():
+    res = runner.sweep("passive", Step(0.1), 1.0, {"Ms": [315.0, 1e-300]}, metrics=True)
+    assert res["status"][0] == 0 and res["status"][1] < 0
+    single = runner.metrics(runner.simulate("passive", Step(0.1), 1.0))
+    assert res["rms_deflection"][0] == pytest.approx(single["rms_deflection"], rel=1e-12)
+    assert all(np.isnan(res[name][1]) for name in SAMPLED_METRICS)
+
+
+def test_batches_are_sized_by_memory_and_keep_every_thread_busy():
+    from runner.simulation import BATCH_MEMORY, _batch_size
+
+    assert _batch_size(16, 1000, 8192, 2) == 8  # a small grid: one batch per thread
+    assert _batch_size(1000, 1000, 8192, 1) == 1000
+    assert _batch_size(1000, 1000, 300, 1) == 250  # at most 300, of equal sizes
+    per_lane = BATCH_MEMORY // 40
+    size = _batch_size(256, per_lane, 8192, 2)
+    assert size * per_lane <= BATCH_MEMORY // 2 and -(-256 // size) % 2 == 0
+
+
+def test_monte_carlo_memory_is_bounded_by_the_batch_not_the_number_of_seeds(monkeypatch):
+    from runner import simulation
+
+    seeds = np.arange(24)
+    expected = runner.sweep("passive", ISO8608("C", 20.0, 300.0), 2.0, {"seed": seeds},
+                            metrics=True, threads=1)
+    realisations = []
+    batch = simulation._sweep_batch
+
+    def spy(model, road, *args):
+        out = batch(model, road, *args)
+        realisations.append(road.pieces.nbytes)
+        return out
+
+    # room for a few lanes' samples and realisations per batch
+    monkeypatch.setattr(simulation, "BATCH_MEMORY",
+                        5 * (2000 * 36 + road_bytes(300.0)))
+    monkeypatch.setattr(simulation, "_sweep_batch", spy)
+    res = runner.sweep("passive", ISO8608("C", 20.0, 300.0), 2.0, {"seed": seeds}, metrics=True,
+                       threads=1)
+    assert len(realisations) >= 5
+    assert max(realisations) <= 6 * road_bytes(300.0)
+    for name in ("rms_body_acc_wk", "peak_xs"):
+        np.testing.assert_array_equal(res[name], expected[name])
+
+
+def road_bytes(length):
+    """The pieces of one ISO 8608 realisation [bytes]."""
+    return ISO8608("C", 20.0, length).pieces.nbytes

@@ -145,7 +145,8 @@ class Profile(Road):
         start, speed = self.lane_values("start"), self.lane_values("speed")
         needed = start + speed * t_end
         worst = int(np.argmax(needed))
-        if needed[worst] > self.distance[-1]:
+        slack = 1e-12 * max(abs(self.distance[-1]), 1.0)  # rounding (as the evaluation's)
+        if needed[worst] > self.distance[-1] + slack:
             raise ValueError(
                 f"road: the run needs the profile up to {needed[worst]:g} m (start "
                 f"{start[worst]:g} m + {speed[worst]:g} m/s x {t_end:g} s); it has "
