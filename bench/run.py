@@ -2,8 +2,11 @@
 
 import dopri5_vs_scipy
 import rhs
+import roads
 
 if __name__ == "__main__":
     rhs.main()
     print()
     dopri5_vs_scipy.main()
+    print()
+    roads.main()

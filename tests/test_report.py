@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+import runner
 from derive import models
 from runner.cli import main
 from runner.report import BeyondConfig, StudyConfig, build
@@ -14,6 +15,7 @@ from runner.report import builder as build_module
 from runner.report.claims import CLAIMS, evaluate
 from runner.report.context import _grouped
 from runner.report.studies import run_studies
+from runner.roads import ISO8608
 
 QUICK = StudyConfig.quick()
 BEYOND = BeyondConfig.quick()
@@ -38,7 +40,7 @@ def test_markdown_has_the_models_figures_claims_and_validity(report):
     assert len(links) >= 8
     for fig in ("fig4_sprung_1500", "fig5_unsprung_1500", "fig6_sprung_10000",
                 "fig8_unsprung_10000", "fig7_study3_csky", "study1_height", "study2_damping",
-                "study3_alpha", "bode", "trade_off"):
+                "study3_alpha", "bode", "trade_off", "convergence"):
         assert f"figures/{fig}.png" in links
         assert (folder / "figures" / f"{fig}.png").stat().st_size > 1000
         assert (folder / "figures" / f"{fig}.pdf").read_bytes().startswith(b"%PDF")
@@ -73,8 +75,27 @@ def test_csvs_hold_the_plotted_numbers(report):
     np.testing.assert_array_equal(data[:, 0], studies.figures[0].t)
     np.testing.assert_array_equal(data[:, 1], studies.figures[0].y[0, 0])  # passive xs, 1500
     for name in ("study2_damping", "study3_csky", "study3_alpha", "bode", "roads",
-                 "trade_off"):
+                 "trade_off", "convergence"):
         assert (folder / "data" / f"{name}.csv").read_text().count("\n") > 2
+
+
+def test_random_road_table_shows_the_exact_stationary_values_beside(report):
+    folder, _ = report
+    md = (folder / "report.md").read_text()
+    road = f"ISO 8608 class C at {BEYOND.speed:g} m/s"
+    rows = {cells[1]: cells for line in md.splitlines()
+            if line.startswith(f"| {road} |") for cells in [line.strip("| ").split(" | ")]}
+    exact = runner.stationary_metrics("passive", ISO8608("C", BEYOND.speed, BEYOND.iso_length))
+    assert float(rows["passive"][3]) == pytest.approx(exact["rms_body_acc_wk"], rel=5e-3)
+    assert float(rows["passive"][5]) == pytest.approx(exact["rms_deflection"] * 1000, rel=5e-3)
+    assert rows["hybrid"][3] == rows["hybrid"][5] == "-"  # a switching law has none
+    # the time-domain values of the fast path are those of runner.metrics of the same run
+    road_obj = ISO8608("C", BEYOND.speed, BEYOND.iso_length, seed=1)
+    single = runner.metrics(runner.simulate("hybrid", road_obj, BEYOND.iso_length / BEYOND.speed),
+                            t_start=BEYOND.iso_t_start)
+    assert float(rows["hybrid"][2]) == pytest.approx(single["rms_body_acc_wk"], rel=5e-3)
+    ratios = np.loadtxt(folder / "data" / "convergence.csv", delimiter=",", skiprows=1)[-1, 1:]
+    assert np.all(np.abs(ratios - 1) < 0.05)  # the long run approaches the exact values
 
 
 def test_a_claim_verdict_follows_the_model():

@@ -1,5 +1,7 @@
-"""Beyond the paper: frequency responses, every model on standard roads, and the
-comfort against road-holding trade-off of each semi-active law."""
+"""Beyond the paper: frequency responses, every model on standard roads (with the
+exact stationary values of the linear models on the random ones, and a long run
+converging to them), and the comfort against road-holding trade-off of each
+semi-active law."""
 
 from __future__ import annotations
 
@@ -7,11 +9,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._library import OUTPUT_NAMES
+from ..compiled import outputs
 from ..frequency import OUTPUTS, frequency_response
-from ..metrics import metrics
+from ..metrics import metric_samples, metrics
 from ..params import merged
 from ..roads import ISO8608, Bump, Road, Step
 from ..simulation import simulate, sweep
+from ..stationary import stationary_metrics
 
 #: (label, model, the parameter swept) of the trade-off figure
 TRADE_OFF_LAWS = (
@@ -22,6 +27,13 @@ TRADE_OFF_LAWS = (
     ("hybrid (alpha = 0.5, Cgnd = 1500)", "hybrid", "Csky"),
 )
 TABLE_METRICS = ("rms_body_acc_wk", "rms_deflection", "rms_dynamic_tire_load", "lift_off")
+#: the metrics the random-road table also gives as exact stationary values
+STATIONARY_COLUMNS = ("rms_body_acc_wk", "rms_deflection", "rms_dynamic_tire_load")
+#: linear models: they have stationary values
+LINEAR_MODELS = ("passive", "skyhook")
+#: (metric, the output whose running RMS the convergence figure draws)
+CONVERGENCE = (("rms_body_acc", "body_acc"), ("rms_deflection", "deflection"),
+               ("rms_dynamic_tire_load", "tire_force"))
 
 
 @dataclass(frozen=True)
@@ -29,7 +41,9 @@ class BeyondConfig:
     """Settings of the beyond-the-paper studies."""
 
     speed: float = 20.0  # m/s
-    iso_length: float = 100.0  # m of profile: 5 s at 20 m/s
+    iso_length: float = 1200.0  # m of profile: 60 s at 20 m/s
+    iso_t_start: float = 5.0  # s of start-up transient left out of the random-road metrics
+    convergence_length: float = 4000.0  # m: the long run of the convergence figure, 200 s
     iso_classes: tuple[str, ...] = ("B", "C", "D")
     trade_off_class: str = "C"
     trade_off_values: tuple[float, ...] = (500.0, 1000.0, 2000.0, 4000.0, 7000.0, 10000.0)
@@ -38,8 +52,8 @@ class BeyondConfig:
     @classmethod
     def quick(cls) -> BeyondConfig:
         """Small, for tests."""
-        return cls(iso_length=60.0, iso_classes=("C",), trade_off_values=(1000.0, 6000.0),
-                   freqs=tuple(np.geomspace(0.1, 30.0, 40)))
+        return cls(iso_length=100.0, iso_t_start=1.0, convergence_length=400.0, iso_classes=("C",),
+                   trade_off_values=(1000.0, 6000.0), freqs=tuple(np.geomspace(0.1, 30.0, 40)))
 
 
 @dataclass
@@ -50,7 +64,25 @@ class Beyond:
     bode: dict[tuple[str, str], np.ndarray]  # (model, output) -> |H|
     roads: list[str]
     table: dict[tuple[str, str], dict[str, float]]  # (model, road) -> metrics
+    stationary: dict[tuple[str, str], dict[str, float]]  # (linear model, ISO road) -> exact
+    convergence: Convergence
     trade_off: dict[str, dict[str, np.ndarray]]  # law label -> x, y, values
+
+
+@dataclass
+class Convergence:
+    """Running RMS values of a long run on an ISO 8608 road, over the stationary ones.
+
+    ``ratio[(model, metric)]`` at ``t`` is the RMS from ``t_start`` to t over the
+    exact stationary value; ``final[(model, metric)]`` that of ``runner.metrics``
+    over the whole run.
+    """
+
+    road: str
+    t_start: float
+    t: np.ndarray
+    ratio: dict[tuple[str, str], np.ndarray]
+    final: dict[tuple[str, str], float]
 
 
 def _roads(c: BeyondConfig) -> dict[str, tuple[Road, float]]:
@@ -64,30 +96,64 @@ def _roads(c: BeyondConfig) -> dict[str, tuple[Road, float]]:
     return roads
 
 
+def _road_metrics(model: str, road: Road, t_end: float, base: dict, c: BeyondConfig) -> dict:
+    """The table's metrics of one model on one road: random roads through the fast path
+    (a sweep's metrics, the start-up transient left out), the others from a run."""
+    if isinstance(road, ISO8608):
+        res = sweep(model, road, t_end, {"seed": [road.seed]}, params=base, metrics=True,
+                    t_start=c.iso_t_start, progress=False)
+        if res["status"][0] != 0:
+            raise RuntimeError(f"{model} on {road}: status {res['status'][0]}")
+        return {k: float(res[k][0]) for k in (*TABLE_METRICS, "nreject")}
+    sol = simulate(model, road, t_end, params=base)
+    if not sol.success:
+        raise RuntimeError(f"{model} on {road}: {sol.message}")
+    return {k: metrics(sol)[k] for k in TABLE_METRICS} | {"nreject": sol.nreject}
+
+
+def _convergence(c: BeyondConfig, base: dict) -> Convergence:
+    road = ISO8608(c.trade_off_class, c.speed, c.convergence_length, seed=1)
+    t_end = c.convergence_length / c.speed
+    t = metric_samples(0.0, t_end, 1000.0, c.iso_t_start)
+    ratio, final = {}, {}
+    for model in LINEAR_MODELS:
+        sol = simulate(model, road, t_end, params=base)
+        exact = stationary_metrics(model, road, params=base)
+        measured = metrics(sol, t_start=c.iso_t_start)
+        x = sol.sol(t)
+        p = np.array([base[n] for n in outputs(model).parameter_names])
+        y = outputs(model)(np.ascontiguousarray(x.T), road(t)[:, None], p)
+        for metric, output in CONVERGENCE:
+            signal = y[:, OUTPUT_NAMES.index(output)]
+            running = np.sqrt(np.cumsum(signal**2) / np.arange(1, len(t) + 1))
+            ratio[(model, metric)] = running[::100] / exact[metric]  # every 0.1 s
+            final[(model, metric)] = measured[metric] / exact[metric]
+    return Convergence(f"ISO 8608 class {c.trade_off_class} at {c.speed:g} m/s, "
+                       f"{c.convergence_length:g} m", c.iso_t_start, t[::100], ratio, final)
+
+
 def run_beyond(models: tuple[str, ...], config: BeyondConfig | None = None,
                params: dict | None = None) -> Beyond:
-    """Frequency responses of the linear models, every model on every road, and the
-    trade-off sweeps of the semi-active laws."""
+    """Frequency responses of the linear models, every model on every road (and the
+    stationary values of the linear ones on the random roads), a long run against them,
+    and the trade-off sweeps of the semi-active laws."""
     c = config or BeyondConfig()
     base = merged(params)
     freqs = np.asarray(c.freqs)
     bode = {(m, o): np.abs(frequency_response(m, freqs, params=base, output=o))
-            for m in ("passive", "skyhook") for o in OUTPUTS}
+            for m in LINEAR_MODELS for o in OUTPUTS}
     roads = _roads(c)
-    table = {}
-    for model in models:
-        for name, (road, t_end) in roads.items():
-            sol = simulate(model, road, t_end, params=base)
-            if not sol.success:
-                raise RuntimeError(f"{model} on {name}: {sol.message}")
-            m = metrics(sol)
-            table[(model, name)] = {k: m[k] for k in TABLE_METRICS} | {"nreject": sol.nreject}
+    table = {(model, name): _road_metrics(model, road, t_end, base, c)
+             for model in models for name, (road, t_end) in roads.items()}
+    stationary = {(model, name): stationary_metrics(model, road, params=base)
+                  for model in models if model in LINEAR_MODELS
+                  for name, (road, _) in roads.items() if isinstance(road, ISO8608)}
     iso = ISO8608(c.trade_off_class, c.speed, c.iso_length, seed=1)
     t_end = c.iso_length / c.speed
     trade_off = {}
     for label, model, swept in TRADE_OFF_LAWS:
         res = sweep(model, iso, t_end, {swept: c.trade_off_values}, params=base, metrics=True,
-                    progress=False)
+                    t_start=c.iso_t_start, progress=False)
         trade_off[label] = {"x": res["rms_body_acc_wk"], "y": res["rms_dynamic_tire_load"],
                             "values": np.asarray(c.trade_off_values), "swept": swept}
-    return Beyond(c, bode, list(roads), table, trade_off)
+    return Beyond(c, bode, list(roads), table, stationary, _convergence(c, base), trade_off)

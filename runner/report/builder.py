@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import MODELS
 from ..csvfile import write_csv
-from .beyond import TABLE_METRICS, Beyond, BeyondConfig, run_beyond
+from .beyond import STATIONARY_COLUMNS, TABLE_METRICS, Beyond, BeyondConfig, run_beyond
 from .claims import evaluate
 from .context import build_context
 from .figures import draw, draw_beyond
@@ -97,11 +97,17 @@ def _write_beyond(extra: Beyond, folder: Path) -> None:
     write_csv(folder / "bode.csv", header,
               np.column_stack([extra.config.freqs, *extra.bode.values()]))
     models = sorted({m for m, _ in extra.table}, key=MODELS.index)
-    header = ["model_index", "road_index", *TABLE_METRICS, "nreject"]
+    header = ["model_index", "road_index", *TABLE_METRICS, "nreject",
+              *(f"stationary_{k}" for k in STATIONARY_COLUMNS)]
     rows = [[MODELS.index(m), extra.roads.index(r),
-             *(extra.table[(m, r)][k] for k in (*TABLE_METRICS, "nreject"))]
+             *(extra.table[(m, r)][k] for k in (*TABLE_METRICS, "nreject")),
+             *(extra.stationary.get((m, r), {}).get(k, np.nan) for k in STATIONARY_COLUMNS)]
             for m in models for r in extra.roads]
     write_csv(folder / "roads.csv", header, np.array(rows, dtype=float))
+    conv = extra.convergence
+    write_csv(folder / "convergence.csv", ["t", *(f"{m}_{k}_over_stationary"
+                                                  for m, k in conv.ratio)],
+              np.column_stack([conv.t, *conv.ratio.values()]))
     header, columns = [], []
     for k, (_, data) in enumerate(extra.trade_off.items()):
         header += [f"law{k}_{data['swept']}", f"law{k}_rms_body_acc_wk",

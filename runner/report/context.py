@@ -118,14 +118,25 @@ def _beyond_context(extra: Beyond, figures: list[Figure]) -> dict:
     for road in extra.roads:
         for m in models_in:
             v = extra.table[(m, road)]
-            rows.append(Row((road, m, _fmt(v["rms_body_acc_wk"], 3),
-                             _fmt(v["rms_deflection"] * 1000, 3),
-                             _fmt(v["rms_dynamic_tire_load"], 4),
+            exact = extra.stationary.get((m, road))
+            stationary = ("-", "-", "-") if exact is None else (
+                _fmt(exact["rms_body_acc_wk"], 3), _fmt(exact["rms_deflection"] * 1000, 3),
+                _fmt(exact["rms_dynamic_tire_load"], 4))
+            rows.append(Row((road, m, _fmt(v["rms_body_acc_wk"], 3), stationary[0],
+                             _fmt(v["rms_deflection"] * 1000, 3), stationary[1],
+                             _fmt(v["rms_dynamic_tire_load"], 4), stationary[2],
                              "yes" if v["lift_off"] else "no", str(int(v["nreject"])))))
+    conv = extra.convergence
+    final = ", ".join(f"{m} {metric.removeprefix('rms_').replace('_', ' ')} "
+                      f"{(ratio - 1) * 100:+.2f} %" for (m, metric), ratio in conv.final.items())
+    c = extra.config
     return {"rows": rows, "figures": {f.name: f for f in figures},
-            "speed": _fmt(extra.config.speed), "iso_length": _fmt(extra.config.iso_length),
-            "trade_off_class": extra.config.trade_off_class,
-            "gains": ", ".join(_fmt(v) for v in extra.config.trade_off_values)}
+            "speed": _fmt(c.speed), "iso_length": _fmt(c.iso_length),
+            "iso_t_start": _fmt(c.iso_t_start), "iso_duration": _fmt(c.iso_length / c.speed),
+            "convergence_road": conv.road, "convergence_final": final,
+            "convergence_duration": _fmt(conv.t[-1]),
+            "trade_off_class": c.trade_off_class,
+            "gains": ", ".join(_fmt(v) for v in c.trade_off_values)}
 
 
 def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figure],

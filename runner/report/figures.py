@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .beyond import Beyond
+from .beyond import CONVERGENCE, LINEAR_MODELS, Beyond
 from .studies import Scenario, Studies
 
 _STYLE = {"passive": ("tab:red", "passive"), "skyhook": ("black", "sky-hook")}
@@ -77,6 +77,9 @@ def _peaks(scenarios: list[Scenario], xlabel: str, title: str, folder: Path, nam
     _save(fig, folder, name)
 
 
+_CONVERGENCE_LABELS = {"rms_body_acc": "RMS body acceleration",
+                       "rms_deflection": "RMS suspension deflection",
+                       "rms_dynamic_tire_load": "RMS dynamic tyre load"}
 _OUTPUT_LABELS = {"body_acc": "body acceleration |xs''/xr| [1/s^2]",
                   "deflection": "suspension deflection |(xs - xu)/xr| [-]",
                   "tire_deflection": "tyre deflection |(xu - xr)/xr| [-]"}
@@ -109,11 +112,30 @@ def draw_beyond(beyond: Beyond, folder: Path) -> list[Figure]:
     ax.legend(fontsize=7)
     fig.tight_layout()
     _save(fig, folder, "trade_off")
+    conv = beyond.convergence
+    fig, axes = plt.subplots(1, len(CONVERGENCE), figsize=(10.5, 3.2), sharey=True)
+    for ax, (metric, _) in zip(axes, CONVERGENCE):
+        for model in LINEAR_MODELS:
+            color, text = _STYLE[model]
+            ax.plot(conv.t, conv.ratio[(model, metric)], color=color, label=text)
+        ax.axhspan(0.99, 1.01, color="0.85", label="within 1 %")
+        ax.set_ylim(0.8, 1.2)
+        ax.set_xlabel("end of the window t [s]")
+        ax.set_title(_CONVERGENCE_LABELS[metric], fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("RMS from t_start to t / stationary [-]")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"Time-domain RMS over the exact stationary value, {conv.road}", fontsize=10)
+    fig.tight_layout()
+    _save(fig, folder, "convergence")
     return [Figure("bode", "Frequency responses of the passive and ideal sky-hook models: "
                            "body acceleration, suspension deflection, tyre deflection."),
             Figure("trade_off", "Comfort (Wk-weighted RMS body acceleration) against road "
                                 "holding (RMS dynamic tyre load) over a sweep of each law's "
-                                "gain; lower left is better.")]
+                                "gain; lower left is better."),
+            Figure("convergence", f"The RMS of a long run on {conv.road}, from "
+                                  f"t_start = {conv.t_start:g} s to t, over the exact "
+                                  "stationary value of the continuous ISO 8608 spectrum.")]
 
 
 def draw(studies: Studies, folder: Path) -> list[Figure]:
