@@ -117,8 +117,11 @@ def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float
 METRIC_NAMES = ("peak_xs", "peak_xu", "max_deflection", "rms_body_acc", "rms_body_acc_wk",
                 "rms_deflection", "rms_tire_deflection", "rms_dynamic_tire_load",
                 "travel_exceeded", "lift_off", "min_tire_force", "static_load", "settling_time")
-#: working memory [bytes] of one chunk of lanes in :func:`lanes_metrics`
+#: working memory [bytes] of one chunk of lanes in :func:`lanes_metrics` (the Wk
+#: weighting is one pass over all of them: :data:`PASS_BYTES_PER_SAMPLE` a sample)
 CHUNK_BYTES = 32 * 2**20
+#: memory [bytes] of each lane's sample in the Wk pass: the signal, its spectrum
+PASS_BYTES_PER_SAMPLE = 32
 
 
 def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.ndarray,
@@ -153,9 +156,10 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.nd
                    for name in ("Ms", "Mu", "x_def_max")}
     static = (lane_values["Ms"] + lane_values["Mu"]) * G
     out = {name: np.empty(n_lanes) for name in METRIC_NAMES}
-    # the states, road, parameters and outputs of every sample, and the FFT of one signal
-    per_lane = n * 8 * (2 * n_states + 2 + p.shape[1] + 2 * len(OUTPUT_NAMES) + 4)
-    chunk = max(1, CHUNK_BYTES // per_lane)
+    body_acc = np.empty((n_lanes, n))  # weighted in one pass over every lane, at the end
+    # per lane in a chunk: the states (twice), road, parameters and outputs of every sample
+    chunk = max(1, CHUNK_BYTES // (n * 8 * (2 * n_states + 2 + p.shape[1]
+                                            + 2 * len(OUTPUT_NAMES))))
     road_rows = np.arange(n_lanes) if road.n_lanes > 1 else np.zeros(n_lanes, dtype=np.int64)
     for first in range(0, n_lanes, chunk):
         rows = np.arange(first, min(first + chunk, n_lanes))
@@ -165,6 +169,7 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.nd
                             None if mode is None else mode[rows].reshape(-1))
         y = y.reshape(len(rows), n, len(OUTPUT_NAMES))
         o = {name: y[:, :, i] for i, name in enumerate(OUTPUT_NAMES)}
+        body_acc[rows] = o["body_acc"]
         xs, deflection, tire_force = x[rows, 0], o["deflection"], o["tire_force"]
         excursion = xs - xr[:, -1:]
         band = settle_band * np.max(np.abs(excursion), axis=1)
@@ -173,7 +178,6 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.nd
             "peak_xu": np.max(np.abs(x[rows, 1]), axis=1),
             "max_deflection": np.max(np.abs(deflection), axis=1),
             "rms_body_acc": np.sqrt(np.mean(o["body_acc"] ** 2, axis=1)),
-            "rms_body_acc_wk": weighted_rms(o["body_acc"], t[1] - t[0]),
             "rms_deflection": np.sqrt(np.mean(deflection**2, axis=1)),
             "rms_tire_deflection": np.sqrt(np.mean(o["tire_deflection"] ** 2, axis=1)),
             "rms_dynamic_tire_load": np.sqrt(np.mean(tire_force**2, axis=1)),
@@ -186,4 +190,5 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.nd
         values["static_load"] = static[rows]
         for name, value in values.items():
             out[name][rows] = value
+    out["rms_body_acc_wk"] = np.atleast_1d(weighted_rms(body_acc, t[1] - t[0]))
     return out

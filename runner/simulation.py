@@ -19,7 +19,7 @@ from . import dopri5
 from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
 from .compiled import check_model, outputs_by_mode, rhs
 from .csvfile import write_csv
-from .metrics import lanes_metrics, metric_samples
+from .metrics import PASS_BYTES_PER_SAMPLE, lanes_metrics, metric_samples
 from .params import merged, parameter_matrix
 from .roads import Road
 
@@ -397,7 +397,8 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         raise ValueError(f"threads: expected an integer >= 1, got {threads}")
     n_out = len(samples) if samples is not None else (
         0 if t_eval_array is None else t_eval_array.size)
-    per_lane = _LANE_BYTES + n_out * (8 * len(STATE_NAMES) + 4) + lanes_road.bytes_per_lane()
+    per_sample = 8 * len(STATE_NAMES) + 4 + (PASS_BYTES_PER_SAMPLE if metrics else 0)
+    per_lane = _LANE_BYTES + n_out * per_sample + lanes_road.bytes_per_lane()
     size = _batch_size(n_points, per_lane, int(batch_size), threads)
     batches = [np.arange(i, min(i + size, n_points)) for i in range(0, n_points, size)]
 
