@@ -11,7 +11,7 @@ import argparse
 import math
 import sys
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -42,14 +42,17 @@ def _number(text: str) -> float:
     return value
 
 
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
-    return value
+def _integer(minimum: int) -> Callable[[str], int]:
+    """The argparse type of an integer >= ``minimum``."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = minimum - 1
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {minimum}, got {text!r}")
+        return value
+    return parse
 
 
 def _assignment(text: str) -> tuple[str, float]:
@@ -57,16 +60,6 @@ def _assignment(text: str) -> tuple[str, float]:
     if not sep or not name:
         raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
     return name.strip(), _number(value)
-
-
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
-    return value
 
 
 #: road name -> the CLI options it takes (its fields); the last ones may be omitted
@@ -89,7 +82,7 @@ _ROAD_ARGUMENTS = {
     "frequency": (_number, "sine frequency [Hz]"),
     "t0": (_number, "time the step, pothole, bump or sine starts [s] (default 0)"),
     "road_class": (str, "ISO 8608 class, A to H"),
-    "seed": (_seed, "ISO 8608 seed of the random phases (default 0)"),
+    "seed": (_integer(0), "ISO 8608 seed of the random phases (default 0)"),
     "profile": (str, "CSV file of distance, elevation [m] (an optional header line)"),
     "start": (_number, "distance along the profile under the tyre at t = 0 [m] (default 0)"),
 }
@@ -108,7 +101,7 @@ def _parser() -> _Parser:
                      help="set a parameter of the model (repeatable)")
     sim.add_argument("--rtol", type=_number, default=1e-6)
     sim.add_argument("--atol", type=_number, default=1e-9)
-    sim.add_argument("--max-steps", type=_count, default=MAX_STEPS,
+    sim.add_argument("--max-steps", type=_integer(1), default=MAX_STEPS,
                      help=f"largest number of attempted steps (default {MAX_STEPS})")
     sim.add_argument("--dt", type=_number,
                      help="output interval [s]: rows at every multiple of dt, and t-end "

@@ -33,6 +33,7 @@ from derive.kernels import EVENTS, LANES_FIELDS
 from derive.tableau import DOPRI5
 
 from ._library import LIB
+from .checks import positive_number
 
 _CTYPES = {
     "int64_t": ctypes.c_int64,
@@ -317,13 +318,6 @@ class NumpyStepper(Stepper):
         return LIB.quartercar_dp5_finish(lanes.pointer)
 
 
-def _check_tolerance(name: str, value: float) -> float:
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name}: expected a finite value > 0, got {value}")
-    return value
-
-
 def initial_step(rhs: Callable, t0: float, y0: np.ndarray, f0: np.ndarray, direction: float,
                  rtol: float, atol: float, hmax: float, lanes: np.ndarray) -> np.ndarray:
     """Hairer's HINIT for every lane: signed first step, shape (L,).
@@ -376,7 +370,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     t0, t1 = _check_span(t_span)
     y0 = np.asarray(y0, dtype=float)
     n_lanes, n = y0.shape
-    rtol, atol = _check_tolerance("rtol", rtol), _check_tolerance("atol", atol)
+    rtol, atol = positive_number("rtol", rtol, "-"), positive_number("atol", atol, "-")
     max_step = float(max_step)
     if not max_step > 0 or math.isnan(max_step):
         raise ValueError(f"max_step: expected a value > 0, got {max_step}")

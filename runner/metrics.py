@@ -7,6 +7,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ._library import OUTPUT_NAMES
+from .checks import positive_number
 from .comfort import weighted_rms
 from .compiled import outputs_by_mode
 from .params import parameter_matrix
@@ -40,21 +41,11 @@ def settling_time(t: np.ndarray, excursion: np.ndarray, band: np.ndarray | float
     return np.where(last + 1 < len(t), t[np.minimum(last + 1, len(t) - 1)], np.inf)
 
 
-def _check_positive(name: str, value: object, unit: str) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number [{unit}], got {value!r}") from None
-    if not (np.isfinite(number) and number > 0):
-        raise ValueError(f"{name}: expected a finite value > 0 [{unit}], got {value!r}")
-    return number
-
-
 def metric_samples(t0: float, t1: float, sample_rate: object, t_start: object = None
                    ) -> np.ndarray:
     """Uniform sample times [s] at ``sample_rate`` [Hz] over [t_start, t1] of a run of [t0, t1]
     (t_start = t0 by default): those of :func:`metrics` and of ``sweep(metrics=True)``."""
-    sample_rate = _check_positive("sample_rate", sample_rate, "Hz")
+    sample_rate = positive_number("sample_rate", sample_rate, "Hz")
     if t_start is not None:
         try:
             start = float(t_start)
@@ -104,7 +95,7 @@ def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float
 
     if not isinstance(solution, Solution) or solution.road is None:
         raise ValueError("solution: expected the result of runner.simulate")
-    settle_band = _check_positive("settle_band", settle_band, "-")
+    settle_band = positive_number("settle_band", settle_band, "-")
     t = metric_samples(float(solution.sol.t_min), float(solution.sol.t_max), sample_rate,
                        t_start)
     values = lanes_metrics(solution.model, solution.params, solution.road, t,

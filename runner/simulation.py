@@ -17,6 +17,7 @@ from derive.kernels import MODES
 
 from . import dopri5
 from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
+from .checks import positive_number
 from .compiled import check_model, outputs_by_mode, rhs
 from .csvfile import write_csv
 from .metrics import PASS_BYTES_PER_SAMPLE, lanes_metrics, metric_samples
@@ -106,16 +107,6 @@ BATCH_MEMORY = 1 << 30
 _LANE_BYTES = 1024  # a lane's integration state (stages, dense output, counters)
 
 
-def _check_t_end(t_end: object) -> float:
-    try:
-        value = float(t_end)
-    except (TypeError, ValueError):
-        raise ValueError(f"t_end: expected a number of seconds, got {t_end!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"t_end: expected a finite value > 0 [s], got {value}")
-    return value
-
-
 def _check_road(road: object) -> Road:
     if not isinstance(road, Road):
         raise ValueError(f"road: expected a runner.roads road (Step, Pothole, ...), got {road!r}")
@@ -178,7 +169,7 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
     road = _check_road(road)
     if road.n_lanes > 1:
         raise ValueError("road: expected numbers, not per-lane arrays (use sweep for many lanes)")
-    t_end = _check_t_end(t_end)
+    t_end = positive_number("t_end", t_end, "s")
     road.check_span(t_end)
     values = merged(params)
     p = parameter_matrix(model, values, 1)
@@ -362,7 +353,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     """
     check_model(model)
     road = _check_road(road)
-    t_end = _check_t_end(t_end)
+    t_end = positive_number("t_end", t_end, "s")
     if int(batch_size) != batch_size or batch_size < 1:
         raise ValueError(f"batch_size: expected an integer >= 1, got {batch_size}")
     points = _grid_points(grid)

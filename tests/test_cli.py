@@ -62,7 +62,7 @@ BAD = [
     (["--road", "profile", "--height", None, "--profile", "/no/such.csv", "--speed", "20"],
      "--profile: cannot read '/no/such.csv'"),
     (["--max-steps", "0"], "--max-steps: expected an integer >= 1"),
-    (["--max-steps", "2.5"], "--max-steps: expected an integer"),
+    (["--max-steps", "2.5"], "--max-steps: expected an integer >= 1, got .2.5."),
     (["--set", "Cs=1000"], "--set Cs: the model skyhook does not use it"),
 ]
 
