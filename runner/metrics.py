@@ -115,6 +115,17 @@ CHUNK_BYTES = 32 * 2**20
 PASS_BYTES_PER_SAMPLE = 32
 
 
+def _chunk_lane_bytes(n_samples: int, n_states: int, n_params: int) -> int:
+    """Memory [bytes] of one lane in a chunk of :func:`lanes_metrics`: the states (twice),
+    road, parameters and outputs (twice) of every sample."""
+    return n_samples * 8 * (2 * n_states + 2 + n_params + 2 * len(OUTPUT_NAMES))
+
+
+def chunk_memory(n_samples: int, n_states: int, n_params: int) -> int:
+    """The most memory [bytes] a chunk of :func:`lanes_metrics` takes (at least one lane)."""
+    return max(CHUNK_BYTES, _chunk_lane_bytes(n_samples, n_states, n_params))
+
+
 def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.ndarray,
                   x: np.ndarray, mode: np.ndarray | None = None, *,
                   settle_band: float = 0.02) -> dict[str, np.ndarray]:
@@ -148,9 +159,7 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.nd
     static = (lane_values["Ms"] + lane_values["Mu"]) * G
     out = {name: np.empty(n_lanes) for name in METRIC_NAMES}
     body_acc = np.empty((n_lanes, n))  # weighted in one pass over every lane, at the end
-    # per lane in a chunk: the states (twice), road, parameters and outputs of every sample
-    chunk = max(1, CHUNK_BYTES // (n * 8 * (2 * n_states + 2 + p.shape[1]
-                                            + 2 * len(OUTPUT_NAMES))))
+    chunk = max(1, CHUNK_BYTES // _chunk_lane_bytes(n, n_states, p.shape[1]))
     road_rows = np.arange(n_lanes) if road.n_lanes > 1 else np.zeros(n_lanes, dtype=np.int64)
     for first in range(0, n_lanes, chunk):
         rows = np.arange(first, min(first + chunk, n_lanes))

@@ -20,7 +20,7 @@ from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
 from .checks import positive_number
 from .compiled import check_model, outputs_by_mode, rhs
 from .csvfile import write_csv
-from .metrics import PASS_BYTES_PER_SAMPLE, lanes_metrics, metric_samples
+from .metrics import PASS_BYTES_PER_SAMPLE, chunk_memory, lanes_metrics, metric_samples
 from .params import merged, parameter_matrix
 from .roads import Road
 
@@ -272,9 +272,11 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
         values = {**{k: v[every] for k, v in (others or {}).items()},
                   **{name: p[every, i] for i, name in
                      enumerate(check_model(model)["parameters"])}}
-        lane_road = road.take(ok) if road.n_lanes > 1 and len(ok) < p.shape[0] else road
-        reduced = lanes_metrics(model, values, lane_road, samples, out["y_eval"][every],
-                                out["mode_eval"][every]) if len(ok) else {}
+        reduced = {}
+        if len(ok):
+            lane_road = road.take(ok) if road.n_lanes > 1 and len(ok) < p.shape[0] else road
+            reduced = lanes_metrics(model, values, lane_road, samples, out["y_eval"][every],
+                                    out["mode_eval"][every])
         for name in SAMPLED_METRICS:
             result[name] = np.full(p.shape[0], np.nan)
             if len(ok):
@@ -285,11 +287,13 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
     return result
 
 
-def _batch_size(n_points: int, per_lane: int, batch_size: int, workers: int) -> int:
+def _batch_size(n_points: int, per_lane: int, batch_size: int, workers: int,
+                fixed: int = 0) -> int:
     """Lanes per batch: at most ``batch_size``, within :data:`BATCH_MEMORY` shared by the
-    ``workers``, and of equal sizes in a number of batches that keeps every worker busy
-    (a multiple of ``workers``, or one batch a point)."""
-    size = min(batch_size, max(1, BATCH_MEMORY // workers // per_lane))
+    ``workers`` (each batch ``fixed`` bytes and ``per_lane`` a lane), and of equal sizes
+    in a number of batches that keeps every worker busy (a multiple of ``workers``, or
+    one batch a point)."""
+    size = min(batch_size, max(1, (BATCH_MEMORY // workers - fixed) // per_lane))
     n_batches = min(math.ceil(math.ceil(n_points / size) / workers) * workers, n_points)
     return math.ceil(n_points / n_batches)
 
@@ -390,7 +394,8 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         0 if t_eval_array is None else t_eval_array.size)
     per_sample = 8 * len(STATE_NAMES) + 4 + (PASS_BYTES_PER_SAMPLE if metrics else 0)
     per_lane = _LANE_BYTES + n_out * per_sample + lanes_road.bytes_per_lane()
-    size = _batch_size(n_points, per_lane, int(batch_size), threads)
+    fixed = chunk_memory(n_out, len(STATE_NAMES), p.shape[1]) if metrics else 0
+    size = _batch_size(n_points, per_lane, int(batch_size), threads, fixed)
     batches = [np.arange(i, min(i + size, n_points)) for i in range(0, n_points, size)]
 
     def args(ids: np.ndarray) -> tuple:

@@ -18,7 +18,10 @@ Structural Dynamics and Active Control of Structures*, 2004, sec. 4.4) is
 and an output row c has variance ``c P_band c'``. The logarithm is taken in
 the eigenbasis of F (``np.linalg.eig``), or by ``scipy.linalg.logm`` when the
 eigenvectors are ill-conditioned. Against adaptive quadrature of |H|^2 Gd
-over the band the values agree to 1e-12 relative (tests/test_stationary.py).
+over the band the values agree to 1e-11 relative or better at speeds of
+1-100 m/s (tests/test_stationary.py). At walking speeds the Wk-weighted value
+loses digits, as the band then lies far below Wk's 0.4 Hz high-pass: 3e-9 at
+0.1 m/s, 2e-7 at 0.05 m/s (the others stay within 1e-10).
 """
 
 from __future__ import annotations
@@ -79,9 +82,10 @@ def stationary_metrics(model: str, road: ISO8608, *,
     dict
         ``rms_body_acc``, ``rms_body_acc_wk`` [m/s^2] (ISO 2631-1 Wk
         weighted), ``rms_deflection``, ``rms_tire_deflection`` [m],
-        ``rms_dynamic_tire_load`` [N]. Exact to rounding (1e-12 relative
-        against quadrature); inf when the model is not asymptotically stable
-        (an undamped suspension). A call takes about 0.3 ms.
+        ``rms_dynamic_tire_load`` [N]. Exact but for rounding (1e-11 relative
+        or better at 1-100 m/s, see the module docstring); inf when the model
+        is not asymptotically stable (an undamped suspension). A call takes
+        about 0.4 ms.
     """
     check_linear(model)
     if not isinstance(road, ISO8608) or road.n_lanes > 1:

@@ -136,6 +136,8 @@ def test_an_absurd_length_is_refused_at_once_with_the_memory_it_needs():
         ({"speed": -20.0}, "speed: expected values > 0"),
         ({"length": 0.3}, "length: expected a profile long enough"),
         ({"seed": 1.5}, "seed: expected an integer >= 0"),
+        ({"seed": 2**53}, "seed: expected an integer >= 0 .* below 2.53"),
+        ({"length": 1e308}, "length: a profile of 1e.308 m"),
     ],
 )
 def test_iso8608_bad_input(kwargs, message):
@@ -274,6 +276,18 @@ def test_sweep_metrics_over_seeds_and_speeds_equal_single_runs_lane_by_lane():
                                                 params={"Csky": res["Csky"][i]}), t_start=1.0)
         for name in SAMPLED_METRICS:
             assert res[name][i] == pytest.approx(single[name], rel=1e-9, abs=1e-12), name
+
+
+def test_a_batch_whose_lanes_all_fail_keeps_the_sweep():
+    res = runner.sweep("passive", Step(0.05), 1.0, {"height": [0.05, 0.1]}, metrics=True,
+                       max_steps=5, threads=1)
+    assert np.all(res["status"] == -2) and np.all(np.isnan(res["rms_deflection"]))
+
+
+def test_the_spectrum_of_one_lane_given_as_arrays():
+    road = ISO8608("C", np.array([20.0]), np.array([200.0]), np.array([1]))
+    phase = road.spectrum()[2]
+    np.testing.assert_array_equal(phase, ISO8608("C", 20.0, 200.0, 1).spectrum()[2])
 
 
 def test_a_failed_lane_keeps_the_others_and_has_nan_metrics():

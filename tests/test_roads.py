@@ -50,7 +50,15 @@ def test_per_lane_fields_and_take():
     np.testing.assert_array_equal(road.displacement(t), [[0.1, 0.1], [0.0, 0.2], [0.0, 0.3]])
     assert road.breakpoints().tolist() == [[0.0], [1.0], [2.0]]
     sub = road.take(np.array([2]))
-    assert sub.height.tolist() == [0.3] and sub.t0.tolist() == [2.0]
+    assert sub.height == 0.3 and sub.t0 == 2.0  # one lane: numbers
+    assert road.take(np.array([0, 2])).height.tolist() == [0.1, 0.3]
+
+
+def test_a_one_element_array_field_is_a_number():
+    road = Step(np.array([0.05]))
+    assert road.height == 0.05 and road.n_lanes == 1
+    res = runner.sweep("passive", road, 1.0, {"t0": [0.0, 0.5]})
+    assert np.all(res["status"] == 0) and res["peak_xs"][0] > 0
 
 
 @pytest.mark.parametrize(
@@ -214,6 +222,8 @@ def test_bad_profile_arrays_name_the_argument(distance, elevation, message):
         ("0,0\n1,x\n2,0\n3,0\n", "line 2: expected two numbers"),
         ("d,z\n0,0\n1,0,5\n2,0\n3,0\n", "line 3: expected two numbers"),
         ("d,z\n0,0\n1,0\n2,0\n", "expected at least 4 samples of distance, elevation; found 3"),
+        ("0,0,0\n1,0\n2,0\n3,0\n4,0\n", "line 1: expected two numbers"),  # not a header
+        ("d,z\n" + "0," + "1" * 200000 + "\n", "expected a CSV text file"),
         ("", "found 0"),
     ],
 )
@@ -223,6 +233,20 @@ def test_bad_profile_files_name_the_line(tmp_path, text, message):
     with pytest.raises(ValueError, match=message) as error:
         Profile.from_csv(path, 10.0)
     assert str(error.value).startswith(f"{path}")
+
+
+def test_a_byte_order_mark_is_not_a_header(tmp_path):
+    path = tmp_path / "excel.csv"
+    path.write_bytes("\ufeff0,0\n1,0.5\n2,0\n3,0.5\n4,0\n".encode())
+    road = Profile.from_csv(path, 1.0)
+    assert road.distance.tolist() == [0.0, 1.0, 2.0, 3.0, 4.0]
+
+
+def test_lanes_taken_from_a_profile_share_its_spline():
+    x, z = _sine_profile(20.0)
+    road = Profile(x, z, np.array([5.0, 10.0, 15.0]))
+    taken = road.take(np.array([0, 2]))
+    assert taken._spline is road._spline and taken.distance is road.distance
 
 
 def test_profile_start_must_lie_on_the_profile():

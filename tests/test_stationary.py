@@ -47,6 +47,7 @@ def _band_rms(model, params, road_class, speed, metric):
 
 
 CASES = [("passive", {}, "C", 20.0), ("passive", {"Cs": 4000.0, "Kt": 180000.0}, "A", 8.0),
+         ("passive", {}, "B", 1.0),
          ("skyhook", {}, "C", 20.0), ("skyhook", {"Csky": 6000.0, "alpha": 0.2}, "E", 30.0)]
 
 

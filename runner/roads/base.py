@@ -15,7 +15,8 @@ Value = float | np.ndarray
 
 
 def field_value(name: str, value: object, *, positive: bool = False) -> Value:
-    """A validated road field: a finite float or a finite 1-D float array."""
+    """A validated road field: a finite float, or a finite 1-D float array of two or more
+    lanes (a one-element array is a number)."""
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -27,7 +28,7 @@ def field_value(name: str, value: object, *, positive: bool = False) -> Value:
         raise ValueError(f"{name}: expected finite values, got {value!r}")
     if positive and np.any(array <= 0):
         raise ValueError(f"{name}: expected values > 0, got {value!r}")
-    return float(array) if array.ndim == 0 else array
+    return float(array.reshape(-1)[0]) if array.size == 1 else array  # one lane: a number
 
 
 @dataclass(frozen=True)
@@ -59,9 +60,12 @@ class Road:
             )
         object.__setattr__(self, "_values", values)
 
+    #: cached values that are not pickled (rebuilt where needed: an executor's worker)
+    _cached: ClassVar[tuple[str, ...]] = ("pieces",)
+
     def __getstate__(self) -> dict:
-        """Pickled without the pieces (rebuilt where needed: an executor's worker)."""
-        return {k: v for k, v in self.__dict__.items() if k != "pieces"}
+        """Pickled without what is cached (:attr:`_cached`)."""
+        return {k: v for k, v in self.__dict__.items() if k not in self._cached}
 
     @property
     def n_lanes(self) -> int:

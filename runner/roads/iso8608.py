@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import math
+import threading
 import warnings
+from collections import OrderedDict
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
@@ -23,6 +24,10 @@ ISO8608_SPACING = 0.05
 #: spline's solve and its table), and the most a realisation may take
 BUILD_BYTES_PER_SAMPLE = 160
 MAX_REALISATION_BYTES = 2 * 2**30
+#: seeds are exact integers in a float below this (a sweep's grid values are floats)
+MAX_SEED = 2**53
+#: the realisations kept for reuse (in a thread pool's batches, say), at most this many bytes
+CACHE_BYTES = 256 * 2**20
 
 
 class ProfileRepeatsWarning(UserWarning):
@@ -45,13 +50,22 @@ def n_samples(length: float) -> int:
     return math.ceil(length / ISO8608_SPACING)
 
 
-@lru_cache(maxsize=8)
+_cache: OrderedDict[tuple, tuple[np.ndarray, np.ndarray]] = OrderedDict()
+_cache_lock = threading.Lock()
+
+
 def _realisation(road_class: str, length: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """Knots and coefficients of the periodic spline through one period of the profile.
+    """Knots and coefficients of the periodic spline through one period of the profile
+    (kept for reuse while the kept ones hold at most :data:`CACHE_BYTES`).
 
     The samples are the exact sum of cosines at x_m = m length / N: with n_k =
     k / length, that sum is an inverse real DFT (O(N log N), not O(N K)).
     """
+    key = (road_class, length, seed)
+    with _cache_lock:
+        if key in _cache:
+            _cache.move_to_end(key)
+            return _cache[key]
     k, _, amp, phase = _lines(road_class, length, seed)
     n = n_samples(length)
     spectrum = np.zeros(n // 2 + 1, dtype=complex)
@@ -60,6 +74,11 @@ def _realisation(road_class: str, length: float, seed: int) -> tuple[np.ndarray,
     x = np.arange(n + 1) * (length / n)
     knots, coef = spline_table(x, np.append(h, h[0]), periodic=True)
     knots.flags.writeable = coef.flags.writeable = False
+    with _cache_lock:
+        _cache[key] = knots, coef
+        while len(_cache) > 1 and sum(a.nbytes + b.nbytes for a, b in _cache.values()) > \
+                CACHE_BYTES:
+            _cache.popitem(last=False)
     return knots, coef
 
 
@@ -119,20 +138,21 @@ class ISO8608(Road):
         object.__setattr__(self, "road_class", self.road_class.upper())
         super().__post_init__()
         seed = self.lane_values("seed")
-        if np.any(seed != np.floor(seed)) or np.any(seed < 0) or np.any(seed >= 2**63):
-            raise ValueError(f"seed: expected an integer >= 0 (one per lane), got {self.seed!r}")
+        if np.any(seed != np.floor(seed)) or np.any(seed < 0) or np.any(seed >= MAX_SEED):
+            raise ValueError(f"seed: expected an integer >= 0 (one per lane) below 2^53, got "
+                             f"{self.seed!r}")
         length = self.lane_values("length")
-        if np.any(np.floor(ISO8608_BAND[1] * length) < np.ceil(ISO8608_BAND[0] * length)):
-            raise ValueError(f"length: expected a profile long enough to hold a frequency of "
-                             f"the band, got {self.length!r} m")
         longest = float(np.max(length))
-        need = BUILD_BYTES_PER_SAMPLE * float(n_samples(longest))
+        need = BUILD_BYTES_PER_SAMPLE * longest / ISO8608_SPACING
         if need > MAX_REALISATION_BYTES:
             most = MAX_REALISATION_BYTES / BUILD_BYTES_PER_SAMPLE * ISO8608_SPACING
             raise ValueError(
                 f"length: a profile of {longest:g} m, sampled every {ISO8608_SPACING:g} m, "
                 f"needs about {need / 2**30:.3g} GiB; expected at most {most:.3g} m "
                 f"({MAX_REALISATION_BYTES / 2**30:g} GiB)")
+        if np.any(np.floor(ISO8608_BAND[1] * length) < np.ceil(ISO8608_BAND[0] * length)):
+            raise ValueError(f"length: expected a profile long enough to hold a frequency of "
+                             f"the band, got {self.length!r} m")
 
     def spectrum(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The definition: spatial frequencies n_k [cycles/m], amplitudes [m], phases [rad].
@@ -160,11 +180,11 @@ class ISO8608(Road):
             period=length.copy(), level=coef[lo, 0].copy())  # z(0): xr(0) = 0
 
     def bytes_per_lane(self) -> int:
-        """The pieces of one realisation (40 bytes a sample) when lanes differ in length or
-        seed, else 0 (the lanes share one)."""
+        """Building and holding one realisation when lanes differ in length or seed, else 0
+        (the lanes share one)."""
         if np.size(self.length) == 1 and np.size(self.seed) == 1:
             return 0
-        return 40 * n_samples(float(np.max(self.length)))
+        return BUILD_BYTES_PER_SAMPLE * n_samples(float(np.max(self.length)))
 
     def check_span(self, t_end: float) -> None:
         """Warn (:class:`ProfileRepeatsWarning`) when the run is longer than one period."""

@@ -138,8 +138,11 @@ def spline_table(x: np.ndarray, y: np.ndarray, periodic: bool = False) -> tuple[
 
 def concatenated(tables: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray,
                                                                          np.ndarray]:
-    """The knots and coefficients of several tables end to end, and where each starts."""
+    """The knots and coefficients of several tables end to end, and where each starts
+    (one table is not copied)."""
     starts = np.cumsum([0, *(len(k) for k, _ in tables)])
+    if len(tables) == 1:
+        return (*tables[0], starts)
     knots = np.concatenate([k for k, _ in tables])
     coef = np.concatenate([c for _, c in tables])
     return knots, coef, starts

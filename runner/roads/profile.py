@@ -6,6 +6,7 @@ import csv
 import dataclasses
 import os
 from dataclasses import dataclass
+from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
@@ -17,8 +18,17 @@ from .pieces import RoadPieces, spline_table
 MIN_SAMPLES = 4
 
 
+def _number(cell: str) -> float | None:
+    try:
+        return float(cell)
+    except ValueError:
+        return None
+
+
 def _samples(name: str, value: object) -> np.ndarray:
     """``value`` as a read-only 1-D array of finite floats, or a ValueError naming ``name``."""
+    if isinstance(value, np.ndarray) and value.dtype == float and not value.flags.writeable:
+        return value  # (checked already: a profile's own samples, given to a copy of it)
     try:
         array = np.array(value, dtype=float)
     except (TypeError, ValueError):
@@ -66,6 +76,7 @@ class Profile(Road):
     start: Value = 0.0
     positive_fields: ClassVar[tuple[str, ...]] = ("speed",)
     other_fields: ClassVar[tuple[str, ...]] = ("distance", "elevation")
+    _cached: ClassVar[tuple[str, ...]] = ("pieces", "_spline")
 
     def __post_init__(self) -> None:
         x = _samples("distance", self.distance)
@@ -91,44 +102,55 @@ class Profile(Road):
     def from_csv(cls, path: str | os.PathLike, speed: Value, start: Value = 0.0) -> Profile:
         """The profile of a CSV file: two columns, distance and elevation [m].
 
-        An optional first line of column names is skipped, and so are blank
-        lines. A line that is not two numbers, a NaN, a distance that does
-        not increase, or fewer than four samples is a ValueError naming the
-        file (and the line).
+        An optional first line of column names (no cell a number) is skipped,
+        and so are blank lines and a UTF-8 byte-order mark. A line that is not
+        two numbers, a NaN, a distance that does not increase, or fewer than
+        four samples is a ValueError naming the file (and the line).
         """
         distance, elevation = [], []
-        first = True  # the first line that is not blank may be a header
-        with open(path, newline="") as handle:
-            for number, row in enumerate(csv.reader(handle), start=1):
-                if all(not cell.strip() for cell in row):
-                    continue
-                try:
-                    if len(row) != 2:
-                        raise ValueError
-                    x, z = float(row[0]), float(row[1])
-                except ValueError:
-                    if first:  # a header line
-                        first = False
+        first = True  # the first row that is not blank is a header when no cell is a number
+        with open(path, newline="", encoding="utf-8-sig") as handle:  # (a BOM is skipped)
+            try:
+                for number, row in enumerate(csv.reader(handle), start=1):
+                    if all(not cell.strip() for cell in row):
                         continue
-                    raise ValueError(f"{path}, line {number}: expected two numbers "
-                                     f"(distance, elevation [m]), got {','.join(row)!r}") \
-                        from None
-                if not (np.isfinite(x) and np.isfinite(z)):
-                    raise ValueError(f"{path}, line {number}: expected finite numbers, got "
-                                     f"{','.join(row)!r}")
-                if distance and x <= distance[-1]:
-                    raise ValueError(f"{path}, line {number}: expected distances that "
-                                     f"increase, got {x:g} m after {distance[-1]:g} m")
-                distance.append(x)
-                elevation.append(z)
-                first = False
+                    cells = [_number(cell) for cell in row]
+                    header, first = first and all(c is None for c in cells), False
+                    if header:
+                        continue
+                    if len(cells) != 2 or None in cells:
+                        raise ValueError(f"{path}, line {number}: expected two numbers "
+                                         f"(distance, elevation [m]), got {','.join(row)!r}")
+                    x, z = cells
+                    if not (np.isfinite(x) and np.isfinite(z)):
+                        raise ValueError(f"{path}, line {number}: expected finite numbers, "
+                                         f"got {','.join(row)!r}")
+                    if distance and x <= distance[-1]:
+                        raise ValueError(f"{path}, line {number}: expected distances that "
+                                         f"increase, got {x:g} m after {distance[-1]:g} m")
+                    distance.append(x)
+                    elevation.append(z)
+            except (csv.Error, UnicodeDecodeError) as error:
+                raise ValueError(f"{path}: expected a CSV text file of distance, elevation "
+                                 f"[m]: {error}") from None
         if len(distance) < MIN_SAMPLES:
             raise ValueError(f"{path}: expected at least {MIN_SAMPLES} samples of distance, "
                              f"elevation; found {len(distance)}")
         return cls(np.array(distance), np.array(elevation), speed, start)
 
+    @cached_property
+    def _spline(self) -> tuple[np.ndarray, np.ndarray]:
+        """Knots and coefficients of the spline through the samples."""
+        return spline_table(self.distance, self.elevation)
+
+    def take(self, lanes: np.ndarray) -> Profile:
+        """As :meth:`Road.take`; the lanes taken share this profile's spline."""
+        taken = super().take(lanes)
+        taken.__dict__["_spline"] = self._spline
+        return taken
+
     def _build_pieces(self) -> RoadPieces:
-        knots, coef = spline_table(self.distance, self.elevation)
+        knots, coef = self._spline
         n = self.n_lanes
         first = np.zeros((n, 1), dtype=np.int64)
         start = self.lane_values("start").copy()
