@@ -412,27 +412,58 @@ static int64_t road_piece(const qc_dp5_lanes *s, int64_t i, double a) {
     return j;
 }
 
-/* Road displacement xr [m] of lane i at time t: on the piece of its current
- * segment at the road argument a = scale t + shift (wrapped into one period),
- * c0 + c1 d + c2 d^2 + c3 d^3 (d = a - knot) plus the piece's cosine, minus
- * the lane's level (runner/roads/pieces.py evaluates the same in numpy). */
-static double road(qc_dp5_lanes *s, int64_t i, double t) {
-    const double period = s->road_period[i];
-    double a = s->road_scale[i] * t + s->road_shift[i], d, xr;
-    const double *c;
-    int64_t j;
-    if (period > 0.0) a = a - period * floor((a - s->road_knots[s->road_lo[i]]) / period);
-    j = road_piece(s, i, a);
-    s->road_piece[i] = j;
-    d = a - s->road_knots[j];
-    c = s->road_coef + 4 * j;
-    xr = c[0] + d * (c[1] + d * (c[2] + d * c[3]));
+/* The value of piece j at the road argument a (the same arithmetic as
+ * runner/roads/pieces.py's numpy evaluation). */
+static inline double piece_value(const qc_dp5_lanes *s, int64_t j, double a) {
+    const double *c = s->road_coef + 4 * j, d = a - s->road_knots[j];
+    double xr = c[0] + d * (c[1] + d * (c[2] + d * c[3]));
     if (s->road_wave) {
         const double *w = s->road_wave + 3 * j;
         xr += w[0] * cos(w[1] * a + w[2]);
     }
-    return xr - s->road_level[i];
+    return xr;
 }
+
+/* Road displacement xr [m] of lane i at time t: on the piece of its current
+ * segment at the road argument a = scale t + shift (wrapped into one period),
+ * c0 + c1 d + c2 d^2 + c3 d^3 (d = a - knot) plus the piece's cosine, minus
+ * the lane's level. */
+static double road(qc_dp5_lanes *s, int64_t i, double t) {
+    const double period = s->road_period[i];
+    double a = s->road_scale[i] * t + s->road_shift[i];
+    int64_t j;
+    if (period > 0.0) a = a - period * floor((a - s->road_knots[s->road_lo[i]]) / period);
+    j = road_piece(s, i, a);
+    s->road_piece[i] = j;
+    return piece_value(s, j, a) - s->road_level[i];
+}
+
+/* The road of lane i at its stage times t + C[j] h, j = 1..6, into
+ * u[(j - 1) * stride]: as road(), without the search where the lane's segment
+ * is one piece (the closed-form roads), and once where that piece is a
+ * constant (c0 + d (0 + d (0 + d 0)) is c0 for any finite d, and so is a
+ * cosine of amplitude 0 added). Not inlined: inlined into the blocked
+ * kernels' AVX2 clones it makes them slower. */
+static void road_stages(qc_dp5_lanes *s, int64_t i, double h, double *u, int stride) {
+    const double t = s->t[i];
+    int j;
+    if (s->road_lo[i] == s->road_hi[i] && !(s->road_period[i] > 0.0)) {
+        const int64_t piece = s->road_lo[i];
+        const double *c = s->road_coef + 4 * piece;
+        const double scale = s->road_scale[i], shift = s->road_shift[i];
+        const double level = s->road_level[i];
+        if (c[1] == 0.0 && c[2] == 0.0 && c[3] == 0.0 &&
+            (!s->road_wave || s->road_wave[3 * piece] == 0.0)) {
+            for (j = 1; j < 7; ++j) u[(j - 1) * stride] = c[0] - level;
+            return;
+        }
+        for (j = 1; j < 7; ++j)
+            u[(j - 1) * stride] = piece_value(s, piece, scale * (t + C[j] * h) + shift) - level;
+        return;
+    }
+    for (j = 1; j < 7; ++j) u[(j - 1) * stride] = road(s, i, t + C[j] * h);
+}
+
 
 /* ---- hybrid models: integrated mode by mode (see M_mode_eval in quartercar.h) ---- */
 typedef int (*qc_indicators_fn)(const double *x, const double *u, const double *p, int mode,
@@ -503,8 +534,7 @@ static int passive_lane_step(qc_dp5_lanes *s, int64_t i) {
     double u[6], h = s->h[i], err_terms[4], d5_terms[4];
     double q[2];  /* 1 / Ms, 1 / Mu */
     const double *p = s->p + i * 5;
-    int j;
-    for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+    road_stages(s, i, h, u, 1);
     q[0] = 1.0 / p[0];
     q[1] = 1.0 / p[1];
     arg[0] = s->y + i * 4;
@@ -1038,7 +1068,7 @@ QC_DP5_CLONES static int64_t passive_block_step(qc_dp5_lanes *s, const int64_t *
             y[j * W + l] = s->y[i * N + j];
             k1[j * W + l] = s->k[i * S * N + j];
         }
-        for (j = 1; j < S; ++j) u[(j - 1) * W + l] = road(s, i, s->t[i] + C[j] * h[l]);
+        road_stages(s, i, h[l], u + l, W);
         for (j = 0; j < 5; ++j) p[j * W + l] = s->p[i * 5 + j];
         q[0 * W + l] = 1.0 / p[0 * W + l];
         q[1 * W + l] = 1.0 / p[1 * W + l];
@@ -1109,8 +1139,7 @@ static int skyhook_lane_step(qc_dp5_lanes *s, int64_t i) {
     double u[6], h = s->h[i], err_terms[4], d5_terms[4];
     double q[2];  /* 1 / Ms, 1 / Mu */
     const double *p = s->p + i * 6;
-    int j;
-    for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+    road_stages(s, i, h, u, 1);
     q[0] = 1.0 / p[0];
     q[1] = 1.0 / p[1];
     arg[0] = s->y + i * 4;
@@ -1649,7 +1678,7 @@ QC_DP5_CLONES static int64_t skyhook_block_step(qc_dp5_lanes *s, const int64_t *
             y[j * W + l] = s->y[i * N + j];
             k1[j * W + l] = s->k[i * S * N + j];
         }
-        for (j = 1; j < S; ++j) u[(j - 1) * W + l] = road(s, i, s->t[i] + C[j] * h[l]);
+        road_stages(s, i, h[l], u + l, W);
         for (j = 0; j < 6; ++j) p[j * W + l] = s->p[i * 6 + j];
         q[0 * W + l] = 1.0 / p[0 * W + l];
         q[1 * W + l] = 1.0 / p[1 * W + l];
@@ -1722,7 +1751,6 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
     double q[2];  /* 1 / Ms, 1 / Mu */
     const double *p;
     int64_t i, events = 0;
-    int j;
     /* the law's coefficient below and above the surface: these parameters */
     const int below = 4, above = 5;
     double hnew, g, end, xr;
@@ -1735,7 +1763,7 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
     for (i = 0; i < s->n_lanes; ++i) {
         if (s->event[i] != QC_DP5_NONE) continue;
         h = s->h[i];
-        for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+        road_stages(s, i, h, u, 1);
         arg[0] = s->y + i * 4;
         arg[1] = s->k + i * 28;
         arg[4] = p = s->p + i * 6;
@@ -1801,8 +1829,7 @@ static int skyhook_clipped_lane_step(qc_dp5_lanes *s, int64_t i) {
     double u[6], h = s->h[i], err_terms[4], d5_terms[4];
     double q[2];  /* 1 / Ms, 1 / Mu */
     const double *p = s->p + i * 7;
-    int j;
-    for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+    road_stages(s, i, h, u, 1);
     q[0] = 1.0 / p[0];
     q[1] = 1.0 / p[1];
     arg[0] = s->y + i * 4;
@@ -2514,7 +2541,7 @@ QC_DP5_CLONES static int64_t skyhook_clipped_block_step(qc_dp5_lanes *s, const i
             y[j * W + l] = s->y[i * N + j];
             k1[j * W + l] = s->k[i * S * N + j];
         }
-        for (j = 1; j < S; ++j) u[(j - 1) * W + l] = road(s, i, s->t[i] + C[j] * h[l]);
+        road_stages(s, i, h[l], u + l, W);
         for (j = 0; j < 7; ++j) p[j * W + l] = s->p[i * 7 + j];
         q[0 * W + l] = 1.0 / p[0 * W + l];
         q[1 * W + l] = 1.0 / p[1 * W + l];
@@ -2585,8 +2612,7 @@ static int groundhook_lane_step(qc_dp5_lanes *s, int64_t i) {
     double u[6], h = s->h[i], err_terms[4], d5_terms[4];
     double q[2];  /* 1 / Ms, 1 / Mu */
     const double *p = s->p + i * 7;
-    int j;
-    for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+    road_stages(s, i, h, u, 1);
     q[0] = 1.0 / p[0];
     q[1] = 1.0 / p[1];
     arg[0] = s->y + i * 4;
@@ -3310,7 +3336,7 @@ QC_DP5_CLONES static int64_t groundhook_block_step(qc_dp5_lanes *s, const int64_
             y[j * W + l] = s->y[i * N + j];
             k1[j * W + l] = s->k[i * S * N + j];
         }
-        for (j = 1; j < S; ++j) u[(j - 1) * W + l] = road(s, i, s->t[i] + C[j] * h[l]);
+        road_stages(s, i, h[l], u + l, W);
         for (j = 0; j < 7; ++j) p[j * W + l] = s->p[i * 7 + j];
         q[0 * W + l] = 1.0 / p[0 * W + l];
         q[1 * W + l] = 1.0 / p[1 * W + l];
@@ -3381,8 +3407,7 @@ static int hybrid_lane_step(qc_dp5_lanes *s, int64_t i) {
     double u[6], h = s->h[i], err_terms[4], d5_terms[4];
     double q[2];  /* 1 / Ms, 1 / Mu */
     const double *p = s->p + i * 9;
-    int j;
-    for (j = 1; j < 7; ++j) u[j - 1] = road(s, i, s->t[i] + C[j] * h);
+    road_stages(s, i, h, u, 1);
     q[0] = 1.0 / p[0];
     q[1] = 1.0 / p[1];
     arg[0] = s->y + i * 4;
@@ -4246,7 +4271,7 @@ QC_DP5_CLONES static int64_t hybrid_block_step(qc_dp5_lanes *s, const int64_t *r
             y[j * W + l] = s->y[i * N + j];
             k1[j * W + l] = s->k[i * S * N + j];
         }
-        for (j = 1; j < S; ++j) u[(j - 1) * W + l] = road(s, i, s->t[i] + C[j] * h[l]);
+        road_stages(s, i, h[l], u + l, W);
         for (j = 0; j < 9; ++j) p[j * W + l] = s->p[i * 9 + j];
         q[0 * W + l] = 1.0 / p[0 * W + l];
         q[1 * W + l] = 1.0 / p[1 * W + l];
