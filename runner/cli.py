@@ -18,7 +18,7 @@ import numpy as np
 
 from . import MODELS, OUTPUT_NAMES, STATE_NAMES, roads
 from .compiled import check_model
-from .csvfile import write_csv, write_rows
+from .files import write_csv, write_rows
 from .params import PAPER_PARAMS
 from .simulation import MAX_STEPS, simulate
 

@@ -19,7 +19,7 @@ from . import dopri5
 from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
 from .checks import positive_number
 from .compiled import check_model, outputs_by_mode, rhs
-from .csvfile import write_csv
+from .files import write_csv
 from .metrics import PASS_BYTES_PER_SAMPLE, chunk_memory, lanes_metrics, metric_samples
 from .params import merged, parameter_matrix
 from .roads import Road

@@ -12,6 +12,7 @@ from derive import models
 from runner.cli import main
 from runner.report import BeyondConfig, StudyConfig, build
 from runner.report import builder as build_module
+from runner.report import folder as report_folder
 from runner.report.claims import CLAIMS, evaluate
 from runner.report.context import _grouped
 from runner.report.studies import run_studies
@@ -128,6 +129,7 @@ def test_a_failed_build_leaves_the_previous_report(tmp_path, monkeypatch):
     folder = tmp_path / "report"
     folder.mkdir()
     (folder / "report.md").write_text("previous")
+    report_folder._write_marker(folder, ["report.md"])  # a previous report
 
     def broken(*args, **kwargs):
         raise RuntimeError("figure failed")

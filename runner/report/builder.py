@@ -1,7 +1,8 @@
 """Build the report folder: studies, claims, figures, data, Markdown, LaTeX, PDF.
 
-The folder is built beside the target and swapped in at the end, so a failed
-run leaves the previous report as it was.
+The folder is built beside the target and put in place at the end
+(:mod:`.folder`): a failed run leaves the previous report as it was, and a
+target that holds anything but a previous report is refused before any work.
 """
 
 from __future__ import annotations
@@ -10,7 +11,6 @@ import os
 import shutil
 import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -20,11 +20,12 @@ import jinja2
 import numpy as np
 
 from .. import MODELS
-from ..csvfile import write_csv
+from ..files import write_csv
 from .beyond import STATIONARY_COLUMNS, TABLE_METRICS, Beyond, BeyondConfig, run_beyond
 from .claims import evaluate
 from .context import build_context
 from .figures import draw, draw_beyond
+from .folder import commit, discard, stage
 from .studies import Scenario, Studies, StudyConfig, run_studies
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
@@ -154,7 +155,9 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
     Parameters
     ----------
     folder : path
-        Output folder (replaced as a whole when the build succeeds).
+        Output folder: missing, empty, or a previous report (ValueError
+        otherwise, before any work); replaced as a whole when the build
+        succeeds.
     config : StudyConfig, optional
         Grids of the studies (``StudyConfig.quick()`` for a fast, small report).
     beyond : BeyondConfig, optional
@@ -172,9 +175,10 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
     """
     start = time.perf_counter()
     progress = sys.stderr.isatty() if progress is None else progress
-    folder = Path(folder).resolve()
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    work = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.building."))
+    if not str(folder):
+        raise ValueError("folder: expected a path, got ''")
+    folder = Path(os.path.abspath(folder))  # (a link is refused, not followed)
+    work = stage(folder)
     try:
         _say("running the studies", progress)
         studies = run_studies(config, params)
@@ -198,19 +202,8 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
         else:
             note = "PDF skipped: " + ("not asked for" if not pdf else
                                       "no LaTeX engine (latexmk or pdflatex) on this machine")
-        _replace(work, folder)
+        commit(work, folder)
     except BaseException:
-        shutil.rmtree(work, ignore_errors=True)
+        discard(work)
         raise
     return BuildResult(folder, pdf and engine is not None, note, time.perf_counter() - start)
-
-
-def _replace(new: Path, folder: Path) -> None:
-    """Swap ``new`` in as ``folder``: the old one is removed only after the rename."""
-    old = None
-    if folder.exists():
-        old = folder.with_name(f".{folder.name}.old.{os.getpid()}")
-        folder.rename(old)
-    new.rename(folder)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
