@@ -97,6 +97,12 @@ class CompiledFunction:
         x = _lanes("x", x, _N_X)
         u = _lanes("u", u, _N_U)
         p = _lanes("p", p, self._n_p)
+        out = self._evaluate(x, u, p)
+        if not np.all(np.isfinite(out)):
+            self._explain(p)
+        return out
+
+    def _evaluate(self, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> np.ndarray:
         if x.ndim == u.ndim == p.ndim == 1:
             n = 1
             out = np.empty(self.shape)
@@ -114,6 +120,31 @@ class CompiledFunction:
             if status in STATUS_NONFINITE:
                 raise ValueError(f"{STATUS_NONFINITE[status]}: expected finite values")
             raise RuntimeError(f"{self.model}_{self.kind}: generated code failed ({status})")
+        return out
+
+    def _explain(self, p: np.ndarray) -> None:
+        """A result that is not finite: ValueError naming a parameter out of its range,
+        else the arguments (too large for the model's arithmetic)."""
+        from .params import check_value  # (params imports this module)
+
+        for j, name in enumerate(self.parameter_names):
+            check_value(name, p[..., j])
+        raise ValueError(f"x, u: the {self.kind} of {self.model} is not finite here; expected "
+                         "states and inputs the model's arithmetic can hold")
+
+    def lanes(self, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """As calling it with 2-D arguments, lane by lane and without the checks of the
+        result: a lane whose arguments are not finite gives NaN (the others their values).
+
+        For an integrator, whose lanes fail alone.
+        """
+        x, u, p = (np.ascontiguousarray(a, dtype=float) for a in (x, u, p))
+        ok = np.isfinite(x).all(axis=1) & np.isfinite(u).all(axis=1) & np.isfinite(p).all(axis=1)
+        out = np.full((len(x), *self.shape), np.nan)
+        if ok.all():
+            return self._evaluate(x, u, p)
+        if ok.any():
+            out[ok] = self._evaluate(x[ok], u[ok], p[ok])
         return out
 
 
@@ -141,17 +172,23 @@ def outputs_by_mode(model: str, x: np.ndarray, u: np.ndarray, p: np.ndarray,
     The mode is that of :attr:`runner.Solution.mode`: for the hybrid form of a
     switching model (``skyhook_onoff``) 0 below the switching surface, 1
     sliding on it, 2 above it; ignored for the other models. Without a mode,
-    the outputs of the law itself.
+    the outputs of the law itself. As :meth:`CompiledFunction.lanes`, the
+    outputs of a run as they are: NaN where a state is not finite, inf where
+    they overflow.
     """
     if mode is None or not check_model(model)["sliding"]:
-        return outputs(model)(x, u, p)
+        return outputs(model).lanes(x, u, p)
     x, u, p = (np.ascontiguousarray(a, dtype=float) for a in (x, u, p))
     mode = np.ascontiguousarray(mode, dtype=np.int32)
-    y = np.empty((len(x), len(OUTPUT_NAMES)))
+    y = np.full((len(x), len(OUTPUT_NAMES)), np.nan)
+    ok = np.isfinite(x).all(axis=1) & np.isfinite(u).all(axis=1) & np.isfinite(p).all(axis=1)
+    if not ok.all():
+        y[ok] = outputs_by_mode(model, x[ok], u[ok], p[ok], mode[ok]) if ok.any() else y[ok]
+        return y
     status = c_function(f"{model}_outputs_mode_batch", n_arrays=5)(
         len(x), *(_byref(_from_buffer(a)) for a in (x, u, p, mode, y)))
     if status:
-        raise ValueError(f"{STATUS_NONFINITE.get(status, 'x, u, p')}: expected finite values")
+        raise RuntimeError(f"{model}_outputs_mode_batch: generated code failed ({status})")
     return y
 
 

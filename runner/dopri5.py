@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
@@ -33,7 +34,7 @@ from derive.kernels import EVENTS, LANES_FIELDS
 from derive.tableau import DOPRI5
 
 from ._library import LIB
-from .checks import positive_number
+from .checks import count, positive_number
 
 _CTYPES = {
     "int64_t": ctypes.c_int64,
@@ -64,7 +65,7 @@ for _name in ("quartercar_dp5_prepare", "quartercar_dp5_finish"):
 STATUS_SUCCESS = 0
 _COUNTERS = ("nfev", "nstep", "naccept", "nreject", "nslide")
 _FLAG_LAST = 2  # lane flag of the C kernels: the next step lands on t_stop
-_MESSAGES = {
+MESSAGES = {
     STATUS_SUCCESS: "The solver successfully reached the end of the integration interval.",
     EVENTS["STEP_TOO_SMALL"]: "Step size fell below machine precision (0.1|h| <= |t| uround).",
     EVENTS["MAX_STEPS"]: "Reached max_steps attempted steps before the end of the interval.",
@@ -294,9 +295,8 @@ class NumpyStepper(Stepper):
         else:
             out = np.array([np.asarray(self.f(ti, yi), dtype=float) for ti, yi in zip(t, y)])
         if out.shape != y.shape:
-            raise ValueError(
-                f"f: expected a derivative of shape {y.shape[1:]}, got {out.shape[1:]}"
-            )
+            raise ValueError(f"f: expected a derivative of the shape of y, {y.shape}, got "
+                             f"{out.shape}")
         return out
 
     def step(self, lanes: _Lanes) -> int:
@@ -362,20 +362,20 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
               atol: float = 1e-9, first_step: float | None = None, max_step: float = math.inf,
               t_eval: np.ndarray | None = None, tstops: object = (), max_steps: int = 100_000,
               peak_weights: np.ndarray | None = None, keep_steps: bool = False,
-              progress: Callable[[int, int], None] | None = None) -> dict:
+              stop: threading.Event | None = None) -> dict:
     """Integrate the lanes of ``y0`` (L, n) with ``stepper``; the engine behind :func:`solve`.
 
     Returns a dict of arrays per lane (and the accepted steps when ``keep_steps``).
+    When ``stop`` is set (from another thread), raises KeyboardInterrupt before the
+    next step.
     """
     t0, t1 = _check_span(t_span)
     y0 = np.asarray(y0, dtype=float)
     n_lanes, n = y0.shape
-    rtol, atol = positive_number("rtol", rtol, "-"), positive_number("atol", atol, "-")
-    max_step = float(max_step)
-    if not max_step > 0 or math.isnan(max_step):
-        raise ValueError(f"max_step: expected a value > 0, got {max_step}")
-    if int(max_steps) != max_steps or max_steps < 1:
-        raise ValueError(f"max_steps: expected an integer >= 1, got {max_steps}")
+    rtol = positive_number("rtol", rtol, "-", below=1.0)
+    atol = positive_number("atol", atol, "-")
+    max_step = math.inf if max_step == math.inf else positive_number("max_step", max_step, "s")
+    max_steps = count("max_steps", max_steps)
     direction = 1.0 if t1 > t0 else -1.0
     hmax = min(max_step, abs(t1 - t0))
     t_eval = _check_t_eval(t_eval, t0, t1, direction)
@@ -441,14 +441,14 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
                 continue
         if s.n_finished + failed != done:  # C finishes lanes on its own: collect in bulk
             done = s.n_finished + failed
-            if progress is not None:
-                progress(done, n_lanes)
             if done == n_lanes:
                 break
             waiting = lanes.t.shape[0] - (n_lanes - done)  # done, not yet dropped
             if stepper.compact_eagerly or waiting > max(64, lanes.t.shape[0] // 4):
                 _collect_finished(lanes, final)
                 lanes.compact()
+        if stop is not None and stop.is_set():
+            raise KeyboardInterrupt
         events = step(lanes)
         if s.hist_count == s.hist_capacity and keep_steps:
             history = np.concatenate([history, np.empty_like(history)])
@@ -632,5 +632,5 @@ def lanes_result(out: dict) -> LanesResult:
 
 
 def _message(status: int, t: float) -> str:
-    text = _MESSAGES[status]
+    text = MESSAGES[status]
     return text if status == STATUS_SUCCESS else f"{text} (at t = {t:.17g})"

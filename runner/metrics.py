@@ -59,7 +59,7 @@ def metric_samples(t0: float, t1: float, sample_rate: object, t_start: object = 
 
 
 def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float = 0.02,
-            t_start: float | None = None) -> dict[str, float]:
+            t_start: float | None = None, partial: bool = False) -> dict[str, float]:
     """Metrics of a :func:`runner.simulate` solution, from its dense output.
 
     The run is sampled uniformly at ``sample_rate`` [Hz] from ``t_start`` to
@@ -76,6 +76,9 @@ def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float
         Start of the window [s] (default: the start of the run): leaves out
         the start-up transient, so that on a random road the RMS values
         estimate the stationary ones (:func:`runner.stationary_metrics`).
+    partial : bool
+        A run that did not reach its end (``solution.status`` != 0) is a
+        ValueError, unless ``partial``: then the metrics of what it covered.
 
     Returns
     -------
@@ -95,6 +98,10 @@ def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float
 
     if not isinstance(solution, Solution) or solution.road is None:
         raise ValueError("solution: expected the result of runner.simulate")
+    if not solution.success and not partial:
+        raise ValueError(f"solution: the run did not reach its end (status {solution.status}: "
+                         f"{solution.message}); pass partial=True for the metrics of what it "
+                         "covered")
     settle_band = positive_number("settle_band", settle_band, "-")
     t = metric_samples(float(solution.sol.t_min), float(solution.sol.t_max), sample_rate,
                        t_start)

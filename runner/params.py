@@ -50,6 +50,9 @@ def merged(params: Mapping[str, object] | None) -> dict[str, object]:
         return dict(PAPER_PARAMS)
     if not isinstance(params, Mapping):
         raise ValueError(f"params: expected a dict of parameter values, got {params!r}")
+    names = [name for name in params if not isinstance(name, str)]
+    if names:
+        raise ValueError(f"params: expected parameter names (str), got {names[0]!r}")
     unknown = sorted(set(params) - set(PAPER_PARAMS))
     if unknown:
         raise ValueError(
@@ -69,7 +72,17 @@ def merged(params: Mapping[str, object] | None) -> dict[str, object]:
 
 
 def parameter_matrix(model: str, values: Mapping[str, object], n_lanes: int) -> np.ndarray:
-    """The ``p`` argument of ``model`` for ``n_lanes`` lanes: shape (L, n_params), C order."""
+    """The ``p`` argument of ``model`` for ``n_lanes`` lanes: shape (L, n_params), C order.
+
+    A value is a number, or an array of one value per lane (ValueError otherwise).
+    """
     names = check_model(model)["parameters"]
-    columns = [np.broadcast_to(np.asarray(values[n], dtype=float), (n_lanes,)) for n in names]
+    columns = []
+    for name in names:
+        value = np.asarray(values[name], dtype=float)
+        if value.ndim > 1 or value.size not in (1, n_lanes):
+            lanes = "a number" if n_lanes == 1 else f"a number or {n_lanes} values, one a lane"
+            raise ValueError(f"{name}: expected {lanes}, got {value.size} values "
+                             f"(a sweep varies a parameter through its grid)")
+        columns.append(np.broadcast_to(value.reshape(-1), (n_lanes,)))
     return np.ascontiguousarray(np.column_stack(columns))

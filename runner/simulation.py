@@ -7,17 +7,19 @@ import dataclasses
 import math
 import os
 import sys
+import threading
+import warnings
 from collections.abc import Mapping, Sequence
 from concurrent.futures import Executor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from derive.kernels import MODES
+from derive.kernels import EVENTS, MODES
 
 from . import dopri5
 from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
-from .checks import positive_number
+from .checks import count, positive_number
 from .compiled import check_model, outputs_by_mode, rhs
 from .files import write_csv
 from .metrics import PASS_BYTES_PER_SAMPLE, chunk_memory, lanes_metrics, metric_samples
@@ -67,7 +69,8 @@ class CompiledStepper(dopri5.Stepper):
     def rhs(self, t: np.ndarray, y: np.ndarray, lanes: np.ndarray) -> np.ndarray:
         u = self.pieces.evaluate(np.asarray(t, dtype=float).reshape(-1, 1) *
                                  np.ones((len(lanes), 1)), self._road_rows(lanes))
-        return self._rhs(y, u, self.p[lanes])
+        with np.errstate(invalid="ignore", over="ignore"):  # (a lane that overflows fails)
+            return self._rhs.lanes(y, u, self.p[lanes])
 
     def setup(self, lanes: dopri5._Lanes) -> None:
         lanes.p[:] = self.p[lanes.lane_id]
@@ -100,11 +103,18 @@ class CompiledStepper(dopri5.Stepper):
 
 #: default largest number of attempted steps of a lane
 MAX_STEPS = 1_000_000
+#: default most memory [bytes] a result may take (``max_memory``)
+MAX_MEMORY = 2 * 2**30
+
+
+class LaneFailureWarning(RuntimeWarning):
+    """Some points of a sweep did not reach the end of the run."""
 #: memory [bytes] the batches of a sweep in flight may hold together (each lane's states
 #: at its output or sample times, its road pieces, its integration state): batches are
 #: sized from it
 BATCH_MEMORY = 1 << 30
 _LANE_BYTES = 1024  # a lane's integration state (stages, dense output, counters)
+_STEP_BYTES = 8 * (4 + 6 * 4) + 16  # an accepted step a single run keeps (and its t, y)
 
 
 def _check_road(road: object) -> Road:
@@ -140,7 +150,7 @@ class Solution(dopri5.Solution):
 def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = None,
              rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
              max_step: float = math.inf, first_step: float | None = None,
-             max_steps: int = MAX_STEPS) -> Solution:
+             max_steps: int = MAX_STEPS, max_memory: float = MAX_MEMORY) -> Solution:
     """Simulate ``model`` from rest over ``road`` on [0, t_end].
 
     Parameters
@@ -160,6 +170,11 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
     max_steps : int
         Largest number of attempted steps (default 10^6, about 2500 s of
         an ISO 8608 road at 20 m/s); then ``status`` -2.
+    max_memory : float
+        Most memory [bytes] the solution may take (default 2 GiB): the
+        accepted steps it keeps (up to ``max_steps``, 240 bytes each) and the
+        states and outputs at ``t_eval``; a run that could need more is
+        refused before it starts.
 
     Returns
     -------
@@ -171,6 +186,13 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
         raise ValueError("road: expected numbers, not per-lane arrays (use sweep for many lanes)")
     t_end = positive_number("t_end", t_end, "s")
     road.check_span(t_end)
+    steps, n_eval = count("max_steps", max_steps), np.size(t_eval) if t_eval is not None else 0
+    need = steps * _STEP_BYTES + n_eval * 8 * (2 * len(STATE_NAMES) + len(OUTPUT_NAMES) + 2)
+    limit = positive_number("max_memory", max_memory, "bytes")
+    if need > limit:
+        raise ValueError(f"max_steps, t_eval: the solution could need {need / 2**30:.3g} GiB "
+                         f"({steps} steps kept, {n_eval} output times); expected at most "
+                         f"{limit / 2**30:.3g} GiB (max_memory)")
     values = merged(params)
     p = parameter_matrix(model, values, 1)
     stepper = CompiledStepper(model, road, p)
@@ -178,9 +200,12 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
                            atol=atol, first_step=first_step, max_step=max_step, t_eval=t_eval,
                            tstops=road.breakpoints(), max_steps=max_steps, keep_steps=True)
     base = dopri5.single_solution(out, 0.0)
+    if base.status == EVENTS["NONFINITE"]:
+        base.message += f"; the road {road!r} or the parameters overflow the model"
     x = np.ascontiguousarray(base.y.T)
     u = road.displacement(base.t)[:, None]
-    y_out = outputs_by_mode(model, x, u, np.repeat(p, len(base.t), axis=0), base.mode)
+    with np.errstate(invalid="ignore", over="ignore"):
+        y_out = outputs_by_mode(model, x, u, np.repeat(p, len(base.t), axis=0), base.mode)
     return Solution(**vars(base), model=model, params=values, road=road,
                     outputs={name: y_out[:, i] for i, name in enumerate(OUTPUT_NAMES)})
 
@@ -251,19 +276,22 @@ SAMPLED_METRICS = ("rms_body_acc", "rms_body_acc_wk", "rms_deflection", "rms_tir
 
 def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: float, atol: float,
                  t_eval: object, max_steps: int, samples: np.ndarray | None = None,
-                 others: Mapping | None = None) -> dict[str, np.ndarray]:
+                 others: Mapping | None = None,
+                 stop: threading.Event | None = None) -> dict[str, np.ndarray]:
     """Integrate one batch of lanes (a module-level function, so executors can pickle it).
 
     With ``samples`` (uniform times), each lane is also sampled there and reduced
     to :data:`SAMPLED_METRICS` here, vectorised over the batch, so that only
     scalars leave it; ``others`` holds the other values they use
-    (``x_def_max``), per lane. Lanes that failed get NaN metrics.
+    (``x_def_max``), per lane. Lanes that failed get NaN metrics. ``stop``
+    (set by Ctrl-C) ends the integration between two steps.
     """
     weights = np.array(list(PEAK_METRICS.values()))
     out = dopri5.integrate(CompiledStepper(model, road, p), (0.0, t_end),
                            np.zeros((p.shape[0], len(STATE_NAMES))), rtol=rtol, atol=atol,
                            t_eval=samples if samples is not None else t_eval,
-                           tstops=road.breakpoints(), peak_weights=weights, max_steps=max_steps)
+                           tstops=road.breakpoints(), peak_weights=weights, max_steps=max_steps,
+                           stop=stop)
     result = {name: out["peaks"][:, i] for i, name in enumerate(PEAK_METRICS)}
     result |= {c: out[c] for c in ("nfev", "naccept", "nreject", "nslide", "status")}
     if samples is not None:
@@ -318,7 +346,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
           t_eval: object = None, executor: Executor | None = None, batch_size: int = 8192,
           threads: int | None = None, progress: bool | None = None,
           metrics: bool = False, sample_rate: float = 1000.0, t_start: float | None = None,
-          max_steps: int = MAX_STEPS) -> SweepResult:
+          max_steps: int = MAX_STEPS, max_memory: float = MAX_MEMORY) -> SweepResult:
     """Simulate ``model`` at every point of ``grid`` (full Cartesian product), as lanes.
 
     Parameters
@@ -350,6 +378,14 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         leave it. A lane's metrics equal ``runner.metrics`` of its single run;
         a lane that failed has NaN metrics (and its ``status``). Not with
         ``t_eval``.
+    max_memory : float
+        Most memory [bytes] the result may take (default 2 GiB): a sweep whose
+        result (the states at ``t_eval`` of every point) would not fit is
+        refused before it starts.
+
+    Lanes that fail (``status`` != 0) keep the others' results, and get a
+    :class:`LaneFailureWarning` counting them. Ctrl-C stops a threaded sweep
+    between two steps, and cancels the batches an executor has not started.
 
     Returns
     -------
@@ -387,44 +423,69 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     others = {k: np.broadcast_to(v, (n_points,)) for k, v in values.items()
               if metrics and k not in check_model(model)["parameters"]}
 
-    threads = (os.cpu_count() or 1) if threads is None else int(threads)
-    if threads < 1:
-        raise ValueError(f"threads: expected an integer >= 1, got {threads}")
+    threads = (os.cpu_count() or 1) if threads is None else count("threads", threads)
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise ValueError(f"executor: expected a concurrent.futures.Executor (an object with "
+                         f"submit), got {executor!r}")
     n_out = len(samples) if samples is not None else (
         0 if t_eval_array is None else t_eval_array.size)
     per_sample = 8 * len(STATE_NAMES) + 4 + (PASS_BYTES_PER_SAMPLE if metrics else 0)
     per_lane = _LANE_BYTES + n_out * per_sample + lanes_road.bytes_per_lane()
     fixed = chunk_memory(n_out, len(STATE_NAMES), p.shape[1]) if metrics else 0
+    limit = positive_number("max_memory", max_memory, "bytes")
+    result_bytes = n_points * (8 * (len(points) + 20) + (
+        0 if metrics else n_out * (8 * len(STATE_NAMES) + 4)))
+    if result_bytes + fixed + per_lane > limit:
+        what = (f"t_eval: the states of {n_points} points at {n_out} output times"
+                if not metrics else f"the metrics' {n_out} samples of each lane (t_end x "
+                f"sample_rate)")
+        raise ValueError(f"{what} need about {(result_bytes + fixed + per_lane) / 2**30:.3g} "
+                         f"GiB; expected at most {limit / 2**30:.3g} GiB (max_memory)")
     size = _batch_size(n_points, per_lane, int(batch_size), threads, fixed)
     batches = [np.arange(i, min(i + size, n_points)) for i in range(0, n_points, size)]
+    stop = threading.Event()  # set on Ctrl-C: the running batches stop between steps
 
-    def args(ids: np.ndarray) -> tuple:
+    def args(ids: np.ndarray, own_threads: bool) -> tuple:
         batch_road = lanes_road.take(ids) if lanes_road.n_lanes > 1 else lanes_road
         return (model, batch_road, np.ascontiguousarray(p[ids]), t_end, rtol, atol, t_eval_array,
-                max_steps, samples, {k: v[ids] for k, v in others.items()})
+                max_steps, samples, {k: v[ids] for k, v in others.items()},
+                stop if own_threads else None)
 
     bar = _Progress(n_points, progress)
+    results = []
     if executor is None and (threads == 1 or len(batches) == 1):
-        results = []
         for ids in batches:
-            results.append(_sweep_batch(*args(ids)))
+            results.append(_sweep_batch(*args(ids, False)))
             bar.advance(len(ids))
     else:
         pool = executor or ThreadPoolExecutor(max_workers=threads)
+        futures = []
         try:
-            futures = [pool.submit(_sweep_batch, *args(ids)) for ids in batches]
-            results = []
+            futures = [pool.submit(_sweep_batch, *args(ids, executor is None)) for ids in batches]
             for ids, future in zip(batches, futures):
                 results.append(future.result())
                 bar.advance(len(ids))
+        except BaseException:  # Ctrl-C, or a batch that failed: stop the others
+            stop.set()
+            for future in futures:
+                future.cancel()
+            raise
         finally:
             if executor is None:
-                pool.shutdown()
+                pool.shutdown(wait=True, cancel_futures=True)
     columns = {name: points[name] for name in points}
     for key in (*PEAK_METRICS, *(SAMPLED_METRICS if metrics else ()), "nfev", "naccept",
                 "nreject", "nslide", "status"):
         columns[key] = np.concatenate([r[key] for r in results])
     y = np.concatenate([r["y"] for r in results]) if t_eval is not None else None
     mode = np.concatenate([r["mode"] for r in results]) if t_eval is not None else None
+    failed = columns["status"] != dopri5.STATUS_SUCCESS
+    if failed.any():
+        codes = ", ".join(f"{c}: {dopri5.MESSAGES[c]}"
+                          for c in np.unique(columns["status"][failed]))
+        warnings.warn(f"sweep: {failed.sum()} of {n_points} points did not reach t_end (status "
+                      f"{codes}); their results cover part of the run"
+                      f"{', their metrics are NaN' if metrics else ''}", LaneFailureWarning,
+                      stacklevel=2)
     return SweepResult(model, tuple(points), columns, t_eval_array, y, mode)
 

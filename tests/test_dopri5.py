@@ -137,10 +137,15 @@ def test_dense_output_matches_the_solution_and_refuses_outside_times():
         sol.sol(7.0)
 
 
+def test_a_lanes_derivative_of_the_wrong_shape_names_both_shapes():
+    with pytest.raises(ValueError, match=r"of the shape of y, \(2, 1\), got \(1,\)"):
+        dopri5.solve(lambda t, y: -y[:1, 0], (0, 1), [[1.0], [2.0]])
+
+
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"rtol": 0}, "rtol: expected a finite value > 0"),
+        ({"rtol": 0}, r"rtol: expected a finite value in \(0, 1\)"),
         ({"atol": -1}, "atol: expected a finite value > 0"),
         ({"rtol": np.nan}, "rtol"),
         ({"t_span": (0, 0)}, "t_span: expected finite t0 != t1"),
@@ -150,11 +155,17 @@ def test_dense_output_matches_the_solution_and_refuses_outside_times():
         ({"t_eval": [0.5, 2.0]}, "t_eval: expected finite times within t_span"),
         ({"t_eval": [0.8, 0.2]}, "t_eval: expected times sorted"),
         ({"first_step": 5.0}, "first_step: expected 0 < first_step"),
-        ({"max_step": 0}, "max_step: expected a value > 0"),
+        ({"max_step": 0}, "max_step: expected a finite value > 0"),
         ({"max_steps": 0}, "max_steps: expected an integer >= 1"),
+        ({"max_steps": 2**64 + 5}, r"max_steps: expected an integer <= 2\^63 - 1"),
+        ({"max_steps": np.nan}, "max_steps: expected an integer >= 1, got nan"),
+        ({"max_steps": 2.5}, "max_steps: expected an integer"),
+        ({"rtol": 1e10}, r"rtol: expected a finite value in \(0, 1\)"),
+        ({"rtol": None}, "rtol: expected a number"),
+        ({"max_step": "x"}, "max_step: expected a number"),
         ({"tstops": [[0.5], [0.6]]}, "tstops: expected shape"),
         ({"f": 3}, "f: expected a callable"),
-        ({"f": lambda t, y: np.zeros(2)}, "f: expected a derivative of shape"),
+        ({"f": lambda t, y: np.zeros(2)}, "f: expected a derivative of the shape of y"),
     ],
 )
 def test_bad_input_is_refused_with_the_argument_named(kwargs, message):

@@ -6,7 +6,7 @@ import pytest
 import runner
 from runner.comfort import weighted_rms, wk
 from runner.roads import ISO8608, ISO8608_GD0, ProfileRepeatsWarning, Sine, Step
-from runner.simulation import SAMPLED_METRICS
+from runner.simulation import SAMPLED_METRICS, LaneFailureWarning
 
 # ISO 2631-1:1997, table 3: Wk at the one-third-octave centre frequencies (factor x 1000),
 # 0.1 to 160 Hz (above, the table's band-limiting is steeper than the second-order
@@ -279,8 +279,9 @@ def test_sweep_metrics_over_seeds_and_speeds_equal_single_runs_lane_by_lane():
 
 
 def test_a_batch_whose_lanes_all_fail_keeps_the_sweep():
-    res = runner.sweep("passive", Step(0.05), 1.0, {"height": [0.05, 0.1]}, metrics=True,
-                       max_steps=5, threads=1)
+    with pytest.warns(LaneFailureWarning, match="2 of 2 points did not reach t_end"):
+        res = runner.sweep("passive", Step(0.05), 1.0, {"height": [0.05, 0.1]}, metrics=True,
+                           max_steps=5, threads=1)
     assert np.all(res["status"] == -2) and np.all(np.isnan(res["rms_deflection"]))
 
 
@@ -291,7 +292,8 @@ def test_the_spectrum_of_one_lane_given_as_arrays():
 
 
 def test_a_failed_lane_keeps_the_others_and_has_nan_metrics():
-    res = runner.sweep("passive", Step(0.1), 1.0, {"Ms": [315.0, 1e-300]}, metrics=True)
+    with pytest.warns(LaneFailureWarning, match=r"1 of 2 points .*status -1.*metrics are NaN"):
+        res = runner.sweep("passive", Step(0.1), 1.0, {"Ms": [315.0, 1e-300]}, metrics=True)
     assert res["status"][0] == 0 and res["status"][1] < 0
     single = runner.metrics(runner.simulate("passive", Step(0.1), 1.0))
     assert res["rms_deflection"][0] == pytest.approx(single["rms_deflection"], rel=1e-12)
