@@ -11,7 +11,7 @@ import argparse
 import math
 import sys
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -135,22 +135,46 @@ def _road(args: argparse.Namespace) -> roads.Road:
     return roads.ROADS[args.road](**given)
 
 
-def _output_times(t_end: float, dt: float | None) -> np.ndarray | None:
-    """Every multiple of ``dt`` up to ``t_end`` [s], and ``t_end``."""
-    if dt is None:
-        return None
+#: most rows ``simulate -o`` writes (``--dt`` makes t-end / dt of them)
+MAX_ROWS = 10**8
+#: rows computed and written at a time
+_CHUNK_ROWS = 1 << 16
+
+
+def _output_times(t_end: float, dt: float) -> Iterator[np.ndarray]:
+    """Blocks of output times: every multiple of ``dt`` up to ``t_end`` [s], and ``t_end``
+    (checked at once: a UsageError before any block)."""
     if dt <= 0:
         raise UsageError(f"--dt: expected a value > 0 [s], got {dt:g}")
-    count = math.floor(t_end / dt * (1 + 1e-12)) + 1
-    t = np.arange(count) * dt
-    t = t[t <= t_end]
-    return t if t_end - t[-1] <= 1e-12 * t_end else np.append(t, t_end)
+    n = math.floor(t_end / dt * (1 + 1e-12)) + 1
+    if n > MAX_ROWS:
+        raise UsageError(f"--dt: {n:.3g} rows (t-end / dt); expected at most {MAX_ROWS:.0e}")
+    return _time_blocks(t_end, dt, n)
+
+
+def _time_blocks(t_end: float, dt: float, n: int) -> Iterator[np.ndarray]:
+    for first in range(0, n, _CHUNK_ROWS):
+        t = np.arange(first, min(first + _CHUNK_ROWS, n)) * dt
+        t = t[t <= t_end]
+        if first + _CHUNK_ROWS >= n and t_end - (t[-1] if len(t) else -math.inf) > 1e-12 * t_end:
+            t = np.append(t, t_end)
+        yield t
+
+
+def _check_output(path: str) -> None:
+    if path == "-":
+        return
+    if not path:
+        raise UsageError("-o: expected a file name, or - for stdout")
+    target = Path(path)
+    if target.is_dir():
+        raise UsageError(f"-o: {path!r} is a folder; expected a file name")
+    if not target.resolve().parent.is_dir():
+        raise UsageError(f"-o: the folder of {path!r} does not exist")
 
 
 def _simulate(args: argparse.Namespace) -> None:
-    to_stdout = args.output == "-"
-    if not to_stdout and not Path(args.output).resolve().parent.is_dir():
-        raise UsageError(f"-o: the folder of {args.output!r} does not exist")
+    _check_output(args.output)
     used = check_model(args.model)["parameters"]
     unused = [name for name, _ in args.set if name not in used and name in PAPER_PARAMS]
     if unused:
@@ -159,22 +183,32 @@ def _simulate(args: argparse.Namespace) -> None:
     road = _road(args)
     if args.t_end <= 0:
         raise UsageError(f"--t-end: expected a value > 0 [s], got {args.t_end:g}")
-    t_eval = _output_times(args.t_end, args.dt)
+    times = None if args.dt is None else _output_times(args.t_end, args.dt)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", roads.ProfileRepeatsWarning)
         sol = simulate(args.model, road, args.t_end, params=dict(args.set), rtol=args.rtol,
-                       atol=args.atol, t_eval=t_eval, max_steps=args.max_steps)
+                       atol=args.atol, max_steps=args.max_steps)
     for warning in caught:
         print(f"python -m runner: warning: {warning.message}", file=sys.stderr)
     if not sol.success:
         raise RuntimeError(sol.message)
+
+    def rows() -> Iterator[np.ndarray]:  # a block at a time: memory holds one
+        if times is None:
+            for first in range(0, len(sol.t), _CHUNK_ROWS):
+                part = slice(first, first + _CHUNK_ROWS)
+                yield np.column_stack([sol.t[part], *sol.y[:, part], road(sol.t[part]),
+                                       *(sol.outputs[n][part] for n in OUTPUT_NAMES)])
+            return
+        for t in times:
+            out = sol.outputs_at(t)
+            yield np.column_stack([t, *sol.sol(t), road(t), *(out[n] for n in OUTPUT_NAMES)])
+
     header = ("t", *STATE_NAMES, "xr", *OUTPUT_NAMES)
-    columns = [sol.t, *sol.y, road.displacement(sol.t), *(sol.outputs[n] for n in OUTPUT_NAMES)]
-    rows = np.column_stack(columns)
-    if to_stdout:
-        write_rows(sys.stdout, header, rows)
+    if args.output == "-":
+        write_rows(sys.stdout, header, rows())
     else:
-        write_csv(args.output, header, rows)
+        write_csv(args.output, header, rows())
 
 
 def _report(args: argparse.Namespace) -> None:

@@ -5,36 +5,43 @@ from __future__ import annotations
 
 import os
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import TextIO
 
 import numpy as np
 
+Rows = np.ndarray | Iterable[np.ndarray]
 
-def write_csv(path: str | os.PathLike, header: Sequence[str], rows: np.ndarray) -> None:
-    """Write ``rows`` (n, len(header)) with ``header`` to ``path``, atomically.
 
-    Numbers are written as Python's shortest round-trip repr. A failure
-    leaves no partial file behind.
+def write_csv(path: str | os.PathLike, header: Sequence[str], rows: Rows) -> None:
+    """Write ``rows`` with ``header`` to ``path``, atomically.
+
+    ``rows`` is an array (n, len(header)), or an iterable of such blocks
+    written one after the other (so that memory holds one block). Numbers
+    are written as Python's shortest round-trip repr. A failure leaves no
+    partial file behind, and an OSError names ``path``.
     """
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    tmp = None
     try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
         os.fchmod(fd, 0o666 & ~umask())  # (mkstemp makes it private)
         with os.fdopen(fd, "w", newline="") as handle:
             write_rows(handle, header, rows)
         os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    except OSError as error:
+        raise OSError(f"cannot write {path}: {error.strerror or error}") from None
+    finally:
+        if tmp is not None and Path(tmp).exists():
+            Path(tmp).unlink()
 
 
-def write_rows(handle: TextIO, header: Sequence[str], rows: np.ndarray) -> None:
-    """Write ``header`` and ``rows`` (n, len(header)) as CSV to an open text ``handle``."""
+def write_rows(handle: TextIO, header: Sequence[str], rows: Rows) -> None:
+    """Write ``header`` and ``rows`` (see :func:`write_csv`) as CSV to an open text ``handle``."""
     handle.write(",".join(header) + "\n")
-    for row in np.atleast_2d(rows).tolist():
-        handle.write(",".join(map(repr, row)) + "\n")
+    for block in [rows] if isinstance(rows, np.ndarray) else rows:
+        handle.writelines(",".join(map(repr, row)) + "\n" for row in np.atleast_2d(block).tolist())
 
 
 def umask() -> int:

@@ -41,10 +41,10 @@ def settling_time(t: np.ndarray, excursion: np.ndarray, band: np.ndarray | float
     return np.where(last + 1 < len(t), t[np.minimum(last + 1, len(t) - 1)], np.inf)
 
 
-def metric_samples(t0: float, t1: float, sample_rate: object, t_start: object = None
-                   ) -> np.ndarray:
-    """Uniform sample times [s] at ``sample_rate`` [Hz] over [t_start, t1] of a run of [t0, t1]
-    (t_start = t0 by default): those of :func:`metrics` and of ``sweep(metrics=True)``."""
+def sample_window(t0: float, t1: float, sample_rate: object, t_start: object = None
+                  ) -> tuple[float, float, int]:
+    """The window [start, t1] [s] and the number of uniform samples at ``sample_rate`` [Hz]
+    of the metrics of a run of [t0, t1] (start = ``t_start``, t0 by default)."""
     sample_rate = positive_number("sample_rate", sample_rate, "Hz")
     if t_start is not None:
         try:
@@ -55,7 +55,14 @@ def metric_samples(t0: float, t1: float, sample_rate: object, t_start: object = 
             raise ValueError(f"t_start: expected a time in [{t0:g}, {t1:g}) s, the span of "
                              f"the run, got {t_start!r}")
         t0 = start
-    return np.linspace(t0, t1, max(round((t1 - t0) * sample_rate) + 1, 2))
+    return t0, t1, max(round((t1 - t0) * sample_rate) + 1, 2)
+
+
+def metric_samples(t0: float, t1: float, sample_rate: object, t_start: object = None
+                   ) -> np.ndarray:
+    """The uniform sample times [s] of :func:`sample_window`: those of :func:`metrics` and
+    of ``sweep(metrics=True)``."""
+    return np.linspace(*sample_window(t0, t1, sample_rate, t_start))
 
 
 def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float = 0.02,

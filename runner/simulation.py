@@ -22,7 +22,7 @@ from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
 from .checks import count, positive_number
 from .compiled import check_model, outputs_by_mode, rhs
 from .files import write_csv
-from .metrics import PASS_BYTES_PER_SAMPLE, chunk_memory, lanes_metrics, metric_samples
+from .metrics import PASS_BYTES_PER_SAMPLE, chunk_memory, lanes_metrics, sample_window
 from .params import merged, parameter_matrix
 from .roads import Road
 
@@ -146,6 +146,11 @@ class Solution(dopri5.Solution):
             return self.outputs[name]
         raise KeyError(f"{name!r}: expected a state {self.state_names} or an output")
 
+    def outputs_at(self, t: np.ndarray) -> dict[str, np.ndarray]:
+        """The outputs at times ``t`` (n,) [s] from the dense output, each in its mode."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return _outputs(self.model, self.params, self.road, t, self.sol(t), self.sol.mode(t))
+
 
 def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = None,
              rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
@@ -202,12 +207,18 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
     base = dopri5.single_solution(out, 0.0)
     if base.status == EVENTS["NONFINITE"]:
         base.message += f"; the road {road!r} or the parameters overflow the model"
-    x = np.ascontiguousarray(base.y.T)
-    u = road.displacement(base.t)[:, None]
-    with np.errstate(invalid="ignore", over="ignore"):
-        y_out = outputs_by_mode(model, x, u, np.repeat(p, len(base.t), axis=0), base.mode)
     return Solution(**vars(base), model=model, params=values, road=road,
-                    outputs={name: y_out[:, i] for i, name in enumerate(OUTPUT_NAMES)})
+                    outputs=_outputs(model, values, road, base.t, base.y, base.mode))
+
+
+def _outputs(model: str, values: Mapping, road: Road, t: np.ndarray, x: np.ndarray,
+             mode: np.ndarray) -> dict[str, np.ndarray]:
+    """The outputs of a run at ``t`` (n,) from its states ``x`` (4, n) and modes (n,)."""
+    p = parameter_matrix(model, values, 1)
+    with np.errstate(invalid="ignore", over="ignore"):  # (a run that overflowed: inf, NaN)
+        y = outputs_by_mode(model, np.ascontiguousarray(x.T), road.displacement(t)[:, None],
+                            np.repeat(p, len(t), axis=0), mode)
+    return {name: y[:, i] for i, name in enumerate(OUTPUT_NAMES)}
 
 
 # ---- sweeps ----
@@ -275,7 +286,8 @@ SAMPLED_METRICS = ("rms_body_acc", "rms_body_acc_wk", "rms_deflection", "rms_tir
 
 
 def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: float, atol: float,
-                 t_eval: object, max_steps: int, samples: np.ndarray | None = None,
+                 t_eval: object, max_steps: int, max_step: float,
+                 samples: np.ndarray | None = None,
                  others: Mapping | None = None,
                  stop: threading.Event | None = None) -> dict[str, np.ndarray]:
     """Integrate one batch of lanes (a module-level function, so executors can pickle it).
@@ -291,7 +303,7 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
                            np.zeros((p.shape[0], len(STATE_NAMES))), rtol=rtol, atol=atol,
                            t_eval=samples if samples is not None else t_eval,
                            tstops=road.breakpoints(), peak_weights=weights, max_steps=max_steps,
-                           stop=stop)
+                           max_step=max_step, stop=stop)
     result = {name: out["peaks"][:, i] for i, name in enumerate(PEAK_METRICS)}
     result |= {c: out[c] for c in ("nfev", "naccept", "nreject", "nslide", "status")}
     if samples is not None:
@@ -346,12 +358,13 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
           t_eval: object = None, executor: Executor | None = None, batch_size: int = 8192,
           threads: int | None = None, progress: bool | None = None,
           metrics: bool = False, sample_rate: float = 1000.0, t_start: float | None = None,
-          max_steps: int = MAX_STEPS, max_memory: float = MAX_MEMORY) -> SweepResult:
+          max_steps: int = MAX_STEPS, max_step: float = math.inf,
+          max_memory: float = MAX_MEMORY) -> SweepResult:
     """Simulate ``model`` at every point of ``grid`` (full Cartesian product), as lanes.
 
     Parameters
     ----------
-    model, road, t_end, params, rtol, atol, t_eval, max_steps
+    model, road, t_end, params, rtol, atol, t_eval, max_steps, max_step
         As for :func:`simulate`.
     grid : dict
         Name -> values. Names are model parameters (``"Csky"``) or fields of
@@ -394,8 +407,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     check_model(model)
     road = _check_road(road)
     t_end = positive_number("t_end", t_end, "s")
-    if int(batch_size) != batch_size or batch_size < 1:
-        raise ValueError(f"batch_size: expected an integer >= 1, got {batch_size}")
+    batch_size = count("batch_size", batch_size)
     points = _grid_points(grid)
     road_names = set(road.field_names)
     values = merged({**(params or {}), **{k: v for k, v in points.items() if k not in road_names}})
@@ -411,12 +423,12 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     lanes_road.check_span(t_end)
     p = parameter_matrix(model, values, n_points)
     t_eval_array = None if t_eval is None else np.asarray(t_eval, dtype=float)
-    samples = None
+    window = None
     if metrics:
         if t_eval is not None:
             raise ValueError("t_eval: expected None with metrics=True (lanes are sampled "
                              "at sample_rate)")
-        samples = metric_samples(0.0, t_end, sample_rate, t_start)
+        window = sample_window(0.0, t_end, sample_rate, t_start)
     elif t_start is not None:
         raise ValueError("t_start: expected None without metrics=True")
     # the values the metrics use beside the model's parameters (x_def_max), per point
@@ -427,7 +439,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     if executor is not None and not callable(getattr(executor, "submit", None)):
         raise ValueError(f"executor: expected a concurrent.futures.Executor (an object with "
                          f"submit), got {executor!r}")
-    n_out = len(samples) if samples is not None else (
+    n_out = window[2] if window is not None else (
         0 if t_eval_array is None else t_eval_array.size)
     per_sample = 8 * len(STATE_NAMES) + 4 + (PASS_BYTES_PER_SAMPLE if metrics else 0)
     per_lane = _LANE_BYTES + n_out * per_sample + lanes_road.bytes_per_lane()
@@ -441,14 +453,15 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
                 f"sample_rate)")
         raise ValueError(f"{what} need about {(result_bytes + fixed + per_lane) / 2**30:.3g} "
                          f"GiB; expected at most {limit / 2**30:.3g} GiB (max_memory)")
-    size = _batch_size(n_points, per_lane, int(batch_size), threads, fixed)
+    size = _batch_size(n_points, per_lane, batch_size, threads, fixed)
+    samples = np.linspace(*window) if window is not None else None
     batches = [np.arange(i, min(i + size, n_points)) for i in range(0, n_points, size)]
     stop = threading.Event()  # set on Ctrl-C: the running batches stop between steps
 
     def args(ids: np.ndarray, own_threads: bool) -> tuple:
         batch_road = lanes_road.take(ids) if lanes_road.n_lanes > 1 else lanes_road
         return (model, batch_road, np.ascontiguousarray(p[ids]), t_end, rtol, atol, t_eval_array,
-                max_steps, samples, {k: v[ids] for k, v in others.items()},
+                max_steps, max_step, samples, {k: v[ids] for k, v in others.items()},
                 stop if own_threads else None)
 
     bar = _Progress(n_points, progress)

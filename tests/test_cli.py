@@ -2,6 +2,7 @@
 
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -143,8 +144,73 @@ def test_profile_road_from_a_file_and_csv_to_stdout(tmp_path, capsys):
     assert "needs the profile up to 65 m" in capsys.readouterr().err
 
 
-def test_output_rows_at_multiples_of_dt_and_the_end(tmp_path):
+@pytest.mark.parametrize(("dt", "times"), [("2", [0.0, 2.0, 3.0]), ("10", [0.0, 3.0]),
+                                           ("1", [0.0, 1.0, 2.0, 3.0])])
+def test_output_rows_at_multiples_of_dt_and_the_end(tmp_path, dt, times):
     out = tmp_path / "out.csv"
     assert main(["simulate", "--model", "passive", "--road", "step", "--height", "0.1",
-                 "--t-end", "3", "--dt", "2", "-o", str(out)]) == 0
-    assert np.loadtxt(out, delimiter=",", skiprows=1)[:, 0].tolist() == [0.0, 2.0, 3.0]
+                 "--t-end", "3", "--dt", dt, "-o", str(out)]) == 0
+    assert np.loadtxt(out, delimiter=",", skiprows=1, ndmin=2)[:, 0].tolist() == times
+
+
+def test_rows_are_written_in_blocks(tmp_path, monkeypatch):
+    from runner import cli
+
+    monkeypatch.setattr(cli, "_CHUNK_ROWS", 7)  # 31 rows: blocks of 7, the last of 3
+    out = tmp_path / "out.csv"
+    assert main(["simulate", "--model", "skyhook_onoff", "--road", "step", "--height", "0.1",
+                 "--t-end", "3", "--dt", "0.1", "-o", str(out)]) == 0
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    sol = runner.simulate("skyhook_onoff", Step(0.1), 3.0, t_eval=np.arange(31) * 0.1)
+    np.testing.assert_allclose(data[:, 0], sol.t, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(data[:, 1:5], sol.y.T, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(data[:, -1], sol.outputs["tire_force"], rtol=1e-12, atol=1e-9)
+    steps = tmp_path / "steps.csv"
+    assert main(["simulate", "--model", "passive", "--road", "step", "--height", "0.1",
+                 "--t-end", "3", "-o", str(steps)]) == 0
+    assert len(np.loadtxt(steps, delimiter=",", skiprows=1)) == \
+        len(runner.simulate("passive", Step(0.1), 3.0).t)
+
+
+@pytest.mark.parametrize(("output", "message"), [
+    ("", "-o: expected a file name"),
+    (".", "is a folder"),
+])
+def test_bad_output_exits_2_before_any_work(tmp_path, capsys, monkeypatch, output, message):
+    monkeypatch.chdir(tmp_path)
+    started = []
+    monkeypatch.setattr("runner.cli.simulate", lambda *a, **k: started.append(1))
+    assert main(["simulate", "--model", "passive", "--road", "step", "--height", "0.1",
+                 "--t-end", "3", "-o", output]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and not started
+
+
+def test_absurd_row_counts_exit_2_at_once(capsys):
+    assert main(["simulate", "--model", "passive", "--road", "step", "--height", "0.1",
+                 "--t-end", "3", "--dt", "1e-10", "-o", "-"]) == 2
+    assert "--dt: 3e+10 rows (t-end / dt); expected at most 1e+08" in capsys.readouterr().err
+
+
+def test_an_os_error_names_the_target_not_the_temporary_file(capsys):
+    target = "/sys/out.csv"  # a folder no one can write in, root included
+    if not Path("/sys").is_dir():
+        pytest.skip("no /sys")
+    status = main(["simulate", "--model", "passive", "--road", "step", "--height", "0.1",
+                   "--t-end", "1", "-o", target])
+    err = capsys.readouterr().err
+    assert status == 1 and f"cannot write {target}" in err and ".tmp" not in err
+    assert err.count("\n") == 1
+
+
+def test_an_overflowing_road_names_the_road(capsys):
+    assert main(["simulate", "--model", "passive", "--road", "step", "--height", "1e307",
+                 "--t-end", "1", "-o", "-"]) == 1
+    err = capsys.readouterr().err
+    assert "Step(height=1e+307" in err and err.count("\n") == 1 and " x:" not in err
+
+
+def test_no_warning_lines_for_a_tiny_mass(capsys):
+    main(["simulate", "--model", "passive", "--road", "step", "--height", "0.1",
+          "--set", "Ms=1e-300", "--t-end", "1", "-o", "-"])
+    assert capsys.readouterr().err.count("\n") == 1

@@ -9,8 +9,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._library import OUTPUT_NAMES
-from ..compiled import outputs
 from ..frequency import OUTPUTS, frequency_response
 from ..metrics import metric_samples, metrics
 from ..params import merged
@@ -120,11 +118,9 @@ def _convergence(c: BeyondConfig, base: dict) -> Convergence:
         sol = simulate(model, road, t_end, params=base)
         exact = stationary_metrics(model, road, params=base)
         measured = metrics(sol, t_start=c.iso_t_start)
-        x = sol.sol(t)
-        p = np.array([base[n] for n in outputs(model).parameter_names])
-        y = outputs(model)(np.ascontiguousarray(x.T), road(t)[:, None], p)
+        at = sol.outputs_at(t)
         for metric, output in CONVERGENCE:
-            signal = y[:, OUTPUT_NAMES.index(output)]
+            signal = at[output]
             running = np.sqrt(np.cumsum(signal**2) / np.arange(1, len(t) + 1))
             ratio[(model, metric)] = running[::100] / exact[metric]  # every 0.1 s
             final[(model, metric)] = measured[metric] / exact[metric]
