@@ -17,7 +17,8 @@ from .compiled import check_model
 PAPER_PARAMS: dict[str, float] = {n: p["paper_value"] for n, p in PARAMETER_INFO.items()}
 
 
-def _range_text(info: dict) -> str:
+def range_text(info: dict) -> str:
+    """The range of a manifest parameter entry as text: ``(0, inf)``, ``[0, 1]``."""
     low = "[" if info["minimum_inclusive"] else "("
     high = "inf)" if info["maximum"] is None else f"{info['maximum']:g}]"
     return f"{low}{info['minimum']:g}, {high}"
@@ -38,7 +39,7 @@ def check_value(name: str, value: object) -> np.ndarray:
         bad = array[~ok] if array.ndim else array
         shown = float(np.ravel(bad)[0])
         raise ValueError(
-            f"{name}: expected a finite value in {_range_text(info)} "
+            f"{name}: expected a finite value in {range_text(info)} "
             f"[{info['unit']}], got {shown:g}"
         )
     return array

@@ -5,6 +5,12 @@ Jinja templates beside this file, the generated C of ``generated/`` under
 ``sources/`` (so that a tool can recompile it), and the compiled binary under
 ``binaries/linux64/``. The archives are reproducible byte for byte: sorted
 entries, fixed dates and permissions, a GUID derived from the manifest.
+
+The wrapper follows the FMI 2.0 Model Exchange state machine (a call out of
+order is an ``fmi2Error``), copies what it keeps of ``fmi2Instantiate``'s
+arguments, and checks the values as :mod:`runner.params` does (the manifest's
+parameter ranges, ``cmin <= cmax``, finite states and input) when
+initialization ends, before every evaluation and in deserialized FMU states.
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ from derive import models
 from derive.kernels import N_INDICATORS
 
 from .._library import MANIFEST
+from ..params import range_text
 
 ROOT = Path(__file__).resolve().parents[2]
 GENERATED = ROOT / "generated"
@@ -44,6 +51,30 @@ def guid(model: str) -> str:
 
 def _unit(name: str) -> str:
     return _UNITS.get(name, name)
+
+
+def _checks(names: list[str]) -> list[dict]:
+    """The range checks of the parameters ``names`` for the C wrapper's ``invalid_parameters``.
+
+    Parameters
+    ----------
+    names : list of str
+        The model's parameters, in the order of its ``p`` argument.
+
+    Returns
+    -------
+    list of dict
+        Per parameter: its ``index`` in ``p``, ``name``, ``unit``, the C comparison
+        ``low_op`` with ``minimum`` (``>=`` when the minimum is inclusive, else ``>``),
+        ``maximum`` (None when unbounded) as C literals, and the ``range`` as text.
+    """
+    params = {p["name"]: p for p in MANIFEST["parameters"]}
+    return [{"index": i, "name": n, "unit": params[n]["unit"],
+             "low_op": ">=" if params[n]["minimum_inclusive"] else ">",
+             "minimum": repr(float(params[n]["minimum"])),
+             "maximum": None if params[n]["maximum"] is None else repr(float(params[n]["maximum"])),
+             "range": range_text(params[n])}
+            for i, n in enumerate(names)]
 
 
 def _description(model: str) -> dict:
@@ -116,6 +147,11 @@ def _description(model: str) -> dict:
         "refs": [f"{v['vr']} {v['name']}" for v in variables],
         "hybrid": info["sliding"],
         "n_indicators": N_INDICATORS if info["sliding"] else 0,
+        "real_names": [v["name"] for v in variables if v["type"] == "Real"],
+        "checks": _checks(info["parameters"]),
+        # cmin <= cmax, as runner.params.merged requires, where the model has both
+        "cmin_cmax": ([info["parameters"].index(n) for n in ("cmin", "cmax")]
+                      if {"cmin", "cmax"} <= set(info["parameters"]) else None),
     }
     return context
 
