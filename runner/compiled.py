@@ -139,13 +139,18 @@ class CompiledFunction:
         For an integrator, whose lanes fail alone.
         """
         x, u, p = (np.ascontiguousarray(a, dtype=float) for a in (x, u, p))
-        ok = np.isfinite(x).all(axis=1) & np.isfinite(u).all(axis=1) & np.isfinite(p).all(axis=1)
+        ok = _finite_rows(x, u, p)
         out = np.full((len(x), *self.shape), np.nan)
         if ok.all():
             return self._evaluate(x, u, p)
         if ok.any():
             out[ok] = self._evaluate(x[ok], u[ok], p[ok])
         return out
+
+
+def _finite_rows(*arrays: np.ndarray) -> np.ndarray:
+    """The lanes (rows) where every one of the 2-D ``arrays`` is finite: (L,) bools."""
+    return np.logical_and.reduce([np.isfinite(a).all(axis=1) for a in arrays])
 
 
 def rhs(model: str) -> CompiledFunction:
@@ -181,7 +186,7 @@ def outputs_by_mode(model: str, x: np.ndarray, u: np.ndarray, p: np.ndarray,
     x, u, p = (np.ascontiguousarray(a, dtype=float) for a in (x, u, p))
     mode = np.ascontiguousarray(mode, dtype=np.int32)
     y = np.full((len(x), len(OUTPUT_NAMES)), np.nan)
-    ok = np.isfinite(x).all(axis=1) & np.isfinite(u).all(axis=1) & np.isfinite(p).all(axis=1)
+    ok = _finite_rows(x, u, p)
     if not ok.all():
         y[ok] = outputs_by_mode(model, x[ok], u[ok], p[ok], mode[ok]) if ok.any() else y[ok]
         return y

@@ -410,6 +410,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     batch_size = count("batch_size", batch_size)
     points = _grid_points(grid)
     road_names = set(road.field_names)
+    merged(params)  # (checked alone first: its errors name params)
     values = merged({**(params or {}), **{k: v for k, v in points.items() if k not in road_names}})
     n_points = len(next(iter(points.values())))
     road_points = {k: v for k, v in points.items() if k in road_names}

@@ -151,7 +151,7 @@ def arguments(draw):
     return kwargs
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(model=st.one_of(st.sampled_from(runner.MODELS), junk),
        height=st.one_of(st.floats(-1.0, 1.0), numbers),
        t_end=st.one_of(st.floats(0.01, 2.0), numbers),
