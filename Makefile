@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml setup.py constraints.txt $(GENERATED)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --disable-pip-version-check -c constraints.txt setuptools
 	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation \
-		-c constraints.txt -e '.[test,dask]'
+		-c constraints.txt -e '.[test,dask,data]'
 	touch $(STAMP)
 
 # The only writer of generated/; then rebuild the compiled library from it.

@@ -15,7 +15,8 @@ from .compiled import jacobian, outputs, rhs
 from .frequency import frequency_response
 from .metrics import metrics
 from .params import PAPER_PARAMS
-from .simulation import Solution, SweepResult, simulate, sweep
+from .results import Solution, SweepResult
+from .simulation import simulate, sweep
 from .stationary import stationary_metrics
 
 MODELS: tuple[str, ...] = tuple(m["name"] for m in MANIFEST["models"])

@@ -11,6 +11,7 @@ from .checks import positive_number
 from .comfort import weighted_rms
 from .compiled import outputs_by_mode
 from .params import parameter_matrix
+from .results import Solution
 from .roads import Road
 
 G = 9.81  # m/s^2, for the static wheel load (Ms + Mu) g
@@ -101,8 +102,6 @@ def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float
         (when xs stays within ``settle_band`` of its largest excursion around
         the final road displacement; inf if it has not by the end).
     """
-    from .simulation import Solution  # (simulation imports this module)
-
     if not isinstance(solution, Solution) or solution.road is None:
         raise ValueError("solution: expected the result of runner.simulate")
     if not solution.success and not partial:

@@ -11,7 +11,6 @@ import threading
 import warnings
 from collections.abc import Mapping, Sequence
 from concurrent.futures import Executor, ThreadPoolExecutor
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -20,10 +19,10 @@ from derive.kernels import EVENTS, MODES
 from . import dopri5
 from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
 from .checks import count, positive_number
-from .compiled import check_model, outputs_by_mode, rhs
-from .files import write_csv
+from .compiled import check_model, rhs
 from .metrics import PASS_BYTES_PER_SAMPLE, chunk_memory, lanes_metrics, sample_window
 from .params import merged, parameter_matrix
+from .results import Solution, SweepResult, outputs_of
 from .roads import Road
 
 #: Peak metrics of a sweep: name -> weights w, the metric is max |w . x(t)| over the run.
@@ -123,35 +122,6 @@ def _check_road(road: object) -> Road:
     return road
 
 
-@dataclass
-class Solution(dopri5.Solution):
-    """One simulated trajectory of a model (scipy-like, see :class:`runner.dopri5.Solution`).
-
-    Extra attributes: ``model``, ``params`` (the merged values), ``road``,
-    ``state_names``, and ``outputs``: body_acc [m/s^2], deflection [m],
-    tire_deflection [m], damper_force [N], tire_force [N] at ``.t``.
-    ``sol["xs"]`` gives a state by name.
-    """
-
-    model: str = ""
-    params: dict = field(default_factory=dict)
-    road: Road | None = None
-    state_names: tuple[str, ...] = STATE_NAMES
-    outputs: dict[str, np.ndarray] = field(default_factory=dict)
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        if name in self.state_names:
-            return self.y[self.state_names.index(name)]
-        if name in self.outputs:
-            return self.outputs[name]
-        raise KeyError(f"{name!r}: expected a state {self.state_names} or an output")
-
-    def outputs_at(self, t: np.ndarray) -> dict[str, np.ndarray]:
-        """The outputs at times ``t`` (n,) [s] from the dense output, each in its mode."""
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        return _outputs(self.model, self.params, self.road, t, self.sol(t), self.sol.mode(t))
-
-
 def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = None,
              rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
              max_step: float = math.inf, first_step: float | None = None,
@@ -208,64 +178,15 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
     if base.status == EVENTS["NONFINITE"]:
         base.message += f"; the road {road!r} or the parameters overflow the model"
     return Solution(**vars(base), model=model, params=values, road=road,
-                    outputs=_outputs(model, values, road, base.t, base.y, base.mode))
-
-
-def _outputs(model: str, values: Mapping, road: Road, t: np.ndarray, x: np.ndarray,
-             mode: np.ndarray) -> dict[str, np.ndarray]:
-    """The outputs of a run at ``t`` (n,) from its states ``x`` (4, n) and modes (n,)."""
-    p = parameter_matrix(model, values, 1)
-    with np.errstate(invalid="ignore", over="ignore"):  # (a run that overflowed: inf, NaN)
-        y = outputs_by_mode(model, np.ascontiguousarray(x.T), road.displacement(t)[:, None],
-                            np.repeat(p, len(t), axis=0), mode)
-    return {name: y[:, i] for i, name in enumerate(OUTPUT_NAMES)}
+                    outputs=outputs_of(model, values, road, base.t, base.y, base.mode))
 
 
 # ---- sweeps ----
 
-@dataclass
-class SweepResult:
-    """Results of a sweep, one entry per grid point (the full Cartesian product).
-
-    ``res[name]`` is a flat array for each grid name and each metric
-    (``peak_xs``, ``peak_xu``, ``max_deflection`` [m], ``nfev``, ``naccept``,
-    ``nreject``, ``nslide``, ``status``); ``.y`` holds the states at ``t_eval``
-    (points, 4, len(t_eval)) when it was given, ``.mode`` (points, len(t_eval))
-    1 where a point slides on a switching surface.
-    """
-
-    model: str
-    grid_names: tuple[str, ...]
-    columns: dict[str, np.ndarray]
-    t: np.ndarray | None = None
-    y: np.ndarray | None = None
-    mode: np.ndarray | None = None
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        """Column names: the grid names first, then the metrics."""
-        return tuple(self.columns)
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        try:
-            return self.columns[name]
-        except KeyError:
-            raise KeyError(f"{name!r}: expected one of {', '.join(self.columns)}") from None
-
-    def __len__(self) -> int:
-        return len(next(iter(self.columns.values())))
-
-    def table(self) -> list[dict[str, float]]:
-        """The results as rows: one dict per grid point."""
-        keys = self.names
-        return [dict(zip(keys, row)) for row in zip(*(self.columns[k].tolist() for k in keys))]
-
-    def to_csv(self, path: str) -> None:
-        """Write the table as CSV (atomically: a temporary file, then a rename)."""
-        write_csv(path, self.names, np.column_stack([self.columns[k] for k in self.names]))
-
-
-def _grid_points(grid: Mapping[str, Sequence[float]]) -> dict[str, np.ndarray]:
+def _grid_points(grid: Mapping[str, Sequence[float]]) -> tuple[dict[str, np.ndarray],
+                                                               dict[str, np.ndarray]]:
+    """The values of each grid name, and the points of the full product (flat, the last
+    name fastest)."""
     if not isinstance(grid, Mapping) or not grid:
         raise ValueError("grid: expected a non-empty dict of name -> sequence of values")
     axes = {}
@@ -275,7 +196,7 @@ def _grid_points(grid: Mapping[str, Sequence[float]]) -> dict[str, np.ndarray]:
             raise ValueError(f"grid[{name!r}]: expected a non-empty 1-D sequence of numbers")
         axes[name] = array
     mesh = np.meshgrid(*axes.values(), indexing="ij")
-    return {name: m.ravel() for name, m in zip(axes, mesh)}
+    return axes, {name: m.ravel() for name, m in zip(axes, mesh)}
 
 
 #: The metrics of runner.metrics that sweeps add with ``metrics=True`` (the peaks are
@@ -408,7 +329,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     road = _check_road(road)
     t_end = positive_number("t_end", t_end, "s")
     batch_size = count("batch_size", batch_size)
-    points = _grid_points(grid)
+    axes, points = _grid_points(grid)
     road_names = set(road.field_names)
     merged(params)  # (checked alone first: its errors name params)
     values = merged({**(params or {}), **{k: v for k, v in points.items() if k not in road_names}})
@@ -501,5 +422,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
                       f"{codes}); their results cover part of the run"
                       f"{', their metrics are NaN' if metrics else ''}", LaneFailureWarning,
                       stacklevel=2)
-    return SweepResult(model, tuple(points), columns, t_eval_array, y, mode)
+    fixed = {k: v for k, v in values.items() if k not in points}
+    return SweepResult(model, tuple(points), columns, t_eval_array, y, mode, axes=axes, road=road,
+                       rtol=rtol, atol=atol, params=fixed)
 

@@ -15,6 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .._library import STATE_NAMES
+from ..plotting import metric_line, time_history
 from .beyond import CONVERGENCE, LINEAR_MODELS, Beyond
 from .studies import Scenario, Studies
 
@@ -45,10 +47,9 @@ def _time_series(studies: Studies, damping: float, state: int, folder: Path, nam
     for s in studies.figures:
         i = int((abs(s.values - damping)).argmin())
         color, text = _STYLE[s.model]
-        ax.plot(s.t, s.y[i, state], color=color, label=text)
+        time_history(ax, s.t, s.y[i, state], STATE_NAMES[state], color=color, label=text)
     height = studies.config.figure_height
     ax.axhline(height, color="0.6", lw=0.8, ls="--", label="road step")
-    ax.set_xlabel("time t [s]")
     ax.set_ylabel(f"{label} displacement x{'s' if state == 0 else 'u'} [m]")
     ax.set_title(f"{label} mass, Cs = Csky = {damping:.0f} N s/m, alpha = "
                  f"{studies.config.figure_alpha}, Xr = {height} m")
@@ -66,11 +67,11 @@ def _peaks(scenarios: list[Scenario], xlabel: str, title: str, folder: Path, nam
         if labels:
             color, text = f"C{k}", labels[k]
         for ax, metric, mass in zip(axes, ("peak_xs", "peak_xu"), ("sprung", "unsprung")):
-            ax.plot(s.values, s.metrics[metric], "o-", ms=3, color=color, label=text)
+            metric_line(ax, s.values, s.metrics[metric], s.varied, metric, marker="o", ms=3,
+                        color=color, label=text)
             ax.set_title(f"{mass} mass")
             ax.set_xlabel(xlabel)
             ax.set_ylabel(f"peak |x{'s' if mass == 'sprung' else 'u'}| [m]")
-            ax.grid(alpha=0.3)
     axes[0].legend()
     fig.suptitle(title)
     fig.tight_layout()

@@ -60,6 +60,7 @@ class Step(AnalyticRoad):
 
     height: Value
     t0: Value = 0.0
+    units: ClassVar[dict[str, str]] = {"height": "m", "t0": "s"}
 
     def _segments(self) -> tuple[tuple[Value, ...], list[Segment]]:
         return (self.t0,), [(0.0, None), (self.height, None)]
@@ -76,6 +77,7 @@ class Pothole(AnalyticRoad):
     speed: Value
     t0: Value = 0.0
     positive_fields: ClassVar[tuple[str, ...]] = ("length", "speed")
+    units: ClassVar[dict[str, str]] = {"depth": "m", "length": "m", "speed": "m/s", "t0": "s"}
 
     def _segments(self) -> tuple[tuple[Value, ...], list[Segment]]:
         return (self.t0, self.t0 + self.length / self.speed), \
@@ -92,6 +94,7 @@ class Bump(AnalyticRoad):
     speed: Value
     t0: Value = 0.0
     positive_fields: ClassVar[tuple[str, ...]] = ("length", "speed")
+    units: ClassVar[dict[str, str]] = {"height": "m", "length": "m", "speed": "m/s", "t0": "s"}
 
     def _segments(self) -> tuple[tuple[Value, ...], list[Segment]]:
         omega = _TWO_PI * self.speed / self.length
@@ -108,6 +111,7 @@ class Sine(AnalyticRoad):
     frequency: Value
     t0: Value = 0.0
     positive_fields: ClassVar[tuple[str, ...]] = ("frequency",)
+    units: ClassVar[dict[str, str]] = {"amplitude": "m", "frequency": "Hz", "t0": "s"}
 
     def _segments(self) -> tuple[tuple[Value, ...], list[Segment]]:
         omega = _TWO_PI * self.frequency

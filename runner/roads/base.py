@@ -45,6 +45,8 @@ class Road:
     positive_fields: ClassVar[tuple[str, ...]] = ()
     #: fields that are not numbers (and so not per-lane nor sweepable)
     other_fields: ClassVar[tuple[str, ...]] = ()
+    #: the unit of each numeric field
+    units: ClassVar[dict[str, str]] = {}
 
     def __post_init__(self) -> None:
         numeric = [f for f in dataclasses.fields(self) if f.name not in self.other_fields]

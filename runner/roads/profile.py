@@ -76,6 +76,7 @@ class Profile(Road):
     start: Value = 0.0
     positive_fields: ClassVar[tuple[str, ...]] = ("speed",)
     other_fields: ClassVar[tuple[str, ...]] = ("distance", "elevation")
+    units: ClassVar[dict[str, str]] = {"speed": "m/s", "start": "m"}
     _cached: ClassVar[tuple[str, ...]] = ("pieces", "_spline")
 
     def __post_init__(self) -> None:
