@@ -2,6 +2,8 @@
 
 import csv
 import re
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -14,7 +16,7 @@ from runner.report import BeyondConfig, StudyConfig, build
 from runner.report import builder as build_module
 from runner.report import folder as report_folder
 from runner.report.claims import CLAIMS, evaluate
-from runner.report.context import _grouped
+from runner.report.context import _grouped, model_equations
 from runner.report.studies import run_studies
 from runner.roads import ISO8608
 
@@ -57,9 +59,29 @@ def test_markdown_has_the_models_figures_claims_and_validity(report):
 def test_the_equations_shown_are_the_derived_ones():
     for m in models.MODELS:
         d = models.derived(m.name)
+        shown = model_equations(m.name)
+        collect = (*m.parameters, *(c for c, _ in shown.definitions))
         for body in m.bodies:
-            shown = _grouped(body.mass * d.accelerations[body], m.parameters)
-            assert sp.expand(shown - body.mass * d.accelerations[body]) == 0
+            equation = _grouped(shown.equations[body], collect)
+            for symbol, law in shown.definitions:  # the laws put back, c then its terms
+                equation = equation.xreplace({symbol: law})
+            assert sp.simplify(equation - body.mass * d.accelerations[body]) == 0, m.name
+    laws = {m.name: model_equations(m.name).definitions for m in models.MODELS}
+    assert laws["passive"] == () and laws["skyhook"] == ()  # no law: coefficients shown
+    assert [str(c) for c, _ in laws["hybrid"]] == ["c", "q_1", "q_2"]
+
+
+def test_latex_has_no_overfull_box_wider_than_10_pt(report, tmp_path):
+    folder, _ = report
+    if shutil.which("pdflatex") is None:
+        pytest.skip("no pdflatex on this machine")
+    copy = tmp_path / "tex"
+    shutil.copytree(folder, copy)
+    subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "report.tex"],
+                   cwd=copy, capture_output=True, check=True)
+    log = (copy / "report.log").read_text(errors="replace")
+    widths = [float(w) for w in re.findall(r"Overfull \\hbox \(([\d.]+)pt too wide\)", log)]
+    assert all(w <= 10.0 for w in widths), widths
 
 
 def test_csvs_hold_the_plotted_numbers(report):

@@ -7,6 +7,7 @@ and the code cannot drift apart.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,26 +52,83 @@ def _grouped(expr: sp.Expr, symbols: tuple[sp.Symbol, ...]) -> sp.Expr:
     return sp.Add(*(k * sp.factor(v) for k, v in terms.items()))
 
 
-def _model_context(name: str) -> dict:
+@dataclass(frozen=True)
+class ModelEquations:
+    """A model's equations as the report shows them.
+
+    A damper whose coefficient is a law of the state (a ``Piecewise``) is shown
+    as a symbol (``c``) in the element table, the forces and the equations of
+    motion, and the law once, as its own definitions: ``c`` first, then each
+    piecewise term nested in it as ``q_1``, ``q_2``, ... (so that no display
+    runs off the page).
+
+    Attributes
+    ----------
+    elements : tuple
+        The model's elements, each law replaced by its symbol.
+    definitions : tuple of (sympy.Symbol, sympy.Expr)
+        In display order; substituting them back in that order gives the law.
+    equations : dict of body -> sympy.Expr
+        ``M a`` of each body, with the laws' symbols.
+    """
+
+    elements: tuple
+    definitions: tuple[tuple[sp.Symbol, sp.Expr], ...]
+    equations: dict
+
+
+def _law_definitions(symbol: sp.Symbol, law: sp.Expr, first: int) -> list:
+    """``symbol = law``, the Piecewise terms nested in the law split off as q_first, ..."""
+    nested = sorted((p for p in law.atoms(sp.Piecewise) if p != law), key=sp.count_ops)
+    terms, outer = [], law
+    for k, piece in enumerate(nested, start=first):
+        q = sp.Symbol(f"q_{k}")
+        outer = outer.xreplace({piece: q})
+        terms = [(s, e.xreplace({piece: q})) for s, e in terms] + [(q, piece)]
+    return [(symbol, outer), *terms]
+
+
+def model_equations(name: str) -> ModelEquations:
+    """The equations of model ``name`` as the report shows them (:class:`ModelEquations`)."""
     d = models.derived(name)
     m = d.model
-    bodies = []
-    for body in m.bodies:
-        forces = [{"element": e.name, "kind": "damper" if isinstance(e, LinearDamper) else
-                   "spring", "force": tex(force_on(e, body))}
-                  for e in m.elements if body in (e.a, e.b)]
-        bodies.append({
-            "name": body.name,
-            "mass": tex(body.mass),
-            "forces": forces,
-            "equation": f"{tex(body.mass)} {_acceleration(body.position)} = "
-                        f"{tex(_grouped(body.mass * d.accelerations[body], m.parameters))}",
-        })
-    elements = [{"name": e.name, "kind": "damper" if isinstance(e, LinearDamper) else "spring",
-                 "between": f"{e.a.name} and {e.b.name}",
-                 "coefficient": tex(e.coefficient if isinstance(e, LinearDamper) else e.stiffness)}
-                for e in m.elements]
+    laws = [e for e in m.elements
+            if isinstance(e, LinearDamper) and e.coefficient.has(sp.Piecewise)]
+    symbols = [sp.Symbol("c")] if len(laws) == 1 else \
+        [sp.Symbol(f"c_{k}") for k in range(1, len(laws) + 1)]
+    shown = {e: dataclasses.replace(e, coefficient=c) for e, c in zip(laws, symbols)}
+    elements = tuple(shown.get(e, e) for e in m.elements)
+    definitions = []
+    for e, c in zip(laws, symbols):  # (the q_k are numbered across the laws)
+        terms = sum(s.name.startswith("q_") for s, _ in definitions)
+        definitions += _law_definitions(c, e.coefficient, terms + 1)
+    equations = {body: sum(force_on(e, body) for e in elements if body in (e.a, e.b))
+                 for body in m.bodies}
+    return ModelEquations(elements, tuple(definitions), equations)
+
+
+def _kind(element: object) -> str:
+    return "damper" if isinstance(element, LinearDamper) else "spring"
+
+
+def _model_context(name: str) -> dict:
+    m = models.derived(name).model
+    shown = model_equations(name)
+    collect = (*m.parameters, *(c for c, _ in shown.definitions))
+    bodies = [{
+        "name": body.name,
+        "mass": tex(body.mass),
+        "forces": [{"element": e.name, "kind": _kind(e), "force": tex(force_on(e, body))}
+                   for e in shown.elements if body in (e.a, e.b)],
+        "equation": f"{tex(body.mass)} {_acceleration(body.position)} = "
+                    f"{tex(_grouped(shown.equations[body], collect))}",
+    } for body in m.bodies]
+    elements = [{"name": e.name, "kind": _kind(e), "between": f"{e.a.name} and {e.b.name}",
+                 "coefficient": tex(e.coefficient if isinstance(e, LinearDamper) else
+                                    e.stiffness)}
+                for e in shown.elements]
     return {"name": name, "description": m.description, "bodies": bodies, "elements": elements,
+            "definitions": [{"symbol": tex(c), "law": tex(law)} for c, law in shown.definitions],
             "parameters": ", ".join(s.name for s in m.parameters)}
 
 
