@@ -37,11 +37,23 @@ def write_csv(path: str | os.PathLike, header: Sequence[str], rows: Rows) -> Non
             Path(tmp).unlink()
 
 
+def _cell(value: object) -> str:
+    """A CSV cell: a number as its shortest round-trip repr, text quoted where it must be."""
+    if isinstance(value, str):
+        return f'"{value.replace(chr(34), chr(34) * 2)}"' if any(c in value for c in ',"\n') \
+            else value
+    return repr(float(value))
+
+
 def write_rows(handle: TextIO, header: Sequence[str], rows: Rows) -> None:
-    """Write ``header`` and ``rows`` (see :func:`write_csv`) as CSV to an open text ``handle``."""
+    """Write ``header`` and ``rows`` (see :func:`write_csv`) as CSV to an open text ``handle``.
+
+    Cells are numbers, or text (an object array's strings).
+    """
     handle.write(",".join(header) + "\n")
     for block in [rows] if isinstance(rows, np.ndarray) else rows:
-        handle.writelines(",".join(map(repr, row)) + "\n" for row in np.atleast_2d(block).tolist())
+        handle.writelines(",".join(map(_cell, row)) + "\n"
+                          for row in np.atleast_2d(block).tolist())
 
 
 def umask() -> int:

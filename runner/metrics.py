@@ -42,6 +42,16 @@ def settling_time(t: np.ndarray, excursion: np.ndarray, band: np.ndarray | float
     return np.where(last + 1 < len(t), t[np.minimum(last + 1, len(t) - 1)], np.inf)
 
 
+def settled_after(t: np.ndarray, excursion: np.ndarray, fraction: float) -> np.ndarray:
+    """The settling time [s]: when the excursion stays within ``fraction`` of its largest
+    absolute value for good (:func:`settling_time` with that band; per lane, last axis).
+
+    The one settling definition of the metrics and the report.
+    """
+    excursion = np.asarray(excursion)
+    return settling_time(t, excursion, fraction * np.max(np.abs(excursion), axis=-1))
+
+
 def sample_window(t0: float, t1: float, sample_rate: object, t_start: object = None
                   ) -> tuple[float, float, int]:
     """The window [start, t1] [s] and the number of uniform samples at ``sample_rate`` [Hz]
@@ -185,7 +195,6 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.nd
         body_acc[rows] = o["body_acc"]
         xs, deflection, tire_force = x[rows, 0], o["deflection"], o["tire_force"]
         excursion = xs - xr[:, -1:]
-        band = settle_band * np.max(np.abs(excursion), axis=1)
         values = {
             "peak_xs": np.max(np.abs(xs), axis=1),
             "peak_xu": np.max(np.abs(x[rows, 1]), axis=1),
@@ -195,7 +204,7 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.nd
             "rms_tire_deflection": np.sqrt(np.mean(o["tire_deflection"] ** 2, axis=1)),
             "rms_dynamic_tire_load": np.sqrt(np.mean(tire_force**2, axis=1)),
             "min_tire_force": np.min(tire_force, axis=1),
-            "settling_time": settling_time(t, excursion, band),
+            "settling_time": settled_after(t, excursion, settle_band),
         }
         values["travel_exceeded"] = np.maximum(
             0.0, values["max_deflection"] - lane_values["x_def_max"][rows])

@@ -18,7 +18,8 @@ from ..stationary import stationary_metrics
 
 #: (label, model, the parameter swept) of the trade-off figure
 TRADE_OFF_LAWS = (
-    ("ideal sky-hook", "skyhook", "Csky"),
+    ("passive (the reference)", "passive", "Cs"),
+    ("ideal sky-hook (alpha = 0.5)", "skyhook", "Csky"),
     ("on-off sky-hook", "skyhook_onoff", "cmax"),
     ("clipped sky-hook", "skyhook_clipped", "Csky"),
     ("ground-hook", "groundhook", "Cgnd"),

@@ -23,7 +23,7 @@ from .. import MODELS
 from ..files import write_csv
 from .beyond import STATIONARY_COLUMNS, TABLE_METRICS, Beyond, BeyondConfig, run_beyond
 from .claims import evaluate
-from .context import build_context
+from .context import build_context, validity_rows
 from .figures import draw, draw_beyond
 from .folder import commit, discard, stage
 from .studies import Scenario, Studies, StudyConfig, run_studies
@@ -80,6 +80,11 @@ def _scenario_columns(scenarios: list[Scenario]) -> tuple[list[str], np.ndarray]
 
 def _write_data(studies: Studies, folder: Path) -> None:
     folder.mkdir(parents=True, exist_ok=True)
+    rows = validity_rows(studies)
+    header = ["study", "model", "point", "height", "max_deflection", "travel_exceeded",
+              "min_tire_force", "static_load", "lift_off"]
+    write_csv(folder / "validity.csv", header,
+              np.array([[r[k] for k in header] for r in rows], dtype=object))
     for name, scenarios in (("study1_height", studies.study1), ("study2_damping", studies.study2),
                             ("study3_csky", [studies.study3_csky]),
                             ("study3_alpha", studies.study3_alpha)):

@@ -18,7 +18,7 @@ from derive.freebody import LinearDamper, force_on
 from derive.tableau import HAIRER
 
 from .beyond import Beyond
-from .claims import Verdict
+from .claims import VERDICTS, Verdict
 from .figures import Figure
 from .studies import SETTLING_BAND, Studies
 
@@ -133,43 +133,64 @@ def _model_context(name: str) -> dict:
 
 
 def _fmt(value: float, digits: int = 4) -> str:
-    return "inf" if not np.isfinite(value) else f"{value:.{digits}g}"
+    """A number for people: ``digits`` significant digits, five digits and more grouped in
+    threes by a space (10 000, not 1e+04; 1500 stays), powers of ten only for the very
+    small or large."""
+    if not np.isfinite(value):
+        return "inf" if value > 0 else "-inf" if value < 0 else "nan"
+    magnitude = abs(value)
+    if magnitude != 0 and (magnitude < 1e-4 or magnitude >= 1e9):
+        return f"{value:.{digits}g}"
+    rounded = float(f"{value:.{digits}g}")
+    exponent = int(np.floor(np.log10(abs(rounded)))) if rounded else 0
+    text = f"{rounded:,.{max(digits - exponent - 1, 0)}f}"
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return text.replace(",", " " if abs(rounded) >= 1e4 else "")
 
 
-def _validity(studies: Studies) -> tuple[list[Row], dict]:
-    rows, exceeded, lifted, total = [], 0, 0, 0
-    x_def_max = studies.params["x_def_max"]
-    for s in studies.all():
-        for i, v in enumerate(s.values):
-            height = v if s.varied == "height" else s.height
-            m = {k: a[i] for k, a in s.metrics.items()}
-            total += 1
-            exceeded += bool(m["travel_exceeded"])
-            lifted += bool(m["lift_off"])
-            rows.append(Row((s.study, s.model, f"{s.varied} = {_fmt(v)}", _fmt(height),
-                             _fmt(m["max_deflection"]),
-                             "yes" if m["travel_exceeded"] else "no",
-                             _fmt(m["min_tire_force"], 5), _fmt(m["static_load"], 5),
-                             "yes" if m["lift_off"] else "no")))
-    summary = {"total": total, "exceeded": exceeded, "lifted": lifted,
-               "x_def_max": _fmt(x_def_max), "static_load": _fmt(rows and float(
-                   studies.figures[0].metrics["static_load"][0]), 5)}
-    return rows, summary
-
-
-def _study_rows(scenarios: list) -> list[Row]:
+def validity_rows(studies: Studies) -> list[dict]:
+    """Every scenario's check against the travel limit and lift-off (the CSV's rows)."""
     rows = []
-    for s in scenarios:
+    for s in studies.all():
+        fixed = "".join(f", {k} = {_fmt(x)}" for k, x in s.fixed.items())
         for i, v in enumerate(s.values):
-            m = s.metrics
-            fixed = ", ".join(f"{k} = {_fmt(x)}" for k, x in s.fixed.items())
-            rows.append(Row((s.model, fixed or "-", f"{s.varied} = {_fmt(v)}",
-                             _fmt(m["peak_xs"][i]), _fmt(m["peak_xu"][i]),
-                             _fmt(m["max_deflection"][i]))))
+            m = {k: a[i] for k, a in s.metrics.items()}
+            rows.append({"study": s.study, "model": s.model,
+                         "point": f"{s.varied} = {_fmt(v)}{fixed}",
+                         "height": v if s.varied == "height" else s.height, **m})
     return rows
 
 
-def _beyond_context(extra: Beyond, figures: list[Figure]) -> dict:
+def _validity(studies: Studies) -> tuple[list[Row], dict]:
+    """The validity summary by study: counts and the worst scenario of each."""
+    rows = validity_rows(studies)
+    summary_rows = []
+    for study in dict.fromkeys(r["study"] for r in rows):
+        mine = [r for r in rows if r["study"] == study]
+        deepest = max(mine, key=lambda r: r["max_deflection"])
+        lowest = min(mine, key=lambda r: r["min_tire_force"])
+        summary_rows.append(Row((
+            study, str(len(mine)), str(sum(bool(r["travel_exceeded"]) for r in mine)),
+            str(sum(bool(r["lift_off"]) for r in mine)),
+            f"{_fmt(deepest['max_deflection'])} ({deepest['model']}, {deepest['point']})",
+            f"{_fmt(lowest['min_tire_force'], 5)} ({lowest['model']}, {lowest['point']})"),
+        ))
+    summary = {"total": len(rows), "exceeded": sum(bool(r["travel_exceeded"]) for r in rows),
+               "lifted": sum(bool(r["lift_off"]) for r in rows),
+               "x_def_max": _fmt(studies.params["x_def_max"]),
+               "static_load": _fmt(float(rows[0]["static_load"]), 5) if rows else "-"}
+    return summary_rows, summary
+
+
+def _figures(figures: list[Figure], first: int) -> list[dict]:
+    """Figures as the templates show them: name, number (in document order, as LaTeX
+    numbers them) and the whole caption."""
+    return [{"name": f.name, "number": first + k, "text": f.text}
+            for k, f in enumerate(figures)]
+
+
+def _beyond_context(extra: Beyond, figures: list[dict]) -> dict:
     order = [m.name for m in models.MODELS]
     models_in = sorted({m for m, _ in extra.table}, key=order.index)
     rows = []
@@ -188,7 +209,7 @@ def _beyond_context(extra: Beyond, figures: list[Figure]) -> dict:
     final = ", ".join(f"{m} {metric.removeprefix('rms_').replace('_', ' ')} "
                       f"{(ratio - 1) * 100:+.2f} %" for (m, metric), ratio in conv.final.items())
     c = extra.config
-    return {"rows": rows, "figures": {f.name: f for f in figures},
+    return {"rows": rows, "figures": {f["name"]: f for f in figures},
             "speed": _fmt(c.speed), "iso_length": _fmt(c.iso_length),
             "iso_t_start": _fmt(c.iso_t_start), "iso_duration": _fmt(c.iso_length / c.speed),
             "convergence_road": conv.road, "convergence_final": final,
@@ -202,8 +223,8 @@ def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figur
     """Everything the templates print, as plain strings and lists."""
     c = studies.config
     validity_rows, validity = _validity(studies)
-    counts = {k: sum(v.verdict == k for v in verdicts)
-              for k in ("holds", "does not hold", "holds only trivially")}
+    shown = _figures(figures, 1)
+    counts = {k: sum(v.verdict == k for v in verdicts) for k in VERDICTS}
     return {
         "models": [_model_context(m.name) for m in models.MODELS],
         "parameters": [
@@ -229,15 +250,14 @@ def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figur
                    "alphas": f"{_fmt(min(c.alphas))} to {_fmt(max(c.alphas))} "
                              f"({len(c.alphas)} values)",
                    "alpha_csky": ", ".join(_fmt(x) for x in c.alpha_csky)},
-        "figures": figures,
-        "figure": {f.name: f for f in figures},
-        "study_rows": {"study1": _study_rows(studies.study1), "study2": _study_rows(studies.study2),
-                       "study3": _study_rows([studies.study3_csky, *studies.study3_alpha])},
+        "figures": shown,
+        "figure": {f["name"]: f for f in shown},
         "claims": [{"key": v.claim.key, "where": v.claim.where, "text": v.claim.text,
-                    "test": v.claim.test, "evidence": v.evidence, "verdict": v.verdict}
+                    "test": v.claim.test, "criterion": v.claim.criterion,
+                    "evidence": v.evidence, "verdict": v.verdict}
                    for v in verdicts],
         "claim_counts": counts,
         "validity_rows": validity_rows,
         "validity": validity,
-        "beyond": _beyond_context(extra, extra_figures),
+        "beyond": _beyond_context(extra, _figures(extra_figures, len(shown) + 1)),
     }

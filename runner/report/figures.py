@@ -29,10 +29,17 @@ _METADATA = {
 
 @dataclass(frozen=True)
 class Figure:
-    """A figure written to ``figures/<name>.png`` and ``.pdf``."""
+    """A figure written to ``figures/<name>.png`` and ``.pdf``, its caption (the same in
+    the Markdown and the PDF) and the CSV of its numbers."""
 
     name: str
     caption: str
+    data: str | None = None
+
+    @property
+    def text(self) -> str:
+        """The whole caption: what the figure shows, then its data."""
+        return self.caption + (f" Data: {self.data}." if self.data else "")
 
 
 def _save(fig: plt.Figure, folder: Path, name: str) -> None:
@@ -41,20 +48,52 @@ def _save(fig: plt.Figure, folder: Path, name: str) -> None:
     plt.close(fig)
 
 
+def _invalid(studies: Studies, s: Scenario, i: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where lane ``i`` of scenario ``s`` leaves the linear model's range: the deflection
+    beyond the travel limit, and the tyre that would lift off (dynamic force below minus
+    the static load); boolean masks over ``s.t``."""
+    p = studies.params
+    height = s.values[i] if s.varied == "height" else s.height
+    travel = np.abs(s.y[i, 0] - s.y[i, 1]) > p["x_def_max"]
+    lift = p["Kt"] * (height - s.y[i, 1]) < -s.metrics["static_load"][i]
+    return travel, lift
+
+
 def _time_series(studies: Studies, damping: float, state: int, folder: Path, name: str) -> None:
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
     label = "sprung" if state == 0 else "unsprung"
+    zoom = None
+    if state == 1:  # the wheel hop is over in the first half second: a zoomed inset
+        zoom = ax.inset_axes([0.5, 0.45, 0.47, 0.5])
     for s in studies.figures:
         i = int((abs(s.values - damping)).argmin())
         color, text = _STYLE[s.model]
-        time_history(ax, s.t, s.y[i, state], STATE_NAMES[state], color=color, label=text)
+        travel, lift = _invalid(studies, s, i)
+        for target in (ax, zoom) if zoom is not None else (ax,):
+            time_history(target, s.t, s.y[i, state], STATE_NAMES[state], color=color,
+                         label=text)
+            target.plot(s.t, np.where(travel, s.y[i, state], np.nan), color=color, lw=6,
+                        alpha=0.25, solid_capstyle="butt")
+            every = max(len(s.t) // 150, 1)  # (markers a few samples apart)
+            marks = np.flatnonzero(lift)[::every]
+            target.plot(s.t[marks], s.y[i, state, marks], "|", color=color, ms=8, mew=1.2)
     height = studies.config.figure_height
     ax.axhline(height, color="0.6", lw=0.8, ls="--", label="road step")
+    ax.plot([], [], color="0.4", lw=6, alpha=0.25, label=f"|xs - xu| > "
+            f"{studies.params['x_def_max']:g} m (travel limit)")
+    ax.plot([], [], "|", color="0.4", ms=8, mew=1.2, label="the tyre would lift off")
     ax.set_ylabel(f"{label} displacement x{'s' if state == 0 else 'u'} [m]")
     ax.set_title(f"{label} mass, Cs = Csky = {damping:.0f} N s/m, alpha = "
-                 f"{studies.config.figure_alpha}, Xr = {height} m")
-    ax.grid(alpha=0.3)
-    ax.legend()
+                 f"{studies.config.figure_alpha}, Xr = {height} m", fontsize=10)
+    if zoom is not None:
+        zoom.set_xlim(0.0, 0.5)
+        zoom.set_xlabel("")
+        zoom.set_ylabel("")
+        zoom.tick_params(labelsize=7)
+        zoom.text(0.97, 0.05, "first 0.5 s", transform=zoom.transAxes, ha="right",
+                  fontsize=7)
+        ax.indicate_inset_zoom(zoom, edgecolor="0.5")
+    ax.legend(fontsize=7, loc="lower right" if zoom is not None else "best")
     fig.tight_layout()
     _save(fig, folder, name)
 
@@ -78,6 +117,21 @@ def _peaks(scenarios: list[Scenario], xlabel: str, title: str, folder: Path, nam
     _save(fig, folder, name)
 
 
+def _both_peaks(s: Scenario, xlabel: str, title: str, folder: Path, name: str) -> None:
+    """The sprung and unsprung peaks of one scenario on one panel (they can be compared)."""
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    for metric, label, color in (("peak_xs", "sprung mass, peak |xs|", "black"),
+                                 ("peak_xu", "unsprung mass, peak |xu|", "tab:blue")):
+        metric_line(ax, s.values, s.metrics[metric], s.varied, metric, marker="o", ms=3,
+                    color=color, label=label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("peak displacement [m]")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    _save(fig, folder, name)
+
+
 _CONVERGENCE_LABELS = {"rms_body_acc": "RMS body acceleration",
                        "rms_deflection": "RMS suspension deflection",
                        "rms_dynamic_tire_load": "RMS dynamic tyre load"}
@@ -87,7 +141,8 @@ _OUTPUT_LABELS = {"body_acc": "body acceleration |xs''/xr| [1/s^2]",
 
 
 def draw_beyond(beyond: Beyond, folder: Path) -> list[Figure]:
-    """The frequency responses and the trade-off figure; returns them."""
+    """The frequency responses, the convergence and the trade-off figures; returns them in
+    document order."""
     freqs = np.asarray(beyond.config.freqs)
     fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.4))
     for ax, output in zip(axes, _OUTPUT_LABELS):
@@ -101,17 +156,22 @@ def draw_beyond(beyond: Beyond, folder: Path) -> list[Figure]:
     fig.suptitle("Frequency responses to the road displacement (paper parameters)")
     fig.tight_layout()
     _save(fig, folder, "bode")
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    fig, ax = plt.subplots(figsize=(6.4, 5.6), layout="constrained")
     for k, (label, data) in enumerate(beyond.trade_off.items()):
-        ax.plot(data["x"], data["y"], "o-", ms=3, color=f"C{k}",
-                label=f"{label}: {data['swept']} {data['values'][0]:g}-{data['values'][-1]:g}")
+        style = {"color": "0.3", "ls": "--"} if data["swept"] == "Cs" else {"color": f"C{k}",
+                                                                             "ls": "-"}
+        ax.plot(data["x"], data["y"], marker="o", ms=3, **style,
+                label=f"{label}: {data['swept']} {data['values'][0]:g} to "
+                      f"{data['values'][-1]:g} N s/m")
+        for end, text in ((0, "low"), (-1, "high")):  # which end is the low gain
+            ax.annotate(text, (data["x"][end], data["y"][end]), textcoords="offset points",
+                        xytext=(4, 3), fontsize=7, color=style["color"])
     ax.set_xlabel("ISO 2631-1 Wk weighted RMS body acceleration [m/s^2]")
     ax.set_ylabel("RMS dynamic tyre load [N]")
     ax.set_title(f"Comfort against road holding, ISO 8608 class {beyond.config.trade_off_class} "
-                 f"at {beyond.config.speed:g} m/s")
+                 f"at {beyond.config.speed:g} m/s", fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig.legend(fontsize=8, loc="outside lower center", ncol=1, frameon=False)
     _save(fig, folder, "trade_off")
     conv = beyond.convergence
     fig, axes = plt.subplots(1, len(CONVERGENCE), figsize=(10.5, 3.2), sharey=True)
@@ -129,14 +189,20 @@ def draw_beyond(beyond: Beyond, folder: Path) -> list[Figure]:
     fig.suptitle(f"Time-domain RMS over the exact stationary value, {conv.road}", fontsize=10)
     fig.tight_layout()
     _save(fig, folder, "convergence")
+    c = beyond.config
     return [Figure("bode", "Frequency responses of the passive and ideal sky-hook models: "
-                           "body acceleration, suspension deflection, tyre deflection."),
-            Figure("trade_off", "Comfort (Wk-weighted RMS body acceleration) against road "
-                                "holding (RMS dynamic tyre load) over a sweep of each law's "
-                                "gain; lower left is better."),
+                           "body acceleration, suspension deflection, tyre deflection.",
+                   "data/bode.csv"),
             Figure("convergence", f"The RMS of a long run on {conv.road}, from "
                                   f"t_start = {conv.t_start:g} s to t, over the exact "
-                                  "stationary value of the continuous ISO 8608 spectrum.")]
+                                  "stationary value of the continuous ISO 8608 spectrum.",
+                   "data/convergence.csv"),
+            Figure("trade_off", "Comfort (Wk-weighted RMS body acceleration) against road "
+                                "holding (RMS dynamic tyre load) over a sweep of each law's "
+                                f"gain ({', '.join(f'{v:g}' for v in c.trade_off_values)} "
+                                f"N s/m, low to high) on ISO 8608 class {c.trade_off_class}, "
+                                "the passive suspension's Cs the reference; lower left is "
+                                "better.", "data/trade_off.csv")]
 
 
 def draw(studies: Studies, folder: Path) -> list[Figure]:
@@ -150,24 +216,30 @@ def draw(studies: Studies, folder: Path) -> list[Figure]:
         mass = "sprung" if state == 0 else "unsprung"
         name = f"fig{number}_{mass}_{damping:.0f}"
         _time_series(studies, damping, state, folder, name)
-        figures.append(Figure(name, f"Paper figure {number}: {mass} displacement, passive "
-                                    f"against sky-hook, Cs = Csky = {damping:.0f} N s/m."))
+        figures.append(Figure(name, f"The {mass} displacement, passive against sky-hook, "
+                                    f"Cs = Csky = {damping:.0f} N s/m (the paper's figure "
+                                    f"{number}). Thick: beyond the travel limit; ticks: the "
+                                    "tyre would lift off; there the linear model does not "
+                                    "describe a car.", "data/figures.csv"))
     _peaks(studies.study1, "road step height Xr [m]", "Study 1: road displacement", folder,
            "study1_height")
     figures.append(Figure("study1_height", "Study 1: peak displacements against the step "
-                                           "height, both models."))
+                                           "height, both models.", "data/study1_height.csv"))
     _peaks(studies.study2, "damping Cs = Csky [N s/m]",
            f"Study 2: damping coefficient (Xr = {c.study2_height} m)", folder, "study2_damping")
     figures.append(Figure("study2_damping", "Study 2: peak displacements against the damping "
-                                            "coefficient, both models."))
-    _peaks([studies.study3_csky], "sky-hook damping Csky [N s/m]",
-           f"Study 3: Xr = {c.study3_height} m, alpha = {c.study3_alpha}", folder,
-           "fig7_study3_csky", labels=[f"alpha = {c.study3_alpha}"])
-    figures.append(Figure("fig7_study3_csky", "Paper figure 7 (study 3): peak displacements "
-                                              "of the sky-hook against Csky."))
+                                            "coefficient, both models.",
+                          "data/study2_damping.csv"))
+    _both_peaks(studies.study3_csky, "sky-hook damping Csky [N s/m]",
+                f"Study 3: Xr = {c.study3_height} m, alpha = {c.study3_alpha}", folder,
+                "fig7_study3_csky")
+    figures.append(Figure("fig7_study3_csky", "Study 3: peak displacements of the sky-hook "
+                                              "against Csky, sprung and unsprung on one "
+                                              "panel (the paper's figure 7).",
+                          "data/study3_csky.csv"))
     _peaks(studies.study3_alpha, "sky-hook constant alpha [-]",
            f"Study 3: Xr = {c.study3_height} m", folder, "study3_alpha",
            labels=[f"Csky = {s.fixed['Csky']:.0f} N s/m" for s in studies.study3_alpha])
     figures.append(Figure("study3_alpha", "Study 3: peak displacements of the sky-hook "
-                                          "against alpha."))
+                                          "against alpha.", "data/study3_alpha.csv"))
     return figures

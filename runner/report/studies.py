@@ -13,12 +13,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..metrics import G, settling_time
+from ..metrics import G, settled_after
 from ..params import merged
 from ..roads import Step
 from ..simulation import sweep
 
-SETTLING_BAND = 0.02  # settled: within 2 % of the road step for good
+#: settled: within 2 % of the largest excursion, for good (runner.metrics.settled_after)
+SETTLING_BAND = 0.02
 
 
 @dataclass(frozen=True)
@@ -90,8 +91,8 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
         "peak_xu": columns["peak_xu"],
         "max_deflection": columns["max_deflection"],
         "overshoot_xs": np.max(y[:, 0], axis=1) / heights - 1.0,
-        "settling_xs": settling_time(t, y[:, 0] - heights[:, None], SETTLING_BAND * heights),
-        "settling_xu": settling_time(t, y[:, 1] - heights[:, None], SETTLING_BAND * heights),
+        "settling_xs": settled_after(t, y[:, 0] - heights[:, None], SETTLING_BAND),
+        "settling_xu": settled_after(t, y[:, 1] - heights[:, None], SETTLING_BAND),
         "min_tire_force": np.min(tire_force, axis=1),
         "static_load": np.full(len(values), static),
         "nfev": columns["nfev"],
