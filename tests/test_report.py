@@ -177,3 +177,52 @@ def test_the_readme_figure_is_the_reports(tmp_path):
     draw(run_studies(), tmp_path)
     docs = Path(__file__).resolve().parents[1] / "docs" / "fig6_sprung_10000.png"
     assert docs.read_bytes() == (tmp_path / "fig6_sprung_10000.png").read_bytes()
+
+
+def test_claims_state_their_criteria_and_give_per_case_verdicts(report):
+    folder, _ = report
+    verdicts = {v.claim.key: v for v in evaluate(run_studies(QUICK))}
+    assert all(v.claim.criterion for v in verdicts.values())
+    a4 = verdicts["A4"]
+    assert a4.verdict == "holds in part"
+    assert "Csky = 1500:" in a4.evidence and " - holds;" in a4.evidence
+    assert a4.evidence.endswith("- does not hold")
+    md = (folder / "report.md").read_text()
+    assert "| holds when |" in md and "0.4 <= the best alpha <= 0.6" in md
+    assert "does not hold" in (folder / "report.tex").read_text()
+
+
+def test_numbers_are_written_for_people():
+    from runner.report.context import _fmt
+
+    assert [_fmt(v) for v in (10000.0, 210000.0, 1500.0, 0.07948, 1e-8, 2.5)] == \
+        ["10 000", "210 000", "1500", "0.07948", "1e-08", "2.5"]
+
+
+def test_validity_is_summarised_by_study_with_every_scenario_in_the_csv(report):
+    folder, _ = report
+    studies = run_studies(QUICK)
+    n = sum(len(s.values) for s in studies.all())
+    with open(folder / "data" / "validity.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == n
+    alpha_rows = [r for r in rows if r["study"] == "study3" and r["point"].startswith("alpha")]
+    assert alpha_rows and all("Csky = " in r["point"] for r in alpha_rows)
+    md = (folder / "report.md").read_text()
+    summary = [line for line in md.splitlines()
+               if line.startswith("| study") or line.startswith(("| figures |", "| study1 |"))]
+    assert len(summary) >= 3 and "lowest dynamic tyre force [N]" in summary[0]
+
+
+def test_captions_are_the_same_in_markdown_and_pdf(report):
+    from runner.report.builder import tex_escape
+
+    folder, _ = report
+    md = (folder / "report.md").read_text()
+    tex = (folder / "report.tex").read_text()
+    captions = re.findall(r"^\*Figure (\d+): (.+)\*$", md, flags=re.MULTILINE)
+    assert [int(k) for k, _ in captions] == list(range(1, len(captions) + 1))
+    assert len(captions) == tex.count(r"\caption{") >= 11
+    for _, text in captions:
+        assert f"\\caption{{{tex_escape(text)}}}" in tex, text
+        assert "Data: data/" in text and "Paper figure" not in text
