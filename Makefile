@@ -5,9 +5,10 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+DOCS_STAMP := $(VENV)/.installed-docs
 GENERATED := $(wildcard generated/*.c generated/*.h)
 
-.PHONY: venv derive test report bench fmu example lint clean
+.PHONY: venv derive test report docs bench fmu example lint clean
 
 venv: $(STAMP)
 
@@ -20,6 +21,12 @@ $(STAMP): pyproject.toml setup.py constraints.txt $(GENERATED)
 		-c constraints.txt -e '.[test,dask,data]'
 	touch $(STAMP)
 
+# The documentation's tools, the optional extra docs, on top of the environment.
+$(DOCS_STAMP): $(STAMP)
+	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation \
+		-c constraints.txt -e '.[docs]'
+	touch $(DOCS_STAMP)
+
 # The only writer of generated/; then rebuild the compiled library from it.
 derive: venv
 	$(PY) -m derive generated
@@ -31,6 +38,11 @@ test: venv
 # The paper's studies as a report in report/ (Markdown, LaTeX, PDF if LaTeX is installed).
 report: venv
 	$(PY) -m runner report -o report
+
+# HTML documentation in docs/_build/html: the paper, the interface, the executed
+# gallery (examples/gallery) and the API reference; Sphinx warnings are errors.
+docs: $(DOCS_STAMP)
+	$(VENV)/bin/sphinx-build -W --keep-going -b html docs docs/_build/html
 
 # FMI 2.0 Model Exchange FMUs, one per model, in fmu/<model>.fmu
 fmu: venv
@@ -48,3 +60,4 @@ lint: venv
 
 clean:
 	rm -rf $(VENV) build runner/_quartercar*.so *.egg-info
+	rm -rf docs/_build docs/api docs/auto_examples docs/sg_execution_times.rst

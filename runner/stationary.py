@@ -17,7 +17,7 @@ Structural Dynamics and Active Control of Structures*, 2004, sec. 4.4) is
 
 and an output row c has variance ``c P_band c'``. The logarithm is taken in
 the eigenbasis of F (``np.linalg.eig``), or by ``scipy.linalg.logm`` when the
-eigenvectors are ill-conditioned. Against adaptive quadrature of |H|^2 Gd
+eigenvectors are ill-conditioned. Against adaptive quadrature of ``|H|^2 Gd``
 over the band the values agree to 1e-11 relative or better at speeds of
 1-100 m/s (tests/test_stationary.py). At walking speeds the Wk-weighted value
 loses digits, as the band then lies far below Wk's 0.4 Hz high-pass: 3e-9 at
