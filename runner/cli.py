@@ -124,8 +124,6 @@ def _road(args: argparse.Namespace) -> roads.Road:
     if extra:
         raise UsageError(f"--road {args.road} does not take --{' --'.join(extra)}"
                          .replace("_", "-"))
-    if args.road == "iso8608":
-        return roads.ISO8608(**given)
     if args.road == "profile":
         path = given.pop("profile")
         try:

@@ -140,9 +140,9 @@ class CompiledFunction:
         """
         x, u, p = (np.ascontiguousarray(a, dtype=float) for a in (x, u, p))
         ok = _finite_rows(x, u, p)
-        out = np.full((len(x), *self.shape), np.nan)
         if ok.all():
             return self._evaluate(x, u, p)
+        out = np.full((len(x), *self.shape), np.nan)
         if ok.any():
             out[ok] = self._evaluate(x[ok], u[ok], p[ok])
         return out
@@ -187,8 +187,9 @@ def outputs_by_mode(model: str, x: np.ndarray, u: np.ndarray, p: np.ndarray,
     mode = np.ascontiguousarray(mode, dtype=np.int32)
     y = np.full((len(x), len(OUTPUT_NAMES)), np.nan)
     ok = _finite_rows(x, u, p)
-    if not ok.all():
-        y[ok] = outputs_by_mode(model, x[ok], u[ok], p[ok], mode[ok]) if ok.any() else y[ok]
+    if not ok.all():  # the finite lanes alone; the others stay NaN
+        if ok.any():
+            y[ok] = outputs_by_mode(model, x[ok], u[ok], p[ok], mode[ok])
         return y
     status = c_function(f"{model}_outputs_mode_batch", n_arrays=5)(
         len(x), *(_byref(_from_buffer(a)) for a in (x, u, p, mode, y)))

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import dopri5
 from ._library import OUTPUT_NAMES, STATE_NAMES
-from .compiled import outputs_by_mode
+from .compiled import check_model, outputs_by_mode
 from .files import write_csv
 from .params import parameter_matrix
 from .roads import Road
@@ -106,8 +106,6 @@ class Solution(dopri5.Solution):
         with each variable's unit, and the model, road, status and parameters as attributes."""
         xr = _optional("xarray")
         variables = {n: ("t", v, {"units": unit(n)}) for n, v in self._columns().items()}
-        from .compiled import check_model
-
         attrs = {"model": self.model, "road": repr(self.road), "status": self.status,
                  **_scalar_params(check_model(self.model)["parameters"], self.params)}
         return xr.Dataset(variables, coords={"t": ("t", self.t, {"units": "s"})}, attrs=attrs)
@@ -221,8 +219,6 @@ class SweepResult:
             for i, name in enumerate(STATE_NAMES):
                 variables[name] = ((*dims, "t"), states[..., i, :], {"units": unit(name)})
             coords["t"] = ("t", self.t, {"units": "s"})
-        from .compiled import check_model
-
         attrs = {"model": self.model, "road": repr(self.road), "rtol": self.rtol,
                  "atol": self.atol,
                  **_scalar_params(check_model(self.model)["parameters"], self.params)}

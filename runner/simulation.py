@@ -46,7 +46,6 @@ class CompiledStepper(dopri5.Stepper):
 
     def __init__(self, model: str, road: Road, p: np.ndarray) -> None:
         self.model = model
-        self.road = road
         self.pieces = road.pieces
         self.p = p
         self.n_params = p.shape[1]
@@ -66,8 +65,8 @@ class CompiledStepper(dopri5.Stepper):
         return lanes if self._per_lane_road else np.zeros(len(lanes), dtype=np.int64)
 
     def rhs(self, t: np.ndarray, y: np.ndarray, lanes: np.ndarray) -> np.ndarray:
-        u = self.pieces.evaluate(np.asarray(t, dtype=float).reshape(-1, 1) *
-                                 np.ones((len(lanes), 1)), self._road_rows(lanes))
+        t = np.broadcast_to(np.reshape(np.asarray(t, dtype=float), (-1, 1)), (len(lanes), 1))
+        u = self.pieces.evaluate(t, self._road_rows(lanes))
         with np.errstate(invalid="ignore", over="ignore"):  # (a lane that overflows fails)
             return self._rhs.lanes(y, u, self.p[lanes])
 
@@ -106,14 +105,16 @@ MAX_STEPS = 1_000_000
 MAX_MEMORY = 2 * 2**30
 
 
-class LaneFailureWarning(RuntimeWarning):
-    """Some points of a sweep did not reach the end of the run."""
 #: memory [bytes] the batches of a sweep in flight may hold together (each lane's states
 #: at its output or sample times, its road pieces, its integration state): batches are
 #: sized from it
 BATCH_MEMORY = 1 << 30
 _LANE_BYTES = 1024  # a lane's integration state (stages, dense output, counters)
 _STEP_BYTES = 8 * (4 + 6 * 4) + 16  # an accepted step a single run keeps (and its t, y)
+
+
+class LaneFailureWarning(RuntimeWarning):
+    """Some points of a sweep did not reach the end of the run."""
 
 
 def _check_road(road: object) -> Road:
@@ -233,14 +234,12 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
         values = {**{k: v[every] for k, v in (others or {}).items()},
                   **{name: p[every, i] for i, name in
                      enumerate(check_model(model)["parameters"])}}
-        reduced = {}
+        result |= {name: np.full(p.shape[0], np.nan) for name in SAMPLED_METRICS}
         if len(ok):
             lane_road = road.take(ok) if road.n_lanes > 1 and len(ok) < p.shape[0] else road
             reduced = lanes_metrics(model, values, lane_road, samples, out["y_eval"][every],
                                     out["mode_eval"][every])
-        for name in SAMPLED_METRICS:
-            result[name] = np.full(p.shape[0], np.nan)
-            if len(ok):
+            for name in SAMPLED_METRICS:
                 result[name][ok] = reduced[name]
     elif t_eval is not None:
         result["y"] = out["y_eval"]

@@ -23,8 +23,9 @@ from .iso8608 import (
 from .pieces import RoadPieces
 from .profile import Profile
 
-#: the closed-form roads by their command-line names
-ROADS: dict[str, type[Road]] = {"step": Step, "pothole": Pothole, "bump": Bump, "sine": Sine}
+#: the roads built from numbers alone, by their command-line names
+ROADS: dict[str, type[Road]] = {"step": Step, "pothole": Pothole, "bump": Bump, "sine": Sine,
+                                "iso8608": ISO8608}
 
 __all__ = ["ISO8608", "ISO8608_BAND", "ISO8608_GD0", "ISO8608_N0", "ISO8608_SPACING", "ROADS",
            "Bump", "Pothole", "Profile", "ProfileRepeatsWarning", "Road", "RoadPieces", "Sine",
