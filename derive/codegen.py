@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import tempfile
 from pathlib import Path
 
@@ -18,18 +17,22 @@ import casadi as ca
 import jinja2
 import sympy as sp
 
-from . import blocks, kernels, models, parameters
+from . import blocks, kernels, models, parameters, spec
 from .tableau import DOPRI5, HAIRER
-from .to_casadi import casadi_functions, dp5_stages_function, reciprocal_parameters
+from .spec import ModelDefinition
+from .to_casadi import casadi_functions, dp5_stages_function, is_hybrid, reciprocal_parameters
 
 #: The tool versions that write ``generated/``; ``make derive`` refuses others.
 PINNED_TOOLS = {"sympy": "1.14.0", "casadi": "3.8.2"}
 
 CASADI_BASENAME = "quartercar_casadi"
 HEADER = "quartercar.h"
+CONSTANTS = "qc_dp5_constants.h"
 WRAPPERS = "quartercar_wrappers.c"
 KERNELS = "quartercar_dopri5.c"
 MANIFEST = "manifest.json"
+#: the plain C copied into ``generated/`` as it is (derive/c)
+PLAIN_C = ("qc_dp5.c", "qc_dp5_core.h")
 
 _HERE = Path(__file__).resolve().parent
 _TEMPLATES = _HERE / "templates"
@@ -48,84 +51,70 @@ def check_tool_versions() -> None:
 def inputs_sha256() -> str:
     """SHA-256 over the derive sources and templates (paths and contents, newline-normalised)."""
     digest = hashlib.sha256()
-    files = sorted(p for p in _HERE.rglob("*") if p.is_file() and p.suffix in {".py", ".j2"})
+    files = sorted(p for p in _HERE.rglob("*")
+                   if p.is_file() and p.suffix in {".py", ".j2", ".c", ".h"})
     for path in files:
         digest.update(path.relative_to(_HERE).as_posix().encode() + b"\0")
         digest.update(path.read_bytes().replace(b"\r\n", b"\n") + b"\0")
     return digest.hexdigest()
 
 
-def _finite_or_none(value: float) -> float | None:
-    return value if math.isfinite(value) else None
-
-
-def _functions(model: str) -> tuple[str, ...]:
+def _functions(model: ModelDefinition) -> tuple[str, ...]:
     """The functions of ``model`` with plain and batched C wrappers."""
-    return ("rhs", "outputs", "jac") + (("outputs_sliding",) if model in models.SLIDING else ())
+    return (("rhs", "outputs", "jac") + (("static",) if spec.static_loads(model) else ())
+            + (("outputs_sliding",) if is_hybrid(model) else ()))
 
 
-def _branch_parameters(model: str) -> list[str]:
+def _branch_parameters(model: ModelDefinition) -> list[str]:
     """The parameters that are the law's coefficient below and above the switching surface."""
-    branches = models.sliding(model).branches
-    names = {s: s.name for s in models.BY_NAME[model].parameters}
+    branches = models.sliding(model.name).branches
+    names = {s: s.name for s in model.parameter_symbols}
     if not all(b in names for b in branches):
-        raise ValueError(f"{model}: the law's branch coefficients {branches} must be parameters")
+        raise ValueError(f"{model.name}: the law's branch coefficients {branches} must be "
+                         "parameters")
     return [names[b] for b in branches]
 
 
-def manifest() -> dict:
-    """The manifest: models, names, units, orders, tool versions and input hash."""
+def model_entry(model: ModelDefinition) -> dict:
+    """The model's entry of the manifest: its specification and its generated functions."""
+    if len(model.states) > kernels.MAX_STATES or len(model.inputs) > kernels.MAX_INPUTS:
+        raise ValueError(f"model {model.name!r}: at most {kernels.MAX_STATES} states and "
+                         f"{kernels.MAX_INPUTS} inputs, got {len(model.states)} and "
+                         f"{len(model.inputs)}")
+    functions = _functions(model)
+    hybrid = is_hybrid(model)
+    return spec.specification(model, extra={
+        "hybrid": hybrid,
+        **({"branches": _branch_parameters(model)} if hybrid else {}),
+        "n_static": len(spec.static_loads(model)),
+        "reciprocals": [s.name for s in reciprocal_parameters(model)],
+        "functions": {f: f"{model.name}_{f}" for f in functions},
+        "c_eval": {f: f"{model.name}_{f}_eval" for f in functions},
+        "c_batch": {f: f"{model.name}_{f}_batch" for f in functions},
+    })
+
+
+def manifest(definitions: tuple[ModelDefinition, ...] = models.MODELS) -> dict:
+    """The manifest: the models' specifications, the parameter catalogue, tool versions
+    and input hash."""
     return {
-        "format": 1,
+        "format": 2,
         "tools": dict(PINNED_TOOLS),
         "inputs_sha256": inputs_sha256(),
-        "states": [
-            {"name": n, "unit": u} for n, u in zip(models.STATE_NAMES, models.STATE_UNITS)
-        ],
-        "inputs": [
-            {"name": n, "unit": u} for n, u in zip(models.INPUT_NAMES, models.INPUT_UNITS)
-        ],
-        "outputs": [
-            {"name": o.name, "unit": o.unit, "description": o.description} for o in models.OUTPUTS
-        ],
-        "parameters": [
-            {
-                "name": p.name,
-                "unit": p.unit,
-                "description": p.description,
-                "paper_value": p.paper_value,
-                "minimum": p.minimum,
-                "minimum_inclusive": p.minimum_inclusive,
-                "maximum": _finite_or_none(p.maximum),
-            }
-            for p in parameters.PARAMETERS
-        ],
-        "models": [
-            {
-                "name": m.name,
-                "description": m.description,
-                "parameters": [s.name for s in m.parameters],
-                "sliding": m.name in models.SLIDING,
-                **({"branches": _branch_parameters(m.name)} if m.name in models.SLIDING else {}),
-                "reciprocals": [s.name for s in reciprocal_parameters(m.name)],
-                "functions": {f: f"{m.name}_{f}" for f in _functions(m.name)},
-                "c_eval": {f: f"{m.name}_{f}_eval" for f in _functions(m.name)},
-                "c_batch": {f: f"{m.name}_{f}_batch" for f in _functions(m.name)},
-            }
-            for m in models.MODELS
-        ],
+        "parameters": [p.as_dict() | {"paper": p.paper} for p in parameters.PARAMETERS],
+        "models": [model_entry(m) for m in definitions],
     }
 
 
-def _stage_blocks() -> dict[str, str]:
+def _stage_blocks(definitions: tuple[ModelDefinition, ...]) -> dict[str, str]:
     """Model -> the lane-blocked C of its stage function, for the models that have one.
 
     (Not the models integrated mode by mode: their lanes need different functions.)
     """
     out = {}
-    for m in models.MODELS:
-        stages = dp5_stages_function(m.name)
-        if m.name not in models.SLIDING and blocks.supported(stages):
+    for m in definitions:
+        stages = dp5_stages_function(m)
+        if not is_hybrid(m) and blocks.supported(stages):
             out[m.name] = blocks.lane_block_c(stages, f"{m.name}_dp5_stages_block", "QC_DP5_BLOCK",
                                               "QC_DP5_CLONES ")
     return out
@@ -136,10 +125,20 @@ def _byte_rows(text: str, per_row: int = 16) -> list[list[int]]:
     return [list(data[i:i + per_row]) for i in range(0, len(data), per_row)]
 
 
-def render_sources() -> dict[str, str]:
-    """All files of ``generated/``, by file name, as text."""
+def _history_macros() -> dict[str, str]:
+    """``QC_DP5_HIST_<NAME>`` macro bodies: the first column of each part of a row."""
+    zero, one = kernels.history_row(0), kernels.history_row(1)
+    out = {}
+    for name in zero:
+        a, b = zero[name].start, one[name].start - zero[name].start
+        out[name] = f" {a}" if b == 0 else f"(n) ({a} + {b} * (n))"
+    return out
+
+
+def render_sources(definitions: tuple[ModelDefinition, ...] = models.MODELS) -> dict[str, str]:
+    """All files of a ``generated/`` folder for ``definitions``, by file name, as text."""
     check_tool_versions()
-    meta = manifest()
+    meta = manifest(definitions)
     manifest_text = json.dumps(meta, indent=2, sort_keys=False) + "\n"
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(_TEMPLATES),
@@ -148,12 +147,11 @@ def render_sources() -> dict[str, str]:
         lstrip_blocks=True,
         keep_trailing_newline=True,
     )
+    width_zero, width_one = kernels.history_width(0), kernels.history_width(1)
     context = {
         "tools": ", ".join(f"{k} {v}" for k, v in PINNED_TOOLS.items()),
+        "casadi_header": CASADI_BASENAME + ".h",
         "models": meta["models"],
-        "n_states": len(models.STATE_NAMES),
-        "n_inputs": len(models.INPUT_NAMES),
-        "n_outputs": len(models.OUTPUTS),
         "manifest_bytes": _byte_rows(manifest_text),
         "stages": DOPRI5.stages,
         "c": [repr(float(v)) for v in DOPRI5.c],
@@ -162,25 +160,31 @@ def render_sources() -> dict[str, str]:
         "ctl": HAIRER,
         "lanes_fields": kernels.LANES_FIELDS,
         "events": kernels.EVENTS,
+        "flags": kernels.FLAGS,
+        "dense_rows": kernels.DENSE_ROWS,
+        "history": _history_macros(),
+        "history_width": f"{width_zero} + {width_one - width_zero} * (n)",
+        "max_states": kernels.MAX_STATES,
+        "max_inputs": kernels.MAX_INPUTS,
+        "max_indicators": kernels.MAX_INDICATORS,
         "block_lanes": kernels.BLOCK_LANES,
-        "blocks": _stage_blocks(),
+        "blocks": _stage_blocks(definitions),
         "modes": kernels.MODES,
         "n_indicators": kernels.N_INDICATORS,
     }
-    files = {
-        HEADER: env.get_template(HEADER + ".j2").render(context),
-        WRAPPERS: env.get_template(WRAPPERS + ".j2").render(context),
-        KERNELS: env.get_template(KERNELS + ".j2").render(context),
-        MANIFEST: manifest_text,
-    }
+    files = {name: env.get_template(name + ".j2").render(context)
+             for name in (HEADER, CONSTANTS, WRAPPERS, KERNELS)}
+    files[MANIFEST] = manifest_text
+    for name in PLAIN_C:
+        files[name] = (_HERE / "c" / name).read_text()
     generator = ca.CodeGenerator(CASADI_BASENAME + ".c", {"with_header": True})
-    for m in models.MODELS:
-        for function in casadi_functions(m.name).values():
+    for m in definitions:
+        for function in casadi_functions(m).values():
             generator.add(function)
-        # a switching model is integrated mode by mode (see derive.models.Sliding)
-        variants = ("rhs_damper", "rhs_sliding") if m.name in models.SLIDING else ("rhs",)
+        # a hybrid model is integrated mode by mode (see derive.models.Sliding)
+        variants = ("rhs_damper", "rhs_sliding") if is_hybrid(m) else ("rhs",)
         for rhs in variants:
-            generator.add(dp5_stages_function(m.name, rhs))
+            generator.add(dp5_stages_function(m, rhs))
     with tempfile.TemporaryDirectory() as tmp:
         generator.generate(tmp + "/")
         for suffix in (".c", ".h"):
@@ -189,11 +193,11 @@ def render_sources() -> dict[str, str]:
     return dict(sorted(files.items()))
 
 
-def write(outdir: Path) -> list[Path]:
+def write(outdir: Path, definitions: tuple[ModelDefinition, ...] = models.MODELS) -> list[Path]:
     """Write the generated files into ``outdir``; return the paths that changed."""
     outdir.mkdir(parents=True, exist_ok=True)
     changed = []
-    for name, text in render_sources().items():
+    for name, text in render_sources(definitions).items():
         path = outdir / name
         if not path.exists() or path.read_text() != text:
             tmp = path.with_name(path.name + ".tmp")

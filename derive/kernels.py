@@ -1,9 +1,11 @@
 """The C Dormand-Prince step kernels: the lane-state struct shared with Python.
 
-``make derive`` renders ``quartercar_dopri5.c`` from
-``templates/quartercar_dopri5.c.j2``: one model-independent part (error norm,
-controller, dense output, peaks, output at ``t_eval``) and, per model, a step
-kernel that computes the seven stages with the model's CasADi right-hand
+The model-independent part (error norm, controller, dense output, peaks,
+output at ``t_eval``, the road) is plain C in ``derive/c/qc_dp5_core.h`` and
+``derive/c/qc_dp5.c``, copied into ``generated/``; the constants it shares with
+Python (this module's, and the tableau's) are written once into
+``qc_dp5_constants.h``. ``make derive`` renders ``quartercar_dopri5.c`` from
+``templates/quartercar_dopri5.c.j2``: per model, a step kernel that computes the seven stages with the model's CasADi right-hand
 side and the road, as pieces (:mod:`runner.roads.pieces`: a cubic, and for the
 closed-form roads a cosine, on each piece; a per-lane cursor finds the piece
 in O(1)), so a step needs no Python arithmetic.
@@ -19,6 +21,7 @@ from __future__ import annotations
 LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("n_lanes", "int64_t", "number of active lanes L"),
     ("n_states", "int64_t", "state dimension n"),
+    ("n_inputs", "int64_t", "road inputs m of the model (its wheels)"),
     ("rtol", "double", "relative tolerance"),
     ("atol", "double", "absolute tolerance"),
     ("hmax", "double", "largest step magnitude"),
@@ -48,7 +51,7 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("mode", "int32_t *", "(L,) mode of a switching model (MODES: 1 sliding); 0 for the others"),
     ("nslide", "int64_t *", "(L,) times a lane entered a sliding motion"),
     ("n_peaks", "int64_t", "number P of peak quantities"),
-    ("peak_weights", "double *", "(P, n) peak quantity k is |peak_weights[k] . y(t)|"),
+    ("peak_weights", "double *", "(L, P, n) peak quantity k of a lane is |peak_weights[k] . y(t)|"),
     ("peaks", "double *", "(L, P) running maxima over the dense output"),
     ("n_eval", "int64_t", "number E of output times"),
     ("t_eval", "double *", "(E,) output times, ordered in the direction of integration"),
@@ -59,7 +62,7 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("hist_capacity", "int64_t", "rows of hist (0: no history kept)"),
     ("hist_count", "int64_t", "rows of hist written"),
     ("hist", "double *",
-     "(capacity, 4 + 6 n) accepted steps of lane 0: t, t_old, h, y, dense, mode"),
+     "(capacity, HISTORY_WIDTH(n)) accepted steps of lane 0, rows as HISTORY_ROW"),
     ("n_params", "int64_t", "model parameters per lane (generated models)"),
     ("p", "double *", "(L, n_params) model parameters"),
     ("road_knots", "double *",
@@ -68,13 +71,13 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
      "(P, 4) c0..c3 of each piece: c0 + c1 d + c2 d^2 + c3 d^3, d = a - knot"),
     ("road_wave", "double *",
      "(P, 3) or NULL: amp, omega, phase of each piece's term amp cos(omega a + phase)"),
-    ("road_lo", "int64_t *", "(L,) first piece of the lane's current road segment"),
-    ("road_hi", "int64_t *", "(L,) last piece of the lane's current road segment"),
-    ("road_piece", "int64_t *", "(L,) the cursor: piece of the lane's last road evaluation"),
-    ("road_scale", "double *", "(L,) road argument a = scale t + shift (1 for time, a speed)"),
-    ("road_shift", "double *", "(L,) [s or m]"),
-    ("road_period", "double *", "(L,) the road repeats after this much of a (0: it does not)"),
-    ("road_level", "double *", "(L,) subtracted from the piece's value: xr [m]"),
+    ("road_lo", "int64_t *", "(L, m) first piece of each input's current road segment"),
+    ("road_hi", "int64_t *", "(L, m) last piece of each input's current road segment"),
+    ("road_piece", "int64_t *", "(L, m) the cursor: piece of the input's last road evaluation"),
+    ("road_scale", "double *", "(L, m) road argument a = scale t + shift (1 for time, a speed)"),
+    ("road_shift", "double *", "(L, m) [s or m]"),
+    ("road_period", "double *", "(L, m) the road repeats after this much of a (0: it does not)"),
+    ("road_level", "double *", "(L, m) subtracted from the piece's value: the input [m]"),
 )
 
 #: Lane events reported by the kernels (``event`` field).
@@ -94,6 +97,30 @@ EVENTS: dict[str, int] = {
 MODES: dict[str, int] = {"UNKNOWN": -1, "BELOW": 0, "SLIDING": 1, "ABOVE": 2}
 #: Event indicators of the hybrid form: a mode holds while all of them are >= 0.
 N_INDICATORS = 3
+MAX_INDICATORS = 8
 
 #: Lanes whose stages are computed together (SIMD) by the blocked step kernels.
 BLOCK_LANES = 8
+
+#: Lane flags (``flags`` field).
+FLAGS: dict[str, int] = {"REJECTED": 1, "LAST": 2}
+
+#: Rows of a step's dense output (CONTD5), each of n values (``dense`` field).
+DENSE_ROWS = 5
+
+
+def history_row(n: int) -> dict[str, slice]:
+    """The layout of a row of the ``hist`` field for n states: name -> its columns."""
+    return {"t": slice(0, 1), "t_old": slice(1, 2), "h": slice(2, 3), "y": slice(3, 3 + n),
+            "dense": slice(3 + n, 3 + n + DENSE_ROWS * n),
+            "mode": slice(3 + n + DENSE_ROWS * n, 4 + n + DENSE_ROWS * n)}
+
+
+def history_width(n: int) -> int:
+    """Columns of a ``hist`` row for n states."""
+    return history_row(n)["mode"].stop
+
+
+#: The largest models the kernels hold (their stack buffers).
+MAX_STATES = 64
+MAX_INPUTS = 8

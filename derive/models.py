@@ -1,55 +1,70 @@
-"""The quarter-car models as free-body definitions, and their outputs.
+"""The shipped models as free-body definitions, and their outputs.
 
-Every model has the same two bodies (sprung and unsprung mass), the tyre
-spring to the road and the suspension spring between the masses; they differ
-in their dampers. No equation of motion is written here: :func:`derived`
-obtains them from :func:`derive.freebody.derive`.
+The quarter-car family has the same two bodies (sprung and unsprung mass),
+the tyre spring to the road and the suspension spring between the masses;
+its members differ in their dampers. ``quarter_seat`` adds a seat and driver
+on the sprung mass; ``half_car`` is a pitching body on a front and a rear
+wheel. No equation of motion is written here: :func:`derived` obtains them
+from :func:`derive.freebody.derive`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import dataclasses
 from dataclasses import dataclass
 from functools import cache
 
 import sympy as sp
 
-from .freebody import Body, DerivedModel, Frame, FreeBodyModel, LinearDamper, LinearSpring, force_on
-from .freebody import derive as derive_model
+from . import spec
+from .freebody import Body, DerivedModel, Frame, LinearDamper, LinearSpring, force_on
+from .freebody import derive as derive_mechanics
+from .parameters import BY_NAME as CATALOGUE
 from .parameters import symbol
+from .spec import Input, ModelDefinition, Output, acceleration
 
-# States (x = (xs, xu, vs, vu)) and input (u = (xr,)); upward positive.
-xs, xu, vs, vu = sp.symbols("x_s x_u v_s v_u", real=True)
-xr = sp.Symbol("x_r", real=True)
+# Quarter car: states x = (xs, xu, vs, vu), input u = (xr,); upward positive.
+SPRUNG = Body("sprung mass", symbol("Ms"), "xs", "vs", latex={"xs": "x_s", "vs": "v_s"})
+UNSPRUNG = Body("unsprung mass", symbol("Mu"), "xu", "vu", latex={"xu": "x_u", "vu": "v_u"})
+xs, xu, vs, vu = SPRUNG.position, UNSPRUNG.position, SPRUNG.velocity, UNSPRUNG.velocity
+ROAD_INPUT = Input("xr", "m", "road displacement under the tyre")
+xr = ROAD_INPUT.symbol
+ROAD = Frame("road", xr, None)
+SKY = Frame("sky", sp.Integer(0), sp.Integer(0))
 
 Ms, Mu, Ks, Cs, Kt, Csky, alpha = map(symbol, ("Ms", "Mu", "Ks", "Cs", "Kt", "Csky", "alpha"))
 cmin, cmax, Cgnd = map(symbol, ("cmin", "cmax", "Cgnd"))
 
-SPRUNG = Body("sprung mass", Ms, xs, vs)
-UNSPRUNG = Body("unsprung mass", Mu, xu, vu)
-ROAD = Frame("road", xr, None)
-SKY = Frame("sky", sp.Integer(0), sp.Integer(0))
 
-STATE_NAMES = ("xs", "xu", "vs", "vu")
-STATE_UNITS = ("m", "m", "m/s", "m/s")
-INPUT_NAMES = ("xr",)
-INPUT_UNITS = ("m",)
+def _parameters(*names: str) -> tuple:
+    return tuple(CATALOGUE[n] for n in names)
 
 
 def _quarter_car(name: str, description: str, dampers: tuple[LinearDamper, ...],
-                 parameters: tuple[sp.Symbol, ...]) -> FreeBodyModel:
+                 parameters: tuple[str, ...]) -> ModelDefinition:
     springs = (
         LinearSpring("suspension spring", Ks, SPRUNG, UNSPRUNG),
         LinearSpring("tyre", Kt, UNSPRUNG, ROAD),
     )
-    return FreeBodyModel(
+    (damper,) = [d for d in dampers if d.name == "suspension damper"]
+    outputs = (
+        Output("body_acc", "m/s^2", "sprung-mass acceleration", acceleration(SPRUNG), "comfort"),
+        Output("deflection", "m", "suspension deflection xs - xu", xs - xu, "deflection"),
+        Output("tire_deflection", "m", "tyre deflection xu - xr", xu - xr, "tire_deflection"),
+        Output("damper_force", "N", "force of the suspension damper (between the masses) on "
+               "the sprung mass, positive up", force_on(damper, SPRUNG)),
+        Output("tire_force", "N", "dynamic tyre force on the unsprung mass, positive up "
+               "(static load excluded)", force_on(springs[1], UNSPRUNG), "tire_force"),
+    )
+    return ModelDefinition(
         name=name,
         description=description,
         bodies=(SPRUNG, UNSPRUNG),
         frames=(ROAD, SKY),
         elements=springs + dampers,
-        inputs=(xr,),
-        parameters=parameters,
+        inputs=(ROAD_INPUT,),
+        parameters=_parameters(*parameters),
+        outputs=outputs,
     )
 
 
@@ -57,7 +72,7 @@ PASSIVE = _quarter_car(
     "passive",
     "passive suspension: spring and damper between the masses (paper eqs. 1-2)",
     (LinearDamper("suspension damper", Cs, SPRUNG, UNSPRUNG),),
-    (Ms, Mu, Ks, Cs, Kt),
+    ("Ms", "Mu", "Ks", "Cs", "Kt"),
 )
 
 SKYHOOK = _quarter_car(
@@ -67,7 +82,7 @@ SKYHOOK = _quarter_car(
         LinearDamper("sky-hook damper", (1 - alpha) * Csky, SPRUNG, SKY),
         LinearDamper("suspension damper", alpha * Csky, SPRUNG, UNSPRUNG),
     ),
-    (Ms, Mu, Ks, Kt, Csky, alpha),
+    ("Ms", "Mu", "Ks", "Kt", "Csky", "alpha"),
 )
 
 # ---- semi-active: a controllable damper c(t) in [cmin, cmax] between the masses ----
@@ -93,11 +108,11 @@ HYBRID_LAW = sp.Piecewise(
     (cmin, True),
 )
 
-_SEMI_ACTIVE_BASE = (Ms, Mu, Ks, Kt, cmin, cmax)
+_SEMI_ACTIVE_BASE = ("Ms", "Mu", "Ks", "Kt", "cmin", "cmax")
 
 
 def _semi_active(name: str, description: str, law: sp.Expr,
-                 extra: tuple[sp.Symbol, ...]) -> FreeBodyModel:
+                 extra: tuple[str, ...]) -> ModelDefinition:
     return _quarter_car(name, description,
                         (LinearDamper("suspension damper", law, SPRUNG, UNSPRUNG),),
                         _SEMI_ACTIVE_BASE + extra)
@@ -109,74 +124,122 @@ SKYHOOK_ONOFF = _semi_active(
 SKYHOOK_CLIPPED = _semi_active(
     "skyhook_clipped",
     "clipped sky-hook: c = clip(Csky vs / (vs - vu), cmin, cmax) when vs (vs - vu) > 0, else cmin",
-    SKYHOOK_CLIPPED_LAW, (Csky,))
+    SKYHOOK_CLIPPED_LAW, ("Csky",))
 GROUNDHOOK = _semi_active(
     "groundhook",
     "ground-hook: c = clip(Cgnd (-vu) / (vs - vu), cmin, cmax) when -vu (vs - vu) > 0, else cmin",
-    GROUNDHOOK_LAW, (Cgnd,))
+    GROUNDHOOK_LAW, ("Cgnd",))
 HYBRID = _semi_active(
     "hybrid", "hybrid: alpha-weighted sky-hook and ground-hook demand, clipped to [cmin, cmax]",
-    HYBRID_LAW, (Csky, Cgnd, alpha))
+    HYBRID_LAW, ("Csky", "Cgnd", "alpha"))
 
-#: Model name -> its damper law, for the models whose damper switches.
-SWITCHING: dict[str, sp.Expr] = {
+#: Model name -> its damper law, for the semi-active models.
+DAMPER_LAWS: dict[str, sp.Expr] = {
     "skyhook_onoff": SKYHOOK_ONOFF_LAW,
     "skyhook_clipped": SKYHOOK_CLIPPED_LAW,
     "groundhook": GROUNDHOOK_LAW,
     "hybrid": HYBRID_LAW,
 }
 
-MODELS: tuple[FreeBodyModel, ...] = (PASSIVE, SKYHOOK, SKYHOOK_ONOFF, SKYHOOK_CLIPPED,
-                                     GROUNDHOOK, HYBRID)
-BY_NAME: dict[str, FreeBodyModel] = {m.name: m for m in MODELS}
+# ---- the seat: a seat-and-driver mass Mh on the sprung mass, through Kh and Ch ----
+SEAT = Body("seat and driver", symbol("Mh"), "xh", "vh", latex={"xh": "x_h", "vh": "v_h"})
+xh, vh = SEAT.position, SEAT.velocity
 
 
-@dataclass(frozen=True)
-class Output:
-    """An output quantity computed from the derived model.
-
-    ``expression(derived)`` returns its SymPy expression in the states,
-    inputs and parameters.
-    """
-
-    name: str
-    unit: str
-    description: str
-    expression: Callable[[DerivedModel], sp.Expr]
-
-
-OUTPUTS: tuple[Output, ...] = (
-    Output("body_acc", "m/s^2", "sprung-mass acceleration",
-           lambda d: d.accelerations[SPRUNG]),
-    Output("deflection", "m", "suspension deflection xs - xu",
-           lambda d: SPRUNG.position - UNSPRUNG.position),
-    Output("tire_deflection", "m", "tyre deflection xu - xr",
-           lambda d: UNSPRUNG.position - ROAD.position),
-    Output("damper_force", "N",
-           "force of the suspension damper (between the masses) on the sprung mass, positive up",
-           lambda d: force_on(d.model.element("suspension damper"), SPRUNG)),
-    Output("tire_force", "N",
-           "dynamic tyre force on the unsprung mass, positive up (static load excluded)",
-           lambda d: force_on(d.model.element("tyre"), UNSPRUNG)),
-)
+def _quarter_seat() -> ModelDefinition:
+    base = _quarter_car("quarter_seat", "", (LinearDamper("suspension damper", Cs, SPRUNG,
+                                                          UNSPRUNG),),
+                        ("Ms", "Mu", "Mh", "Ks", "Cs", "Kt", "Kh", "Ch"))
+    cushion = (LinearSpring("seat cushion spring", symbol("Kh"), SEAT, SPRUNG),
+               LinearDamper("seat cushion damper", symbol("Ch"), SEAT, SPRUNG))
+    return ModelDefinition(
+        name="quarter_seat",
+        description="passive quarter car with a seat-and-driver mass on the sprung mass "
+                    "(Kh, Ch)",
+        bodies=(SPRUNG, UNSPRUNG, SEAT), frames=base.frames, elements=base.elements + cushion,
+        inputs=base.inputs, parameters=base.parameters,
+        outputs=(Output("seat_acc", "m/s^2", "seat-and-driver acceleration", acceleration(SEAT),
+                        "comfort"),
+                 *base.outputs,
+                 Output("seat_deflection", "m", "seat cushion deflection xh - xs", xh - xs)))
 
 
-@cache
+QUARTER_SEAT = _quarter_seat()
+
+# ---- the half car: heave zb and pitch theta of the body, front and rear wheels ----
+Mb, Iy, lf, lr = map(symbol, ("Mb", "Iy", "lf", "lr"))
+BODY = Body("body", Mb, "zb", "vb", inertia=Iy, angle="theta", angular_velocity="omega",
+            latex={"zb": "z_b", "vb": "v_b", "theta": r"\theta", "omega": r"\omega"})
+FRONT_WHEEL = Body("front wheel", symbol("Muf"), "xuf", "vuf",
+                   latex={"xuf": "x_{uf}", "vuf": "v_{uf}"})
+REAR_WHEEL = Body("rear wheel", symbol("Mur"), "xur", "vur",
+                  latex={"xur": "x_{ur}", "vur": "v_{ur}"})
+FRONT_INPUT = Input("xrf", "m", "road displacement under the front tyre")
+REAR_INPUT = Input("xrr", "m", "road displacement under the rear tyre", behind=lf + lr)
+
+
+def _half_car() -> ModelDefinition:
+    front, rear = BODY.at(lf), BODY.at(-lr)
+    road_front = Frame("road under the front tyre", FRONT_INPUT.symbol, None)
+    road_rear = Frame("road under the rear tyre", REAR_INPUT.symbol, None)
+    k = {n: symbol(n) for n in ("Ksf", "Ksr", "Csf", "Csr", "Ktf", "Ktr")}
+    tyre_front = LinearSpring("front tyre", k["Ktf"], FRONT_WHEEL, road_front)
+    tyre_rear = LinearSpring("rear tyre", k["Ktr"], REAR_WHEEL, road_rear)
+    elements = (
+        LinearSpring("front suspension spring", k["Ksf"], front, FRONT_WHEEL),
+        LinearDamper("front suspension damper", k["Csf"], front, FRONT_WHEEL),
+        LinearSpring("rear suspension spring", k["Ksr"], rear, REAR_WHEEL),
+        LinearDamper("rear suspension damper", k["Csr"], rear, REAR_WHEEL),
+        tyre_front, tyre_rear,
+    )
+    return ModelDefinition(
+        name="half_car",
+        description="half car: body heave zb and pitch theta (small angles) on a front and a "
+                    "rear wheel",
+        bodies=(BODY, FRONT_WHEEL, REAR_WHEEL), frames=(road_front, road_rear),
+        elements=elements, inputs=(FRONT_INPUT, REAR_INPUT),
+        parameters=_parameters("Mb", "Iy", "lf", "lr", "Muf", "Mur", "Ksf", "Ksr", "Csf", "Csr",
+                               "Ktf", "Ktr"),
+        outputs=(
+            Output("body_acc", "m/s^2", "body heave acceleration (centre of mass)",
+                   acceleration(BODY), "comfort"),
+            Output("pitch_acc", "rad/s^2", "body pitch acceleration",
+                   BODY.coordinates[1].acceleration, "acceleration"),
+            Output("deflection_front", "m", "front suspension deflection zb + lf theta - xuf",
+                   front.height - FRONT_WHEEL.position, "deflection"),
+            Output("deflection_rear", "m", "rear suspension deflection zb - lr theta - xur",
+                   rear.height - REAR_WHEEL.position, "deflection"),
+            Output("tire_deflection_front", "m", "front tyre deflection xuf - xrf",
+                   FRONT_WHEEL.position - FRONT_INPUT.symbol, "tire_deflection"),
+            Output("tire_deflection_rear", "m", "rear tyre deflection xur - xrr",
+                   REAR_WHEEL.position - REAR_INPUT.symbol, "tire_deflection"),
+            Output("tire_force_front", "N", "dynamic front tyre force, positive up",
+                   force_on(tyre_front, FRONT_WHEEL), "tire_force"),
+            Output("tire_force_rear", "N", "dynamic rear tyre force, positive up",
+                   force_on(tyre_rear, REAR_WHEEL), "tire_force"),
+        ))
+
+
+HALF_CAR = _half_car()
+
+MODELS: tuple[ModelDefinition, ...] = (PASSIVE, SKYHOOK, SKYHOOK_ONOFF, SKYHOOK_CLIPPED,
+                                       GROUNDHOOK, HYBRID, QUARTER_SEAT, HALF_CAR)
+BY_NAME: dict[str, ModelDefinition] = {m.name: m for m in MODELS}
+
+
 def derived(name: str) -> DerivedModel:
-    """The derived equations of motion of the model called ``name``."""
-    return derive_model(BY_NAME[name])
+    """The derived equations of motion of the shipped model called ``name``."""
+    return spec.derived(BY_NAME[name])
 
 
 def outputs(name: str) -> sp.Matrix:
-    """The output expressions of model ``name``, in the order of :data:`OUTPUTS`."""
-    d = derived(name)
-    return sp.Matrix([o.expression(d) for o in OUTPUTS])
+    """The output expressions of model ``name``, in its outputs' order."""
+    return spec.output_matrix(BY_NAME[name])
 
 
 def jacobian(name: str) -> sp.Matrix:
-    """``d xdot / d x`` of model ``name``, shape (4, 4)."""
-    d = derived(name)
-    return d.rhs.jacobian(sp.Matrix(d.model.states))
+    """``d xdot / d x`` of model ``name``."""
+    return spec.jacobian(BY_NAME[name])
 
 
 # ---- sliding: where the on-off law's force jumps, the Filippov solution ----
@@ -193,8 +256,9 @@ def jacobian(name: str) -> sp.Matrix:
 C_DAMPER = sp.Symbol("c_damper", real=True)
 SLIDING_TAU = sp.Rational(1, 1000)  # s
 
-#: Models whose law has a force discontinuity, with their switching function.
-SLIDING: dict[str, sp.Expr] = {"skyhook_onoff": vs * v_rel}
+#: The models integrated as hybrid systems (their law's force jumps), with the
+#: switching function s(x) of their law.
+SWITCHING_SURFACES: dict[str, sp.Expr] = {"skyhook_onoff": vs * v_rel}
 
 
 @dataclass(frozen=True)
@@ -214,7 +278,7 @@ class Sliding:
     rhs_damper : sympy.Matrix
         The right-hand side with the damper coefficient :data:`C_DAMPER` [N s/m].
     outputs_damper : sympy.Matrix
-        The outputs (:data:`OUTPUTS` order) with the damper coefficient :data:`C_DAMPER`.
+        The outputs with the damper coefficient :data:`C_DAMPER`.
     rhs : sympy.Matrix
         The right-hand side while sliding: c = clip(c_eq, cmin, cmax).
     outputs : sympy.Matrix
@@ -233,18 +297,21 @@ class Sliding:
 
 @cache
 def sliding(name: str) -> Sliding:
-    """The hybrid form of ``name`` (one of :data:`SLIDING`)."""
+    """The hybrid form of ``name`` (one of :data:`SWITCHING_SURFACES`)."""
     m = BY_NAME[name]
-    affine = derive_model(_quarter_car(
-        name, m.description, (LinearDamper("suspension damper", C_DAMPER, SPRUNG, UNSPRUNG),),
-        (*m.parameters, C_DAMPER)))
-    surface = SLIDING[name]
-    law = SWITCHING[name]
+    law = DAMPER_LAWS[name]
+    mechanics = m.mechanics
+    with_c = tuple(dataclasses.replace(e, coefficient=C_DAMPER)
+                   if e.name == "suspension damper" else e for e in mechanics.elements)
+    affine = derive_mechanics(dataclasses.replace(mechanics, elements=with_c))
+    surface = SWITCHING_SURFACES[name]
     branches = (law.xreplace({surface > 0: sp.false}), law.xreplace({surface > 0: sp.true}))
     rate = sp.expand((sp.Matrix([surface]).jacobian(sp.Matrix(m.states)) * affine.rhs)[0])
     a, b = rate.subs(C_DAMPER, 0), rate.coeff(C_DAMPER)
     c_eq = sp.simplify((-surface / SLIDING_TAU - a) / b)
-    outputs_damper = sp.Matrix([o.expression(affine) for o in OUTPUTS])
+    accelerations = {c.acceleration: e for c, e in affine.accelerations.items()}
+    outputs_damper = sp.Matrix([o.expression.xreplace({law: C_DAMPER}).xreplace(accelerations)
+                                for o in m.outputs])
     c_sliding = {C_DAMPER: sp.Min(sp.Max(c_eq, cmin), cmax)}
     return Sliding(surface, branches, (a, b), c_eq, affine.rhs, outputs_damper,
                    affine.rhs.subs(c_sliding), outputs_damper.subs(c_sliding))

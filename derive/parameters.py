@@ -1,12 +1,15 @@
-"""The parameter catalogue: names, units, meaning, valid range and paper values.
+"""Parameters: names, units, meaning, valid range and defaults; the shipped catalogue.
 
-This is the one place where parameters are described. The generated
-``manifest.json`` carries it to the runner, the report and the FMUs. Values
-are those of the paper (its section 2.1, after its reference [11]).
+A :class:`Parameter` is declared once and carried by the model specification
+(``manifest.json``) to the runner, the report and the FMUs. The catalogue
+:data:`PARAMETERS` holds the shipped models' parameters. Those marked
+``paper`` have the values of the paper (its section 2.1, after its reference
+[11]); the others are typical values of the models beyond it.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import sympy as sp
@@ -24,24 +27,42 @@ class Parameter:
         SI unit, "-" for dimensionless.
     description : str
         Plain-language meaning.
-    paper_value : float
-        Value used in the paper.
+    default : float
+        The value a run uses unless told otherwise (the paper's, for the paper's models).
     minimum, maximum : float
-        Valid closed range (``minimum_inclusive`` tells whether the lower bound
-        itself is allowed).
+        Valid range (``minimum_inclusive`` tells whether the lower bound
+        itself is allowed; the upper one is); default (0, inf).
     minimum_inclusive : bool
-    latex : str
-        Symbol as typeset in the report.
+    latex : str, optional
+        Symbol as typeset in the report (default: the name).
+    paper : bool
+        A value of the paper (``runner.PAPER_PARAMS``).
     """
 
     name: str
     unit: str
     description: str
-    paper_value: float
-    minimum: float
-    maximum: float
-    minimum_inclusive: bool
-    latex: str
+    default: float
+    minimum: float = 0.0
+    maximum: float = math.inf
+    minimum_inclusive: bool = False
+    latex: str | None = None
+    paper: bool = False
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name.isidentifier() \
+                or not self.name.isascii():
+            raise ValueError(f"parameter name: expected a C identifier, got {self.name!r}")
+        try:
+            default = float(self.default)
+        except (TypeError, ValueError):
+            raise ValueError(f"parameter {self.name}: expected a default value (a number), "
+                             f"got {self.default!r}") from None
+        low_ok = default >= self.minimum if self.minimum_inclusive else default > self.minimum
+        if not (math.isfinite(default) and low_ok and default <= self.maximum):
+            raise ValueError(f"parameter {self.name}: the default {default:g} is outside "
+                             f"its range")
+        object.__setattr__(self, "default", default)
 
     @property
     def symbol(self) -> sp.Symbol:
@@ -49,41 +70,73 @@ class Parameter:
         positive = self.minimum == 0 and not self.minimum_inclusive
         return sp.Symbol(self.name, real=True, positive=positive or None)
 
+    @property
+    def tex(self) -> str:
+        """The LaTeX symbol (the name when none is given)."""
+        return self.latex or self.name
 
-_INF = float("inf")
+    def as_dict(self) -> dict:
+        """The manifest entry: name, unit, description, default, range, latex."""
+        return {"name": self.name, "unit": self.unit, "description": self.description,
+                "default": self.default, "minimum": self.minimum,
+                "minimum_inclusive": self.minimum_inclusive,
+                "maximum": self.maximum if math.isfinite(self.maximum) else None,
+                "latex": self.tex}
+
+
+def _p(name: str, unit: str, description: str, default: float, latex: str, *,
+       zero: bool = False, maximum: float = math.inf, paper: bool = False) -> Parameter:
+    return Parameter(name, unit, description, default, 0.0, maximum, zero, latex, paper)
+
 
 PARAMETERS: tuple[Parameter, ...] = (
-    Parameter("Ms", "kg", "sprung mass (chassis, a quarter of it)", 315.0, 0.0, _INF, False, "M_s"),
-    Parameter("Mu", "kg", "unsprung mass (wheel, tyre, axle)", 37.5, 0.0, _INF, False, "M_u"),
-    Parameter("Ks", "N/m", "suspension spring stiffness", 29500.0, 0.0, _INF, False, "K_s"),
-    Parameter("Cs", "N s/m", "passive suspension damping", 1500.0, 0.0, _INF, True, "C_s"),
-    Parameter("Kt", "N/m", "tyre vertical stiffness", 210000.0, 0.0, _INF, False, "K_t"),
-    Parameter("Csky", "N s/m", "sky-hook damping coefficient", 1500.0, 0.0, _INF, True, "C_{sky}"),
-    Parameter("alpha", "-", "sky-hook mixing constant", 0.5, 0.0, 1.0, True, r"\alpha"),
-    Parameter(
-        "x_def_max", "m", "suspension travel limit (used by validity checks only)",
-        0.1, 0.0, _INF, False, "X_{defSuspmax}",
-    ),
+    _p("Ms", "kg", "sprung mass (chassis, a quarter of it)", 315.0, "M_s", paper=True),
+    _p("Mu", "kg", "unsprung mass (wheel, tyre, axle)", 37.5, "M_u", paper=True),
+    _p("Ks", "N/m", "suspension spring stiffness", 29500.0, "K_s", paper=True),
+    _p("Cs", "N s/m", "passive suspension damping", 1500.0, "C_s", zero=True, paper=True),
+    _p("Kt", "N/m", "tyre vertical stiffness", 210000.0, "K_t", paper=True),
+    _p("Csky", "N s/m", "sky-hook damping coefficient", 1500.0, "C_{sky}", zero=True,
+       paper=True),
+    _p("alpha", "-", "sky-hook mixing constant", 0.5, r"\alpha", zero=True, maximum=1.0,
+       paper=True),
+    _p("x_def_max", "m", "suspension travel limit (used by validity checks only)", 0.1,
+       "X_{defSuspmax}", paper=True),
     # The controllable damper of the semi-active models. These are not the
     # paper's (it has only the ideal sky-hook): cmin is the residual damping of
     # a real damper switched off, cmax the coefficient the paper's study 2 goes
     # up to, Cgnd the ground-hook gain at the paper's Cs = Csky = 1500.
-    Parameter("cmin", "N s/m", "smallest coefficient of the controllable damper", 300.0, 0.0,
-              _INF, True, "c_{min}"),
-    Parameter("cmax", "N s/m", "largest coefficient of the controllable damper", 10000.0, 0.0,
-              _INF, True, "c_{max}"),
-    Parameter("Cgnd", "N s/m", "ground-hook damping coefficient", 1500.0, 0.0, _INF, True,
-              "C_{gnd}"),
+    _p("cmin", "N s/m", "smallest coefficient of the controllable damper", 300.0, "c_{min}",
+       zero=True, paper=True),
+    _p("cmax", "N s/m", "largest coefficient of the controllable damper", 10000.0, "c_{max}",
+       zero=True, paper=True),
+    _p("Cgnd", "N s/m", "ground-hook damping coefficient", 1500.0, "C_{gnd}", zero=True,
+       paper=True),
+    # the seat and driver on the sprung mass (a typical seat: about 4 Hz)
+    _p("Mh", "kg", "seat-and-driver mass", 80.0, "M_h"),
+    _p("Kh", "N/m", "seat cushion stiffness", 50000.0, "K_h"),
+    _p("Ch", "N s/m", "seat cushion damping", 1200.0, "C_h", zero=True),
+    # the half car (pitch plane), after the quarter car's values per wheel
+    _p("Mb", "kg", "body mass (half the vehicle's sprung mass)", 630.0, "M_b"),
+    _p("Iy", "kg m^2", "body pitch inertia about its centre of mass (half the vehicle's)",
+       907.0, "I_y"),
+    _p("lf", "m", "centre of mass to the front axle", 1.2, "l_f"),
+    _p("lr", "m", "centre of mass to the rear axle", 1.4, "l_r"),
+    _p("Muf", "kg", "front unsprung mass", 37.5, "M_{uf}"),
+    _p("Mur", "kg", "rear unsprung mass", 37.5, "M_{ur}"),
+    _p("Ksf", "N/m", "front suspension stiffness", 29500.0, "K_{sf}"),
+    _p("Ksr", "N/m", "rear suspension stiffness", 29500.0, "K_{sr}"),
+    _p("Csf", "N s/m", "front suspension damping", 1500.0, "C_{sf}", zero=True),
+    _p("Csr", "N s/m", "rear suspension damping", 1500.0, "C_{sr}", zero=True),
+    _p("Ktf", "N/m", "front tyre stiffness", 210000.0, "K_{tf}"),
+    _p("Ktr", "N/m", "rear tyre stiffness", 210000.0, "K_{tr}"),
 )
 
 BY_NAME: dict[str, Parameter] = {p.name: p for p in PARAMETERS}
 
+#: The parameter every model's metrics use beside its own (the travel limit).
+METRIC_PARAMETERS: tuple[Parameter, ...] = (BY_NAME["x_def_max"],)
+
 
 def symbol(name: str) -> sp.Symbol:
-    """The SymPy symbol of the parameter called ``name``."""
+    """The SymPy symbol of the catalogue parameter called ``name``."""
     return BY_NAME[name].symbol
-
-
-def latex_names() -> dict[sp.Symbol, str]:
-    """Symbol -> LaTeX name, for ``sympy.latex(expr, symbol_names=...)``."""
-    return {p.symbol: p.latex for p in PARAMETERS}

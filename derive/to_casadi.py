@@ -15,7 +15,8 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from . import models
+from . import models, spec
+from .spec import ModelDefinition
 from .tableau import DOPRI5
 
 _RELATIONS = {
@@ -126,17 +127,25 @@ def _matrix(exprs: sp.Matrix, symbols: dict[sp.Symbol, ca.SX]) -> ca.SX:
     return ca.densify(out)
 
 
-def casadi_functions(name: str) -> dict[str, ca.Function]:
-    """The CasADi functions of model ``name``.
+def definition_of(model: str | ModelDefinition) -> ModelDefinition:
+    """The definition of a shipped model by name, or ``model`` itself."""
+    return model if isinstance(model, ModelDefinition) else models.BY_NAME[model]
+
+
+def casadi_functions(model: str | ModelDefinition) -> dict[str, ca.Function]:
+    """The CasADi functions of ``model`` (a shipped model's name, or a definition).
+
+    With n states, m inputs and n_p parameters:
 
     Returns
     -------
     dict
-        ``"rhs"``: ``M_rhs(x[4], u[1], p[n_p]) -> xdot[4]``;
-        ``"outputs"``: ``M_outputs(x, u, p) -> (body_acc, deflection,
-        tire_deflection, damper_force, tire_force)``, each a scalar;
-        ``"jac"``: ``M_jac(x, u, p) -> jac[4x4]`` (dense, d xdot / d x); for
-        the models of :data:`derive.models.SLIDING` also (see
+        ``"rhs"``: ``M_rhs(x[n], u[m], p[n_p]) -> xdot[n]``;
+        ``"outputs"``: ``M_outputs(x, u, p) -> (one scalar per output)``;
+        ``"jac"``: ``M_jac(x, u, p) -> jac[n x n]`` (dense, d xdot / d x);
+        ``"static"`` (models with tyre forces): ``M_static(x, u, p) -> loads``,
+        the static load [N] of each ``tire_force`` output (x and u unused); for
+        the models of :data:`derive.models.SWITCHING_SURFACES` also (see
         :class:`derive.models.Sliding`) ``"slide"``: ``M_slide(x, u, p) -> (s,
         c_eq, a, b, c_below, c_above)`` (ds/dt = a + b c; the law's coefficients
         on either side of s = 0); ``"rhs_damper"`` and ``"outputs_damper"``:
@@ -144,21 +153,26 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
         model with the damper coefficient c; ``"rhs_sliding"`` and
         ``"outputs_sliding"``: the model while sliding on s = 0.
     """
-    d = models.derived(name)
-    m = d.model
+    m = definition_of(model)
+    name = m.name
+    d = spec.derived(m)
     x = ca.SX.sym("x", len(m.states))
     u = ca.SX.sym("u", len(m.inputs))
     p = ca.SX.sym("p", len(m.parameters))
     symbols = {s: x[i] for i, s in enumerate(m.states)}
-    symbols |= {s: u[i] for i, s in enumerate(m.inputs)}
-    symbols |= {s: p[i] for i, s in enumerate(m.parameters)}
+    symbols |= {s: u[i] for i, s in enumerate(m.input_symbols)}
+    symbols |= {s: p[i] for i, s in enumerate(m.parameter_symbols)}
     args, names_in = [x, u, p], ["x", "u", "p"]
     xdot = _matrix(d.rhs, symbols)
-    outputs = _matrix(models.outputs(name), symbols)
-    jac = _matrix(models.jacobian(name), symbols)
-    output_names = [o.name for o in models.OUTPUTS]
+    outputs = _matrix(spec.output_matrix(m), symbols)
+    jac = _matrix(spec.jacobian(m), symbols)
+    output_names = [o.name for o in m.outputs]
     extra = {}
-    if name in models.SLIDING:
+    loads = spec.static_loads(m)
+    if loads:
+        extra["static"] = ca.Function(f"{name}_static", args, [_matrix(sp.Matrix(loads), symbols)],
+                                      names_in, ["loads"])
+    if is_hybrid(m):
         slide = models.sliding(name)
         extra["slide"] = ca.Function(
             f"{name}_slide", args,
@@ -180,72 +194,78 @@ def casadi_functions(name: str) -> dict[str, ca.Function]:
             ca.vertsplit(_matrix(slide.outputs, symbols)), names_in, output_names)
     return extra | {
         "rhs": ca.Function(f"{name}_rhs", args, [xdot], names_in, ["xdot"]),
-        "outputs": ca.Function(
-            f"{name}_outputs", args, ca.vertsplit(outputs), names_in,
-            [o.name for o in models.OUTPUTS],
-        ),
+        "outputs": ca.Function(f"{name}_outputs", args, ca.vertsplit(outputs), names_in,
+                               output_names),
         "jac": ca.Function(f"{name}_jac", args, [jac], names_in, ["jac"]),
     }
 
 
-def reciprocal_parameters(name: str) -> tuple[sp.Symbol, ...]:
-    """The parameters of ``name`` its right-hand side divides by (the masses).
+def is_hybrid(model: str | ModelDefinition) -> bool:
+    """Whether ``model`` is integrated as a hybrid system (mode by mode)."""
+    m = definition_of(model)
+    return m.name in models.SWITCHING_SURFACES and m is models.BY_NAME.get(m.name)
+
+
+def reciprocal_parameters(model: str | ModelDefinition) -> tuple[sp.Symbol, ...]:
+    """The parameters of ``model`` its right-hand side divides by (the masses).
 
     The step kernels pass their reciprocals to the stage functions, computed
     once per attempt: the stages then multiply instead of dividing 12 times.
     """
-    d = models.derived(name)
-    found = {a.base for a in d.rhs.atoms(sp.Pow) if a.exp == -1}
-    return tuple(s for s in d.model.parameters if s in found)
+    m = definition_of(model)
+    found = {a.base for a in spec.derived(m).rhs.atoms(sp.Pow) if a.exp == -1}
+    return tuple(s for s in m.parameter_symbols if s in found)
 
 
-def _stage_rhs(name: str, rhs: str) -> sp.Matrix:
+def _stage_rhs(model: ModelDefinition, rhs: str) -> sp.Matrix:
     if rhs == "rhs":
-        return models.derived(name).rhs
-    return {"rhs_sliding": models.sliding(name).rhs,
-            "rhs_damper": models.sliding(name).rhs_damper}[rhs]
+        return spec.derived(model).rhs
+    return {"rhs_sliding": models.sliding(model.name).rhs,
+            "rhs_damper": models.sliding(model.name).rhs_damper}[rhs]
 
 
-def dp5_stages_function(name: str, rhs: str = "rhs") -> ca.Function:
-    """One Dormand-Prince attempt of model ``name`` as a single straight-line function.
+def dp5_stages_function(model: str | ModelDefinition, rhs: str = "rhs") -> ca.Function:
+    """One Dormand-Prince attempt of ``model`` as a single straight-line function.
 
-    ``M_dp5_stages(y[4], k1[4], h, u[6], p, q) -> (y_new[4], k[24], err[4], d5[4])``:
-    ``u`` is the road at the stages 2..7 (t + c_j h), ``q`` the reciprocals of
-    :func:`reciprocal_parameters`, ``k`` the stages 2..7 (row-major, 6 x 4),
+    ``M_dp5_stages(y[n], k1[n], h, u[6 m], p, q) -> (y_new[n], k[6 n], err[n], d5[n])``:
+    ``u`` is the road at the stages 2..7 (t + c_j h), input by input
+    (``u[(j - 2) m + i]`` is input i at stage j), ``q`` the reciprocals of
+    :func:`reciprocal_parameters`, ``k`` the stages 2..7 (row-major, 6 x n),
     ``err = h sum_j e_j k_j`` and ``d5 = h sum_j d_j k_j`` (Shampine's fifth
     dense-output row). Zero tableau entries drop out. ``rhs`` names the
-    right-hand side: ``"rhs"``, or for the sliding models ``"rhs_sliding"``
+    right-hand side: ``"rhs"``, or for the hybrid models ``"rhs_sliding"``
     (``M_dp5_stages_sliding``) and ``"rhs_damper"`` (``M_dp5_stages_damper``,
     with the damper coefficient ``c`` as a last argument).
     """
-    model = models.derived(name).model
-    n = len(model.states)
+    model = definition_of(model)
+    n, n_u = len(model.states), len(model.inputs)
     y, k1 = ca.SX.sym("y", n), ca.SX.sym("k1", n)
     h = ca.SX.sym("h")
-    u = ca.SX.sym("u", DOPRI5.stages - 1)
+    u = ca.SX.sym("u", (DOPRI5.stages - 1) * n_u)
     p = ca.SX.sym("p", len(model.parameters))
-    reciprocals = reciprocal_parameters(name)
+    reciprocals = reciprocal_parameters(model)
     q = ca.SX.sym("q", len(reciprocals))
     extra = [ca.SX.sym("c")] if rhs == "rhs_damper" else []
-    x, xr = ca.SX.sym("x", n), ca.SX.sym("xr")
-    symbols = {s: x[i] for i, s in enumerate(model.states)} | {model.inputs[0]: xr}
-    symbols |= {s: p[i] for i, s in enumerate(model.parameters)}
+    x, ur = ca.SX.sym("x", n), ca.SX.sym("ur", n_u)
+    symbols = {s: x[i] for i, s in enumerate(model.states)}
+    symbols |= {s: ur[i] for i, s in enumerate(model.input_symbols)}
+    symbols |= {s: p[i] for i, s in enumerate(model.parameter_symbols)}
     symbols |= {sp.Pow(s, -1): q[i] for i, s in enumerate(reciprocals)}
     symbols |= {models.C_DAMPER: extra[0]} if extra else {}
-    f = ca.Function("f", [x, xr, p, q, *extra], [_matrix(_stage_rhs(name, rhs), symbols)])
+    f = ca.Function("f", [x, ur, p, q, *extra], [_matrix(_stage_rhs(model, rhs), symbols)])
     a = DOPRI5.a_
     stages = [k1]
     y_stage = y
     for j in range(1, DOPRI5.stages):
         acc = reduce(operator.add, [a[j, m] * stages[m] for m in range(j) if a[j, m] != 0])
         y_stage = y + h * acc
-        stages.append(f(y_stage, u[j - 1], p, q, *extra))
+        stages.append(f(y_stage, u[(j - 1) * n_u:j * n_u], p, q, *extra))
 
     def weighted(weights: np.ndarray) -> ca.SX:
         return h * reduce(operator.add, [w * s for w, s in zip(weights, stages) if w != 0])
 
     return ca.Function(
-        f"{name}_dp5_stages" + rhs.removeprefix("rhs"), [y, k1, h, u, p, q, *extra],
+        f"{model.name}_dp5_stages" + rhs.removeprefix("rhs"), [y, k1, h, u, p, q, *extra],
         [y_stage, ca.vertcat(*stages[1:]), weighted(DOPRI5.e_), weighted(DOPRI5.d_)],
         ["y", "k1", "h", "u", "p", "q", *(e.name() for e in extra)],
         ["y_new", "k", "err", "d5"],

@@ -1,12 +1,13 @@
-/* quartercar.h: the public header of the generated quarter-car models.
+/* quartercar.h: the public header of the generated models.
  *
  * Written by `make derive` (sympy 1.14.0, casadi 3.8.2); do not edit.
- * Include this one header and compile quartercar_casadi.c and
- * quartercar_wrappers.c with any C99 compiler; nothing else is needed.
+ * Include this one header and compile the .c files beside it with any C99
+ * compiler; nothing else is needed.
  *
- * State  x = (xs, xu, vs, vu)  [m, m, m/s, m/s], upward positive.
- * Input  u = (xr,)             [m], road displacement under the tyre.
- * Arrays of lanes are contiguous and row-major: lane i of x starts at x + 4*i.
+ * Each model M has its own sizes: M_N_STATES states x, M_N_INPUTS road
+ * inputs u, M_N_OUTPUTS outputs y and M_N_PARAMS parameters p, in the orders
+ * listed with it below (and in manifest.json). Arrays of lanes are contiguous
+ * and row-major: lane i of x starts at x + M_N_STATES * i.
  */
 #ifndef QUARTERCAR_H
 #define QUARTERCAR_H
@@ -14,14 +15,11 @@
 #include <stdint.h>
 
 #include "quartercar_casadi.h"
+#include "qc_dp5_constants.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-#define QUARTERCAR_N_STATES 4
-#define QUARTERCAR_N_INPUTS 1
-#define QUARTERCAR_N_OUTPUTS 5
 
 /* Status codes of the *_eval and *_batch functions. */
 #define QUARTERCAR_OK 0
@@ -30,82 +28,11 @@ extern "C" {
 #define QUARTERCAR_NONFINITE_U 3  /* u holds a NaN or an infinity */
 #define QUARTERCAR_NONFINITE_P 4  /* p holds a NaN or an infinity */
 
-/* Modes of the hybrid form of a switching law (the models with *_mode_eval):
- * below the switching surface s(x) = 0 (s <= 0), sliding on it, above it (s > 0). */
-#define QUARTERCAR_MODE_UNKNOWN (-1)
-#define QUARTERCAR_MODE_BELOW (0)
-#define QUARTERCAR_MODE_SLIDING (1)
-#define QUARTERCAR_MODE_ABOVE (2)
 #define QUARTERCAR_N_INDICATORS 3
 
 /* The manifest (models, names, units, orders, tool versions) as JSON. */
 const char *quartercar_manifest(void);
-/* ---- Dormand-Prince 5(4) lane kernels (quartercar_dopri5.c) ---- */
-
-/* Lane events. */
-#define QC_DP5_NONE (0)
-#define QC_DP5_REACHED_STOP (1)
-#define QC_DP5_STEP_TOO_SMALL (-1)
-#define QC_DP5_MAX_STEPS (-2)
-#define QC_DP5_NONFINITE (-3)
-#define QC_DP5_RETIRED (2)
-#define QC_DP5_FINISHED (3)
-
-/* The state of L lanes integrated together; arrays are row-major. */
-typedef struct {
-    int64_t n_lanes;  /* number of active lanes L */
-    int64_t n_states;  /* state dimension n */
-    double rtol;  /* relative tolerance */
-    double atol;  /* absolute tolerance */
-    double hmax;  /* largest step magnitude */
-    double direction;  /* +1 forward, -1 backward */
-    int64_t max_steps;  /* largest number of attempted steps per lane */
-    double t_end;  /* end of the integration interval: a lane that lands on it finishes */
-    int64_t n_finished;  /* lanes that finished (event 3) so far; the caller collects them */
-    double *t;  /* (L,) current time */
-    double *h;  /* (L,) next step to attempt, signed */
-    double *t_stop;  /* (L,) end of the current segment (next stop) */
-    double *y;  /* (L, n) current state */
-    double *k;  /* (L, 7, n) stages; k[:, 0] is f(t, y) (FSAL); blocked kernels write k[:, 6] only */
-    double *y_new;  /* (L, n) fifth-order solution of the attempted step */
-    double *facold;  /* (L,) controller memory FACOLD */
-    int32_t *flags;  /* (L,) bit 0: last step rejected, bit 1: step lands on t_stop */
-    int32_t *event;  /* (L,) 0 none, 1 reached t_stop, <0 failure, 2 retired, 3 finished (both skipped) */
-    int32_t *accepted;  /* (L,) out: 1 when the last attempt was accepted */
-    double *t_old;  /* (L,) out: start of the last accepted step */
-    double *h_old;  /* (L,) out: length of the last accepted step */
-    double *dense;  /* (L, 5, n) out: CONTD5 coefficients of the last accepted step */
-    int64_t *nstep;  /* (L,) attempted steps */
-    int64_t *naccept;  /* (L,) accepted steps */
-    int64_t *nreject;  /* (L,) rejected steps after the first accepted one */
-    int64_t *nfev;  /* (L,) right-hand-side evaluations, Hairer's count */
-    int32_t *mode;  /* (L,) mode of a switching model (MODES: 1 sliding); 0 for the others */
-    int64_t *nslide;  /* (L,) times a lane entered a sliding motion */
-    int64_t n_peaks;  /* number P of peak quantities */
-    double *peak_weights;  /* (P, n) peak quantity k is |peak_weights[k] . y(t)| */
-    double *peaks;  /* (L, P) running maxima over the dense output */
-    int64_t n_eval;  /* number E of output times */
-    double *t_eval;  /* (E,) output times, ordered in the direction of integration */
-    int64_t *next_eval;  /* (L,) index of the next output time of each lane */
-    int64_t *lane_id;  /* (L,) original index of each lane (row of y_eval) */
-    double *y_eval;  /* (L_all, n, E) states at the output times */
-    int32_t *mode_eval;  /* (L_all, E) the lane's mode at the output times */
-    int64_t hist_capacity;  /* rows of hist (0: no history kept) */
-    int64_t hist_count;  /* rows of hist written */
-    double *hist;  /* (capacity, 4 + 6 n) accepted steps of lane 0: t, t_old, h, y, dense, mode */
-    int64_t n_params;  /* model parameters per lane (generated models) */
-    double *p;  /* (L, n_params) model parameters */
-    double *road_knots;  /* (P,) road pieces (runner/roads/pieces.py): start of each piece in the road argument a */
-    double *road_coef;  /* (P, 4) c0..c3 of each piece: c0 + c1 d + c2 d^2 + c3 d^3, d = a - knot */
-    double *road_wave;  /* (P, 3) or NULL: amp, omega, phase of each piece's term amp cos(omega a + phase) */
-    int64_t *road_lo;  /* (L,) first piece of the lane's current road segment */
-    int64_t *road_hi;  /* (L,) last piece of the lane's current road segment */
-    int64_t *road_piece;  /* (L,) the cursor: piece of the lane's last road evaluation */
-    double *road_scale;  /* (L,) road argument a = scale t + shift (1 for time, a speed) */
-    double *road_shift;  /* (L,) [s or m] */
-    double *road_period;  /* (L,) the road repeats after this much of a (0: it does not) */
-    double *road_level;  /* (L,) subtracted from the piece's value: xr [m] */
-} qc_dp5_lanes;
+/* ---- Dormand-Prince 5(4) lane kernels (qc_dp5.c, quartercar_dopri5.c) ---- */
 
 /* sizeof(qc_dp5_lanes), for callers that mirror the struct (Python's ctypes). */
 int64_t quartercar_dp5_lanes_size(void);
@@ -118,50 +45,74 @@ int64_t quartercar_dp5_prepare(qc_dp5_lanes *s);
 int64_t quartercar_dp5_finish(qc_dp5_lanes *s);
 
 /* Model passive: passive suspension: spring and damper between the masses (paper eqs. 1-2).
- * p = (Ms, Mu, Ks, Cs, Kt), 5 values. */
+ * x = (xs, xu, vs, vu) [m, m, m/s, m/s]
+ * u = (xr) [m]
+ * y = (body_acc, deflection, tire_deflection, damper_force, tire_force)
+ * p = (Ms, Mu, Ks, Cs, Kt) */
+#define PASSIVE_N_STATES 4
+#define PASSIVE_N_INPUTS 1
+#define PASSIVE_N_OUTPUTS 5
 #define PASSIVE_N_PARAMS 5
-/* xdot[4] = f(x[4], u[1], p). All return QUARTERCAR_OK (0) on success. */
+/* xdot = f(x, u, p), y = outputs, jac = d xdot / d x (row-major: jac[n*i + j] =
+ * d xdot_i / d x_j). All return QUARTERCAR_OK (0) on success. */
 int passive_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
-/* y[5] = (body_acc, deflection, tire_deflection, damper_force, tire_force). */
 int passive_outputs_eval(const double *x, const double *u, const double *p, double *y);
-/* jac[16] = d xdot / d x, row-major: jac[4*i + j] = d xdot_i / d x_j. */
 int passive_jac_eval(const double *x, const double *u, const double *p, double *jac);
-/* The same over n lanes (stopping at the first lane that fails): x (n, 4), u (n, 1), p (n, 5) -> (n, 4), (n, 5), (n, 16). */
+/* The same over n lanes (stopping at the first lane that fails). */
 int passive_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
 int passive_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
 int passive_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* loads[1]: the static load [N] of each tyre (x and u unused). */
+int passive_static_eval(const double *x, const double *u, const double *p, double *loads);
+int passive_static_batch(int64_t n, const double *x, const double *u, const double *p, double *loads);
 /* One Dormand-Prince attempt of every lane of the struct (its p and road). */
 int64_t passive_dp5_step(qc_dp5_lanes *s);
 
 /* Model skyhook: ideal sky-hook: (1-alpha) Csky to the sky, alpha Csky between the masses (paper eqs. 3-4).
- * p = (Ms, Mu, Ks, Kt, Csky, alpha), 6 values. */
+ * x = (xs, xu, vs, vu) [m, m, m/s, m/s]
+ * u = (xr) [m]
+ * y = (body_acc, deflection, tire_deflection, damper_force, tire_force)
+ * p = (Ms, Mu, Ks, Kt, Csky, alpha) */
+#define SKYHOOK_N_STATES 4
+#define SKYHOOK_N_INPUTS 1
+#define SKYHOOK_N_OUTPUTS 5
 #define SKYHOOK_N_PARAMS 6
-/* xdot[4] = f(x[4], u[1], p). All return QUARTERCAR_OK (0) on success. */
+/* xdot = f(x, u, p), y = outputs, jac = d xdot / d x (row-major: jac[n*i + j] =
+ * d xdot_i / d x_j). All return QUARTERCAR_OK (0) on success. */
 int skyhook_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
-/* y[5] = (body_acc, deflection, tire_deflection, damper_force, tire_force). */
 int skyhook_outputs_eval(const double *x, const double *u, const double *p, double *y);
-/* jac[16] = d xdot / d x, row-major: jac[4*i + j] = d xdot_i / d x_j. */
 int skyhook_jac_eval(const double *x, const double *u, const double *p, double *jac);
-/* The same over n lanes (stopping at the first lane that fails): x (n, 4), u (n, 1), p (n, 6) -> (n, 4), (n, 5), (n, 16). */
+/* The same over n lanes (stopping at the first lane that fails). */
 int skyhook_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
 int skyhook_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
 int skyhook_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* loads[1]: the static load [N] of each tyre (x and u unused). */
+int skyhook_static_eval(const double *x, const double *u, const double *p, double *loads);
+int skyhook_static_batch(int64_t n, const double *x, const double *u, const double *p, double *loads);
 /* One Dormand-Prince attempt of every lane of the struct (its p and road). */
 int64_t skyhook_dp5_step(qc_dp5_lanes *s);
 
 /* Model skyhook_onoff: on-off sky-hook: c = cmax when vs (vs - vu) > 0, else cmin.
- * p = (Ms, Mu, Ks, Kt, cmin, cmax), 6 values. */
+ * x = (xs, xu, vs, vu) [m, m, m/s, m/s]
+ * u = (xr) [m]
+ * y = (body_acc, deflection, tire_deflection, damper_force, tire_force)
+ * p = (Ms, Mu, Ks, Kt, cmin, cmax) */
+#define SKYHOOK_ONOFF_N_STATES 4
+#define SKYHOOK_ONOFF_N_INPUTS 1
+#define SKYHOOK_ONOFF_N_OUTPUTS 5
 #define SKYHOOK_ONOFF_N_PARAMS 6
-/* xdot[4] = f(x[4], u[1], p). All return QUARTERCAR_OK (0) on success. */
+/* xdot = f(x, u, p), y = outputs, jac = d xdot / d x (row-major: jac[n*i + j] =
+ * d xdot_i / d x_j). All return QUARTERCAR_OK (0) on success. */
 int skyhook_onoff_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
-/* y[5] = (body_acc, deflection, tire_deflection, damper_force, tire_force). */
 int skyhook_onoff_outputs_eval(const double *x, const double *u, const double *p, double *y);
-/* jac[16] = d xdot / d x, row-major: jac[4*i + j] = d xdot_i / d x_j. */
 int skyhook_onoff_jac_eval(const double *x, const double *u, const double *p, double *jac);
-/* The same over n lanes (stopping at the first lane that fails): x (n, 4), u (n, 1), p (n, 6) -> (n, 4), (n, 5), (n, 16). */
+/* The same over n lanes (stopping at the first lane that fails). */
 int skyhook_onoff_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
 int skyhook_onoff_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
 int skyhook_onoff_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* loads[1]: the static load [N] of each tyre (x and u unused). */
+int skyhook_onoff_static_eval(const double *x, const double *u, const double *p, double *loads);
+int skyhook_onoff_static_batch(int64_t n, const double *x, const double *u, const double *p, double *loads);
 /* The outputs while sliding on the switching surface (the Filippov coefficient). */
 int skyhook_onoff_outputs_sliding_eval(const double *x, const double *u, const double *p, double *y);
 int skyhook_onoff_outputs_sliding_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
@@ -172,10 +123,10 @@ int skyhook_onoff_outputs_sliding_batch(int64_t n, const double *x, const double
 int skyhook_onoff_mode_eval(const double *x, const double *u, const double *p, int current, int *mode);
 /* z[QUARTERCAR_N_INDICATORS]: the mode holds while every z >= 0 (NaN: it does not). */
 int skyhook_onoff_indicators_eval(const double *x, const double *u, const double *p, int mode, double *z);
-/* xdot[4] and y[5] of the model in a given mode. */
+/* xdot and y of the model in a given mode. */
 int skyhook_onoff_rhs_mode_eval(const double *x, const double *u, const double *p, int mode, double *xdot);
 int skyhook_onoff_outputs_mode_eval(const double *x, const double *u, const double *p, int mode, double *y);
-/* The outputs of n lanes, each in its mode: x (n, 4), u (n, 1), p (n, 6), mode (n,) -> y (n, 5). */
+/* The outputs of n lanes, each in its mode (n,). */
 int skyhook_onoff_outputs_mode_batch(int64_t n, const double *x, const double *u, const double *p,
                                     const int32_t *mode, double *y);
 /* One Dormand-Prince attempt of every lane of the struct (its p and road). */
@@ -185,52 +136,124 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s);
 void skyhook_onoff_dp5_restart(qc_dp5_lanes *s, int64_t n_rows, const int64_t *rows);
 
 /* Model skyhook_clipped: clipped sky-hook: c = clip(Csky vs / (vs - vu), cmin, cmax) when vs (vs - vu) > 0, else cmin.
- * p = (Ms, Mu, Ks, Kt, cmin, cmax, Csky), 7 values. */
+ * x = (xs, xu, vs, vu) [m, m, m/s, m/s]
+ * u = (xr) [m]
+ * y = (body_acc, deflection, tire_deflection, damper_force, tire_force)
+ * p = (Ms, Mu, Ks, Kt, cmin, cmax, Csky) */
+#define SKYHOOK_CLIPPED_N_STATES 4
+#define SKYHOOK_CLIPPED_N_INPUTS 1
+#define SKYHOOK_CLIPPED_N_OUTPUTS 5
 #define SKYHOOK_CLIPPED_N_PARAMS 7
-/* xdot[4] = f(x[4], u[1], p). All return QUARTERCAR_OK (0) on success. */
+/* xdot = f(x, u, p), y = outputs, jac = d xdot / d x (row-major: jac[n*i + j] =
+ * d xdot_i / d x_j). All return QUARTERCAR_OK (0) on success. */
 int skyhook_clipped_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
-/* y[5] = (body_acc, deflection, tire_deflection, damper_force, tire_force). */
 int skyhook_clipped_outputs_eval(const double *x, const double *u, const double *p, double *y);
-/* jac[16] = d xdot / d x, row-major: jac[4*i + j] = d xdot_i / d x_j. */
 int skyhook_clipped_jac_eval(const double *x, const double *u, const double *p, double *jac);
-/* The same over n lanes (stopping at the first lane that fails): x (n, 4), u (n, 1), p (n, 7) -> (n, 4), (n, 5), (n, 16). */
+/* The same over n lanes (stopping at the first lane that fails). */
 int skyhook_clipped_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
 int skyhook_clipped_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
 int skyhook_clipped_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* loads[1]: the static load [N] of each tyre (x and u unused). */
+int skyhook_clipped_static_eval(const double *x, const double *u, const double *p, double *loads);
+int skyhook_clipped_static_batch(int64_t n, const double *x, const double *u, const double *p, double *loads);
 /* One Dormand-Prince attempt of every lane of the struct (its p and road). */
 int64_t skyhook_clipped_dp5_step(qc_dp5_lanes *s);
 
 /* Model groundhook: ground-hook: c = clip(Cgnd (-vu) / (vs - vu), cmin, cmax) when -vu (vs - vu) > 0, else cmin.
- * p = (Ms, Mu, Ks, Kt, cmin, cmax, Cgnd), 7 values. */
+ * x = (xs, xu, vs, vu) [m, m, m/s, m/s]
+ * u = (xr) [m]
+ * y = (body_acc, deflection, tire_deflection, damper_force, tire_force)
+ * p = (Ms, Mu, Ks, Kt, cmin, cmax, Cgnd) */
+#define GROUNDHOOK_N_STATES 4
+#define GROUNDHOOK_N_INPUTS 1
+#define GROUNDHOOK_N_OUTPUTS 5
 #define GROUNDHOOK_N_PARAMS 7
-/* xdot[4] = f(x[4], u[1], p). All return QUARTERCAR_OK (0) on success. */
+/* xdot = f(x, u, p), y = outputs, jac = d xdot / d x (row-major: jac[n*i + j] =
+ * d xdot_i / d x_j). All return QUARTERCAR_OK (0) on success. */
 int groundhook_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
-/* y[5] = (body_acc, deflection, tire_deflection, damper_force, tire_force). */
 int groundhook_outputs_eval(const double *x, const double *u, const double *p, double *y);
-/* jac[16] = d xdot / d x, row-major: jac[4*i + j] = d xdot_i / d x_j. */
 int groundhook_jac_eval(const double *x, const double *u, const double *p, double *jac);
-/* The same over n lanes (stopping at the first lane that fails): x (n, 4), u (n, 1), p (n, 7) -> (n, 4), (n, 5), (n, 16). */
+/* The same over n lanes (stopping at the first lane that fails). */
 int groundhook_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
 int groundhook_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
 int groundhook_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* loads[1]: the static load [N] of each tyre (x and u unused). */
+int groundhook_static_eval(const double *x, const double *u, const double *p, double *loads);
+int groundhook_static_batch(int64_t n, const double *x, const double *u, const double *p, double *loads);
 /* One Dormand-Prince attempt of every lane of the struct (its p and road). */
 int64_t groundhook_dp5_step(qc_dp5_lanes *s);
 
 /* Model hybrid: hybrid: alpha-weighted sky-hook and ground-hook demand, clipped to [cmin, cmax].
- * p = (Ms, Mu, Ks, Kt, cmin, cmax, Csky, Cgnd, alpha), 9 values. */
+ * x = (xs, xu, vs, vu) [m, m, m/s, m/s]
+ * u = (xr) [m]
+ * y = (body_acc, deflection, tire_deflection, damper_force, tire_force)
+ * p = (Ms, Mu, Ks, Kt, cmin, cmax, Csky, Cgnd, alpha) */
+#define HYBRID_N_STATES 4
+#define HYBRID_N_INPUTS 1
+#define HYBRID_N_OUTPUTS 5
 #define HYBRID_N_PARAMS 9
-/* xdot[4] = f(x[4], u[1], p). All return QUARTERCAR_OK (0) on success. */
+/* xdot = f(x, u, p), y = outputs, jac = d xdot / d x (row-major: jac[n*i + j] =
+ * d xdot_i / d x_j). All return QUARTERCAR_OK (0) on success. */
 int hybrid_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
-/* y[5] = (body_acc, deflection, tire_deflection, damper_force, tire_force). */
 int hybrid_outputs_eval(const double *x, const double *u, const double *p, double *y);
-/* jac[16] = d xdot / d x, row-major: jac[4*i + j] = d xdot_i / d x_j. */
 int hybrid_jac_eval(const double *x, const double *u, const double *p, double *jac);
-/* The same over n lanes (stopping at the first lane that fails): x (n, 4), u (n, 1), p (n, 9) -> (n, 4), (n, 5), (n, 16). */
+/* The same over n lanes (stopping at the first lane that fails). */
 int hybrid_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
 int hybrid_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
 int hybrid_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* loads[1]: the static load [N] of each tyre (x and u unused). */
+int hybrid_static_eval(const double *x, const double *u, const double *p, double *loads);
+int hybrid_static_batch(int64_t n, const double *x, const double *u, const double *p, double *loads);
 /* One Dormand-Prince attempt of every lane of the struct (its p and road). */
 int64_t hybrid_dp5_step(qc_dp5_lanes *s);
+
+/* Model quarter_seat: passive quarter car with a seat-and-driver mass on the sprung mass (Kh, Ch).
+ * x = (xs, xu, xh, vs, vu, vh) [m, m, m, m/s, m/s, m/s]
+ * u = (xr) [m]
+ * y = (seat_acc, body_acc, deflection, tire_deflection, damper_force, tire_force, seat_deflection)
+ * p = (Ms, Mu, Mh, Ks, Cs, Kt, Kh, Ch) */
+#define QUARTER_SEAT_N_STATES 6
+#define QUARTER_SEAT_N_INPUTS 1
+#define QUARTER_SEAT_N_OUTPUTS 7
+#define QUARTER_SEAT_N_PARAMS 8
+/* xdot = f(x, u, p), y = outputs, jac = d xdot / d x (row-major: jac[n*i + j] =
+ * d xdot_i / d x_j). All return QUARTERCAR_OK (0) on success. */
+int quarter_seat_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
+int quarter_seat_outputs_eval(const double *x, const double *u, const double *p, double *y);
+int quarter_seat_jac_eval(const double *x, const double *u, const double *p, double *jac);
+/* The same over n lanes (stopping at the first lane that fails). */
+int quarter_seat_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
+int quarter_seat_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
+int quarter_seat_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* loads[1]: the static load [N] of each tyre (x and u unused). */
+int quarter_seat_static_eval(const double *x, const double *u, const double *p, double *loads);
+int quarter_seat_static_batch(int64_t n, const double *x, const double *u, const double *p, double *loads);
+/* One Dormand-Prince attempt of every lane of the struct (its p and road). */
+int64_t quarter_seat_dp5_step(qc_dp5_lanes *s);
+
+/* Model half_car: half car: body heave zb and pitch theta (small angles) on a front and a rear wheel.
+ * x = (zb, theta, xuf, xur, vb, omega, vuf, vur) [m, rad, m, m, m/s, rad/s, m/s, m/s]
+ * u = (xrf, xrr) [m, m]
+ * y = (body_acc, pitch_acc, deflection_front, deflection_rear, tire_deflection_front, tire_deflection_rear, tire_force_front, tire_force_rear)
+ * p = (Mb, Iy, lf, lr, Muf, Mur, Ksf, Ksr, Csf, Csr, Ktf, Ktr) */
+#define HALF_CAR_N_STATES 8
+#define HALF_CAR_N_INPUTS 2
+#define HALF_CAR_N_OUTPUTS 8
+#define HALF_CAR_N_PARAMS 12
+/* xdot = f(x, u, p), y = outputs, jac = d xdot / d x (row-major: jac[n*i + j] =
+ * d xdot_i / d x_j). All return QUARTERCAR_OK (0) on success. */
+int half_car_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
+int half_car_outputs_eval(const double *x, const double *u, const double *p, double *y);
+int half_car_jac_eval(const double *x, const double *u, const double *p, double *jac);
+/* The same over n lanes (stopping at the first lane that fails). */
+int half_car_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
+int half_car_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
+int half_car_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* loads[2]: the static load [N] of each tyre (x and u unused). */
+int half_car_static_eval(const double *x, const double *u, const double *p, double *loads);
+int half_car_static_batch(int64_t n, const double *x, const double *u, const double *p, double *loads);
+/* One Dormand-Prince attempt of every lane of the struct (its p and road). */
+int64_t half_car_dp5_step(qc_dp5_lanes *s);
 
 #ifdef __cplusplus
 } /* extern "C" */

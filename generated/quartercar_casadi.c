@@ -53,7 +53,23 @@ extern "C" {
 #define casadi_f28 CASADI_PREFIX(f28)
 #define casadi_f29 CASADI_PREFIX(f29)
 #define casadi_f3 CASADI_PREFIX(f3)
+#define casadi_f30 CASADI_PREFIX(f30)
+#define casadi_f31 CASADI_PREFIX(f31)
+#define casadi_f32 CASADI_PREFIX(f32)
+#define casadi_f33 CASADI_PREFIX(f33)
+#define casadi_f34 CASADI_PREFIX(f34)
+#define casadi_f35 CASADI_PREFIX(f35)
+#define casadi_f36 CASADI_PREFIX(f36)
+#define casadi_f37 CASADI_PREFIX(f37)
+#define casadi_f38 CASADI_PREFIX(f38)
+#define casadi_f39 CASADI_PREFIX(f39)
 #define casadi_f4 CASADI_PREFIX(f4)
+#define casadi_f40 CASADI_PREFIX(f40)
+#define casadi_f41 CASADI_PREFIX(f41)
+#define casadi_f42 CASADI_PREFIX(f42)
+#define casadi_f43 CASADI_PREFIX(f43)
+#define casadi_f44 CASADI_PREFIX(f44)
+#define casadi_f45 CASADI_PREFIX(f45)
 #define casadi_f5 CASADI_PREFIX(f5)
 #define casadi_f6 CASADI_PREFIX(f6)
 #define casadi_f7 CASADI_PREFIX(f7)
@@ -63,6 +79,12 @@ extern "C" {
 #define casadi_fmin CASADI_PREFIX(fmin)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
+#define casadi_s10 CASADI_PREFIX(s10)
+#define casadi_s11 CASADI_PREFIX(s11)
+#define casadi_s12 CASADI_PREFIX(s12)
+#define casadi_s13 CASADI_PREFIX(s13)
+#define casadi_s14 CASADI_PREFIX(s14)
+#define casadi_s15 CASADI_PREFIX(s15)
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
 #define casadi_s4 CASADI_PREFIX(s4)
@@ -70,6 +92,7 @@ extern "C" {
 #define casadi_s6 CASADI_PREFIX(s6)
 #define casadi_s7 CASADI_PREFIX(s7)
 #define casadi_s8 CASADI_PREFIX(s8)
+#define casadi_s9 CASADI_PREFIX(s9)
 #define casadi_sq CASADI_PREFIX(sq)
 
 /* Symbol visibility in DLLs */
@@ -125,9 +148,104 @@ static const casadi_int casadi_s5[3] = {2, 1, 1};
 static const casadi_int casadi_s6[3] = {24, 1, 1};
 static const casadi_int casadi_s7[3] = {7, 1, 1};
 static const casadi_int casadi_s8[3] = {9, 1, 1};
+static const casadi_int casadi_s9[3] = {8, 1, 1};
+static const casadi_int casadi_s10[3] = {6, 6, 1};
+static const casadi_int casadi_s11[3] = {3, 1, 1};
+static const casadi_int casadi_s12[3] = {36, 1, 1};
+static const casadi_int casadi_s13[3] = {12, 1, 1};
+static const casadi_int casadi_s14[3] = {8, 8, 1};
+static const casadi_int casadi_s15[3] = {48, 1, 1};
+
+/* passive_static:(x[4],u,p[5])->(loads) */
+static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2;
+  a0=9.8100000000000005e+00;
+  a1=arg[2]? arg[2][0] : 0;
+  a1=(a0*a1);
+  a2=arg[2]? arg[2][1] : 0;
+  a0=(a0*a2);
+  a1=(a1+a0);
+  if (res[0]!=0) res[0][0]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f0(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
 
 /* passive_rhs:(x[4],u,p[5])->(xdot[4]) */
-static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f1(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7;
   a0=arg[0]? arg[0][2] : 0;
   if (res[0]!=0) res[0][0]=a0;
@@ -167,7 +285,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int passive_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f0(arg, res, iw, w, mem);
+  return casadi_f1(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int passive_rhs_checkout(void) {
@@ -242,7 +360,7 @@ CASADI_SYMBOL_EXPORT int passive_rhs_work_bytes(casadi_int *sz_arg, casadi_int* 
 }
 
 /* passive_outputs:(x[4],u,p[5])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f1(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6;
   a0=arg[2]? arg[2][3] : 0;
   a1=arg[0]? arg[0][3] : 0;
@@ -278,7 +396,7 @@ static int casadi_f1(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int passive_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f1(arg, res, iw, w, mem);
+  return casadi_f2(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int passive_outputs_checkout(void) {
@@ -361,7 +479,7 @@ CASADI_SYMBOL_EXPORT int passive_outputs_work_bytes(casadi_int *sz_arg, casadi_i
 }
 
 /* passive_jac:(x[4],u,p[5])->(jac[4x4]) */
-static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5;
   a0=0.;
   if (res[0]!=0) res[0][0]=a0;
@@ -403,7 +521,7 @@ static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int passive_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f2(arg, res, iw, w, mem);
+  return casadi_f3(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int passive_jac_checkout(void) {
@@ -478,7 +596,7 @@ CASADI_SYMBOL_EXPORT int passive_jac_work_bytes(casadi_int *sz_arg, casadi_int* 
 }
 
 /* passive_dp5_stages:(y[4],k1[4],h,u[6],p[5],q[2])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -975,7 +1093,7 @@ static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int passive_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f3(arg, res, iw, w, mem);
+  return casadi_f4(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int passive_dp5_stages_checkout(void) {
@@ -1061,8 +1179,96 @@ CASADI_SYMBOL_EXPORT int passive_dp5_stages_work_bytes(casadi_int *sz_arg, casad
   return 0;
 }
 
+/* skyhook_static:(x[4],u,p[6])->(loads) */
+static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2;
+  a0=9.8100000000000005e+00;
+  a1=arg[2]? arg[2][0] : 0;
+  a1=(a0*a1);
+  a2=arg[2]? arg[2][1] : 0;
+  a0=(a0*a2);
+  a1=(a1+a0);
+  if (res[0]!=0) res[0][0]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f5(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
 /* skyhook_rhs:(x[4],u,p[6])->(xdot[4]) */
-static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8;
   a0=arg[0]? arg[0][2] : 0;
   if (res[0]!=0) res[0][0]=a0;
@@ -1106,7 +1312,7 @@ static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f4(arg, res, iw, w, mem);
+  return casadi_f6(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_rhs_checkout(void) {
@@ -1181,7 +1387,7 @@ CASADI_SYMBOL_EXPORT int skyhook_rhs_work_bytes(casadi_int *sz_arg, casadi_int* 
 }
 
 /* skyhook_outputs:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7;
   a0=arg[0]? arg[0][1] : 0;
   a1=arg[2]? arg[2][2] : 0;
@@ -1220,7 +1426,7 @@ static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f5(arg, res, iw, w, mem);
+  return casadi_f7(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_outputs_checkout(void) {
@@ -1303,7 +1509,7 @@ CASADI_SYMBOL_EXPORT int skyhook_outputs_work_bytes(casadi_int *sz_arg, casadi_i
 }
 
 /* skyhook_jac:(x[4],u,p[6])->(jac[4x4]) */
-static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6;
   a0=0.;
   if (res[0]!=0) res[0][0]=a0;
@@ -1349,7 +1555,7 @@ static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f6(arg, res, iw, w, mem);
+  return casadi_f8(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_jac_checkout(void) {
@@ -1424,7 +1630,7 @@ CASADI_SYMBOL_EXPORT int skyhook_jac_work_bytes(casadi_int *sz_arg, casadi_int* 
 }
 
 /* skyhook_dp5_stages:(y[4],k1[4],h,u[6],p[6],q[2])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -1926,7 +2132,7 @@ static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f7(arg, res, iw, w, mem);
+  return casadi_f9(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_dp5_stages_checkout(void) {
@@ -2012,8 +2218,96 @@ CASADI_SYMBOL_EXPORT int skyhook_dp5_stages_work_bytes(casadi_int *sz_arg, casad
   return 0;
 }
 
+/* skyhook_onoff_static:(x[4],u,p[6])->(loads) */
+static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2;
+  a0=9.8100000000000005e+00;
+  a1=arg[2]? arg[2][0] : 0;
+  a1=(a0*a1);
+  a2=arg[2]? arg[2][1] : 0;
+  a0=(a0*a2);
+  a1=(a1+a0);
+  if (res[0]!=0) res[0][0]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f10(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
 /* skyhook_onoff_slide:(x[4],u,p[6])->(s,c_eq,a,b,c_below,c_above) */
-static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -2130,7 +2424,7 @@ static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_slide(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f8(arg, res, iw, w, mem);
+  return casadi_f11(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_checkout(void) {
@@ -2215,7 +2509,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_onoff_rhs_damper:(x[4],u,p[6],c)->(xdot[4]) */
-static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7;
   a0=arg[0]? arg[0][2] : 0;
   if (res[0]!=0) res[0][0]=a0;
@@ -2255,7 +2549,7 @@ static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f9(arg, res, iw, w, mem);
+  return casadi_f12(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper_checkout(void) {
@@ -2332,7 +2626,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper_work_bytes(casadi_int *sz_arg,
 }
 
 /* skyhook_onoff_outputs_damper:(x[4],u,p[6],c)->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6;
   a0=arg[3]? arg[3][0] : 0;
   a1=arg[0]? arg[0][3] : 0;
@@ -2368,7 +2662,7 @@ static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f10(arg, res, iw, w, mem);
+  return casadi_f13(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper_checkout(void) {
@@ -2453,7 +2747,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper_work_bytes(casadi_int *sz_
 }
 
 /* skyhook_onoff_rhs_sliding:(x[4],u,p[6])->(xdot[4]) */
-static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19;
   a00=arg[0]? arg[0][2] : 0;
@@ -2578,7 +2872,7 @@ static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f11(arg, res, iw, w, mem);
+  return casadi_f14(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_checkout(void) {
@@ -2653,7 +2947,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_work_bytes(casadi_int *sz_arg
 }
 
 /* skyhook_onoff_outputs_sliding:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19;
   a00=arg[0]? arg[0][3] : 0;
@@ -2774,7 +3068,7 @@ static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f12(arg, res, iw, w, mem);
+  return casadi_f15(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding_checkout(void) {
@@ -2857,7 +3151,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding_work_bytes(casadi_int *sz
 }
 
 /* skyhook_onoff_rhs:(x[4],u,p[6])->(xdot[4]) */
-static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0]? arg[0][2] : 0;
   if (res[0]!=0) res[0][0]=a00;
@@ -2919,7 +3213,7 @@ static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f13(arg, res, iw, w, mem);
+  return casadi_f16(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_checkout(void) {
@@ -2994,7 +3288,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* skyhook_onoff_outputs:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0]? arg[0][1] : 0;
   a01=arg[2]? arg[2][2] : 0;
@@ -3047,7 +3341,7 @@ static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f14(arg, res, iw, w, mem);
+  return casadi_f17(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_checkout(void) {
@@ -3130,7 +3424,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_work_bytes(casadi_int *sz_arg, ca
 }
 
 /* skyhook_onoff_jac:(x[4],u,p[6])->(jac[4x4]) */
-static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
   a0=0.;
   if (res[0]!=0) res[0][0]=a0;
@@ -3208,7 +3502,7 @@ static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f15(arg, res, iw, w, mem);
+  return casadi_f18(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_checkout(void) {
@@ -3283,7 +3577,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* skyhook_onoff_dp5_stages_damper:(y[4],k1[4],h,u[6],p[6],q[2],c)->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -3780,7 +4074,7 @@ static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f16(arg, res, iw, w, mem);
+  return casadi_f19(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper_checkout(void) {
@@ -3869,7 +4163,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper_work_bytes(casadi_int *
 }
 
 /* skyhook_onoff_dp5_stages_sliding:(y[4],k1[4],h,u[6],p[6],q[2])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -4843,7 +5137,7 @@ static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f17(arg, res, iw, w, mem);
+  return casadi_f20(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_checkout(void) {
@@ -4929,8 +5223,96 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_work_bytes(casadi_int 
   return 0;
 }
 
+/* skyhook_clipped_static:(x[4],u,p[7])->(loads) */
+static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2;
+  a0=9.8100000000000005e+00;
+  a1=arg[2]? arg[2][0] : 0;
+  a1=(a0*a1);
+  a2=arg[2]? arg[2][1] : 0;
+  a0=(a0*a2);
+  a1=(a1+a0);
+  if (res[0]!=0) res[0][0]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f21(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_clipped_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_clipped_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_clipped_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_clipped_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_clipped_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_clipped_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_clipped_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s7;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_clipped_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_clipped_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
 /* skyhook_clipped_rhs:(x[4],u,p[7])->(xdot[4]) */
-static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -5003,7 +5385,7 @@ static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f18(arg, res, iw, w, mem);
+  return casadi_f22(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_checkout(void) {
@@ -5078,7 +5460,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_clipped_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][1] : 0;
@@ -5142,7 +5524,7 @@ static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f19(arg, res, iw, w, mem);
+  return casadi_f23(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_checkout(void) {
@@ -5225,7 +5607,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_work_bytes(casadi_int *sz_arg, 
 }
 
 /* skyhook_clipped_jac:(x[4],u,p[7])->(jac[4x4]) */
-static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=0.;
@@ -5438,7 +5820,7 @@ static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f20(arg, res, iw, w, mem);
+  return casadi_f24(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_checkout(void) {
@@ -5513,7 +5895,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_clipped_dp5_stages:(y[4],k1[4],h,u[6],p[7],q[2])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -6188,7 +6570,7 @@ static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f21(arg, res, iw, w, mem);
+  return casadi_f25(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_checkout(void) {
@@ -6274,8 +6656,96 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_work_bytes(casadi_int *sz_ar
   return 0;
 }
 
+/* groundhook_static:(x[4],u,p[7])->(loads) */
+static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2;
+  a0=9.8100000000000005e+00;
+  a1=arg[2]? arg[2][0] : 0;
+  a1=(a0*a1);
+  a2=arg[2]? arg[2][1] : 0;
+  a0=(a0*a2);
+  a1=(a1+a0);
+  if (res[0]!=0) res[0][0]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f26(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void groundhook_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int groundhook_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int groundhook_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real groundhook_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* groundhook_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* groundhook_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* groundhook_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s7;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* groundhook_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int groundhook_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
 /* groundhook_rhs:(x[4],u,p[7])->(xdot[4]) */
-static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -6350,7 +6820,7 @@ static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f22(arg, res, iw, w, mem);
+  return casadi_f27(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_rhs_checkout(void) {
@@ -6425,7 +6895,7 @@ CASADI_SYMBOL_EXPORT int groundhook_rhs_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* groundhook_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f28(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][1] : 0;
@@ -6491,7 +6961,7 @@ static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f23(arg, res, iw, w, mem);
+  return casadi_f28(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_outputs_checkout(void) {
@@ -6574,7 +7044,7 @@ CASADI_SYMBOL_EXPORT int groundhook_outputs_work_bytes(casadi_int *sz_arg, casad
 }
 
 /* groundhook_jac:(x[4],u,p[7])->(jac[4x4]) */
-static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f29(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=0.;
@@ -6797,7 +7267,7 @@ static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f24(arg, res, iw, w, mem);
+  return casadi_f29(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_jac_checkout(void) {
@@ -6872,7 +7342,7 @@ CASADI_SYMBOL_EXPORT int groundhook_jac_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* groundhook_dp5_stages:(y[4],k1[4],h,u[6],p[7],q[2])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f30(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -7559,7 +8029,7 @@ static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f25(arg, res, iw, w, mem);
+  return casadi_f30(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_checkout(void) {
@@ -7645,8 +8115,96 @@ CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_work_bytes(casadi_int *sz_arg, ca
   return 0;
 }
 
+/* hybrid_static:(x[4],u,p[9])->(loads) */
+static int casadi_f31(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2;
+  a0=9.8100000000000005e+00;
+  a1=arg[2]? arg[2][0] : 0;
+  a1=(a0*a1);
+  a2=arg[2]? arg[2][1] : 0;
+  a0=(a0*a2);
+  a1=(a1+a0);
+  if (res[0]!=0) res[0][0]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f31(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void hybrid_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int hybrid_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int hybrid_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real hybrid_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* hybrid_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* hybrid_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* hybrid_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* hybrid_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int hybrid_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
 /* hybrid_rhs:(x[4],u,p[9])->(xdot[4]) */
-static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f32(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][2] : 0;
@@ -7751,7 +8309,7 @@ static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f26(arg, res, iw, w, mem);
+  return casadi_f32(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_rhs_checkout(void) {
@@ -7826,7 +8384,7 @@ CASADI_SYMBOL_EXPORT int hybrid_rhs_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* hybrid_outputs:(x[4],u,p[9])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f33(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][1] : 0;
@@ -7919,7 +8477,7 @@ static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f27(arg, res, iw, w, mem);
+  return casadi_f33(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_outputs_checkout(void) {
@@ -8002,7 +8560,7 @@ CASADI_SYMBOL_EXPORT int hybrid_outputs_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* hybrid_jac:(x[4],u,p[9])->(jac[4x4]) */
-static int casadi_f28(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f34(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20;
   a00=0.;
@@ -8287,7 +8845,7 @@ static int casadi_f28(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f28(arg, res, iw, w, mem);
+  return casadi_f34(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_jac_checkout(void) {
@@ -8362,7 +8920,7 @@ CASADI_SYMBOL_EXPORT int hybrid_jac_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* hybrid_dp5_stages:(y[4],k1[4],h,u[6],p[9],q[2])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f29(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f35(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -9189,7 +9747,7 @@ static int casadi_f29(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f29(arg, res, iw, w, mem);
+  return casadi_f35(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_checkout(void) {
@@ -9268,6 +9826,3543 @@ CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_work(casadi_int *sz_arg, casadi_int* 
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 6*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* quarter_seat_static:(x[6],u,p[8])->(loads) */
+static int casadi_f36(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2;
+  a0=9.8100000000000005e+00;
+  a1=arg[2]? arg[2][2] : 0;
+  a1=(a0*a1);
+  a2=arg[2]? arg[2][0] : 0;
+  a2=(a0*a2);
+  a1=(a1+a2);
+  a2=arg[2]? arg[2][1] : 0;
+  a0=(a0*a2);
+  a1=(a1+a0);
+  if (res[0]!=0) res[0][0]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f36(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int quarter_seat_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int quarter_seat_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real quarter_seat_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* quarter_seat_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* quarter_seat_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* quarter_seat_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s4;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* quarter_seat_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* quarter_seat_rhs:(x[6],u,p[8])->(xdot[6]) */
+static int casadi_f37(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12;
+  a00=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][4] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[0]? arg[0][5] : 0;
+  if (res[0]!=0) res[0][2]=a02;
+  a03=arg[2]? arg[2][7] : 0;
+  a04=(a03*a02);
+  a05=arg[2]? arg[2][4] : 0;
+  a06=(a05*a01);
+  a04=(a04+a06);
+  a06=arg[0]? arg[0][2] : 0;
+  a07=arg[2]? arg[2][6] : 0;
+  a08=(a06*a07);
+  a04=(a04+a08);
+  a08=arg[0]? arg[0][1] : 0;
+  a09=arg[2]? arg[2][3] : 0;
+  a10=(a08*a09);
+  a04=(a04+a10);
+  a10=(a03*a00);
+  a04=(a04-a10);
+  a10=(a05*a00);
+  a04=(a04-a10);
+  a10=arg[0]? arg[0][0] : 0;
+  a11=(a10*a07);
+  a04=(a04-a11);
+  a11=(a10*a09);
+  a04=(a04-a11);
+  a11=arg[2]? arg[2][0] : 0;
+  a04=(a04/a11);
+  if (res[0]!=0) res[0][3]=a04;
+  a04=(a05*a00);
+  a11=arg[1]? arg[1][0] : 0;
+  a12=arg[2]? arg[2][5] : 0;
+  a11=(a11*a12);
+  a04=(a04+a11);
+  a11=(a10*a09);
+  a04=(a04+a11);
+  a05=(a05*a01);
+  a04=(a04-a05);
+  a09=(a08*a09);
+  a04=(a04-a09);
+  a08=(a08*a12);
+  a04=(a04-a08);
+  a08=arg[2]? arg[2][1] : 0;
+  a04=(a04/a08);
+  if (res[0]!=0) res[0][4]=a04;
+  a00=(a03*a00);
+  a10=(a10*a07);
+  a00=(a00+a10);
+  a03=(a03*a02);
+  a00=(a00-a03);
+  a06=(a06*a07);
+  a00=(a00-a06);
+  a06=arg[2]? arg[2][2] : 0;
+  a00=(a00/a06);
+  if (res[0]!=0) res[0][5]=a00;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f37(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_rhs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_rhs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_rhs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_rhs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int quarter_seat_rhs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int quarter_seat_rhs_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real quarter_seat_rhs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* quarter_seat_rhs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* quarter_seat_rhs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* quarter_seat_rhs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s4;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* quarter_seat_rhs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* quarter_seat_outputs:(x[6],u,p[8])->(seat_acc,body_acc,deflection,tire_deflection,damper_force,tire_force,seat_deflection) */
+static int casadi_f38(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10;
+  a00=arg[2]? arg[2][7] : 0;
+  a01=arg[0]? arg[0][3] : 0;
+  a02=(a00*a01);
+  a03=arg[0]? arg[0][0] : 0;
+  a04=arg[2]? arg[2][6] : 0;
+  a05=(a03*a04);
+  a02=(a02+a05);
+  a05=arg[0]? arg[0][5] : 0;
+  a06=(a00*a05);
+  a02=(a02-a06);
+  a06=arg[0]? arg[0][2] : 0;
+  a07=(a06*a04);
+  a02=(a02-a07);
+  a07=arg[2]? arg[2][2] : 0;
+  a02=(a02/a07);
+  if (res[0]!=0) res[0][0]=a02;
+  a05=(a00*a05);
+  a02=arg[2]? arg[2][4] : 0;
+  a07=arg[0]? arg[0][4] : 0;
+  a08=(a02*a07);
+  a05=(a05+a08);
+  a08=(a06*a04);
+  a05=(a05+a08);
+  a08=arg[0]? arg[0][1] : 0;
+  a09=arg[2]? arg[2][3] : 0;
+  a10=(a08*a09);
+  a05=(a05+a10);
+  a00=(a00*a01);
+  a05=(a05-a00);
+  a00=(a02*a01);
+  a05=(a05-a00);
+  a04=(a03*a04);
+  a05=(a05-a04);
+  a09=(a03*a09);
+  a05=(a05-a09);
+  a09=arg[2]? arg[2][0] : 0;
+  a05=(a05/a09);
+  if (res[1]!=0) res[1][0]=a05;
+  a05=(a03-a08);
+  if (res[2]!=0) res[2][0]=a05;
+  a05=arg[1]? arg[1][0] : 0;
+  a09=(a08-a05);
+  if (res[3]!=0) res[3][0]=a09;
+  a01=(a01-a07);
+  a02=(a02*a01);
+  a02=(-a02);
+  if (res[4]!=0) res[4][0]=a02;
+  a02=arg[2]? arg[2][5] : 0;
+  a08=(a08-a05);
+  a02=(a02*a08);
+  a02=(-a02);
+  if (res[5]!=0) res[5][0]=a02;
+  a06=(a06-a03);
+  if (res[6]!=0) res[6][0]=a06;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f38(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_outputs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_outputs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_outputs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_outputs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int quarter_seat_outputs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int quarter_seat_outputs_n_out(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_real quarter_seat_outputs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* quarter_seat_outputs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* quarter_seat_outputs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "seat_acc";
+    case 1: return "body_acc";
+    case 2: return "deflection";
+    case 3: return "tire_deflection";
+    case 4: return "damper_force";
+    case 5: return "tire_force";
+    case 6: return "seat_deflection";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* quarter_seat_outputs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s4;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* quarter_seat_outputs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
+    case 6: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 7;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 7*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* quarter_seat_jac:(x[6],u,p[8])->(jac[6x6]) */
+static int casadi_f39(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4, a5, a6, a7;
+  a0=0.;
+  if (res[0]!=0) res[0][0]=a0;
+  if (res[0]!=0) res[0][1]=a0;
+  if (res[0]!=0) res[0][2]=a0;
+  a1=arg[2]? arg[2][6] : 0;
+  a2=arg[2]? arg[2][3] : 0;
+  a3=(a1+a2);
+  a4=arg[2]? arg[2][0] : 0;
+  a3=(a3/a4);
+  a3=(-a3);
+  if (res[0]!=0) res[0][3]=a3;
+  a3=arg[2]? arg[2][1] : 0;
+  a5=(a2/a3);
+  if (res[0]!=0) res[0][4]=a5;
+  a5=arg[2]? arg[2][2] : 0;
+  a6=(a1/a5);
+  if (res[0]!=0) res[0][5]=a6;
+  if (res[0]!=0) res[0][6]=a0;
+  if (res[0]!=0) res[0][7]=a0;
+  if (res[0]!=0) res[0][8]=a0;
+  a6=(a2/a4);
+  if (res[0]!=0) res[0][9]=a6;
+  a6=arg[2]? arg[2][5] : 0;
+  a2=(a2+a6);
+  a2=(a2/a3);
+  a2=(-a2);
+  if (res[0]!=0) res[0][10]=a2;
+  if (res[0]!=0) res[0][11]=a0;
+  if (res[0]!=0) res[0][12]=a0;
+  if (res[0]!=0) res[0][13]=a0;
+  if (res[0]!=0) res[0][14]=a0;
+  a2=(a1/a4);
+  if (res[0]!=0) res[0][15]=a2;
+  if (res[0]!=0) res[0][16]=a0;
+  a1=(a1/a5);
+  a1=(-a1);
+  if (res[0]!=0) res[0][17]=a1;
+  a1=1.;
+  if (res[0]!=0) res[0][18]=a1;
+  if (res[0]!=0) res[0][19]=a0;
+  if (res[0]!=0) res[0][20]=a0;
+  a2=arg[2]? arg[2][7] : 0;
+  a6=arg[2]? arg[2][4] : 0;
+  a7=(a2+a6);
+  a7=(a7/a4);
+  a7=(-a7);
+  if (res[0]!=0) res[0][21]=a7;
+  a7=(a6/a3);
+  if (res[0]!=0) res[0][22]=a7;
+  a7=(a2/a5);
+  if (res[0]!=0) res[0][23]=a7;
+  if (res[0]!=0) res[0][24]=a0;
+  if (res[0]!=0) res[0][25]=a1;
+  if (res[0]!=0) res[0][26]=a0;
+  a7=(a6/a4);
+  if (res[0]!=0) res[0][27]=a7;
+  a6=(a6/a3);
+  a6=(-a6);
+  if (res[0]!=0) res[0][28]=a6;
+  if (res[0]!=0) res[0][29]=a0;
+  if (res[0]!=0) res[0][30]=a0;
+  if (res[0]!=0) res[0][31]=a0;
+  if (res[0]!=0) res[0][32]=a1;
+  a4=(a2/a4);
+  if (res[0]!=0) res[0][33]=a4;
+  if (res[0]!=0) res[0][34]=a0;
+  a2=(a2/a5);
+  a2=(-a2);
+  if (res[0]!=0) res[0][35]=a2;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f39(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_jac_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_jac_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_jac_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_jac_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int quarter_seat_jac_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int quarter_seat_jac_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real quarter_seat_jac_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* quarter_seat_jac_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* quarter_seat_jac_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* quarter_seat_jac_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s4;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* quarter_seat_jac_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s10;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* quarter_seat_dp5_stages:(y[6],k1[6],h,u[6],p[8],q[3])->(y_new[6],k[36],err[6],d5[6]) */
+static int casadi_f40(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57, a58, a59;
+  casadi_real a60, a61, a62, a63, a64;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][3] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][3] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[5]? arg[5][0] : 0;
+  a12=arg[4]? arg[4][7] : 0;
+  a13=arg[0]? arg[0][5] : 0;
+  a14=2.0000000000000001e-01;
+  a15=arg[1]? arg[1][5] : 0;
+  a16=(a14*a15);
+  a16=(a01*a16);
+  a16=(a13+a16);
+  a17=(a12*a16);
+  a18=arg[4]? arg[4][4] : 0;
+  a19=arg[0]? arg[0][4] : 0;
+  a20=arg[1]? arg[1][4] : 0;
+  a21=(a14*a20);
+  a21=(a01*a21);
+  a21=(a19+a21);
+  a22=(a18*a21);
+  a17=(a17+a22);
+  a22=arg[0]? arg[0][2] : 0;
+  a23=arg[1]? arg[1][2] : 0;
+  a24=(a14*a23);
+  a24=(a01*a24);
+  a24=(a22+a24);
+  a25=arg[4]? arg[4][6] : 0;
+  a26=(a24*a25);
+  a17=(a17+a26);
+  a26=arg[0]? arg[0][1] : 0;
+  a27=arg[1]? arg[1][1] : 0;
+  a28=(a14*a27);
+  a28=(a01*a28);
+  a28=(a26+a28);
+  a29=arg[4]? arg[4][3] : 0;
+  a30=(a28*a29);
+  a17=(a17+a30);
+  a30=(a14*a08);
+  a30=(a01*a30);
+  a30=(a06+a30);
+  a31=(a12*a30);
+  a17=(a17-a31);
+  a31=(a18*a30);
+  a17=(a17-a31);
+  a14=(a14*a03);
+  a14=(a01*a14);
+  a14=(a00+a14);
+  a31=(a14*a25);
+  a17=(a17-a31);
+  a31=(a14*a29);
+  a17=(a17-a31);
+  a17=(a11*a17);
+  a31=(a10*a17);
+  a09=(a09+a31);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a31=(a05*a09);
+  a04=(a04+a31);
+  a31=6.5104166666666663e-01;
+  a32=9.7777777777777775e-01;
+  a33=(a32*a08);
+  a34=-3.7333333333333334e+00;
+  a35=(a34*a17);
+  a33=(a33+a35);
+  a35=3.5555555555555554e+00;
+  a36=(a07*a15);
+  a37=arg[5]? arg[5][2] : 0;
+  a38=(a12*a30);
+  a39=(a14*a25);
+  a38=(a38+a39);
+  a39=(a12*a16);
+  a38=(a38-a39);
+  a24=(a24*a25);
+  a38=(a38-a24);
+  a38=(a37*a38);
+  a24=(a10*a38);
+  a36=(a36+a24);
+  a36=(a01*a36);
+  a36=(a13+a36);
+  a24=(a12*a36);
+  a39=(a07*a20);
+  a40=arg[5]? arg[5][1] : 0;
+  a41=(a18*a30);
+  a42=arg[3]? arg[3][0] : 0;
+  a43=arg[4]? arg[4][5] : 0;
+  a42=(a42*a43);
+  a41=(a41+a42);
+  a14=(a14*a29);
+  a41=(a41+a14);
+  a14=(a18*a21);
+  a41=(a41-a14);
+  a14=(a28*a29);
+  a41=(a41-a14);
+  a28=(a28*a43);
+  a41=(a41-a28);
+  a41=(a40*a41);
+  a28=(a10*a41);
+  a39=(a39+a28);
+  a39=(a01*a39);
+  a39=(a19+a39);
+  a28=(a18*a39);
+  a24=(a24+a28);
+  a28=(a07*a23);
+  a14=(a10*a16);
+  a28=(a28+a14);
+  a28=(a01*a28);
+  a28=(a22+a28);
+  a14=(a28*a25);
+  a24=(a24+a14);
+  a14=(a07*a27);
+  a42=(a10*a21);
+  a14=(a14+a42);
+  a14=(a01*a14);
+  a14=(a26+a14);
+  a42=(a14*a29);
+  a24=(a24+a42);
+  a42=(a12*a09);
+  a24=(a24-a42);
+  a42=(a18*a09);
+  a24=(a24-a42);
+  a07=(a07*a03);
+  a10=(a10*a30);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a00+a07);
+  a10=(a07*a25);
+  a24=(a24-a10);
+  a10=(a07*a29);
+  a24=(a24-a10);
+  a24=(a11*a24);
+  a10=(a35*a24);
+  a33=(a33+a10);
+  a33=(a01*a33);
+  a33=(a06+a33);
+  a10=(a31*a33);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a42=2.9525986892242035e+00;
+  a44=(a42*a08);
+  a45=-1.1595793324188385e+01;
+  a46=(a45*a17);
+  a44=(a44+a46);
+  a46=9.8228928516994358e+00;
+  a47=(a46*a24);
+  a44=(a44+a47);
+  a47=-2.9080932784636487e-01;
+  a48=(a32*a15);
+  a49=(a34*a38);
+  a48=(a48+a49);
+  a49=(a12*a09);
+  a50=(a07*a25);
+  a49=(a49+a50);
+  a50=(a12*a36);
+  a49=(a49-a50);
+  a28=(a28*a25);
+  a49=(a49-a28);
+  a49=(a37*a49);
+  a28=(a35*a49);
+  a48=(a48+a28);
+  a48=(a01*a48);
+  a48=(a13+a48);
+  a28=(a12*a48);
+  a50=(a32*a20);
+  a51=(a34*a41);
+  a50=(a50+a51);
+  a51=(a18*a09);
+  a52=arg[3]? arg[3][1] : 0;
+  a52=(a52*a43);
+  a51=(a51+a52);
+  a07=(a07*a29);
+  a51=(a51+a07);
+  a07=(a18*a39);
+  a51=(a51-a07);
+  a07=(a14*a29);
+  a51=(a51-a07);
+  a14=(a14*a43);
+  a51=(a51-a14);
+  a51=(a40*a51);
+  a14=(a35*a51);
+  a50=(a50+a14);
+  a50=(a01*a50);
+  a50=(a19+a50);
+  a14=(a18*a50);
+  a28=(a28+a14);
+  a14=(a32*a23);
+  a07=(a34*a16);
+  a14=(a14+a07);
+  a07=(a35*a36);
+  a14=(a14+a07);
+  a14=(a01*a14);
+  a14=(a22+a14);
+  a07=(a14*a25);
+  a28=(a28+a07);
+  a07=(a32*a27);
+  a52=(a34*a21);
+  a07=(a07+a52);
+  a52=(a35*a39);
+  a07=(a07+a52);
+  a07=(a01*a07);
+  a07=(a26+a07);
+  a52=(a07*a29);
+  a28=(a28+a52);
+  a52=(a12*a33);
+  a28=(a28-a52);
+  a52=(a18*a33);
+  a28=(a28-a52);
+  a32=(a32*a03);
+  a34=(a34*a30);
+  a32=(a32+a34);
+  a35=(a35*a09);
+  a32=(a32+a35);
+  a32=(a01*a32);
+  a32=(a00+a32);
+  a35=(a32*a25);
+  a28=(a28-a35);
+  a35=(a32*a29);
+  a28=(a28-a35);
+  a28=(a11*a28);
+  a35=(a47*a28);
+  a44=(a44+a35);
+  a44=(a01*a44);
+  a44=(a06+a44);
+  a35=(a10*a44);
+  a04=(a04+a35);
+  a35=1.3095238095238096e-01;
+  a34=2.8462752525252526e+00;
+  a52=(a34*a08);
+  a53=-1.0757575757575758e+01;
+  a54=(a53*a17);
+  a52=(a52+a54);
+  a54=8.9064227177434727e+00;
+  a55=(a54*a24);
+  a52=(a52+a55);
+  a55=2.7840909090909088e-01;
+  a56=(a55*a28);
+  a52=(a52+a56);
+  a56=-2.7353130360205830e-01;
+  a57=(a42*a15);
+  a58=(a45*a38);
+  a57=(a57+a58);
+  a58=(a46*a49);
+  a57=(a57+a58);
+  a58=(a12*a33);
+  a59=(a32*a25);
+  a58=(a58+a59);
+  a59=(a12*a48);
+  a58=(a58-a59);
+  a14=(a14*a25);
+  a58=(a58-a14);
+  a58=(a37*a58);
+  a14=(a47*a58);
+  a57=(a57+a14);
+  a57=(a01*a57);
+  a57=(a13+a57);
+  a14=(a12*a57);
+  a59=(a42*a20);
+  a60=(a45*a41);
+  a59=(a59+a60);
+  a60=(a46*a51);
+  a59=(a59+a60);
+  a60=(a18*a33);
+  a61=arg[3]? arg[3][2] : 0;
+  a61=(a61*a43);
+  a60=(a60+a61);
+  a32=(a32*a29);
+  a60=(a60+a32);
+  a32=(a18*a50);
+  a60=(a60-a32);
+  a32=(a07*a29);
+  a60=(a60-a32);
+  a07=(a07*a43);
+  a60=(a60-a07);
+  a60=(a40*a60);
+  a07=(a47*a60);
+  a59=(a59+a07);
+  a59=(a01*a59);
+  a59=(a19+a59);
+  a07=(a18*a59);
+  a14=(a14+a07);
+  a07=(a42*a23);
+  a32=(a45*a16);
+  a07=(a07+a32);
+  a32=(a46*a36);
+  a07=(a07+a32);
+  a32=(a47*a48);
+  a07=(a07+a32);
+  a07=(a01*a07);
+  a07=(a22+a07);
+  a32=(a07*a25);
+  a14=(a14+a32);
+  a32=(a42*a27);
+  a61=(a45*a21);
+  a32=(a32+a61);
+  a61=(a46*a39);
+  a32=(a32+a61);
+  a61=(a47*a50);
+  a32=(a32+a61);
+  a32=(a01*a32);
+  a32=(a26+a32);
+  a61=(a32*a29);
+  a14=(a14+a61);
+  a61=(a12*a44);
+  a14=(a14-a61);
+  a61=(a18*a44);
+  a14=(a14-a61);
+  a42=(a42*a03);
+  a45=(a45*a30);
+  a42=(a42+a45);
+  a46=(a46*a09);
+  a42=(a42+a46);
+  a47=(a47*a33);
+  a42=(a42+a47);
+  a42=(a01*a42);
+  a42=(a00+a42);
+  a47=(a42*a25);
+  a14=(a14-a47);
+  a47=(a42*a29);
+  a14=(a14-a47);
+  a14=(a11*a14);
+  a47=(a56*a14);
+  a52=(a52+a47);
+  a52=(a01*a52);
+  a52=(a06+a52);
+  a47=(a35*a52);
+  a04=(a04+a47);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a47=(a02*a27);
+  a46=(a05*a39);
+  a47=(a47+a46);
+  a46=(a31*a50);
+  a47=(a47+a46);
+  a46=(a10*a59);
+  a47=(a47+a46);
+  a46=(a34*a20);
+  a45=(a53*a41);
+  a46=(a46+a45);
+  a45=(a54*a51);
+  a46=(a46+a45);
+  a45=(a55*a60);
+  a46=(a46+a45);
+  a45=(a18*a44);
+  a61=arg[3]? arg[3][3] : 0;
+  a61=(a61*a43);
+  a45=(a45+a61);
+  a61=(a42*a29);
+  a45=(a45+a61);
+  a61=(a18*a59);
+  a45=(a45-a61);
+  a61=(a32*a29);
+  a45=(a45-a61);
+  a32=(a32*a43);
+  a45=(a45-a32);
+  a45=(a40*a45);
+  a32=(a56*a45);
+  a46=(a46+a32);
+  a46=(a01*a46);
+  a46=(a19+a46);
+  a32=(a35*a46);
+  a47=(a47+a32);
+  a47=(a01*a47);
+  a47=(a26+a47);
+  if (res[0]!=0) res[0][1]=a47;
+  a32=(a02*a23);
+  a61=(a05*a36);
+  a32=(a32+a61);
+  a61=(a31*a48);
+  a32=(a32+a61);
+  a61=(a10*a57);
+  a32=(a32+a61);
+  a61=(a34*a15);
+  a62=(a53*a38);
+  a61=(a61+a62);
+  a62=(a54*a49);
+  a61=(a61+a62);
+  a62=(a55*a58);
+  a61=(a61+a62);
+  a62=(a12*a44);
+  a42=(a42*a25);
+  a62=(a62+a42);
+  a42=(a12*a57);
+  a62=(a62-a42);
+  a07=(a07*a25);
+  a62=(a62-a07);
+  a62=(a37*a62);
+  a07=(a56*a62);
+  a61=(a61+a07);
+  a61=(a01*a61);
+  a61=(a13+a61);
+  a07=(a35*a61);
+  a32=(a32+a07);
+  a32=(a01*a32);
+  a32=(a22+a32);
+  if (res[0]!=0) res[0][2]=a32;
+  a07=(a02*a08);
+  a42=(a05*a24);
+  a07=(a07+a42);
+  a42=(a31*a28);
+  a07=(a07+a42);
+  a42=(a10*a14);
+  a07=(a07+a42);
+  a42=(a12*a61);
+  a63=(a18*a46);
+  a42=(a42+a63);
+  a63=(a34*a23);
+  a64=(a53*a16);
+  a63=(a63+a64);
+  a64=(a54*a36);
+  a63=(a63+a64);
+  a64=(a55*a48);
+  a63=(a63+a64);
+  a64=(a56*a57);
+  a63=(a63+a64);
+  a63=(a01*a63);
+  a22=(a22+a63);
+  a63=(a22*a25);
+  a42=(a42+a63);
+  a63=(a34*a27);
+  a64=(a53*a21);
+  a63=(a63+a64);
+  a64=(a54*a39);
+  a63=(a63+a64);
+  a64=(a55*a50);
+  a63=(a63+a64);
+  a64=(a56*a59);
+  a63=(a63+a64);
+  a63=(a01*a63);
+  a26=(a26+a63);
+  a63=(a26*a29);
+  a42=(a42+a63);
+  a63=(a12*a52);
+  a42=(a42-a63);
+  a63=(a18*a52);
+  a42=(a42-a63);
+  a34=(a34*a03);
+  a53=(a53*a30);
+  a34=(a34+a53);
+  a54=(a54*a09);
+  a34=(a34+a54);
+  a55=(a55*a33);
+  a34=(a34+a55);
+  a56=(a56*a44);
+  a34=(a34+a56);
+  a34=(a01*a34);
+  a00=(a00+a34);
+  a34=(a00*a25);
+  a42=(a42-a34);
+  a34=(a00*a29);
+  a42=(a42-a34);
+  a42=(a11*a42);
+  a34=(a35*a42);
+  a07=(a07+a34);
+  a07=(a01*a07);
+  a06=(a06+a07);
+  if (res[0]!=0) res[0][3]=a06;
+  a07=(a02*a20);
+  a34=(a05*a51);
+  a07=(a07+a34);
+  a34=(a31*a60);
+  a07=(a07+a34);
+  a34=(a10*a45);
+  a07=(a07+a34);
+  a34=(a18*a52);
+  a56=arg[3]? arg[3][4] : 0;
+  a56=(a56*a43);
+  a34=(a34+a56);
+  a56=(a00*a29);
+  a34=(a34+a56);
+  a56=(a18*a46);
+  a34=(a34-a56);
+  a56=(a26*a29);
+  a34=(a34-a56);
+  a26=(a26*a43);
+  a34=(a34-a26);
+  a34=(a40*a34);
+  a26=(a35*a34);
+  a07=(a07+a26);
+  a07=(a01*a07);
+  a19=(a19+a07);
+  if (res[0]!=0) res[0][4]=a19;
+  a02=(a02*a15);
+  a05=(a05*a49);
+  a02=(a02+a05);
+  a31=(a31*a58);
+  a02=(a02+a31);
+  a10=(a10*a62);
+  a02=(a02+a10);
+  a10=(a12*a52);
+  a00=(a00*a25);
+  a10=(a10+a00);
+  a00=(a12*a61);
+  a10=(a10-a00);
+  a22=(a22*a25);
+  a10=(a10-a22);
+  a10=(a37*a10);
+  a35=(a35*a10);
+  a02=(a02+a35);
+  a02=(a01*a02);
+  a13=(a13+a02);
+  if (res[0]!=0) res[0][5]=a13;
+  if (res[1]!=0) res[1][0]=a30;
+  if (res[1]!=0) res[1][1]=a21;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a17;
+  if (res[1]!=0) res[1][4]=a41;
+  if (res[1]!=0) res[1][5]=a38;
+  if (res[1]!=0) res[1][6]=a09;
+  if (res[1]!=0) res[1][7]=a39;
+  if (res[1]!=0) res[1][8]=a36;
+  if (res[1]!=0) res[1][9]=a24;
+  if (res[1]!=0) res[1][10]=a51;
+  if (res[1]!=0) res[1][11]=a49;
+  if (res[1]!=0) res[1][12]=a33;
+  if (res[1]!=0) res[1][13]=a50;
+  if (res[1]!=0) res[1][14]=a48;
+  if (res[1]!=0) res[1][15]=a28;
+  if (res[1]!=0) res[1][16]=a60;
+  if (res[1]!=0) res[1][17]=a58;
+  if (res[1]!=0) res[1][18]=a44;
+  if (res[1]!=0) res[1][19]=a59;
+  if (res[1]!=0) res[1][20]=a57;
+  if (res[1]!=0) res[1][21]=a14;
+  if (res[1]!=0) res[1][22]=a45;
+  if (res[1]!=0) res[1][23]=a62;
+  if (res[1]!=0) res[1][24]=a52;
+  if (res[1]!=0) res[1][25]=a46;
+  if (res[1]!=0) res[1][26]=a61;
+  if (res[1]!=0) res[1][27]=a42;
+  if (res[1]!=0) res[1][28]=a34;
+  if (res[1]!=0) res[1][29]=a10;
+  if (res[1]!=0) res[1][30]=a06;
+  if (res[1]!=0) res[1][31]=a19;
+  if (res[1]!=0) res[1][32]=a13;
+  a38=(a12*a13);
+  a41=(a18*a19);
+  a38=(a38+a41);
+  a41=(a32*a25);
+  a38=(a38+a41);
+  a41=(a47*a29);
+  a38=(a38+a41);
+  a41=(a12*a06);
+  a38=(a38-a41);
+  a41=(a18*a06);
+  a38=(a38-a41);
+  a41=(a04*a25);
+  a38=(a38-a41);
+  a41=(a04*a29);
+  a38=(a38-a41);
+  a11=(a11*a38);
+  if (res[1]!=0) res[1][33]=a11;
+  a38=(a18*a06);
+  a41=arg[3]? arg[3][5] : 0;
+  a41=(a41*a43);
+  a38=(a38+a41);
+  a41=(a04*a29);
+  a38=(a38+a41);
+  a18=(a18*a19);
+  a38=(a38-a18);
+  a29=(a47*a29);
+  a38=(a38-a29);
+  a47=(a47*a43);
+  a38=(a38-a47);
+  a40=(a40*a38);
+  if (res[1]!=0) res[1][34]=a40;
+  a38=(a12*a06);
+  a04=(a04*a25);
+  a38=(a38+a04);
+  a12=(a12*a13);
+  a38=(a38-a12);
+  a32=(a32*a25);
+  a38=(a38-a32);
+  a37=(a37*a38);
+  if (res[1]!=0) res[1][35]=a37;
+  a38=1.2326388888888888e-03;
+  a32=(a38*a03);
+  a25=-4.2527702905061394e-03;
+  a12=(a25*a09);
+  a32=(a32+a12);
+  a12=3.6979166666666667e-02;
+  a04=(a12*a33);
+  a32=(a32+a04);
+  a04=-5.0863797169811320e-02;
+  a47=(a04*a44);
+  a32=(a32+a47);
+  a47=4.1904761904761903e-02;
+  a43=(a47*a52);
+  a32=(a32+a43);
+  a43=-2.5000000000000001e-02;
+  a29=(a43*a06);
+  a32=(a32+a29);
+  a32=(a01*a32);
+  if (res[2]!=0) res[2][0]=a32;
+  a32=(a38*a27);
+  a29=(a25*a39);
+  a32=(a32+a29);
+  a29=(a12*a50);
+  a32=(a32+a29);
+  a29=(a04*a59);
+  a32=(a32+a29);
+  a29=(a47*a46);
+  a32=(a32+a29);
+  a29=(a43*a19);
+  a32=(a32+a29);
+  a32=(a01*a32);
+  if (res[2]!=0) res[2][1]=a32;
+  a32=(a38*a23);
+  a29=(a25*a36);
+  a32=(a32+a29);
+  a29=(a12*a48);
+  a32=(a32+a29);
+  a29=(a04*a57);
+  a32=(a32+a29);
+  a29=(a47*a61);
+  a32=(a32+a29);
+  a29=(a43*a13);
+  a32=(a32+a29);
+  a32=(a01*a32);
+  if (res[2]!=0) res[2][2]=a32;
+  a32=(a38*a08);
+  a29=(a25*a24);
+  a32=(a32+a29);
+  a29=(a12*a28);
+  a32=(a32+a29);
+  a29=(a04*a14);
+  a32=(a32+a29);
+  a29=(a47*a42);
+  a32=(a32+a29);
+  a29=(a43*a11);
+  a32=(a32+a29);
+  a32=(a01*a32);
+  if (res[2]!=0) res[2][3]=a32;
+  a32=(a38*a20);
+  a29=(a25*a51);
+  a32=(a32+a29);
+  a29=(a12*a60);
+  a32=(a32+a29);
+  a29=(a04*a45);
+  a32=(a32+a29);
+  a29=(a47*a34);
+  a32=(a32+a29);
+  a29=(a43*a40);
+  a32=(a32+a29);
+  a32=(a01*a32);
+  if (res[2]!=0) res[2][4]=a32;
+  a38=(a38*a15);
+  a25=(a25*a49);
+  a38=(a38+a25);
+  a12=(a12*a58);
+  a38=(a38+a12);
+  a04=(a04*a62);
+  a38=(a38+a04);
+  a47=(a47*a10);
+  a38=(a38+a47);
+  a43=(a43*a37);
+  a38=(a38+a43);
+  a38=(a01*a38);
+  if (res[2]!=0) res[2][5]=a38;
+  a38=-1.1270175653862835e+00;
+  a03=(a38*a03);
+  a43=2.6754244843515980e+00;
+  a09=(a43*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a33=(a09*a33);
+  a03=(a03+a33);
+  a33=3.5219323679207912e+00;
+  a44=(a33*a44);
+  a03=(a03+a44);
+  a44=-1.7672812570757455e+00;
+  a52=(a44*a52);
+  a03=(a03+a52);
+  a52=2.3824689317781438e+00;
+  a06=(a52*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a27=(a38*a27);
+  a39=(a43*a39);
+  a27=(a27+a39);
+  a50=(a09*a50);
+  a27=(a27+a50);
+  a59=(a33*a59);
+  a27=(a27+a59);
+  a46=(a44*a46);
+  a27=(a27+a46);
+  a19=(a52*a19);
+  a27=(a27+a19);
+  a27=(a01*a27);
+  if (res[3]!=0) res[3][1]=a27;
+  a23=(a38*a23);
+  a36=(a43*a36);
+  a23=(a23+a36);
+  a48=(a09*a48);
+  a23=(a23+a48);
+  a57=(a33*a57);
+  a23=(a23+a57);
+  a61=(a44*a61);
+  a23=(a23+a61);
+  a13=(a52*a13);
+  a23=(a23+a13);
+  a23=(a01*a23);
+  if (res[3]!=0) res[3][2]=a23;
+  a08=(a38*a08);
+  a24=(a43*a24);
+  a08=(a08+a24);
+  a28=(a09*a28);
+  a08=(a08+a28);
+  a14=(a33*a14);
+  a08=(a08+a14);
+  a42=(a44*a42);
+  a08=(a08+a42);
+  a11=(a52*a11);
+  a08=(a08+a11);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][3]=a08;
+  a20=(a38*a20);
+  a51=(a43*a51);
+  a20=(a20+a51);
+  a60=(a09*a60);
+  a20=(a20+a60);
+  a45=(a33*a45);
+  a20=(a20+a45);
+  a34=(a44*a34);
+  a20=(a20+a34);
+  a40=(a52*a40);
+  a20=(a20+a40);
+  a20=(a01*a20);
+  if (res[3]!=0) res[3][4]=a20;
+  a38=(a38*a15);
+  a43=(a43*a49);
+  a38=(a38+a43);
+  a09=(a09*a58);
+  a38=(a38+a09);
+  a33=(a33*a62);
+  a38=(a38+a33);
+  a44=(a44*a10);
+  a38=(a38+a44);
+  a52=(a52*a37);
+  a38=(a38+a52);
+  a01=(a01*a38);
+  if (res[3]!=0) res[3][5]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f40(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_dp5_stages_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_dp5_stages_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_dp5_stages_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void quarter_seat_dp5_stages_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int quarter_seat_dp5_stages_n_in(void) { return 6;}
+
+CASADI_SYMBOL_EXPORT casadi_int quarter_seat_dp5_stages_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real quarter_seat_dp5_stages_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* quarter_seat_dp5_stages_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    case 5: return "q";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* quarter_seat_dp5_stages_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* quarter_seat_dp5_stages_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s4;
+    case 1: return casadi_s4;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s9;
+    case 5: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* quarter_seat_dp5_stages_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s4;
+    case 1: return casadi_s12;
+    case 2: return casadi_s4;
+    case 3: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 6;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int quarter_seat_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 6*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* half_car_static:(x[8],u[2],p[12])->(loads[2]) */
+static int casadi_f41(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4, a5, a6, a7;
+  a0=9.8100000000000005e+00;
+  a1=arg[2]? arg[2][2] : 0;
+  a2=arg[2]? arg[2][3] : 0;
+  a3=(a1+a2);
+  a3=(a0/a3);
+  a4=arg[2]? arg[2][0] : 0;
+  a5=(a4*a2);
+  a6=arg[2]? arg[2][4] : 0;
+  a7=(a6*a1);
+  a5=(a5+a7);
+  a6=(a6*a2);
+  a5=(a5+a6);
+  a3=(a3*a5);
+  if (res[0]!=0) res[0][0]=a3;
+  a3=(a1+a2);
+  a0=(a0/a3);
+  a4=(a4*a1);
+  a3=arg[2]? arg[2][5] : 0;
+  a1=(a3*a1);
+  a4=(a4+a1);
+  a3=(a3*a2);
+  a4=(a4+a3);
+  a0=(a0*a4);
+  if (res[0]!=0) res[0][1]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int half_car_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f41(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int half_car_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void half_car_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void half_car_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void half_car_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int half_car_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int half_car_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real half_car_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* half_car_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* half_car_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* half_car_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s9;
+    case 1: return casadi_s5;
+    case 2: return casadi_s13;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* half_car_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s5;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int half_car_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int half_car_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* half_car_rhs:(x[8],u[2],p[12])->(xdot[8]) */
+static int casadi_f42(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17;
+  a00=arg[0]? arg[0][4] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][5] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[0]? arg[0][6] : 0;
+  if (res[0]!=0) res[0][2]=a02;
+  a03=arg[0]? arg[0][7] : 0;
+  if (res[0]!=0) res[0][3]=a03;
+  a04=arg[2]? arg[2][8] : 0;
+  a05=(a04*a02);
+  a06=arg[2]? arg[2][9] : 0;
+  a07=(a06*a03);
+  a05=(a05+a07);
+  a07=arg[0]? arg[0][2] : 0;
+  a08=arg[2]? arg[2][6] : 0;
+  a09=(a07*a08);
+  a05=(a05+a09);
+  a09=arg[0]? arg[0][3] : 0;
+  a10=arg[2]? arg[2][7] : 0;
+  a11=(a09*a10);
+  a05=(a05+a11);
+  a11=(a04*a00);
+  a05=(a05-a11);
+  a11=(a06*a00);
+  a05=(a05-a11);
+  a11=arg[0]? arg[0][0] : 0;
+  a12=(a11*a08);
+  a05=(a05-a12);
+  a12=(a11*a10);
+  a05=(a05-a12);
+  a12=(a06*a01);
+  a13=arg[2]? arg[2][3] : 0;
+  a12=(a12*a13);
+  a05=(a05+a12);
+  a12=arg[0]? arg[0][1] : 0;
+  a14=(a12*a10);
+  a14=(a14*a13);
+  a05=(a05+a14);
+  a14=(a04*a01);
+  a15=arg[2]? arg[2][2] : 0;
+  a14=(a14*a15);
+  a05=(a05-a14);
+  a14=(a12*a08);
+  a14=(a14*a15);
+  a05=(a05-a14);
+  a14=arg[2]? arg[2][0] : 0;
+  a05=(a05/a14);
+  if (res[0]!=0) res[0][4]=a05;
+  a05=(a04*a02);
+  a05=(a05*a15);
+  a14=(a06*a00);
+  a14=(a14*a13);
+  a05=(a05+a14);
+  a14=(a07*a08);
+  a14=(a14*a15);
+  a05=(a05+a14);
+  a14=(a11*a10);
+  a14=(a14*a13);
+  a05=(a05+a14);
+  a14=(a04*a01);
+  a16=casadi_sq(a15);
+  a14=(a14*a16);
+  a05=(a05-a14);
+  a14=(a04*a00);
+  a14=(a14*a15);
+  a05=(a05-a14);
+  a14=(a06*a01);
+  a17=casadi_sq(a13);
+  a14=(a14*a17);
+  a05=(a05-a14);
+  a14=(a06*a03);
+  a14=(a14*a13);
+  a05=(a05-a14);
+  a14=(a12*a08);
+  a14=(a14*a16);
+  a05=(a05-a14);
+  a14=(a12*a10);
+  a14=(a14*a17);
+  a05=(a05-a14);
+  a14=(a09*a10);
+  a14=(a14*a13);
+  a05=(a05-a14);
+  a14=(a11*a08);
+  a14=(a14*a15);
+  a05=(a05-a14);
+  a14=arg[2]? arg[2][1] : 0;
+  a05=(a05/a14);
+  if (res[0]!=0) res[0][5]=a05;
+  a05=(a04*a00);
+  a14=arg[1]? arg[1][0] : 0;
+  a17=arg[2]? arg[2][10] : 0;
+  a14=(a14*a17);
+  a05=(a05+a14);
+  a14=(a11*a08);
+  a05=(a05+a14);
+  a02=(a04*a02);
+  a05=(a05-a02);
+  a02=(a07*a08);
+  a05=(a05-a02);
+  a07=(a07*a17);
+  a05=(a05-a07);
+  a04=(a04*a01);
+  a04=(a04*a15);
+  a05=(a05+a04);
+  a08=(a12*a08);
+  a08=(a08*a15);
+  a05=(a05+a08);
+  a08=arg[2]? arg[2][4] : 0;
+  a05=(a05/a08);
+  if (res[0]!=0) res[0][6]=a05;
+  a00=(a06*a00);
+  a05=arg[1]? arg[1][1] : 0;
+  a08=arg[2]? arg[2][11] : 0;
+  a05=(a05*a08);
+  a00=(a00+a05);
+  a11=(a11*a10);
+  a00=(a00+a11);
+  a03=(a06*a03);
+  a00=(a00-a03);
+  a03=(a09*a10);
+  a00=(a00-a03);
+  a09=(a09*a08);
+  a00=(a00-a09);
+  a06=(a06*a01);
+  a06=(a06*a13);
+  a00=(a00-a06);
+  a12=(a12*a10);
+  a12=(a12*a13);
+  a00=(a00-a12);
+  a12=arg[2]? arg[2][5] : 0;
+  a00=(a00/a12);
+  if (res[0]!=0) res[0][7]=a00;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int half_car_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f42(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int half_car_rhs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void half_car_rhs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void half_car_rhs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void half_car_rhs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int half_car_rhs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int half_car_rhs_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real half_car_rhs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* half_car_rhs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* half_car_rhs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* half_car_rhs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s9;
+    case 1: return casadi_s5;
+    case 2: return casadi_s13;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* half_car_rhs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int half_car_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int half_car_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* half_car_outputs:(x[8],u[2],p[12])->(body_acc,pitch_acc,deflection_front,deflection_rear,tire_deflection_front,tire_deflection_rear,tire_force_front,tire_force_rear) */
+static int casadi_f43(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15;
+  a00=arg[2]? arg[2][8] : 0;
+  a01=arg[0]? arg[0][6] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][9] : 0;
+  a04=arg[0]? arg[0][7] : 0;
+  a05=(a03*a04);
+  a02=(a02+a05);
+  a05=arg[0]? arg[0][2] : 0;
+  a06=arg[2]? arg[2][6] : 0;
+  a07=(a05*a06);
+  a02=(a02+a07);
+  a07=arg[0]? arg[0][3] : 0;
+  a08=arg[2]? arg[2][7] : 0;
+  a09=(a07*a08);
+  a02=(a02+a09);
+  a09=arg[0]? arg[0][4] : 0;
+  a10=(a00*a09);
+  a02=(a02-a10);
+  a10=(a03*a09);
+  a02=(a02-a10);
+  a10=arg[0]? arg[0][0] : 0;
+  a11=(a10*a06);
+  a02=(a02-a11);
+  a11=(a10*a08);
+  a02=(a02-a11);
+  a11=arg[0]? arg[0][5] : 0;
+  a12=(a03*a11);
+  a13=arg[2]? arg[2][3] : 0;
+  a12=(a12*a13);
+  a02=(a02+a12);
+  a12=arg[0]? arg[0][1] : 0;
+  a14=(a12*a08);
+  a14=(a14*a13);
+  a02=(a02+a14);
+  a14=(a00*a11);
+  a15=arg[2]? arg[2][2] : 0;
+  a14=(a14*a15);
+  a02=(a02-a14);
+  a14=(a12*a06);
+  a14=(a14*a15);
+  a02=(a02-a14);
+  a14=arg[2]? arg[2][0] : 0;
+  a02=(a02/a14);
+  if (res[0]!=0) res[0][0]=a02;
+  a01=(a00*a01);
+  a01=(a01*a15);
+  a02=(a03*a09);
+  a02=(a02*a13);
+  a01=(a01+a02);
+  a02=(a05*a06);
+  a02=(a02*a15);
+  a01=(a01+a02);
+  a02=(a10*a08);
+  a02=(a02*a13);
+  a01=(a01+a02);
+  a02=(a00*a11);
+  a14=casadi_sq(a15);
+  a02=(a02*a14);
+  a01=(a01-a02);
+  a00=(a00*a09);
+  a00=(a00*a15);
+  a01=(a01-a00);
+  a11=(a03*a11);
+  a00=casadi_sq(a13);
+  a11=(a11*a00);
+  a01=(a01-a11);
+  a03=(a03*a04);
+  a03=(a03*a13);
+  a01=(a01-a03);
+  a03=(a12*a06);
+  a03=(a03*a14);
+  a01=(a01-a03);
+  a03=(a12*a08);
+  a03=(a03*a00);
+  a01=(a01-a03);
+  a08=(a07*a08);
+  a08=(a08*a13);
+  a01=(a01-a08);
+  a06=(a10*a06);
+  a06=(a06*a15);
+  a01=(a01-a06);
+  a06=arg[2]? arg[2][1] : 0;
+  a01=(a01/a06);
+  if (res[1]!=0) res[1][0]=a01;
+  a01=(a10-a05);
+  a15=(a12*a15);
+  a01=(a01+a15);
+  if (res[2]!=0) res[2][0]=a01;
+  a10=(a10-a07);
+  a12=(a12*a13);
+  a10=(a10-a12);
+  if (res[3]!=0) res[3][0]=a10;
+  a10=arg[1]? arg[1][0] : 0;
+  a12=(a05-a10);
+  if (res[4]!=0) res[4][0]=a12;
+  a12=arg[1]? arg[1][1] : 0;
+  a13=(a07-a12);
+  if (res[5]!=0) res[5][0]=a13;
+  a13=arg[2]? arg[2][10] : 0;
+  a05=(a05-a10);
+  a13=(a13*a05);
+  a13=(-a13);
+  if (res[6]!=0) res[6][0]=a13;
+  a13=arg[2]? arg[2][11] : 0;
+  a07=(a07-a12);
+  a13=(a13*a07);
+  a13=(-a13);
+  if (res[7]!=0) res[7][0]=a13;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int half_car_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f43(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int half_car_outputs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void half_car_outputs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void half_car_outputs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void half_car_outputs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int half_car_outputs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int half_car_outputs_n_out(void) { return 8;}
+
+CASADI_SYMBOL_EXPORT casadi_real half_car_outputs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* half_car_outputs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* half_car_outputs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "pitch_acc";
+    case 2: return "deflection_front";
+    case 3: return "deflection_rear";
+    case 4: return "tire_deflection_front";
+    case 5: return "tire_deflection_rear";
+    case 6: return "tire_force_front";
+    case 7: return "tire_force_rear";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* half_car_outputs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s9;
+    case 1: return casadi_s5;
+    case 2: return casadi_s13;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* half_car_outputs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
+    case 6: return casadi_s1;
+    case 7: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int half_car_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 8;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int half_car_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 8*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* half_car_jac:(x[8],u[2],p[12])->(jac[8x8]) */
+static int casadi_f44(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  if (res[0]!=0) res[0][1]=a00;
+  if (res[0]!=0) res[0][2]=a00;
+  if (res[0]!=0) res[0][3]=a00;
+  a01=arg[2]? arg[2][6] : 0;
+  a02=arg[2]? arg[2][7] : 0;
+  a03=(a01+a02);
+  a04=arg[2]? arg[2][0] : 0;
+  a03=(a03/a04);
+  a03=(-a03);
+  if (res[0]!=0) res[0][4]=a03;
+  a03=arg[2]? arg[2][3] : 0;
+  a05=(a02*a03);
+  a06=arg[2]? arg[2][2] : 0;
+  a07=(a01*a06);
+  a05=(a05-a07);
+  a07=arg[2]? arg[2][1] : 0;
+  a05=(a05/a07);
+  if (res[0]!=0) res[0][5]=a05;
+  a05=arg[2]? arg[2][4] : 0;
+  a08=(a01/a05);
+  if (res[0]!=0) res[0][6]=a08;
+  a08=arg[2]? arg[2][5] : 0;
+  a09=(a02/a08);
+  if (res[0]!=0) res[0][7]=a09;
+  if (res[0]!=0) res[0][8]=a00;
+  if (res[0]!=0) res[0][9]=a00;
+  if (res[0]!=0) res[0][10]=a00;
+  if (res[0]!=0) res[0][11]=a00;
+  a09=(a02*a03);
+  a10=(a01*a06);
+  a09=(a09-a10);
+  a09=(a09/a04);
+  if (res[0]!=0) res[0][12]=a09;
+  a09=casadi_sq(a06);
+  a09=(a01*a09);
+  a10=casadi_sq(a03);
+  a10=(a02*a10);
+  a09=(a09+a10);
+  a09=(a09/a07);
+  a09=(-a09);
+  if (res[0]!=0) res[0][13]=a09;
+  a09=(a01*a06);
+  a09=(a09/a05);
+  if (res[0]!=0) res[0][14]=a09;
+  a09=(a02*a03);
+  a09=(a09/a08);
+  a09=(-a09);
+  if (res[0]!=0) res[0][15]=a09;
+  if (res[0]!=0) res[0][16]=a00;
+  if (res[0]!=0) res[0][17]=a00;
+  if (res[0]!=0) res[0][18]=a00;
+  if (res[0]!=0) res[0][19]=a00;
+  a09=(a01/a04);
+  if (res[0]!=0) res[0][20]=a09;
+  a09=(a01*a06);
+  a09=(a09/a07);
+  if (res[0]!=0) res[0][21]=a09;
+  a09=arg[2]? arg[2][10] : 0;
+  a01=(a01+a09);
+  a01=(a01/a05);
+  a01=(-a01);
+  if (res[0]!=0) res[0][22]=a01;
+  if (res[0]!=0) res[0][23]=a00;
+  if (res[0]!=0) res[0][24]=a00;
+  if (res[0]!=0) res[0][25]=a00;
+  if (res[0]!=0) res[0][26]=a00;
+  if (res[0]!=0) res[0][27]=a00;
+  a01=(a02/a04);
+  if (res[0]!=0) res[0][28]=a01;
+  a01=(a02*a03);
+  a01=(a01/a07);
+  a01=(-a01);
+  if (res[0]!=0) res[0][29]=a01;
+  if (res[0]!=0) res[0][30]=a00;
+  a01=arg[2]? arg[2][11] : 0;
+  a02=(a02+a01);
+  a02=(a02/a08);
+  a02=(-a02);
+  if (res[0]!=0) res[0][31]=a02;
+  a02=1.;
+  if (res[0]!=0) res[0][32]=a02;
+  if (res[0]!=0) res[0][33]=a00;
+  if (res[0]!=0) res[0][34]=a00;
+  if (res[0]!=0) res[0][35]=a00;
+  a01=arg[2]? arg[2][8] : 0;
+  a09=arg[2]? arg[2][9] : 0;
+  a10=(a01+a09);
+  a10=(a10/a04);
+  a10=(-a10);
+  if (res[0]!=0) res[0][36]=a10;
+  a10=(a09*a03);
+  a11=(a01*a06);
+  a10=(a10-a11);
+  a10=(a10/a07);
+  if (res[0]!=0) res[0][37]=a10;
+  a10=(a01/a05);
+  if (res[0]!=0) res[0][38]=a10;
+  a10=(a09/a08);
+  if (res[0]!=0) res[0][39]=a10;
+  if (res[0]!=0) res[0][40]=a00;
+  if (res[0]!=0) res[0][41]=a02;
+  if (res[0]!=0) res[0][42]=a00;
+  if (res[0]!=0) res[0][43]=a00;
+  a10=(a09*a03);
+  a11=(a01*a06);
+  a10=(a10-a11);
+  a10=(a10/a04);
+  if (res[0]!=0) res[0][44]=a10;
+  a10=casadi_sq(a06);
+  a10=(a01*a10);
+  a11=casadi_sq(a03);
+  a11=(a09*a11);
+  a10=(a10+a11);
+  a10=(a10/a07);
+  a10=(-a10);
+  if (res[0]!=0) res[0][45]=a10;
+  a10=(a01*a06);
+  a10=(a10/a05);
+  if (res[0]!=0) res[0][46]=a10;
+  a10=(a09*a03);
+  a10=(a10/a08);
+  a10=(-a10);
+  if (res[0]!=0) res[0][47]=a10;
+  if (res[0]!=0) res[0][48]=a00;
+  if (res[0]!=0) res[0][49]=a00;
+  if (res[0]!=0) res[0][50]=a02;
+  if (res[0]!=0) res[0][51]=a00;
+  a10=(a01/a04);
+  if (res[0]!=0) res[0][52]=a10;
+  a06=(a01*a06);
+  a06=(a06/a07);
+  if (res[0]!=0) res[0][53]=a06;
+  a01=(a01/a05);
+  a01=(-a01);
+  if (res[0]!=0) res[0][54]=a01;
+  if (res[0]!=0) res[0][55]=a00;
+  if (res[0]!=0) res[0][56]=a00;
+  if (res[0]!=0) res[0][57]=a00;
+  if (res[0]!=0) res[0][58]=a00;
+  if (res[0]!=0) res[0][59]=a02;
+  a04=(a09/a04);
+  if (res[0]!=0) res[0][60]=a04;
+  a03=(a09*a03);
+  a03=(a03/a07);
+  a03=(-a03);
+  if (res[0]!=0) res[0][61]=a03;
+  if (res[0]!=0) res[0][62]=a00;
+  a09=(a09/a08);
+  a09=(-a09);
+  if (res[0]!=0) res[0][63]=a09;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int half_car_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f44(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int half_car_jac_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void half_car_jac_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void half_car_jac_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void half_car_jac_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int half_car_jac_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int half_car_jac_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real half_car_jac_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* half_car_jac_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* half_car_jac_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* half_car_jac_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s9;
+    case 1: return casadi_s5;
+    case 2: return casadi_s13;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* half_car_jac_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s14;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int half_car_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int half_car_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* half_car_dp5_stages:(y[8],k1[8],h,u[12],p[12],q[4])->(y_new[8],k[48],err[8],d5[8]) */
+static int casadi_f45(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57, a58, a59;
+  casadi_real a60, a61, a62, a63, a64, a65, a66, a67, a68, a69, a70, a71;
+  casadi_real a72, a73, a74, a75, a76, a77, a78, a79, a80, a81, a82, a83;
+  casadi_real a84;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][4] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][4] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[5]? arg[5][0] : 0;
+  a12=arg[4]? arg[4][8] : 0;
+  a13=arg[0]? arg[0][6] : 0;
+  a14=2.0000000000000001e-01;
+  a15=arg[1]? arg[1][6] : 0;
+  a16=(a14*a15);
+  a16=(a01*a16);
+  a16=(a13+a16);
+  a17=(a12*a16);
+  a18=arg[4]? arg[4][9] : 0;
+  a19=arg[0]? arg[0][7] : 0;
+  a20=arg[1]? arg[1][7] : 0;
+  a21=(a14*a20);
+  a21=(a01*a21);
+  a21=(a19+a21);
+  a22=(a18*a21);
+  a17=(a17+a22);
+  a22=arg[0]? arg[0][2] : 0;
+  a23=arg[1]? arg[1][2] : 0;
+  a24=(a14*a23);
+  a24=(a01*a24);
+  a24=(a22+a24);
+  a25=arg[4]? arg[4][6] : 0;
+  a26=(a24*a25);
+  a17=(a17+a26);
+  a26=arg[0]? arg[0][3] : 0;
+  a27=arg[1]? arg[1][3] : 0;
+  a28=(a14*a27);
+  a28=(a01*a28);
+  a28=(a26+a28);
+  a29=arg[4]? arg[4][7] : 0;
+  a30=(a28*a29);
+  a17=(a17+a30);
+  a30=(a14*a08);
+  a30=(a01*a30);
+  a30=(a06+a30);
+  a31=(a12*a30);
+  a17=(a17-a31);
+  a31=(a18*a30);
+  a17=(a17-a31);
+  a31=(a14*a03);
+  a31=(a01*a31);
+  a31=(a00+a31);
+  a32=(a31*a25);
+  a17=(a17-a32);
+  a32=(a31*a29);
+  a17=(a17-a32);
+  a32=arg[0]? arg[0][5] : 0;
+  a33=arg[1]? arg[1][5] : 0;
+  a34=(a14*a33);
+  a34=(a01*a34);
+  a34=(a32+a34);
+  a35=(a18*a34);
+  a36=arg[4]? arg[4][3] : 0;
+  a35=(a35*a36);
+  a17=(a17+a35);
+  a35=arg[0]? arg[0][1] : 0;
+  a37=arg[1]? arg[1][1] : 0;
+  a14=(a14*a37);
+  a14=(a01*a14);
+  a14=(a35+a14);
+  a38=(a14*a29);
+  a38=(a38*a36);
+  a17=(a17+a38);
+  a38=(a12*a34);
+  a39=arg[4]? arg[4][2] : 0;
+  a38=(a38*a39);
+  a17=(a17-a38);
+  a38=(a14*a25);
+  a38=(a38*a39);
+  a17=(a17-a38);
+  a17=(a11*a17);
+  a38=(a10*a17);
+  a09=(a09+a38);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a38=(a05*a09);
+  a04=(a04+a38);
+  a38=6.5104166666666663e-01;
+  a40=9.7777777777777775e-01;
+  a41=(a40*a08);
+  a42=-3.7333333333333334e+00;
+  a43=(a42*a17);
+  a41=(a41+a43);
+  a43=3.5555555555555554e+00;
+  a44=(a07*a15);
+  a45=arg[5]? arg[5][2] : 0;
+  a46=(a12*a30);
+  a47=arg[3]? arg[3][0] : 0;
+  a48=arg[4]? arg[4][10] : 0;
+  a47=(a47*a48);
+  a46=(a46+a47);
+  a47=(a31*a25);
+  a46=(a46+a47);
+  a47=(a12*a16);
+  a46=(a46-a47);
+  a47=(a24*a25);
+  a46=(a46-a47);
+  a47=(a24*a48);
+  a46=(a46-a47);
+  a47=(a12*a34);
+  a47=(a47*a39);
+  a46=(a46+a47);
+  a47=(a14*a25);
+  a47=(a47*a39);
+  a46=(a46+a47);
+  a46=(a45*a46);
+  a47=(a10*a46);
+  a44=(a44+a47);
+  a44=(a01*a44);
+  a44=(a13+a44);
+  a47=(a12*a44);
+  a49=(a07*a20);
+  a50=arg[5]? arg[5][3] : 0;
+  a51=(a18*a30);
+  a52=arg[3]? arg[3][1] : 0;
+  a53=arg[4]? arg[4][11] : 0;
+  a52=(a52*a53);
+  a51=(a51+a52);
+  a52=(a31*a29);
+  a51=(a51+a52);
+  a52=(a18*a21);
+  a51=(a51-a52);
+  a52=(a28*a29);
+  a51=(a51-a52);
+  a52=(a28*a53);
+  a51=(a51-a52);
+  a52=(a18*a34);
+  a52=(a52*a36);
+  a51=(a51-a52);
+  a52=(a14*a29);
+  a52=(a52*a36);
+  a51=(a51-a52);
+  a51=(a50*a51);
+  a52=(a10*a51);
+  a49=(a49+a52);
+  a49=(a01*a49);
+  a49=(a19+a49);
+  a52=(a18*a49);
+  a47=(a47+a52);
+  a52=(a07*a23);
+  a54=(a10*a16);
+  a52=(a52+a54);
+  a52=(a01*a52);
+  a52=(a22+a52);
+  a54=(a52*a25);
+  a47=(a47+a54);
+  a54=(a07*a27);
+  a55=(a10*a21);
+  a54=(a54+a55);
+  a54=(a01*a54);
+  a54=(a26+a54);
+  a55=(a54*a29);
+  a47=(a47+a55);
+  a55=(a12*a09);
+  a47=(a47-a55);
+  a55=(a18*a09);
+  a47=(a47-a55);
+  a55=(a07*a03);
+  a56=(a10*a30);
+  a55=(a55+a56);
+  a55=(a01*a55);
+  a55=(a00+a55);
+  a56=(a55*a25);
+  a47=(a47-a56);
+  a56=(a55*a29);
+  a47=(a47-a56);
+  a56=(a07*a33);
+  a57=arg[5]? arg[5][1] : 0;
+  a58=(a12*a16);
+  a58=(a58*a39);
+  a59=(a18*a30);
+  a59=(a59*a36);
+  a58=(a58+a59);
+  a24=(a24*a25);
+  a24=(a24*a39);
+  a58=(a58+a24);
+  a24=(a31*a29);
+  a24=(a24*a36);
+  a58=(a58+a24);
+  a24=(a12*a34);
+  a59=casadi_sq(a39);
+  a24=(a24*a59);
+  a58=(a58-a24);
+  a24=(a12*a30);
+  a24=(a24*a39);
+  a58=(a58-a24);
+  a24=(a18*a34);
+  a60=casadi_sq(a36);
+  a24=(a24*a60);
+  a58=(a58-a24);
+  a24=(a18*a21);
+  a24=(a24*a36);
+  a58=(a58-a24);
+  a24=(a14*a25);
+  a24=(a24*a59);
+  a58=(a58-a24);
+  a14=(a14*a29);
+  a14=(a14*a60);
+  a58=(a58-a14);
+  a28=(a28*a29);
+  a28=(a28*a36);
+  a58=(a58-a28);
+  a31=(a31*a25);
+  a31=(a31*a39);
+  a58=(a58-a31);
+  a58=(a57*a58);
+  a31=(a10*a58);
+  a56=(a56+a31);
+  a56=(a01*a56);
+  a56=(a32+a56);
+  a31=(a18*a56);
+  a31=(a31*a36);
+  a47=(a47+a31);
+  a07=(a07*a37);
+  a10=(a10*a34);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a35+a07);
+  a10=(a07*a29);
+  a10=(a10*a36);
+  a47=(a47+a10);
+  a10=(a12*a56);
+  a10=(a10*a39);
+  a47=(a47-a10);
+  a10=(a07*a25);
+  a10=(a10*a39);
+  a47=(a47-a10);
+  a47=(a11*a47);
+  a10=(a43*a47);
+  a41=(a41+a10);
+  a41=(a01*a41);
+  a41=(a06+a41);
+  a10=(a38*a41);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a31=2.9525986892242035e+00;
+  a28=(a31*a08);
+  a14=-1.1595793324188385e+01;
+  a24=(a14*a17);
+  a28=(a28+a24);
+  a24=9.8228928516994358e+00;
+  a61=(a24*a47);
+  a28=(a28+a61);
+  a61=-2.9080932784636487e-01;
+  a62=(a40*a15);
+  a63=(a42*a46);
+  a62=(a62+a63);
+  a63=(a12*a09);
+  a64=arg[3]? arg[3][2] : 0;
+  a64=(a64*a48);
+  a63=(a63+a64);
+  a64=(a55*a25);
+  a63=(a63+a64);
+  a64=(a12*a44);
+  a63=(a63-a64);
+  a64=(a52*a25);
+  a63=(a63-a64);
+  a64=(a52*a48);
+  a63=(a63-a64);
+  a64=(a12*a56);
+  a64=(a64*a39);
+  a63=(a63+a64);
+  a64=(a07*a25);
+  a64=(a64*a39);
+  a63=(a63+a64);
+  a63=(a45*a63);
+  a64=(a43*a63);
+  a62=(a62+a64);
+  a62=(a01*a62);
+  a62=(a13+a62);
+  a64=(a12*a62);
+  a65=(a40*a20);
+  a66=(a42*a51);
+  a65=(a65+a66);
+  a66=(a18*a09);
+  a67=arg[3]? arg[3][3] : 0;
+  a67=(a67*a53);
+  a66=(a66+a67);
+  a67=(a55*a29);
+  a66=(a66+a67);
+  a67=(a18*a49);
+  a66=(a66-a67);
+  a67=(a54*a29);
+  a66=(a66-a67);
+  a67=(a54*a53);
+  a66=(a66-a67);
+  a67=(a18*a56);
+  a67=(a67*a36);
+  a66=(a66-a67);
+  a67=(a07*a29);
+  a67=(a67*a36);
+  a66=(a66-a67);
+  a66=(a50*a66);
+  a67=(a43*a66);
+  a65=(a65+a67);
+  a65=(a01*a65);
+  a65=(a19+a65);
+  a67=(a18*a65);
+  a64=(a64+a67);
+  a67=(a40*a23);
+  a68=(a42*a16);
+  a67=(a67+a68);
+  a68=(a43*a44);
+  a67=(a67+a68);
+  a67=(a01*a67);
+  a67=(a22+a67);
+  a68=(a67*a25);
+  a64=(a64+a68);
+  a68=(a40*a27);
+  a69=(a42*a21);
+  a68=(a68+a69);
+  a69=(a43*a49);
+  a68=(a68+a69);
+  a68=(a01*a68);
+  a68=(a26+a68);
+  a69=(a68*a29);
+  a64=(a64+a69);
+  a69=(a12*a41);
+  a64=(a64-a69);
+  a69=(a18*a41);
+  a64=(a64-a69);
+  a69=(a40*a03);
+  a70=(a42*a30);
+  a69=(a69+a70);
+  a70=(a43*a09);
+  a69=(a69+a70);
+  a69=(a01*a69);
+  a69=(a00+a69);
+  a70=(a69*a25);
+  a64=(a64-a70);
+  a70=(a69*a29);
+  a64=(a64-a70);
+  a70=(a40*a33);
+  a71=(a42*a58);
+  a70=(a70+a71);
+  a71=(a12*a44);
+  a71=(a71*a39);
+  a72=(a18*a09);
+  a72=(a72*a36);
+  a71=(a71+a72);
+  a52=(a52*a25);
+  a52=(a52*a39);
+  a71=(a71+a52);
+  a52=(a55*a29);
+  a52=(a52*a36);
+  a71=(a71+a52);
+  a52=(a12*a56);
+  a52=(a52*a59);
+  a71=(a71-a52);
+  a52=(a12*a09);
+  a52=(a52*a39);
+  a71=(a71-a52);
+  a52=(a18*a56);
+  a52=(a52*a60);
+  a71=(a71-a52);
+  a52=(a18*a49);
+  a52=(a52*a36);
+  a71=(a71-a52);
+  a52=(a07*a25);
+  a52=(a52*a59);
+  a71=(a71-a52);
+  a07=(a07*a29);
+  a07=(a07*a60);
+  a71=(a71-a07);
+  a54=(a54*a29);
+  a54=(a54*a36);
+  a71=(a71-a54);
+  a55=(a55*a25);
+  a55=(a55*a39);
+  a71=(a71-a55);
+  a71=(a57*a71);
+  a55=(a43*a71);
+  a70=(a70+a55);
+  a70=(a01*a70);
+  a70=(a32+a70);
+  a55=(a18*a70);
+  a55=(a55*a36);
+  a64=(a64+a55);
+  a40=(a40*a37);
+  a42=(a42*a34);
+  a40=(a40+a42);
+  a43=(a43*a56);
+  a40=(a40+a43);
+  a40=(a01*a40);
+  a40=(a35+a40);
+  a43=(a40*a29);
+  a43=(a43*a36);
+  a64=(a64+a43);
+  a43=(a12*a70);
+  a43=(a43*a39);
+  a64=(a64-a43);
+  a43=(a40*a25);
+  a43=(a43*a39);
+  a64=(a64-a43);
+  a64=(a11*a64);
+  a43=(a61*a64);
+  a28=(a28+a43);
+  a28=(a01*a28);
+  a28=(a06+a28);
+  a43=(a10*a28);
+  a04=(a04+a43);
+  a43=1.3095238095238096e-01;
+  a42=2.8462752525252526e+00;
+  a55=(a42*a08);
+  a54=-1.0757575757575758e+01;
+  a07=(a54*a17);
+  a55=(a55+a07);
+  a07=8.9064227177434727e+00;
+  a52=(a07*a47);
+  a55=(a55+a52);
+  a52=2.7840909090909088e-01;
+  a72=(a52*a64);
+  a55=(a55+a72);
+  a72=-2.7353130360205830e-01;
+  a73=(a31*a15);
+  a74=(a14*a46);
+  a73=(a73+a74);
+  a74=(a24*a63);
+  a73=(a73+a74);
+  a74=(a12*a41);
+  a75=arg[3]? arg[3][4] : 0;
+  a75=(a75*a48);
+  a74=(a74+a75);
+  a75=(a69*a25);
+  a74=(a74+a75);
+  a75=(a12*a62);
+  a74=(a74-a75);
+  a75=(a67*a25);
+  a74=(a74-a75);
+  a75=(a67*a48);
+  a74=(a74-a75);
+  a75=(a12*a70);
+  a75=(a75*a39);
+  a74=(a74+a75);
+  a75=(a40*a25);
+  a75=(a75*a39);
+  a74=(a74+a75);
+  a74=(a45*a74);
+  a75=(a61*a74);
+  a73=(a73+a75);
+  a73=(a01*a73);
+  a73=(a13+a73);
+  a75=(a12*a73);
+  a76=(a31*a20);
+  a77=(a14*a51);
+  a76=(a76+a77);
+  a77=(a24*a66);
+  a76=(a76+a77);
+  a77=(a18*a41);
+  a78=arg[3]? arg[3][5] : 0;
+  a78=(a78*a53);
+  a77=(a77+a78);
+  a78=(a69*a29);
+  a77=(a77+a78);
+  a78=(a18*a65);
+  a77=(a77-a78);
+  a78=(a68*a29);
+  a77=(a77-a78);
+  a78=(a68*a53);
+  a77=(a77-a78);
+  a78=(a18*a70);
+  a78=(a78*a36);
+  a77=(a77-a78);
+  a78=(a40*a29);
+  a78=(a78*a36);
+  a77=(a77-a78);
+  a77=(a50*a77);
+  a78=(a61*a77);
+  a76=(a76+a78);
+  a76=(a01*a76);
+  a76=(a19+a76);
+  a78=(a18*a76);
+  a75=(a75+a78);
+  a78=(a31*a23);
+  a79=(a14*a16);
+  a78=(a78+a79);
+  a79=(a24*a44);
+  a78=(a78+a79);
+  a79=(a61*a62);
+  a78=(a78+a79);
+  a78=(a01*a78);
+  a78=(a22+a78);
+  a79=(a78*a25);
+  a75=(a75+a79);
+  a79=(a31*a27);
+  a80=(a14*a21);
+  a79=(a79+a80);
+  a80=(a24*a49);
+  a79=(a79+a80);
+  a80=(a61*a65);
+  a79=(a79+a80);
+  a79=(a01*a79);
+  a79=(a26+a79);
+  a80=(a79*a29);
+  a75=(a75+a80);
+  a80=(a12*a28);
+  a75=(a75-a80);
+  a80=(a18*a28);
+  a75=(a75-a80);
+  a80=(a31*a03);
+  a81=(a14*a30);
+  a80=(a80+a81);
+  a81=(a24*a09);
+  a80=(a80+a81);
+  a81=(a61*a41);
+  a80=(a80+a81);
+  a80=(a01*a80);
+  a80=(a00+a80);
+  a81=(a80*a25);
+  a75=(a75-a81);
+  a81=(a80*a29);
+  a75=(a75-a81);
+  a81=(a31*a33);
+  a82=(a14*a58);
+  a81=(a81+a82);
+  a82=(a24*a71);
+  a81=(a81+a82);
+  a82=(a12*a62);
+  a82=(a82*a39);
+  a83=(a18*a41);
+  a83=(a83*a36);
+  a82=(a82+a83);
+  a67=(a67*a25);
+  a67=(a67*a39);
+  a82=(a82+a67);
+  a67=(a69*a29);
+  a67=(a67*a36);
+  a82=(a82+a67);
+  a67=(a12*a70);
+  a67=(a67*a59);
+  a82=(a82-a67);
+  a67=(a12*a41);
+  a67=(a67*a39);
+  a82=(a82-a67);
+  a67=(a18*a70);
+  a67=(a67*a60);
+  a82=(a82-a67);
+  a67=(a18*a65);
+  a67=(a67*a36);
+  a82=(a82-a67);
+  a67=(a40*a25);
+  a67=(a67*a59);
+  a82=(a82-a67);
+  a40=(a40*a29);
+  a40=(a40*a60);
+  a82=(a82-a40);
+  a68=(a68*a29);
+  a68=(a68*a36);
+  a82=(a82-a68);
+  a69=(a69*a25);
+  a69=(a69*a39);
+  a82=(a82-a69);
+  a82=(a57*a82);
+  a69=(a61*a82);
+  a81=(a81+a69);
+  a81=(a01*a81);
+  a81=(a32+a81);
+  a69=(a18*a81);
+  a69=(a69*a36);
+  a75=(a75+a69);
+  a31=(a31*a37);
+  a14=(a14*a34);
+  a31=(a31+a14);
+  a24=(a24*a56);
+  a31=(a31+a24);
+  a61=(a61*a70);
+  a31=(a31+a61);
+  a31=(a01*a31);
+  a31=(a35+a31);
+  a61=(a31*a29);
+  a61=(a61*a36);
+  a75=(a75+a61);
+  a61=(a12*a81);
+  a61=(a61*a39);
+  a75=(a75-a61);
+  a61=(a31*a25);
+  a61=(a61*a39);
+  a75=(a75-a61);
+  a75=(a11*a75);
+  a61=(a72*a75);
+  a55=(a55+a61);
+  a55=(a01*a55);
+  a55=(a06+a55);
+  a61=(a43*a55);
+  a04=(a04+a61);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a61=(a02*a37);
+  a24=(a05*a56);
+  a61=(a61+a24);
+  a24=(a38*a70);
+  a61=(a61+a24);
+  a24=(a10*a81);
+  a61=(a61+a24);
+  a24=(a42*a33);
+  a14=(a54*a58);
+  a24=(a24+a14);
+  a14=(a07*a71);
+  a24=(a24+a14);
+  a14=(a52*a82);
+  a24=(a24+a14);
+  a14=(a12*a73);
+  a14=(a14*a39);
+  a69=(a18*a28);
+  a69=(a69*a36);
+  a14=(a14+a69);
+  a69=(a78*a25);
+  a69=(a69*a39);
+  a14=(a14+a69);
+  a69=(a80*a29);
+  a69=(a69*a36);
+  a14=(a14+a69);
+  a69=(a12*a81);
+  a69=(a69*a59);
+  a14=(a14-a69);
+  a69=(a12*a28);
+  a69=(a69*a39);
+  a14=(a14-a69);
+  a69=(a18*a81);
+  a69=(a69*a60);
+  a14=(a14-a69);
+  a69=(a18*a76);
+  a69=(a69*a36);
+  a14=(a14-a69);
+  a69=(a31*a25);
+  a69=(a69*a59);
+  a14=(a14-a69);
+  a69=(a31*a29);
+  a69=(a69*a60);
+  a14=(a14-a69);
+  a69=(a79*a29);
+  a69=(a69*a36);
+  a14=(a14-a69);
+  a69=(a80*a25);
+  a69=(a69*a39);
+  a14=(a14-a69);
+  a14=(a57*a14);
+  a69=(a72*a14);
+  a24=(a24+a69);
+  a24=(a01*a24);
+  a24=(a32+a24);
+  a69=(a43*a24);
+  a61=(a61+a69);
+  a61=(a01*a61);
+  a61=(a35+a61);
+  if (res[0]!=0) res[0][1]=a61;
+  a69=(a02*a23);
+  a68=(a05*a44);
+  a69=(a69+a68);
+  a68=(a38*a62);
+  a69=(a69+a68);
+  a68=(a10*a73);
+  a69=(a69+a68);
+  a68=(a42*a15);
+  a40=(a54*a46);
+  a68=(a68+a40);
+  a40=(a07*a63);
+  a68=(a68+a40);
+  a40=(a52*a74);
+  a68=(a68+a40);
+  a40=(a12*a28);
+  a67=arg[3]? arg[3][6] : 0;
+  a67=(a67*a48);
+  a40=(a40+a67);
+  a67=(a80*a25);
+  a40=(a40+a67);
+  a67=(a12*a73);
+  a40=(a40-a67);
+  a67=(a78*a25);
+  a40=(a40-a67);
+  a78=(a78*a48);
+  a40=(a40-a78);
+  a78=(a12*a81);
+  a78=(a78*a39);
+  a40=(a40+a78);
+  a78=(a31*a25);
+  a78=(a78*a39);
+  a40=(a40+a78);
+  a40=(a45*a40);
+  a78=(a72*a40);
+  a68=(a68+a78);
+  a68=(a01*a68);
+  a68=(a13+a68);
+  a78=(a43*a68);
+  a69=(a69+a78);
+  a69=(a01*a69);
+  a69=(a22+a69);
+  if (res[0]!=0) res[0][2]=a69;
+  a78=(a02*a27);
+  a67=(a05*a49);
+  a78=(a78+a67);
+  a67=(a38*a65);
+  a78=(a78+a67);
+  a67=(a10*a76);
+  a78=(a78+a67);
+  a67=(a42*a20);
+  a83=(a54*a51);
+  a67=(a67+a83);
+  a83=(a07*a66);
+  a67=(a67+a83);
+  a83=(a52*a77);
+  a67=(a67+a83);
+  a83=(a18*a28);
+  a84=arg[3]? arg[3][7] : 0;
+  a84=(a84*a53);
+  a83=(a83+a84);
+  a80=(a80*a29);
+  a83=(a83+a80);
+  a80=(a18*a76);
+  a83=(a83-a80);
+  a80=(a79*a29);
+  a83=(a83-a80);
+  a79=(a79*a53);
+  a83=(a83-a79);
+  a79=(a18*a81);
+  a79=(a79*a36);
+  a83=(a83-a79);
+  a31=(a31*a29);
+  a31=(a31*a36);
+  a83=(a83-a31);
+  a83=(a50*a83);
+  a31=(a72*a83);
+  a67=(a67+a31);
+  a67=(a01*a67);
+  a67=(a19+a67);
+  a31=(a43*a67);
+  a78=(a78+a31);
+  a78=(a01*a78);
+  a78=(a26+a78);
+  if (res[0]!=0) res[0][3]=a78;
+  a31=(a02*a08);
+  a79=(a05*a47);
+  a31=(a31+a79);
+  a79=(a38*a64);
+  a31=(a31+a79);
+  a79=(a10*a75);
+  a31=(a31+a79);
+  a79=(a12*a68);
+  a80=(a18*a67);
+  a79=(a79+a80);
+  a80=(a42*a23);
+  a84=(a54*a16);
+  a80=(a80+a84);
+  a84=(a07*a44);
+  a80=(a80+a84);
+  a84=(a52*a62);
+  a80=(a80+a84);
+  a84=(a72*a73);
+  a80=(a80+a84);
+  a80=(a01*a80);
+  a22=(a22+a80);
+  a80=(a22*a25);
+  a79=(a79+a80);
+  a80=(a42*a27);
+  a84=(a54*a21);
+  a80=(a80+a84);
+  a84=(a07*a49);
+  a80=(a80+a84);
+  a84=(a52*a65);
+  a80=(a80+a84);
+  a84=(a72*a76);
+  a80=(a80+a84);
+  a80=(a01*a80);
+  a26=(a26+a80);
+  a80=(a26*a29);
+  a79=(a79+a80);
+  a80=(a12*a55);
+  a79=(a79-a80);
+  a80=(a18*a55);
+  a79=(a79-a80);
+  a80=(a42*a03);
+  a84=(a54*a30);
+  a80=(a80+a84);
+  a84=(a07*a09);
+  a80=(a80+a84);
+  a84=(a52*a41);
+  a80=(a80+a84);
+  a84=(a72*a28);
+  a80=(a80+a84);
+  a80=(a01*a80);
+  a00=(a00+a80);
+  a80=(a00*a25);
+  a79=(a79-a80);
+  a80=(a00*a29);
+  a79=(a79-a80);
+  a80=(a18*a24);
+  a80=(a80*a36);
+  a79=(a79+a80);
+  a42=(a42*a37);
+  a54=(a54*a34);
+  a42=(a42+a54);
+  a07=(a07*a56);
+  a42=(a42+a07);
+  a52=(a52*a70);
+  a42=(a42+a52);
+  a72=(a72*a81);
+  a42=(a42+a72);
+  a42=(a01*a42);
+  a35=(a35+a42);
+  a42=(a35*a29);
+  a42=(a42*a36);
+  a79=(a79+a42);
+  a42=(a12*a24);
+  a42=(a42*a39);
+  a79=(a79-a42);
+  a42=(a35*a25);
+  a42=(a42*a39);
+  a79=(a79-a42);
+  a79=(a11*a79);
+  a42=(a43*a79);
+  a31=(a31+a42);
+  a31=(a01*a31);
+  a06=(a06+a31);
+  if (res[0]!=0) res[0][4]=a06;
+  a31=(a02*a33);
+  a42=(a05*a71);
+  a31=(a31+a42);
+  a42=(a38*a82);
+  a31=(a31+a42);
+  a42=(a10*a14);
+  a31=(a31+a42);
+  a42=(a12*a68);
+  a42=(a42*a39);
+  a72=(a18*a55);
+  a72=(a72*a36);
+  a42=(a42+a72);
+  a72=(a22*a25);
+  a72=(a72*a39);
+  a42=(a42+a72);
+  a72=(a00*a29);
+  a72=(a72*a36);
+  a42=(a42+a72);
+  a72=(a12*a24);
+  a72=(a72*a59);
+  a42=(a42-a72);
+  a72=(a12*a55);
+  a72=(a72*a39);
+  a42=(a42-a72);
+  a72=(a18*a24);
+  a72=(a72*a60);
+  a42=(a42-a72);
+  a72=(a18*a67);
+  a72=(a72*a36);
+  a42=(a42-a72);
+  a72=(a35*a25);
+  a72=(a72*a59);
+  a42=(a42-a72);
+  a72=(a35*a29);
+  a72=(a72*a60);
+  a42=(a42-a72);
+  a72=(a26*a29);
+  a72=(a72*a36);
+  a42=(a42-a72);
+  a72=(a00*a25);
+  a72=(a72*a39);
+  a42=(a42-a72);
+  a42=(a57*a42);
+  a72=(a43*a42);
+  a31=(a31+a72);
+  a31=(a01*a31);
+  a32=(a32+a31);
+  if (res[0]!=0) res[0][5]=a32;
+  a31=(a02*a15);
+  a72=(a05*a63);
+  a31=(a31+a72);
+  a72=(a38*a74);
+  a31=(a31+a72);
+  a72=(a10*a40);
+  a31=(a31+a72);
+  a72=(a12*a55);
+  a52=arg[3]? arg[3][8] : 0;
+  a52=(a52*a48);
+  a72=(a72+a52);
+  a52=(a00*a25);
+  a72=(a72+a52);
+  a52=(a12*a68);
+  a72=(a72-a52);
+  a52=(a22*a25);
+  a72=(a72-a52);
+  a22=(a22*a48);
+  a72=(a72-a22);
+  a22=(a12*a24);
+  a22=(a22*a39);
+  a72=(a72+a22);
+  a22=(a35*a25);
+  a22=(a22*a39);
+  a72=(a72+a22);
+  a72=(a45*a72);
+  a22=(a43*a72);
+  a31=(a31+a22);
+  a31=(a01*a31);
+  a13=(a13+a31);
+  if (res[0]!=0) res[0][6]=a13;
+  a02=(a02*a20);
+  a05=(a05*a66);
+  a02=(a02+a05);
+  a38=(a38*a77);
+  a02=(a02+a38);
+  a10=(a10*a83);
+  a02=(a02+a10);
+  a10=(a18*a55);
+  a38=arg[3]? arg[3][9] : 0;
+  a38=(a38*a53);
+  a10=(a10+a38);
+  a00=(a00*a29);
+  a10=(a10+a00);
+  a00=(a18*a67);
+  a10=(a10-a00);
+  a00=(a26*a29);
+  a10=(a10-a00);
+  a26=(a26*a53);
+  a10=(a10-a26);
+  a26=(a18*a24);
+  a26=(a26*a36);
+  a10=(a10-a26);
+  a35=(a35*a29);
+  a35=(a35*a36);
+  a10=(a10-a35);
+  a10=(a50*a10);
+  a43=(a43*a10);
+  a02=(a02+a43);
+  a02=(a01*a02);
+  a19=(a19+a02);
+  if (res[0]!=0) res[0][7]=a19;
+  if (res[1]!=0) res[1][0]=a30;
+  if (res[1]!=0) res[1][1]=a34;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a21;
+  if (res[1]!=0) res[1][4]=a17;
+  if (res[1]!=0) res[1][5]=a58;
+  if (res[1]!=0) res[1][6]=a46;
+  if (res[1]!=0) res[1][7]=a51;
+  if (res[1]!=0) res[1][8]=a09;
+  if (res[1]!=0) res[1][9]=a56;
+  if (res[1]!=0) res[1][10]=a44;
+  if (res[1]!=0) res[1][11]=a49;
+  if (res[1]!=0) res[1][12]=a47;
+  if (res[1]!=0) res[1][13]=a71;
+  if (res[1]!=0) res[1][14]=a63;
+  if (res[1]!=0) res[1][15]=a66;
+  if (res[1]!=0) res[1][16]=a41;
+  if (res[1]!=0) res[1][17]=a70;
+  if (res[1]!=0) res[1][18]=a62;
+  if (res[1]!=0) res[1][19]=a65;
+  if (res[1]!=0) res[1][20]=a64;
+  if (res[1]!=0) res[1][21]=a82;
+  if (res[1]!=0) res[1][22]=a74;
+  if (res[1]!=0) res[1][23]=a77;
+  if (res[1]!=0) res[1][24]=a28;
+  if (res[1]!=0) res[1][25]=a81;
+  if (res[1]!=0) res[1][26]=a73;
+  if (res[1]!=0) res[1][27]=a76;
+  if (res[1]!=0) res[1][28]=a75;
+  if (res[1]!=0) res[1][29]=a14;
+  if (res[1]!=0) res[1][30]=a40;
+  if (res[1]!=0) res[1][31]=a83;
+  if (res[1]!=0) res[1][32]=a55;
+  if (res[1]!=0) res[1][33]=a24;
+  if (res[1]!=0) res[1][34]=a68;
+  if (res[1]!=0) res[1][35]=a67;
+  if (res[1]!=0) res[1][36]=a79;
+  if (res[1]!=0) res[1][37]=a42;
+  if (res[1]!=0) res[1][38]=a72;
+  if (res[1]!=0) res[1][39]=a10;
+  if (res[1]!=0) res[1][40]=a06;
+  if (res[1]!=0) res[1][41]=a32;
+  if (res[1]!=0) res[1][42]=a13;
+  if (res[1]!=0) res[1][43]=a19;
+  a51=(a12*a13);
+  a46=(a18*a19);
+  a51=(a51+a46);
+  a46=(a69*a25);
+  a51=(a51+a46);
+  a46=(a78*a29);
+  a51=(a51+a46);
+  a46=(a12*a06);
+  a51=(a51-a46);
+  a46=(a18*a06);
+  a51=(a51-a46);
+  a46=(a04*a25);
+  a51=(a51-a46);
+  a46=(a04*a29);
+  a51=(a51-a46);
+  a46=(a18*a32);
+  a46=(a46*a36);
+  a51=(a51+a46);
+  a46=(a61*a29);
+  a46=(a46*a36);
+  a51=(a51+a46);
+  a46=(a12*a32);
+  a46=(a46*a39);
+  a51=(a51-a46);
+  a46=(a61*a25);
+  a46=(a46*a39);
+  a51=(a51-a46);
+  a11=(a11*a51);
+  if (res[1]!=0) res[1][44]=a11;
+  a51=(a12*a13);
+  a51=(a51*a39);
+  a46=(a18*a06);
+  a46=(a46*a36);
+  a51=(a51+a46);
+  a46=(a69*a25);
+  a46=(a46*a39);
+  a51=(a51+a46);
+  a46=(a04*a29);
+  a46=(a46*a36);
+  a51=(a51+a46);
+  a46=(a12*a32);
+  a46=(a46*a59);
+  a51=(a51-a46);
+  a46=(a12*a06);
+  a46=(a46*a39);
+  a51=(a51-a46);
+  a46=(a18*a32);
+  a46=(a46*a60);
+  a51=(a51-a46);
+  a46=(a18*a19);
+  a46=(a46*a36);
+  a51=(a51-a46);
+  a46=(a61*a25);
+  a46=(a46*a59);
+  a51=(a51-a46);
+  a46=(a61*a29);
+  a46=(a46*a60);
+  a51=(a51-a46);
+  a46=(a78*a29);
+  a46=(a46*a36);
+  a51=(a51-a46);
+  a46=(a04*a25);
+  a46=(a46*a39);
+  a51=(a51-a46);
+  a57=(a57*a51);
+  if (res[1]!=0) res[1][45]=a57;
+  a51=(a12*a06);
+  a46=arg[3]? arg[3][10] : 0;
+  a46=(a46*a48);
+  a51=(a51+a46);
+  a46=(a04*a25);
+  a51=(a51+a46);
+  a46=(a12*a13);
+  a51=(a51-a46);
+  a46=(a69*a25);
+  a51=(a51-a46);
+  a69=(a69*a48);
+  a51=(a51-a69);
+  a12=(a12*a32);
+  a12=(a12*a39);
+  a51=(a51+a12);
+  a25=(a61*a25);
+  a25=(a25*a39);
+  a51=(a51+a25);
+  a45=(a45*a51);
+  if (res[1]!=0) res[1][46]=a45;
+  a51=(a18*a06);
+  a25=arg[3]? arg[3][11] : 0;
+  a25=(a25*a53);
+  a51=(a51+a25);
+  a04=(a04*a29);
+  a51=(a51+a04);
+  a04=(a18*a19);
+  a51=(a51-a04);
+  a04=(a78*a29);
+  a51=(a51-a04);
+  a78=(a78*a53);
+  a51=(a51-a78);
+  a18=(a18*a32);
+  a18=(a18*a36);
+  a51=(a51-a18);
+  a61=(a61*a29);
+  a61=(a61*a36);
+  a51=(a51-a61);
+  a50=(a50*a51);
+  if (res[1]!=0) res[1][47]=a50;
+  a51=1.2326388888888888e-03;
+  a61=(a51*a03);
+  a36=-4.2527702905061394e-03;
+  a29=(a36*a09);
+  a61=(a61+a29);
+  a29=3.6979166666666667e-02;
+  a18=(a29*a41);
+  a61=(a61+a18);
+  a18=-5.0863797169811320e-02;
+  a78=(a18*a28);
+  a61=(a61+a78);
+  a78=4.1904761904761903e-02;
+  a53=(a78*a55);
+  a61=(a61+a53);
+  a53=-2.5000000000000001e-02;
+  a04=(a53*a06);
+  a61=(a61+a04);
+  a61=(a01*a61);
+  if (res[2]!=0) res[2][0]=a61;
+  a61=(a51*a37);
+  a04=(a36*a56);
+  a61=(a61+a04);
+  a04=(a29*a70);
+  a61=(a61+a04);
+  a04=(a18*a81);
+  a61=(a61+a04);
+  a04=(a78*a24);
+  a61=(a61+a04);
+  a04=(a53*a32);
+  a61=(a61+a04);
+  a61=(a01*a61);
+  if (res[2]!=0) res[2][1]=a61;
+  a61=(a51*a23);
+  a04=(a36*a44);
+  a61=(a61+a04);
+  a04=(a29*a62);
+  a61=(a61+a04);
+  a04=(a18*a73);
+  a61=(a61+a04);
+  a04=(a78*a68);
+  a61=(a61+a04);
+  a04=(a53*a13);
+  a61=(a61+a04);
+  a61=(a01*a61);
+  if (res[2]!=0) res[2][2]=a61;
+  a61=(a51*a27);
+  a04=(a36*a49);
+  a61=(a61+a04);
+  a04=(a29*a65);
+  a61=(a61+a04);
+  a04=(a18*a76);
+  a61=(a61+a04);
+  a04=(a78*a67);
+  a61=(a61+a04);
+  a04=(a53*a19);
+  a61=(a61+a04);
+  a61=(a01*a61);
+  if (res[2]!=0) res[2][3]=a61;
+  a61=(a51*a08);
+  a04=(a36*a47);
+  a61=(a61+a04);
+  a04=(a29*a64);
+  a61=(a61+a04);
+  a04=(a18*a75);
+  a61=(a61+a04);
+  a04=(a78*a79);
+  a61=(a61+a04);
+  a04=(a53*a11);
+  a61=(a61+a04);
+  a61=(a01*a61);
+  if (res[2]!=0) res[2][4]=a61;
+  a61=(a51*a33);
+  a04=(a36*a71);
+  a61=(a61+a04);
+  a04=(a29*a82);
+  a61=(a61+a04);
+  a04=(a18*a14);
+  a61=(a61+a04);
+  a04=(a78*a42);
+  a61=(a61+a04);
+  a04=(a53*a57);
+  a61=(a61+a04);
+  a61=(a01*a61);
+  if (res[2]!=0) res[2][5]=a61;
+  a61=(a51*a15);
+  a04=(a36*a63);
+  a61=(a61+a04);
+  a04=(a29*a74);
+  a61=(a61+a04);
+  a04=(a18*a40);
+  a61=(a61+a04);
+  a04=(a78*a72);
+  a61=(a61+a04);
+  a04=(a53*a45);
+  a61=(a61+a04);
+  a61=(a01*a61);
+  if (res[2]!=0) res[2][6]=a61;
+  a51=(a51*a20);
+  a36=(a36*a66);
+  a51=(a51+a36);
+  a29=(a29*a77);
+  a51=(a51+a29);
+  a18=(a18*a83);
+  a51=(a51+a18);
+  a78=(a78*a10);
+  a51=(a51+a78);
+  a53=(a53*a50);
+  a51=(a51+a53);
+  a51=(a01*a51);
+  if (res[2]!=0) res[2][7]=a51;
+  a51=-1.1270175653862835e+00;
+  a03=(a51*a03);
+  a53=2.6754244843515980e+00;
+  a09=(a53*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a41=(a09*a41);
+  a03=(a03+a41);
+  a41=3.5219323679207912e+00;
+  a28=(a41*a28);
+  a03=(a03+a28);
+  a28=-1.7672812570757455e+00;
+  a55=(a28*a55);
+  a03=(a03+a55);
+  a55=2.3824689317781438e+00;
+  a06=(a55*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a37=(a51*a37);
+  a56=(a53*a56);
+  a37=(a37+a56);
+  a70=(a09*a70);
+  a37=(a37+a70);
+  a81=(a41*a81);
+  a37=(a37+a81);
+  a24=(a28*a24);
+  a37=(a37+a24);
+  a32=(a55*a32);
+  a37=(a37+a32);
+  a37=(a01*a37);
+  if (res[3]!=0) res[3][1]=a37;
+  a23=(a51*a23);
+  a44=(a53*a44);
+  a23=(a23+a44);
+  a62=(a09*a62);
+  a23=(a23+a62);
+  a73=(a41*a73);
+  a23=(a23+a73);
+  a68=(a28*a68);
+  a23=(a23+a68);
+  a13=(a55*a13);
+  a23=(a23+a13);
+  a23=(a01*a23);
+  if (res[3]!=0) res[3][2]=a23;
+  a27=(a51*a27);
+  a49=(a53*a49);
+  a27=(a27+a49);
+  a65=(a09*a65);
+  a27=(a27+a65);
+  a76=(a41*a76);
+  a27=(a27+a76);
+  a67=(a28*a67);
+  a27=(a27+a67);
+  a19=(a55*a19);
+  a27=(a27+a19);
+  a27=(a01*a27);
+  if (res[3]!=0) res[3][3]=a27;
+  a08=(a51*a08);
+  a47=(a53*a47);
+  a08=(a08+a47);
+  a64=(a09*a64);
+  a08=(a08+a64);
+  a75=(a41*a75);
+  a08=(a08+a75);
+  a79=(a28*a79);
+  a08=(a08+a79);
+  a11=(a55*a11);
+  a08=(a08+a11);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][4]=a08;
+  a33=(a51*a33);
+  a71=(a53*a71);
+  a33=(a33+a71);
+  a82=(a09*a82);
+  a33=(a33+a82);
+  a14=(a41*a14);
+  a33=(a33+a14);
+  a42=(a28*a42);
+  a33=(a33+a42);
+  a57=(a55*a57);
+  a33=(a33+a57);
+  a33=(a01*a33);
+  if (res[3]!=0) res[3][5]=a33;
+  a15=(a51*a15);
+  a63=(a53*a63);
+  a15=(a15+a63);
+  a74=(a09*a74);
+  a15=(a15+a74);
+  a40=(a41*a40);
+  a15=(a15+a40);
+  a72=(a28*a72);
+  a15=(a15+a72);
+  a45=(a55*a45);
+  a15=(a15+a45);
+  a15=(a01*a15);
+  if (res[3]!=0) res[3][6]=a15;
+  a51=(a51*a20);
+  a53=(a53*a66);
+  a51=(a51+a53);
+  a09=(a09*a77);
+  a51=(a51+a09);
+  a41=(a41*a83);
+  a51=(a51+a41);
+  a28=(a28*a10);
+  a51=(a51+a28);
+  a55=(a55*a50);
+  a51=(a51+a55);
+  a01=(a01*a51);
+  if (res[3]!=0) res[3][7]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int half_car_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f45(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int half_car_dp5_stages_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void half_car_dp5_stages_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void half_car_dp5_stages_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void half_car_dp5_stages_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int half_car_dp5_stages_n_in(void) { return 6;}
+
+CASADI_SYMBOL_EXPORT casadi_int half_car_dp5_stages_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real half_car_dp5_stages_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* half_car_dp5_stages_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    case 5: return "q";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* half_car_dp5_stages_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* half_car_dp5_stages_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s9;
+    case 1: return casadi_s9;
+    case 2: return casadi_s1;
+    case 3: return casadi_s13;
+    case 4: return casadi_s13;
+    case 5: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* half_car_dp5_stages_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s9;
+    case 1: return casadi_s15;
+    case 2: return casadi_s9;
+    case 3: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int half_car_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 6;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int half_car_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 6*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 4*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);

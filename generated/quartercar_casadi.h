@@ -17,6 +17,24 @@ extern "C" {
 #define casadi_int long long int
 #endif
 
+int passive_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_static_checkout(void);
+void passive_static_release(int mem);
+void passive_static_incref(void);
+void passive_static_decref(void);
+casadi_int passive_static_n_in(void);
+casadi_int passive_static_n_out(void);
+casadi_real passive_static_default_in(casadi_int i);
+const char* passive_static_name_in(casadi_int i);
+const char* passive_static_name_out(casadi_int i);
+const casadi_int* passive_static_sparsity_in(casadi_int i);
+const casadi_int* passive_static_sparsity_out(casadi_int i);
+int passive_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_static_SZ_ARG 3
+#define passive_static_SZ_RES 1
+#define passive_static_SZ_IW 0
+#define passive_static_SZ_W 0
 int passive_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int passive_rhs_checkout(void);
 void passive_rhs_release(int mem);
@@ -89,6 +107,24 @@ int passive_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi
 #define passive_dp5_stages_SZ_RES 4
 #define passive_dp5_stages_SZ_IW 0
 #define passive_dp5_stages_SZ_W 0
+int skyhook_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_static_checkout(void);
+void skyhook_static_release(int mem);
+void skyhook_static_incref(void);
+void skyhook_static_decref(void);
+casadi_int skyhook_static_n_in(void);
+casadi_int skyhook_static_n_out(void);
+casadi_real skyhook_static_default_in(casadi_int i);
+const char* skyhook_static_name_in(casadi_int i);
+const char* skyhook_static_name_out(casadi_int i);
+const casadi_int* skyhook_static_sparsity_in(casadi_int i);
+const casadi_int* skyhook_static_sparsity_out(casadi_int i);
+int skyhook_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_static_SZ_ARG 3
+#define skyhook_static_SZ_RES 1
+#define skyhook_static_SZ_IW 0
+#define skyhook_static_SZ_W 0
 int skyhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int skyhook_rhs_checkout(void);
 void skyhook_rhs_release(int mem);
@@ -161,6 +197,24 @@ int skyhook_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi
 #define skyhook_dp5_stages_SZ_RES 4
 #define skyhook_dp5_stages_SZ_IW 0
 #define skyhook_dp5_stages_SZ_W 0
+int skyhook_onoff_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_static_checkout(void);
+void skyhook_onoff_static_release(int mem);
+void skyhook_onoff_static_incref(void);
+void skyhook_onoff_static_decref(void);
+casadi_int skyhook_onoff_static_n_in(void);
+casadi_int skyhook_onoff_static_n_out(void);
+casadi_real skyhook_onoff_static_default_in(casadi_int i);
+const char* skyhook_onoff_static_name_in(casadi_int i);
+const char* skyhook_onoff_static_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_static_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_static_sparsity_out(casadi_int i);
+int skyhook_onoff_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_static_SZ_ARG 3
+#define skyhook_onoff_static_SZ_RES 1
+#define skyhook_onoff_static_SZ_IW 0
+#define skyhook_onoff_static_SZ_W 0
 int skyhook_onoff_slide(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int skyhook_onoff_slide_checkout(void);
 void skyhook_onoff_slide_release(int mem);
@@ -341,6 +395,24 @@ int skyhook_onoff_dp5_stages_sliding_work_bytes(casadi_int *sz_arg, casadi_int* 
 #define skyhook_onoff_dp5_stages_sliding_SZ_RES 4
 #define skyhook_onoff_dp5_stages_sliding_SZ_IW 0
 #define skyhook_onoff_dp5_stages_sliding_SZ_W 0
+int skyhook_clipped_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_clipped_static_checkout(void);
+void skyhook_clipped_static_release(int mem);
+void skyhook_clipped_static_incref(void);
+void skyhook_clipped_static_decref(void);
+casadi_int skyhook_clipped_static_n_in(void);
+casadi_int skyhook_clipped_static_n_out(void);
+casadi_real skyhook_clipped_static_default_in(casadi_int i);
+const char* skyhook_clipped_static_name_in(casadi_int i);
+const char* skyhook_clipped_static_name_out(casadi_int i);
+const casadi_int* skyhook_clipped_static_sparsity_in(casadi_int i);
+const casadi_int* skyhook_clipped_static_sparsity_out(casadi_int i);
+int skyhook_clipped_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_clipped_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_clipped_static_SZ_ARG 3
+#define skyhook_clipped_static_SZ_RES 1
+#define skyhook_clipped_static_SZ_IW 0
+#define skyhook_clipped_static_SZ_W 0
 int skyhook_clipped_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int skyhook_clipped_rhs_checkout(void);
 void skyhook_clipped_rhs_release(int mem);
@@ -413,6 +485,24 @@ int skyhook_clipped_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res
 #define skyhook_clipped_dp5_stages_SZ_RES 4
 #define skyhook_clipped_dp5_stages_SZ_IW 0
 #define skyhook_clipped_dp5_stages_SZ_W 0
+int groundhook_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int groundhook_static_checkout(void);
+void groundhook_static_release(int mem);
+void groundhook_static_incref(void);
+void groundhook_static_decref(void);
+casadi_int groundhook_static_n_in(void);
+casadi_int groundhook_static_n_out(void);
+casadi_real groundhook_static_default_in(casadi_int i);
+const char* groundhook_static_name_in(casadi_int i);
+const char* groundhook_static_name_out(casadi_int i);
+const casadi_int* groundhook_static_sparsity_in(casadi_int i);
+const casadi_int* groundhook_static_sparsity_out(casadi_int i);
+int groundhook_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int groundhook_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define groundhook_static_SZ_ARG 3
+#define groundhook_static_SZ_RES 1
+#define groundhook_static_SZ_IW 0
+#define groundhook_static_SZ_W 0
 int groundhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int groundhook_rhs_checkout(void);
 void groundhook_rhs_release(int mem);
@@ -485,6 +575,24 @@ int groundhook_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, cas
 #define groundhook_dp5_stages_SZ_RES 4
 #define groundhook_dp5_stages_SZ_IW 0
 #define groundhook_dp5_stages_SZ_W 0
+int hybrid_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int hybrid_static_checkout(void);
+void hybrid_static_release(int mem);
+void hybrid_static_incref(void);
+void hybrid_static_decref(void);
+casadi_int hybrid_static_n_in(void);
+casadi_int hybrid_static_n_out(void);
+casadi_real hybrid_static_default_in(casadi_int i);
+const char* hybrid_static_name_in(casadi_int i);
+const char* hybrid_static_name_out(casadi_int i);
+const casadi_int* hybrid_static_sparsity_in(casadi_int i);
+const casadi_int* hybrid_static_sparsity_out(casadi_int i);
+int hybrid_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int hybrid_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define hybrid_static_SZ_ARG 3
+#define hybrid_static_SZ_RES 1
+#define hybrid_static_SZ_IW 0
+#define hybrid_static_SZ_W 0
 int hybrid_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int hybrid_rhs_checkout(void);
 void hybrid_rhs_release(int mem);
@@ -557,6 +665,186 @@ int hybrid_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_
 #define hybrid_dp5_stages_SZ_RES 4
 #define hybrid_dp5_stages_SZ_IW 0
 #define hybrid_dp5_stages_SZ_W 0
+int quarter_seat_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int quarter_seat_static_checkout(void);
+void quarter_seat_static_release(int mem);
+void quarter_seat_static_incref(void);
+void quarter_seat_static_decref(void);
+casadi_int quarter_seat_static_n_in(void);
+casadi_int quarter_seat_static_n_out(void);
+casadi_real quarter_seat_static_default_in(casadi_int i);
+const char* quarter_seat_static_name_in(casadi_int i);
+const char* quarter_seat_static_name_out(casadi_int i);
+const casadi_int* quarter_seat_static_sparsity_in(casadi_int i);
+const casadi_int* quarter_seat_static_sparsity_out(casadi_int i);
+int quarter_seat_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int quarter_seat_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define quarter_seat_static_SZ_ARG 3
+#define quarter_seat_static_SZ_RES 1
+#define quarter_seat_static_SZ_IW 0
+#define quarter_seat_static_SZ_W 0
+int quarter_seat_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int quarter_seat_rhs_checkout(void);
+void quarter_seat_rhs_release(int mem);
+void quarter_seat_rhs_incref(void);
+void quarter_seat_rhs_decref(void);
+casadi_int quarter_seat_rhs_n_in(void);
+casadi_int quarter_seat_rhs_n_out(void);
+casadi_real quarter_seat_rhs_default_in(casadi_int i);
+const char* quarter_seat_rhs_name_in(casadi_int i);
+const char* quarter_seat_rhs_name_out(casadi_int i);
+const casadi_int* quarter_seat_rhs_sparsity_in(casadi_int i);
+const casadi_int* quarter_seat_rhs_sparsity_out(casadi_int i);
+int quarter_seat_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int quarter_seat_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define quarter_seat_rhs_SZ_ARG 3
+#define quarter_seat_rhs_SZ_RES 1
+#define quarter_seat_rhs_SZ_IW 0
+#define quarter_seat_rhs_SZ_W 0
+int quarter_seat_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int quarter_seat_outputs_checkout(void);
+void quarter_seat_outputs_release(int mem);
+void quarter_seat_outputs_incref(void);
+void quarter_seat_outputs_decref(void);
+casadi_int quarter_seat_outputs_n_in(void);
+casadi_int quarter_seat_outputs_n_out(void);
+casadi_real quarter_seat_outputs_default_in(casadi_int i);
+const char* quarter_seat_outputs_name_in(casadi_int i);
+const char* quarter_seat_outputs_name_out(casadi_int i);
+const casadi_int* quarter_seat_outputs_sparsity_in(casadi_int i);
+const casadi_int* quarter_seat_outputs_sparsity_out(casadi_int i);
+int quarter_seat_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int quarter_seat_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define quarter_seat_outputs_SZ_ARG 3
+#define quarter_seat_outputs_SZ_RES 7
+#define quarter_seat_outputs_SZ_IW 0
+#define quarter_seat_outputs_SZ_W 0
+int quarter_seat_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int quarter_seat_jac_checkout(void);
+void quarter_seat_jac_release(int mem);
+void quarter_seat_jac_incref(void);
+void quarter_seat_jac_decref(void);
+casadi_int quarter_seat_jac_n_in(void);
+casadi_int quarter_seat_jac_n_out(void);
+casadi_real quarter_seat_jac_default_in(casadi_int i);
+const char* quarter_seat_jac_name_in(casadi_int i);
+const char* quarter_seat_jac_name_out(casadi_int i);
+const casadi_int* quarter_seat_jac_sparsity_in(casadi_int i);
+const casadi_int* quarter_seat_jac_sparsity_out(casadi_int i);
+int quarter_seat_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int quarter_seat_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define quarter_seat_jac_SZ_ARG 3
+#define quarter_seat_jac_SZ_RES 1
+#define quarter_seat_jac_SZ_IW 0
+#define quarter_seat_jac_SZ_W 0
+int quarter_seat_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int quarter_seat_dp5_stages_checkout(void);
+void quarter_seat_dp5_stages_release(int mem);
+void quarter_seat_dp5_stages_incref(void);
+void quarter_seat_dp5_stages_decref(void);
+casadi_int quarter_seat_dp5_stages_n_in(void);
+casadi_int quarter_seat_dp5_stages_n_out(void);
+casadi_real quarter_seat_dp5_stages_default_in(casadi_int i);
+const char* quarter_seat_dp5_stages_name_in(casadi_int i);
+const char* quarter_seat_dp5_stages_name_out(casadi_int i);
+const casadi_int* quarter_seat_dp5_stages_sparsity_in(casadi_int i);
+const casadi_int* quarter_seat_dp5_stages_sparsity_out(casadi_int i);
+int quarter_seat_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int quarter_seat_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define quarter_seat_dp5_stages_SZ_ARG 6
+#define quarter_seat_dp5_stages_SZ_RES 4
+#define quarter_seat_dp5_stages_SZ_IW 0
+#define quarter_seat_dp5_stages_SZ_W 0
+int half_car_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int half_car_static_checkout(void);
+void half_car_static_release(int mem);
+void half_car_static_incref(void);
+void half_car_static_decref(void);
+casadi_int half_car_static_n_in(void);
+casadi_int half_car_static_n_out(void);
+casadi_real half_car_static_default_in(casadi_int i);
+const char* half_car_static_name_in(casadi_int i);
+const char* half_car_static_name_out(casadi_int i);
+const casadi_int* half_car_static_sparsity_in(casadi_int i);
+const casadi_int* half_car_static_sparsity_out(casadi_int i);
+int half_car_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int half_car_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define half_car_static_SZ_ARG 3
+#define half_car_static_SZ_RES 1
+#define half_car_static_SZ_IW 0
+#define half_car_static_SZ_W 0
+int half_car_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int half_car_rhs_checkout(void);
+void half_car_rhs_release(int mem);
+void half_car_rhs_incref(void);
+void half_car_rhs_decref(void);
+casadi_int half_car_rhs_n_in(void);
+casadi_int half_car_rhs_n_out(void);
+casadi_real half_car_rhs_default_in(casadi_int i);
+const char* half_car_rhs_name_in(casadi_int i);
+const char* half_car_rhs_name_out(casadi_int i);
+const casadi_int* half_car_rhs_sparsity_in(casadi_int i);
+const casadi_int* half_car_rhs_sparsity_out(casadi_int i);
+int half_car_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int half_car_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define half_car_rhs_SZ_ARG 3
+#define half_car_rhs_SZ_RES 1
+#define half_car_rhs_SZ_IW 0
+#define half_car_rhs_SZ_W 0
+int half_car_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int half_car_outputs_checkout(void);
+void half_car_outputs_release(int mem);
+void half_car_outputs_incref(void);
+void half_car_outputs_decref(void);
+casadi_int half_car_outputs_n_in(void);
+casadi_int half_car_outputs_n_out(void);
+casadi_real half_car_outputs_default_in(casadi_int i);
+const char* half_car_outputs_name_in(casadi_int i);
+const char* half_car_outputs_name_out(casadi_int i);
+const casadi_int* half_car_outputs_sparsity_in(casadi_int i);
+const casadi_int* half_car_outputs_sparsity_out(casadi_int i);
+int half_car_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int half_car_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define half_car_outputs_SZ_ARG 3
+#define half_car_outputs_SZ_RES 8
+#define half_car_outputs_SZ_IW 0
+#define half_car_outputs_SZ_W 0
+int half_car_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int half_car_jac_checkout(void);
+void half_car_jac_release(int mem);
+void half_car_jac_incref(void);
+void half_car_jac_decref(void);
+casadi_int half_car_jac_n_in(void);
+casadi_int half_car_jac_n_out(void);
+casadi_real half_car_jac_default_in(casadi_int i);
+const char* half_car_jac_name_in(casadi_int i);
+const char* half_car_jac_name_out(casadi_int i);
+const casadi_int* half_car_jac_sparsity_in(casadi_int i);
+const casadi_int* half_car_jac_sparsity_out(casadi_int i);
+int half_car_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int half_car_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define half_car_jac_SZ_ARG 3
+#define half_car_jac_SZ_RES 1
+#define half_car_jac_SZ_IW 0
+#define half_car_jac_SZ_W 0
+int half_car_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int half_car_dp5_stages_checkout(void);
+void half_car_dp5_stages_release(int mem);
+void half_car_dp5_stages_incref(void);
+void half_car_dp5_stages_decref(void);
+casadi_int half_car_dp5_stages_n_in(void);
+casadi_int half_car_dp5_stages_n_out(void);
+casadi_real half_car_dp5_stages_default_in(casadi_int i);
+const char* half_car_dp5_stages_name_in(casadi_int i);
+const char* half_car_dp5_stages_name_out(casadi_int i);
+const casadi_int* half_car_dp5_stages_sparsity_in(casadi_int i);
+const casadi_int* half_car_dp5_stages_sparsity_out(casadi_int i);
+int half_car_dp5_stages_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int half_car_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define half_car_dp5_stages_SZ_ARG 6
+#define half_car_dp5_stages_SZ_RES 4
+#define half_car_dp5_stages_SZ_IW 0
+#define half_car_dp5_stages_SZ_W 0
 void quartercar_casadi_casadi_version(int* major, int* minor, int* patch);
 int quartercar_casadi_casadi_int_size(void);
 int quartercar_casadi_casadi_real_size(void);

@@ -1,527 +1,14 @@
-/* quartercar_dopri5.c: Dormand-Prince 5(4) step kernels over lanes.
+/* quartercar_dopri5.c: the Dormand-Prince 5(4) step kernels of each model, over lanes.
  *
  * Written by `make derive` (sympy 1.14.0, casadi 3.8.2); do not edit.
- * The tableau and controller constants come from derive/tableau.py; the
- * controller is that of Hairer's dopri5.f (DOPCOR). Python (runner/dopri5.py)
- * drives the integration: it chooses the lanes, their stops, output times
- * and road segments, and handles the events that these kernels report. One
- * call advances every active lane by one attempt.
+ * Per model: one attempt of every active lane, its stages computed by the
+ * model's generated CasADi stage function (derive/to_casadi.py), whole blocks
+ * of lanes at once where the model allows it (derive/blocks.py); the rest of
+ * the step (error norm, controller, dense output, peaks, outputs at t_eval,
+ * the road) is the plain C of qc_dp5_core.h.
  */
-#include <math.h>
-#include <string.h>
-
 #include "quartercar.h"
-
-/* tableau */
-static const double C[7] = { 0.0, 0.2, 0.3, 0.8, 0.8888888888888888, 1.0, 1.0 };
-/* (the stage matrix a enters through the generated M_dp5_stages functions) */
-static const double E[7] = { 0.0012326388888888888, 0.0, -0.0042527702905061394, 0.03697916666666667, -0.05086379716981132, 0.0419047619047619, -0.025 };
-static const double D[7] = { -1.1270175653862835, 0.0, 2.675424484351598, -5.685526961588504, 3.5219323679207912, -1.7672812570757455, 2.382468931778144 };
-
-/* controller */
-static const double SAFE = 0.9;
-static const double FACC1 = 1.0 / 0.2;
-static const double FACC2 = 1.0 / 10.0;
-static const double BETA = 0.04;
-static const double EXPO1 = 0.17;
-static const double FACOLD_MIN = 0.0001;
-static const double UROUND = 2.3e-16;
-static const double STRETCH = 1.01;
-
-/* lanes whose stages the blocked kernels compute together (derive/blocks.py) */
-#define QC_DP5_BLOCK 8
-
-/* On x86-64 Linux with GCC or Clang the blocked kernels are also compiled for
- * AVX2, chosen at load time where the CPU has it (4 lanes per instruction
- * instead of SSE2's 2). Without FMA contraction (AVX2 has none; build with
- * -ffp-contract=off where it would) each lane's results stay those of the
- * scalar functions, bit for bit. Define QC_DP5_NO_CLONES to leave them out. */
-#if defined(__x86_64__) && defined(__linux__) && (defined(__GNUC__) || defined(__clang__)) && \
-    !defined(QC_DP5_NO_CLONES)
-#define QC_DP5_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define QC_DP5_CLONES
-#endif
-
-int64_t quartercar_dp5_lanes_size(void) { return (int64_t)sizeof(qc_dp5_lanes); }
-
-/* min and max without libm calls (the operands are finite where they are used) */
-static double min2(double a, double b) { return a < b ? a : b; }
-static double max2(double a, double b) { return a > b ? a : b; }
-
-/* x^y for the controller (err^EXPO1, facold^BETA; DOPCOR's ERR**EXPO1 and
- * FACOLD**BETA): exp(y log x) in branch-free arithmetic that a compiler
- * vectorises over a block of lanes, for normal x > 0 (pow_applies;
- * controller_pow sends the others to pow). Against libm's pow: within 5 ulp
- * for the controller's errors (|log x| <= 30), growing as |y log x| / 2 ulp
- * beyond (the rounding of exp's argument); tests/test_dopri5.py measures it.
- * log: x = 2^e m with m in [sqrt(1/2), sqrt(2)), log m = 2 atanh(s),
- * s = (m - 1) / (m + 1), |s| < 0.172, its series to s^23; exp: y log x =
- * k log 2 + r, |r| <= log(2) / 2, Taylor to r^13, 2^k from the bits. */
-static double as_double(uint64_t bits) {
-    double x;
-    memcpy(&x, &bits, sizeof x);
-    return x;
-}
-
-static uint64_t as_bits(double x) {
-    uint64_t bits;
-    memcpy(&bits, &x, sizeof bits);
-    return bits;
-}
-
-static inline double qc_pow(double x, double y) {
-    const double LN2_HI = 6.93147180369123816490e-01, LN2_LO = 1.90821492927058770002e-10;
-    const double SHIFT = 6755399441055744.0; /* 1.5 * 2^52: adding it rounds to an integer */
-    const uint64_t bits = as_bits(x);
-    /* exponent e (as a double) and mantissa m in [1, 2), then in [sqrt(1/2), sqrt(2)) */
-    double e = as_double(as_bits(SHIFT) | (bits >> 52)) - (SHIFT + 1023.0);
-    double m = as_double((bits & 0x000FFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL);
-    const double big = (double)(m > 1.41421356237309504880);
-    double s, s2, log_m, z, k, r, p;
-    uint64_t k_bits;
-    m = m - 0.5 * big * m;
-    e = e + big;
-    s = (m - 1.0) / (m + 1.0);
-    s2 = s * s;
-    log_m = 2.0 * s * (1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9
-        + s2 * (1.0 / 11 + s2 * (1.0 / 13 + s2 * (1.0 / 15 + s2 * (1.0 / 17 + s2 * (1.0 / 19
-        + s2 * (1.0 / 21 + s2 * (1.0 / 23))))))))))));
-    z = y * (e * LN2_HI + (log_m + e * LN2_LO));
-    k_bits = as_bits(z * 1.44269504088896340736 + SHIFT);  /* SHIFT + k, k = round(z / log 2) */
-    k = as_double(k_bits) - SHIFT;
-    r = (z - k * LN2_HI) - k * LN2_LO;
-    p = 1.0 + r * (1.0 + r * (1.0 / 2 + r * (1.0 / 6 + r * (1.0 / 24 + r * (1.0 / 120
-        + r * (1.0 / 720 + r * (1.0 / 5040 + r * (1.0 / 40320 + r * (1.0 / 362880
-        + r * (1.0 / 3628800 + r * (1.0 / 39916800 + r * (1.0 / 479001600
-        + r * (1.0 / 6227020800.0)))))))))))));
-    /* 2^k: |y log x| <= 745 |y|, within the normal exponents for |y| < 1 */
-    return p * as_double((k_bits - as_bits(SHIFT) + 1023) << 52);
-}
-
-/* 1 where qc_pow applies: normal x > 0 (not 0, subnormal, infinite or NaN). */
-static int pow_applies(double x) {
-    return x >= 2.2250738585072014e-308 && x <= 1.7976931348623157e308;
-}
-
-static double controller_pow(double x, double y) {
-    return pow_applies(x) ? qc_pow(x, y) : pow(x, y);
-}
-
-#define FLAG_REJECTED 1
-#define FLAG_LAST 2
-
-/* The checks at the top of DOPCOR's step loop, for lane i. */
-static void top_of_step(qc_dp5_lanes *s, int64_t i) {
-    double t = s->t[i], h = s->h[i];
-    if (s->nstep[i] >= s->max_steps) {
-        s->event[i] = QC_DP5_MAX_STEPS;
-        return;
-    }
-    if (0.1 * fabs(h) <= fabs(t) * UROUND) {
-        s->event[i] = QC_DP5_STEP_TOO_SMALL;
-        return;
-    }
-    if ((t + STRETCH * h - s->t_stop[i]) * s->direction > 0.0) {
-        s->h[i] = s->t_stop[i] - t;
-        s->flags[i] |= FLAG_LAST;
-    }
-}
-
-/* 1 for an event the caller must handle now (not none, not a retired or finished lane). */
-static int pending(const qc_dp5_lanes *s, int64_t i) {
-    return s->event[i] != QC_DP5_NONE && s->event[i] != QC_DP5_RETIRED &&
-           s->event[i] != QC_DP5_FINISHED;
-}
-
-int64_t quartercar_dp5_prepare(qc_dp5_lanes *s) {
-    int64_t i, events = 0;
-    for (i = 0; i < s->n_lanes; ++i) {
-        if (s->event[i] == QC_DP5_NONE) top_of_step(s, i);
-        events += pending(s, i);
-    }
-    return events;
-}
-
-/* CONTD5 as a polynomial in theta: power-basis coefficients of one quantity. */
-static void power_basis(const double r[5], double q[5]) {
-    q[0] = r[0];
-    q[1] = r[1] + r[2];
-    q[2] = r[3] + r[4] - r[2];
-    q[3] = -(r[3] + 2.0 * r[4]);
-    q[4] = r[4];
-}
-
-static double poly(const double q[5], double x) {
-    return q[0] + x * (q[1] + x * (q[2] + x * (q[3] + x * q[4])));
-}
-
-static double dpoly(const double q[5], double x) {
-    return q[1] + x * (2.0 * q[2] + x * (3.0 * q[3] + x * 4.0 * q[4]));
-}
-
-/* max |p(theta)| over theta in [0, end]: the end points and the interior
- * critical points, bracketed on 8 sub-intervals (a zero of p' at a
- * sub-interval's start counts there) and bisected until p, which departs from
- * its value at a critical point by at most max |p''| d^2 / 2 at a distance d,
- * is known there to 1e-14 of the maximum (curvature: a bound of |p''| on
- * [0, end]; ends: max(|p(0)|, |p(end)|)). */
-static double abs_max(const double q[5], double end, double curvature, double ends) {
-    double best = ends, lo, hi, flo, mid, fmid;
-    int j, it;
-    for (j = 0; j < 8; ++j) {
-        lo = j / 8.0 * end;
-        hi = (j + 1) / 8.0 * end;
-        flo = dpoly(q, lo);
-        if (!(flo * dpoly(q, hi) < 0.0)) {  /* no sign change inside; p' may vanish at lo */
-            if (flo == 0.0) best = max2(best, fabs(poly(q, lo)));
-            continue;
-        }
-        for (it = 0; it < 60 && curvature * (hi - lo) * (hi - lo) > 2e-14 * best; ++it) {
-            mid = 0.5 * (lo + hi);
-            fmid = dpoly(q, mid);
-            if (flo * fmid <= 0.0) {
-                hi = mid;
-            } else {
-                lo = mid;
-                flo = fmid;
-            }
-        }
-        mid = fabs(poly(q, 0.5 * (lo + hi)));
-        if (mid > best) best = mid;
-    }
-    return best;
-}
-
-/* max(peak, max |p(theta)| over theta in [0, end]), searching the interior
- * only when bounds leave it open: where |p'| > 0 (p is monotonic), and where
- * p departs from its chord by at most max |p''| end^2 / 8, the end points
- * settle it (to 1e-13 of their value for the second bound). */
-static double raised_peak(const double q[5], double end, double peak) {
-    const double a2 = fabs(q[2]), a3 = fabs(q[3]), a4 = fabs(q[4]);
-    const double ends = max2(fabs(q[0]), fabs(poly(q, end)));
-    double curvature, chord;
-    peak = max2(peak, ends);
-    if (fabs(q[1]) > (2.0 * a2 + (3.0 * a3 + 4.0 * a4 * end) * end) * end) return peak;
-    curvature = 2.0 * a2 + (6.0 * a3 + 12.0 * a4 * end) * end;
-    chord = curvature * end * end / 8.0;
-    if (ends + chord <= peak || chord <= 1e-13 * ends) return peak;
-    return max2(peak, abs_max(q, end, curvature, ends));
-}
-
-/* The error estimate of lane i, once its seven stages k[i] and y_new[i] are
- * computed (from err_terms = h sum_j e_j k_j when given); n is the state
- * dimension (a constant in the model kernels, so that the compiler
- * specialises the inlined copy). */
-static inline double error_norm(const qc_dp5_lanes *s, int64_t i, const int64_t n,
-                                const double *err_terms) {
-    const double *y = s->y + i * n, *y_new = s->y_new + i * n, *k = s->k + i * 7 * n;
-    double err = 0.0, sk, ei;
-    int64_t m, j;
-    for (m = 0; m < n; ++m) {
-        if (err_terms) {
-            ei = err_terms[m];
-        } else {
-            ei = 0.0;
-            for (j = 0; j < 7; ++j) ei += E[j] * k[j * n + m];
-            ei = s->h[i] * ei;
-        }
-        sk = s->atol + s->rtol * max2(fabs(y[m]), fabs(y_new[m]));
-        ei = ei / sk;
-        err += ei * ei;
-    }
-    return sqrt(err / (double)n);
-}
-
-/* The controller of lane i given its error estimate err, with fac11 =
- * err^EXPO1 and facold_beta = facold^BETA. A rejected step is done here
- * (returns 0). An accepted one (returns 1) has its dense-output coefficients
- * and the next step *hnew; accept_step ends it. */
-static inline int decide_step(qc_dp5_lanes *s, int64_t i, const int64_t n, double err,
-                              double fac11, double facold_beta, const double *d5_terms,
-                              double *hnew) {
-    double *y = s->y + i * n, *y_new = s->y_new + i * n, *k = s->k + i * 7 * n;
-    double *dense = s->dense + i * 5 * n;
-    const double h = s->h[i];
-    double fac;
-    int64_t m, j;
-    s->nstep[i] += 1;
-    s->nfev[i] += 6;
-    if (!isfinite(err)) {
-        s->event[i] = QC_DP5_NONFINITE;
-        s->accepted[i] = 0;
-        return 0;
-    }
-    fac = fac11 / facold_beta;
-    fac = max2(FACC2, min2(FACC1, fac / SAFE));
-    if (err > 1.0) {
-        s->h[i] = h / min2(FACC1, fac11 / SAFE);
-        s->accepted[i] = 0;
-        s->flags[i] = FLAG_REJECTED;
-        if (s->naccept[i] >= 1) s->nreject[i] += 1;
-        top_of_step(s, i);
-        return 0;
-    }
-    *hnew = h / fac;
-    s->facold[i] = max2(err, FACOLD_MIN);
-    s->naccept[i] += 1;
-    s->accepted[i] = 1;
-    for (m = 0; m < n; ++m) {
-        double ydiff = y_new[m] - y[m], bspl = h * k[m] - ydiff, d5 = 0.0;
-        if (d5_terms) {
-            d5 = d5_terms[m];
-        } else {
-            for (j = 0; j < 7; ++j) d5 += D[j] * k[j * n + m];
-            d5 = h * d5;
-        }
-        dense[m] = y[m];
-        dense[n + m] = ydiff;
-        dense[2 * n + m] = bspl;
-        dense[3 * n + m] = -h * k[6 * n + m] + ydiff - bspl;
-        dense[4 * n + m] = d5;
-    }
-    return 1;
-}
-
-/* The end of the step lane i's decide_step accepted: outputs over (t, t_new]
- * (theta in (0, end]: a step cut short at an event ends before 1), the state
- * y_new[i] at t_new becomes y[i], and k[i, 0] the last stage (FSAL) unless the
- * caller restarts the derivative (cut). */
-static inline void accept_step(qc_dp5_lanes *s, int64_t i, const int64_t n, double hnew,
-                               double end, int cut) {
-    double *y = s->y + i * n, *y_new = s->y_new + i * n, *k = s->k + i * 7 * n;
-    const double *dense = s->dense + i * 5 * n;
-    const double h = s->h[i];
-    const int last = (s->flags[i] & FLAG_LAST) && !cut;
-    const double t_new = last ? s->t_stop[i] : s->t[i] + end * h;  /* (end * h is h at 1) */
-    int64_t m, j, e;
-    s->t_old[i] = s->t[i];
-    s->h_old[i] = h;
-    /* peaks of |w . y(t)| over the step, p(theta) = r0 + theta (r1 + (1 - theta) (r2
-     * + theta (r3 + (1 - theta) r4))); the search is skipped when the bound
-     * |r0| + |r1| + |r2| / 4 + 4 |r3| / 27 + |r4| / 16 >= max |p| on [0, 1]
-     * (the maxima of theta (1 - theta), theta^2 (1 - theta), theta^2 (1 - theta)^2)
-     * shows the step cannot raise the peak */
-    for (e = 0; e < s->n_peaks; ++e) {
-        double r[5] = {0, 0, 0, 0, 0}, q[5], *peak = s->peaks + i * s->n_peaks + e;
-        const double *w = s->peak_weights + e * n;
-        for (m = 0; m < n; ++m) {
-            if (w[m] == 0.0) continue;  /* (weights pick states: most are 0) */
-            for (j = 0; j < 5; ++j) r[j] += w[m] * dense[j * n + m];
-        }
-        if (fabs(r[0]) + fabs(r[1]) + 0.25 * fabs(r[2]) + (4.0 / 27.0) * fabs(r[3])
-            + 0.0625 * fabs(r[4]) > *peak) {
-            power_basis(r, q);
-            *peak = raised_peak(q, end, *peak);
-        }
-    }
-    /* states at the output times in (t_old, t_new] */
-    for (e = s->next_eval[i];
-         e < s->n_eval && (s->t_eval[e] - t_new) * s->direction <= 0.0; ++e) {
-        double theta = (s->t_eval[e] - s->t_old[i]) / h, theta1 = 1.0 - theta;
-        double *out = s->y_eval + s->lane_id[i] * n * s->n_eval + e;
-        s->mode_eval[s->lane_id[i] * s->n_eval + e] = s->mode[i];
-        for (m = 0; m < n; ++m)
-            out[m * s->n_eval] = dense[m] + theta * (dense[n + m] + theta1 * (dense[2 * n + m]
-                + theta * (dense[3 * n + m] + theta1 * dense[4 * n + m])));
-    }
-    s->next_eval[i] = e;
-    for (m = 0; m < n; ++m) {
-        y[m] = y_new[m];
-        if (!cut) k[m] = k[6 * n + m];
-    }
-    s->t[i] = t_new;
-    /* the history of a single trajectory (the caller keeps room for a row) */
-    if (i == 0 && s->hist_count < s->hist_capacity) {
-        double *row = s->hist + s->hist_count * (4 + 6 * n);
-        row[0] = t_new;
-        row[1] = s->t_old[i];
-        row[2] = h;
-        for (m = 0; m < n; ++m) row[3 + m] = y[m];
-        for (m = 0; m < 5 * n; ++m) row[3 + n + m] = dense[m];
-        row[3 + 6 * n] = (double)s->mode[i];
-        s->hist_count += 1;
-    }
-    if (fabs(hnew) > s->hmax) hnew = s->direction * s->hmax;
-    if (s->flags[i] & FLAG_REJECTED) hnew = s->direction * min2(fabs(hnew), fabs(h));
-    if (last) {
-        if (t_new == s->t_end) {
-            s->event[i] = QC_DP5_FINISHED;
-            s->n_finished += 1;
-        } else {
-            s->event[i] = QC_DP5_REACHED_STOP;
-        }
-    }
-    s->flags[i] = 0;
-    s->h[i] = hnew;
-    if (s->event[i] == QC_DP5_NONE) top_of_step(s, i);
-}
-
-/* Error estimate and controller of lane i after its stages: see decide_step. */
-static inline int control_step(qc_dp5_lanes *s, int64_t i, const int64_t n,
-                               const double *err_terms, const double *d5_terms, double *hnew) {
-    const double err = error_norm(s, i, n, err_terms);
-    return decide_step(s, i, n, err, controller_pow(err, EXPO1),
-                       controller_pow(s->facold[i], BETA), d5_terms, hnew);
-}
-
-/* One whole step of lane i after its stages (no events inside steps). */
-static inline void finish_step(qc_dp5_lanes *s, int64_t i, const int64_t n,
-                               const double *err_terms, const double *d5_terms) {
-    double hnew;
-    if (control_step(s, i, n, err_terms, d5_terms, &hnew)) accept_step(s, i, n, hnew, 1.0, 0);
-}
-
-int64_t quartercar_dp5_finish(qc_dp5_lanes *s) {
-    int64_t i, events = 0;
-    for (i = 0; i < s->n_lanes; ++i) {
-        if (s->event[i] != QC_DP5_NONE) continue;
-        finish_step(s, i, s->n_states, 0, 0);
-        events += pending(s, i);
-    }
-    return events;
-}
-/* The piece of lane i's current road segment [lo, hi] that holds argument a
- * (the last one whose knot is <= a; lo before the first knot): a walk of a few
- * pieces from the cursor, where the previous evaluation was (lanes move
- * forward, rejected steps a little back), else a bisection. */
-static int64_t road_piece(const qc_dp5_lanes *s, int64_t i, double a) {
-    const double *knot = s->road_knots;
-    const int64_t lo = s->road_lo[i], hi = s->road_hi[i];
-    int64_t j = s->road_piece[i], walk, top;
-    if (j < lo || j > hi) j = lo;
-    for (walk = 0; walk < 8; ++walk) {
-        if (j < hi && a >= knot[j + 1]) {
-            ++j;
-        } else if (j > lo && a < knot[j]) {
-            --j;
-        } else {
-            return j;
-        }
-    }
-    j = lo;  /* knot[j] <= a < knot[top + 1] (or j = lo, top = hi) */
-    top = hi;
-    while (j < top) {
-        const int64_t mid = j + (top - j + 1) / 2;
-        if (a >= knot[mid]) {
-            j = mid;
-        } else {
-            top = mid - 1;
-        }
-    }
-    return j;
-}
-
-/* The value of piece j at the road argument a (the same arithmetic as
- * runner/roads/pieces.py's numpy evaluation). */
-static inline double piece_value(const qc_dp5_lanes *s, int64_t j, double a) {
-    const double *c = s->road_coef + 4 * j, d = a - s->road_knots[j];
-    double xr = c[0] + d * (c[1] + d * (c[2] + d * c[3]));
-    if (s->road_wave) {
-        const double *w = s->road_wave + 3 * j;
-        xr += w[0] * cos(w[1] * a + w[2]);
-    }
-    return xr;
-}
-
-/* Road displacement xr [m] of lane i at time t: on the piece of its current
- * segment at the road argument a = scale t + shift (wrapped into one period),
- * c0 + c1 d + c2 d^2 + c3 d^3 (d = a - knot) plus the piece's cosine, minus
- * the lane's level. */
-static double road(qc_dp5_lanes *s, int64_t i, double t) {
-    const double period = s->road_period[i];
-    double a = s->road_scale[i] * t + s->road_shift[i];
-    int64_t j;
-    if (period > 0.0) a = a - period * floor((a - s->road_knots[s->road_lo[i]]) / period);
-    j = road_piece(s, i, a);
-    s->road_piece[i] = j;
-    return piece_value(s, j, a) - s->road_level[i];
-}
-
-/* The road of lane i at its stage times t + C[j] h, j = 1..6, into
- * u[(j - 1) * stride]: as road(), without the search where the lane's segment
- * is one piece (the closed-form roads), and once where that piece is a
- * constant (c0 + d (0 + d (0 + d 0)) is c0 for any finite d, and so is a
- * cosine of amplitude 0 added). Not inlined: inlined into the blocked
- * kernels' AVX2 clones it makes them slower. */
-static void road_stages(qc_dp5_lanes *s, int64_t i, double h, double *u, int stride) {
-    const double t = s->t[i];
-    int j;
-    if (s->road_lo[i] == s->road_hi[i] && !(s->road_period[i] > 0.0)) {
-        const int64_t piece = s->road_lo[i];
-        const double *c = s->road_coef + 4 * piece;
-        const double scale = s->road_scale[i], shift = s->road_shift[i];
-        const double level = s->road_level[i];
-        if (c[1] == 0.0 && c[2] == 0.0 && c[3] == 0.0 &&
-            (!s->road_wave || s->road_wave[3 * piece] == 0.0)) {
-            for (j = 1; j < 7; ++j) u[(j - 1) * stride] = c[0] - level;
-            return;
-        }
-        for (j = 1; j < 7; ++j)
-            u[(j - 1) * stride] = piece_value(s, piece, scale * (t + C[j] * h) + shift) - level;
-        return;
-    }
-    for (j = 1; j < 7; ++j) u[(j - 1) * stride] = road(s, i, t + C[j] * h);
-}
-
-
-/* ---- hybrid models: integrated mode by mode (see M_mode_eval in quartercar.h) ---- */
-typedef int (*qc_indicators_fn)(const double *x, const double *u, const double *p, int mode,
-                                double *z);
-
-/* The state of lane i's last accepted step (CONTD5) at theta, into x. */
-static void dense_state(const qc_dp5_lanes *s, int64_t i, double theta, double *x) {
-    const double *dense = s->dense + i * 5 * 4, theta1 = 1.0 - theta;
-    int m;
-    for (m = 0; m < 4; ++m)
-        x[m] = dense[m] + theta * (dense[4 + m] + theta1 * (dense[8 + m]
-            + theta * (dense[12 + m] + theta1 * dense[16 + m])));
-}
-
-/* The smallest event indicator of lane i's mode at state x and time t; NaN
- * and failures count as crossed (-1). */
-static double lowest_indicator(qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
-                               const double *x, double t) {
-    double z[QUARTERCAR_N_INDICATORS], xr = road(s, i, t), lowest;
-    int m;
-    if (indicators(x, &xr, s->p + i * s->n_params, s->mode[i], z)) return -1.0;
-    lowest = z[0];
-    for (m = 1; m < QUARTERCAR_N_INDICATORS; ++m)
-        if (!(z[m] >= lowest)) lowest = z[m];
-    return lowest == lowest ? lowest : -1.0;
-}
-
-/* Where on lane i's accepted step (theta in (0, 1]) an indicator first
- * crosses zero, given that one is negative at the end (g_end): Illinois
- * regula falsi on the dense output, to 1e-12 of the step. Returns the theta
- * just past the crossing, with the state there in x. */
-static double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
-                           double g_end, double *x) {
-    const double t = s->t[i], h = s->h[i];
-    double lo = 0.0, hi = 1.0, g_hi = g_end, g_lo, mid, g;
-    double x_mid[4];
-    int side = 0, it, m;
-    g_lo = lowest_indicator(s, i, indicators, s->y + i * 4, t);
-    for (it = 0; it < 100 && hi - lo > 1e-12; ++it) {
-        mid = g_lo > 0.0 ? (lo * g_hi - hi * g_lo) / (g_hi - g_lo) : 0.5 * (lo + hi);
-        if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
-        dense_state(s, i, mid, x_mid);
-        g = lowest_indicator(s, i, indicators, x_mid, t + mid * h);
-        if (g < 0.0) {
-            hi = mid;
-            g_hi = g;
-            for (m = 0; m < 4; ++m) x[m] = x_mid[m];
-            if (side < 0) g_lo *= 0.5;
-            side = -1;
-        } else {
-            lo = mid;
-            g_lo = g;
-            if (side > 0) g_hi *= 0.5;
-            side = 1;
-        }
-    }
-    return hi;
-}
+#include "qc_dp5_core.h"
 
 /* One attempt of lane i of model passive (p has 5 columns): the road at the
  * stage times, then the stages, error terms and dense-output row in one
@@ -1056,7 +543,7 @@ QC_DP5_CLONES static void passive_dp5_stages_block(const double *restrict in0, c
  * Returns the number of lanes with an event. */
 QC_DP5_CLONES static int64_t passive_block_step(qc_dp5_lanes *s, const int64_t *rows) {
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
-    double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[5 * W], q[2 * W];
+    double y[N * W], k1[N * W], h[W], u[(S - 1) * 1 * W], p[5 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
     double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
     int64_t i, events = 0;
@@ -1666,7 +1153,7 @@ QC_DP5_CLONES static void skyhook_dp5_stages_block(const double *restrict in0, c
  * Returns the number of lanes with an event. */
 QC_DP5_CLONES static int64_t skyhook_block_step(qc_dp5_lanes *s, const int64_t *rows) {
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
-    double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[6 * W], q[2 * W];
+    double y[N * W], k1[N * W], h[W], u[(S - 1) * 1 * W], p[6 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
     double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
     int64_t i, events = 0;
@@ -1753,7 +1240,7 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
     int64_t i, events = 0;
     /* the law's coefficient below and above the surface: these parameters */
     const int below = 4, above = 5;
-    double hnew, g, end, xr;
+    double hnew, g, end, xr[1];
     int mode;
     arg[2] = &h;
     arg[3] = u;
@@ -1782,15 +1269,16 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
             /* an indicator of the mode negative at the step's end: the step ends
              * at its first crossing, where the mode changes and f restarts */
             double *y_new = s->y_new + i * 4;
-            g = lowest_indicator(s, i, skyhook_onoff_indicators_eval, y_new,
-                                 s->flags[i] & FLAG_LAST ? s->t_stop[i] : s->t[i] + h);
-            end = g < 0.0 ? locate_event(s, i, skyhook_onoff_indicators_eval, g, y_new) : 1.0;
+            g = lowest_indicator(s, i, skyhook_onoff_indicators_eval, QUARTERCAR_N_INDICATORS, y_new,
+                                 s->flags[i] & QC_DP5_FLAG_LAST ? s->t_stop[i] : s->t[i] + h);
+            end = g < 0.0 ? locate_event(s, i, skyhook_onoff_indicators_eval,
+                                         QUARTERCAR_N_INDICATORS, g, y_new) : 1.0;
             accept_step(s, i, 4, hnew, end, g < 0.0);
             if (g < 0.0) {
-                xr = road(s, i, s->t[i]);
-                skyhook_onoff_mode_eval(s->y + i * 4, &xr, p, mode, s->mode + i);
+                road_inputs(s, i, s->t[i], xr);
+                skyhook_onoff_mode_eval(s->y + i * 4, xr, p, mode, s->mode + i);
                 s->nslide[i] += s->mode[i] == QUARTERCAR_MODE_SLIDING;
-                if (skyhook_onoff_rhs_mode_eval(s->y + i * 4, &xr, p, s->mode[i],
+                if (skyhook_onoff_rhs_mode_eval(s->y + i * 4, xr, p, s->mode[i],
                                              s->k + i * 28))
                     s->event[i] = QC_DP5_NONFINITE;
                 s->nfev[i] += 1;
@@ -1804,15 +1292,15 @@ int64_t skyhook_onoff_dp5_step(qc_dp5_lanes *s) {
 void skyhook_onoff_dp5_restart(qc_dp5_lanes *s, int64_t n_rows, const int64_t *rows) {
     int64_t r, i;
     int was;
-    double xr;
+    double xr[1];
     for (r = 0; r < n_rows; ++r) {
         i = rows[r];
-        xr = road(s, i, s->t[i]);
+        road_inputs(s, i, s->t[i], xr);
         was = s->mode[i];
-        skyhook_onoff_mode_eval(s->y + i * 4, &xr, s->p + i * 6, was,
+        skyhook_onoff_mode_eval(s->y + i * 4, xr, s->p + i * 6, was,
                              s->mode + i);
         s->nslide[i] += s->mode[i] == QUARTERCAR_MODE_SLIDING && was != QUARTERCAR_MODE_SLIDING;
-        if (skyhook_onoff_rhs_mode_eval(s->y + i * 4, &xr, s->p + i * 6,
+        if (skyhook_onoff_rhs_mode_eval(s->y + i * 4, xr, s->p + i * 6,
                                      s->mode[i], s->k + i * 28))
             s->event[i] = QC_DP5_NONFINITE;
     }
@@ -2529,7 +2017,7 @@ QC_DP5_CLONES static void skyhook_clipped_dp5_stages_block(const double *restric
  * Returns the number of lanes with an event. */
 QC_DP5_CLONES static int64_t skyhook_clipped_block_step(qc_dp5_lanes *s, const int64_t *rows) {
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
-    double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[7 * W], q[2 * W];
+    double y[N * W], k1[N * W], h[W], u[(S - 1) * 1 * W], p[7 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
     double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
     int64_t i, events = 0;
@@ -3324,7 +2812,7 @@ QC_DP5_CLONES static void groundhook_dp5_stages_block(const double *restrict in0
  * Returns the number of lanes with an event. */
 QC_DP5_CLONES static int64_t groundhook_block_step(qc_dp5_lanes *s, const int64_t *rows) {
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
-    double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[7 * W], q[2 * W];
+    double y[N * W], k1[N * W], h[W], u[(S - 1) * 1 * W], p[7 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
     double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
     int64_t i, events = 0;
@@ -4259,7 +3747,7 @@ QC_DP5_CLONES static void hybrid_dp5_stages_block(const double *restrict in0, co
  * Returns the number of lanes with an event. */
 QC_DP5_CLONES static int64_t hybrid_block_step(qc_dp5_lanes *s, const int64_t *rows) {
     enum { W = QC_DP5_BLOCK, N = 4, S = 7 };
-    double y[N * W], k1[N * W], h[W], u[(S - 1) * W], p[9 * W], q[2 * W];
+    double y[N * W], k1[N * W], h[W], u[(S - 1) * 1 * W], p[9 * W], q[2 * W];
     double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
     double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
     int64_t i, events = 0;
@@ -4328,5 +3816,2307 @@ int64_t hybrid_dp5_step(qc_dp5_lanes *s) {
         }
     }
     for (r = 0; r < n_rows; ++r) events += hybrid_lane_step(s, rows[r]);
+    return events;
+}
+
+/* One attempt of lane i of model quarter_seat (p has 8 columns): the road at the
+ * stage times, then the stages, error terms and dense-output row in one
+ * CasADi function. Returns 1 when the lane has an event. */
+static int quarter_seat_lane_step(qc_dp5_lanes *s, int64_t i) {
+    const casadi_real *arg[quarter_seat_dp5_stages_SZ_ARG + 1] = {0};
+    casadi_real *res[quarter_seat_dp5_stages_SZ_RES + 1] = {0};
+    casadi_int iw[quarter_seat_dp5_stages_SZ_IW + 1];
+    casadi_real w[quarter_seat_dp5_stages_SZ_W + 1];
+    double u[6], h = s->h[i], err_terms[6], d5_terms[6];
+    double q[3];  /* 1 / Ms, 1 / Mu, 1 / Mh */
+    const double *p = s->p + i * 8;
+    road_stages(s, i, h, u, 1);
+    q[0] = 1.0 / p[0];
+    q[1] = 1.0 / p[1];
+    q[2] = 1.0 / p[2];
+    arg[0] = s->y + i * 6;
+    arg[1] = s->k + i * 42;
+    arg[2] = &h;
+    arg[3] = u;
+    arg[4] = p;
+    arg[5] = q;
+    res[0] = s->y_new + i * 6;
+    res[1] = s->k + i * 42 + 6;
+    res[2] = err_terms;
+    res[3] = d5_terms;
+    quarter_seat_dp5_stages(arg, res, iw, w, 0);
+    finish_step(s, i, 6, err_terms, d5_terms);
+    return pending(s, i);
+}
+
+/* quarter_seat_dp5_stages over a block of QC_DP5_BLOCK lanes (derive/blocks.py). */
+QC_DP5_CLONES static void quarter_seat_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
+    int l;
+    for (l = 0; l < QC_DP5_BLOCK; ++l) {
+        double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11;
+        double w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23;
+        double w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35;
+        double w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47;
+        double w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59;
+        double w60, w61, w62, w63, w64;
+        w0 = in0[0 * QC_DP5_BLOCK + l];
+        w1 = in2[0 * QC_DP5_BLOCK + l];
+        w2 = 0.09114583333333333;
+        w3 = in1[0 * QC_DP5_BLOCK + l];
+        w4 = w2 * w3;
+        w5 = 0.44923629829290207;
+        w6 = in0[3 * QC_DP5_BLOCK + l];
+        w7 = 0.075;
+        w8 = in1[3 * QC_DP5_BLOCK + l];
+        w9 = w7 * w8;
+        w10 = 0.225;
+        w11 = in5[0 * QC_DP5_BLOCK + l];
+        w12 = in4[7 * QC_DP5_BLOCK + l];
+        w13 = in0[5 * QC_DP5_BLOCK + l];
+        w14 = 0.2;
+        w15 = in1[5 * QC_DP5_BLOCK + l];
+        w16 = w14 * w15;
+        w16 = w1 * w16;
+        w16 = w13 + w16;
+        w17 = w12 * w16;
+        w18 = in4[4 * QC_DP5_BLOCK + l];
+        w19 = in0[4 * QC_DP5_BLOCK + l];
+        w20 = in1[4 * QC_DP5_BLOCK + l];
+        w21 = w14 * w20;
+        w21 = w1 * w21;
+        w21 = w19 + w21;
+        w22 = w18 * w21;
+        w17 = w17 + w22;
+        w22 = in0[2 * QC_DP5_BLOCK + l];
+        w23 = in1[2 * QC_DP5_BLOCK + l];
+        w24 = w14 * w23;
+        w24 = w1 * w24;
+        w24 = w22 + w24;
+        w25 = in4[6 * QC_DP5_BLOCK + l];
+        w26 = w24 * w25;
+        w17 = w17 + w26;
+        w26 = in0[1 * QC_DP5_BLOCK + l];
+        w27 = in1[1 * QC_DP5_BLOCK + l];
+        w28 = w14 * w27;
+        w28 = w1 * w28;
+        w28 = w26 + w28;
+        w29 = in4[3 * QC_DP5_BLOCK + l];
+        w30 = w28 * w29;
+        w17 = w17 + w30;
+        w30 = w14 * w8;
+        w30 = w1 * w30;
+        w30 = w6 + w30;
+        w31 = w12 * w30;
+        w17 = w17 - w31;
+        w31 = w18 * w30;
+        w17 = w17 - w31;
+        w14 = w14 * w3;
+        w14 = w1 * w14;
+        w14 = w0 + w14;
+        w31 = w14 * w25;
+        w17 = w17 - w31;
+        w31 = w14 * w29;
+        w17 = w17 - w31;
+        w17 = w11 * w17;
+        w31 = w10 * w17;
+        w9 = w9 + w31;
+        w9 = w1 * w9;
+        w9 = w6 + w9;
+        w31 = w5 * w9;
+        w4 = w4 + w31;
+        w31 = 0.6510416666666666;
+        w32 = 0.9777777777777777;
+        w33 = w32 * w8;
+        w34 = -3.7333333333333334;
+        w35 = w34 * w17;
+        w33 = w33 + w35;
+        w35 = 3.5555555555555554;
+        w36 = w7 * w15;
+        w37 = in5[2 * QC_DP5_BLOCK + l];
+        w38 = w12 * w30;
+        w39 = w14 * w25;
+        w38 = w38 + w39;
+        w39 = w12 * w16;
+        w38 = w38 - w39;
+        w24 = w24 * w25;
+        w38 = w38 - w24;
+        w38 = w37 * w38;
+        w24 = w10 * w38;
+        w36 = w36 + w24;
+        w36 = w1 * w36;
+        w36 = w13 + w36;
+        w24 = w12 * w36;
+        w39 = w7 * w20;
+        w40 = in5[1 * QC_DP5_BLOCK + l];
+        w41 = w18 * w30;
+        w42 = in3[0 * QC_DP5_BLOCK + l];
+        w43 = in4[5 * QC_DP5_BLOCK + l];
+        w42 = w42 * w43;
+        w41 = w41 + w42;
+        w14 = w14 * w29;
+        w41 = w41 + w14;
+        w14 = w18 * w21;
+        w41 = w41 - w14;
+        w14 = w28 * w29;
+        w41 = w41 - w14;
+        w28 = w28 * w43;
+        w41 = w41 - w28;
+        w41 = w40 * w41;
+        w28 = w10 * w41;
+        w39 = w39 + w28;
+        w39 = w1 * w39;
+        w39 = w19 + w39;
+        w28 = w18 * w39;
+        w24 = w24 + w28;
+        w28 = w7 * w23;
+        w14 = w10 * w16;
+        w28 = w28 + w14;
+        w28 = w1 * w28;
+        w28 = w22 + w28;
+        w14 = w28 * w25;
+        w24 = w24 + w14;
+        w14 = w7 * w27;
+        w42 = w10 * w21;
+        w14 = w14 + w42;
+        w14 = w1 * w14;
+        w14 = w26 + w14;
+        w42 = w14 * w29;
+        w24 = w24 + w42;
+        w42 = w12 * w9;
+        w24 = w24 - w42;
+        w42 = w18 * w9;
+        w24 = w24 - w42;
+        w7 = w7 * w3;
+        w10 = w10 * w30;
+        w7 = w7 + w10;
+        w7 = w1 * w7;
+        w7 = w0 + w7;
+        w10 = w7 * w25;
+        w24 = w24 - w10;
+        w10 = w7 * w29;
+        w24 = w24 - w10;
+        w24 = w11 * w24;
+        w10 = w35 * w24;
+        w33 = w33 + w10;
+        w33 = w1 * w33;
+        w33 = w6 + w33;
+        w10 = w31 * w33;
+        w4 = w4 + w10;
+        w10 = -0.322376179245283;
+        w42 = 2.9525986892242035;
+        w44 = w42 * w8;
+        w45 = -11.595793324188385;
+        w46 = w45 * w17;
+        w44 = w44 + w46;
+        w46 = 9.822892851699436;
+        w47 = w46 * w24;
+        w44 = w44 + w47;
+        w47 = -0.2908093278463649;
+        w48 = w32 * w15;
+        w49 = w34 * w38;
+        w48 = w48 + w49;
+        w49 = w12 * w9;
+        w50 = w7 * w25;
+        w49 = w49 + w50;
+        w50 = w12 * w36;
+        w49 = w49 - w50;
+        w28 = w28 * w25;
+        w49 = w49 - w28;
+        w49 = w37 * w49;
+        w28 = w35 * w49;
+        w48 = w48 + w28;
+        w48 = w1 * w48;
+        w48 = w13 + w48;
+        w28 = w12 * w48;
+        w50 = w32 * w20;
+        w51 = w34 * w41;
+        w50 = w50 + w51;
+        w51 = w18 * w9;
+        w52 = in3[1 * QC_DP5_BLOCK + l];
+        w52 = w52 * w43;
+        w51 = w51 + w52;
+        w7 = w7 * w29;
+        w51 = w51 + w7;
+        w7 = w18 * w39;
+        w51 = w51 - w7;
+        w7 = w14 * w29;
+        w51 = w51 - w7;
+        w14 = w14 * w43;
+        w51 = w51 - w14;
+        w51 = w40 * w51;
+        w14 = w35 * w51;
+        w50 = w50 + w14;
+        w50 = w1 * w50;
+        w50 = w19 + w50;
+        w14 = w18 * w50;
+        w28 = w28 + w14;
+        w14 = w32 * w23;
+        w7 = w34 * w16;
+        w14 = w14 + w7;
+        w7 = w35 * w36;
+        w14 = w14 + w7;
+        w14 = w1 * w14;
+        w14 = w22 + w14;
+        w7 = w14 * w25;
+        w28 = w28 + w7;
+        w7 = w32 * w27;
+        w52 = w34 * w21;
+        w7 = w7 + w52;
+        w52 = w35 * w39;
+        w7 = w7 + w52;
+        w7 = w1 * w7;
+        w7 = w26 + w7;
+        w52 = w7 * w29;
+        w28 = w28 + w52;
+        w52 = w12 * w33;
+        w28 = w28 - w52;
+        w52 = w18 * w33;
+        w28 = w28 - w52;
+        w32 = w32 * w3;
+        w34 = w34 * w30;
+        w32 = w32 + w34;
+        w35 = w35 * w9;
+        w32 = w32 + w35;
+        w32 = w1 * w32;
+        w32 = w0 + w32;
+        w35 = w32 * w25;
+        w28 = w28 - w35;
+        w35 = w32 * w29;
+        w28 = w28 - w35;
+        w28 = w11 * w28;
+        w35 = w47 * w28;
+        w44 = w44 + w35;
+        w44 = w1 * w44;
+        w44 = w6 + w44;
+        w35 = w10 * w44;
+        w4 = w4 + w35;
+        w35 = 0.13095238095238096;
+        w34 = 2.8462752525252526;
+        w52 = w34 * w8;
+        w53 = -10.757575757575758;
+        w54 = w53 * w17;
+        w52 = w52 + w54;
+        w54 = 8.906422717743473;
+        w55 = w54 * w24;
+        w52 = w52 + w55;
+        w55 = 0.2784090909090909;
+        w56 = w55 * w28;
+        w52 = w52 + w56;
+        w56 = -0.2735313036020583;
+        w57 = w42 * w15;
+        w58 = w45 * w38;
+        w57 = w57 + w58;
+        w58 = w46 * w49;
+        w57 = w57 + w58;
+        w58 = w12 * w33;
+        w59 = w32 * w25;
+        w58 = w58 + w59;
+        w59 = w12 * w48;
+        w58 = w58 - w59;
+        w14 = w14 * w25;
+        w58 = w58 - w14;
+        w58 = w37 * w58;
+        w14 = w47 * w58;
+        w57 = w57 + w14;
+        w57 = w1 * w57;
+        w57 = w13 + w57;
+        w14 = w12 * w57;
+        w59 = w42 * w20;
+        w60 = w45 * w41;
+        w59 = w59 + w60;
+        w60 = w46 * w51;
+        w59 = w59 + w60;
+        w60 = w18 * w33;
+        w61 = in3[2 * QC_DP5_BLOCK + l];
+        w61 = w61 * w43;
+        w60 = w60 + w61;
+        w32 = w32 * w29;
+        w60 = w60 + w32;
+        w32 = w18 * w50;
+        w60 = w60 - w32;
+        w32 = w7 * w29;
+        w60 = w60 - w32;
+        w7 = w7 * w43;
+        w60 = w60 - w7;
+        w60 = w40 * w60;
+        w7 = w47 * w60;
+        w59 = w59 + w7;
+        w59 = w1 * w59;
+        w59 = w19 + w59;
+        w7 = w18 * w59;
+        w14 = w14 + w7;
+        w7 = w42 * w23;
+        w32 = w45 * w16;
+        w7 = w7 + w32;
+        w32 = w46 * w36;
+        w7 = w7 + w32;
+        w32 = w47 * w48;
+        w7 = w7 + w32;
+        w7 = w1 * w7;
+        w7 = w22 + w7;
+        w32 = w7 * w25;
+        w14 = w14 + w32;
+        w32 = w42 * w27;
+        w61 = w45 * w21;
+        w32 = w32 + w61;
+        w61 = w46 * w39;
+        w32 = w32 + w61;
+        w61 = w47 * w50;
+        w32 = w32 + w61;
+        w32 = w1 * w32;
+        w32 = w26 + w32;
+        w61 = w32 * w29;
+        w14 = w14 + w61;
+        w61 = w12 * w44;
+        w14 = w14 - w61;
+        w61 = w18 * w44;
+        w14 = w14 - w61;
+        w42 = w42 * w3;
+        w45 = w45 * w30;
+        w42 = w42 + w45;
+        w46 = w46 * w9;
+        w42 = w42 + w46;
+        w47 = w47 * w33;
+        w42 = w42 + w47;
+        w42 = w1 * w42;
+        w42 = w0 + w42;
+        w47 = w42 * w25;
+        w14 = w14 - w47;
+        w47 = w42 * w29;
+        w14 = w14 - w47;
+        w14 = w11 * w14;
+        w47 = w56 * w14;
+        w52 = w52 + w47;
+        w52 = w1 * w52;
+        w52 = w6 + w52;
+        w47 = w35 * w52;
+        w4 = w4 + w47;
+        w4 = w1 * w4;
+        w4 = w0 + w4;
+        out0[0 * QC_DP5_BLOCK + l] = w4;
+        w47 = w2 * w27;
+        w46 = w5 * w39;
+        w47 = w47 + w46;
+        w46 = w31 * w50;
+        w47 = w47 + w46;
+        w46 = w10 * w59;
+        w47 = w47 + w46;
+        w46 = w34 * w20;
+        w45 = w53 * w41;
+        w46 = w46 + w45;
+        w45 = w54 * w51;
+        w46 = w46 + w45;
+        w45 = w55 * w60;
+        w46 = w46 + w45;
+        w45 = w18 * w44;
+        w61 = in3[3 * QC_DP5_BLOCK + l];
+        w61 = w61 * w43;
+        w45 = w45 + w61;
+        w61 = w42 * w29;
+        w45 = w45 + w61;
+        w61 = w18 * w59;
+        w45 = w45 - w61;
+        w61 = w32 * w29;
+        w45 = w45 - w61;
+        w32 = w32 * w43;
+        w45 = w45 - w32;
+        w45 = w40 * w45;
+        w32 = w56 * w45;
+        w46 = w46 + w32;
+        w46 = w1 * w46;
+        w46 = w19 + w46;
+        w32 = w35 * w46;
+        w47 = w47 + w32;
+        w47 = w1 * w47;
+        w47 = w26 + w47;
+        out0[1 * QC_DP5_BLOCK + l] = w47;
+        w32 = w2 * w23;
+        w61 = w5 * w36;
+        w32 = w32 + w61;
+        w61 = w31 * w48;
+        w32 = w32 + w61;
+        w61 = w10 * w57;
+        w32 = w32 + w61;
+        w61 = w34 * w15;
+        w62 = w53 * w38;
+        w61 = w61 + w62;
+        w62 = w54 * w49;
+        w61 = w61 + w62;
+        w62 = w55 * w58;
+        w61 = w61 + w62;
+        w62 = w12 * w44;
+        w42 = w42 * w25;
+        w62 = w62 + w42;
+        w42 = w12 * w57;
+        w62 = w62 - w42;
+        w7 = w7 * w25;
+        w62 = w62 - w7;
+        w62 = w37 * w62;
+        w7 = w56 * w62;
+        w61 = w61 + w7;
+        w61 = w1 * w61;
+        w61 = w13 + w61;
+        w7 = w35 * w61;
+        w32 = w32 + w7;
+        w32 = w1 * w32;
+        w32 = w22 + w32;
+        out0[2 * QC_DP5_BLOCK + l] = w32;
+        w7 = w2 * w8;
+        w42 = w5 * w24;
+        w7 = w7 + w42;
+        w42 = w31 * w28;
+        w7 = w7 + w42;
+        w42 = w10 * w14;
+        w7 = w7 + w42;
+        w42 = w12 * w61;
+        w63 = w18 * w46;
+        w42 = w42 + w63;
+        w63 = w34 * w23;
+        w64 = w53 * w16;
+        w63 = w63 + w64;
+        w64 = w54 * w36;
+        w63 = w63 + w64;
+        w64 = w55 * w48;
+        w63 = w63 + w64;
+        w64 = w56 * w57;
+        w63 = w63 + w64;
+        w63 = w1 * w63;
+        w22 = w22 + w63;
+        w63 = w22 * w25;
+        w42 = w42 + w63;
+        w63 = w34 * w27;
+        w64 = w53 * w21;
+        w63 = w63 + w64;
+        w64 = w54 * w39;
+        w63 = w63 + w64;
+        w64 = w55 * w50;
+        w63 = w63 + w64;
+        w64 = w56 * w59;
+        w63 = w63 + w64;
+        w63 = w1 * w63;
+        w26 = w26 + w63;
+        w63 = w26 * w29;
+        w42 = w42 + w63;
+        w63 = w12 * w52;
+        w42 = w42 - w63;
+        w63 = w18 * w52;
+        w42 = w42 - w63;
+        w34 = w34 * w3;
+        w53 = w53 * w30;
+        w34 = w34 + w53;
+        w54 = w54 * w9;
+        w34 = w34 + w54;
+        w55 = w55 * w33;
+        w34 = w34 + w55;
+        w56 = w56 * w44;
+        w34 = w34 + w56;
+        w34 = w1 * w34;
+        w0 = w0 + w34;
+        w34 = w0 * w25;
+        w42 = w42 - w34;
+        w34 = w0 * w29;
+        w42 = w42 - w34;
+        w42 = w11 * w42;
+        w34 = w35 * w42;
+        w7 = w7 + w34;
+        w7 = w1 * w7;
+        w6 = w6 + w7;
+        out0[3 * QC_DP5_BLOCK + l] = w6;
+        w7 = w2 * w20;
+        w34 = w5 * w51;
+        w7 = w7 + w34;
+        w34 = w31 * w60;
+        w7 = w7 + w34;
+        w34 = w10 * w45;
+        w7 = w7 + w34;
+        w34 = w18 * w52;
+        w56 = in3[4 * QC_DP5_BLOCK + l];
+        w56 = w56 * w43;
+        w34 = w34 + w56;
+        w56 = w0 * w29;
+        w34 = w34 + w56;
+        w56 = w18 * w46;
+        w34 = w34 - w56;
+        w56 = w26 * w29;
+        w34 = w34 - w56;
+        w26 = w26 * w43;
+        w34 = w34 - w26;
+        w34 = w40 * w34;
+        w26 = w35 * w34;
+        w7 = w7 + w26;
+        w7 = w1 * w7;
+        w19 = w19 + w7;
+        out0[4 * QC_DP5_BLOCK + l] = w19;
+        w2 = w2 * w15;
+        w5 = w5 * w49;
+        w2 = w2 + w5;
+        w31 = w31 * w58;
+        w2 = w2 + w31;
+        w10 = w10 * w62;
+        w2 = w2 + w10;
+        w10 = w12 * w52;
+        w0 = w0 * w25;
+        w10 = w10 + w0;
+        w0 = w12 * w61;
+        w10 = w10 - w0;
+        w22 = w22 * w25;
+        w10 = w10 - w22;
+        w10 = w37 * w10;
+        w35 = w35 * w10;
+        w2 = w2 + w35;
+        w2 = w1 * w2;
+        w13 = w13 + w2;
+        out0[5 * QC_DP5_BLOCK + l] = w13;
+        out1[0 * QC_DP5_BLOCK + l] = w30;
+        out1[1 * QC_DP5_BLOCK + l] = w21;
+        out1[2 * QC_DP5_BLOCK + l] = w16;
+        out1[3 * QC_DP5_BLOCK + l] = w17;
+        out1[4 * QC_DP5_BLOCK + l] = w41;
+        out1[5 * QC_DP5_BLOCK + l] = w38;
+        out1[6 * QC_DP5_BLOCK + l] = w9;
+        out1[7 * QC_DP5_BLOCK + l] = w39;
+        out1[8 * QC_DP5_BLOCK + l] = w36;
+        out1[9 * QC_DP5_BLOCK + l] = w24;
+        out1[10 * QC_DP5_BLOCK + l] = w51;
+        out1[11 * QC_DP5_BLOCK + l] = w49;
+        out1[12 * QC_DP5_BLOCK + l] = w33;
+        out1[13 * QC_DP5_BLOCK + l] = w50;
+        out1[14 * QC_DP5_BLOCK + l] = w48;
+        out1[15 * QC_DP5_BLOCK + l] = w28;
+        out1[16 * QC_DP5_BLOCK + l] = w60;
+        out1[17 * QC_DP5_BLOCK + l] = w58;
+        out1[18 * QC_DP5_BLOCK + l] = w44;
+        out1[19 * QC_DP5_BLOCK + l] = w59;
+        out1[20 * QC_DP5_BLOCK + l] = w57;
+        out1[21 * QC_DP5_BLOCK + l] = w14;
+        out1[22 * QC_DP5_BLOCK + l] = w45;
+        out1[23 * QC_DP5_BLOCK + l] = w62;
+        out1[24 * QC_DP5_BLOCK + l] = w52;
+        out1[25 * QC_DP5_BLOCK + l] = w46;
+        out1[26 * QC_DP5_BLOCK + l] = w61;
+        out1[27 * QC_DP5_BLOCK + l] = w42;
+        out1[28 * QC_DP5_BLOCK + l] = w34;
+        out1[29 * QC_DP5_BLOCK + l] = w10;
+        out1[30 * QC_DP5_BLOCK + l] = w6;
+        out1[31 * QC_DP5_BLOCK + l] = w19;
+        out1[32 * QC_DP5_BLOCK + l] = w13;
+        w38 = w12 * w13;
+        w41 = w18 * w19;
+        w38 = w38 + w41;
+        w41 = w32 * w25;
+        w38 = w38 + w41;
+        w41 = w47 * w29;
+        w38 = w38 + w41;
+        w41 = w12 * w6;
+        w38 = w38 - w41;
+        w41 = w18 * w6;
+        w38 = w38 - w41;
+        w41 = w4 * w25;
+        w38 = w38 - w41;
+        w41 = w4 * w29;
+        w38 = w38 - w41;
+        w11 = w11 * w38;
+        out1[33 * QC_DP5_BLOCK + l] = w11;
+        w38 = w18 * w6;
+        w41 = in3[5 * QC_DP5_BLOCK + l];
+        w41 = w41 * w43;
+        w38 = w38 + w41;
+        w41 = w4 * w29;
+        w38 = w38 + w41;
+        w18 = w18 * w19;
+        w38 = w38 - w18;
+        w29 = w47 * w29;
+        w38 = w38 - w29;
+        w47 = w47 * w43;
+        w38 = w38 - w47;
+        w40 = w40 * w38;
+        out1[34 * QC_DP5_BLOCK + l] = w40;
+        w38 = w12 * w6;
+        w4 = w4 * w25;
+        w38 = w38 + w4;
+        w12 = w12 * w13;
+        w38 = w38 - w12;
+        w32 = w32 * w25;
+        w38 = w38 - w32;
+        w37 = w37 * w38;
+        out1[35 * QC_DP5_BLOCK + l] = w37;
+        w38 = 0.0012326388888888888;
+        w32 = w38 * w3;
+        w25 = -0.0042527702905061394;
+        w12 = w25 * w9;
+        w32 = w32 + w12;
+        w12 = 0.03697916666666667;
+        w4 = w12 * w33;
+        w32 = w32 + w4;
+        w4 = -0.05086379716981132;
+        w47 = w4 * w44;
+        w32 = w32 + w47;
+        w47 = 0.0419047619047619;
+        w43 = w47 * w52;
+        w32 = w32 + w43;
+        w43 = -0.025;
+        w29 = w43 * w6;
+        w32 = w32 + w29;
+        w32 = w1 * w32;
+        out2[0 * QC_DP5_BLOCK + l] = w32;
+        w32 = w38 * w27;
+        w29 = w25 * w39;
+        w32 = w32 + w29;
+        w29 = w12 * w50;
+        w32 = w32 + w29;
+        w29 = w4 * w59;
+        w32 = w32 + w29;
+        w29 = w47 * w46;
+        w32 = w32 + w29;
+        w29 = w43 * w19;
+        w32 = w32 + w29;
+        w32 = w1 * w32;
+        out2[1 * QC_DP5_BLOCK + l] = w32;
+        w32 = w38 * w23;
+        w29 = w25 * w36;
+        w32 = w32 + w29;
+        w29 = w12 * w48;
+        w32 = w32 + w29;
+        w29 = w4 * w57;
+        w32 = w32 + w29;
+        w29 = w47 * w61;
+        w32 = w32 + w29;
+        w29 = w43 * w13;
+        w32 = w32 + w29;
+        w32 = w1 * w32;
+        out2[2 * QC_DP5_BLOCK + l] = w32;
+        w32 = w38 * w8;
+        w29 = w25 * w24;
+        w32 = w32 + w29;
+        w29 = w12 * w28;
+        w32 = w32 + w29;
+        w29 = w4 * w14;
+        w32 = w32 + w29;
+        w29 = w47 * w42;
+        w32 = w32 + w29;
+        w29 = w43 * w11;
+        w32 = w32 + w29;
+        w32 = w1 * w32;
+        out2[3 * QC_DP5_BLOCK + l] = w32;
+        w32 = w38 * w20;
+        w29 = w25 * w51;
+        w32 = w32 + w29;
+        w29 = w12 * w60;
+        w32 = w32 + w29;
+        w29 = w4 * w45;
+        w32 = w32 + w29;
+        w29 = w47 * w34;
+        w32 = w32 + w29;
+        w29 = w43 * w40;
+        w32 = w32 + w29;
+        w32 = w1 * w32;
+        out2[4 * QC_DP5_BLOCK + l] = w32;
+        w38 = w38 * w15;
+        w25 = w25 * w49;
+        w38 = w38 + w25;
+        w12 = w12 * w58;
+        w38 = w38 + w12;
+        w4 = w4 * w62;
+        w38 = w38 + w4;
+        w47 = w47 * w10;
+        w38 = w38 + w47;
+        w43 = w43 * w37;
+        w38 = w38 + w43;
+        w38 = w1 * w38;
+        out2[5 * QC_DP5_BLOCK + l] = w38;
+        w38 = -1.1270175653862835;
+        w3 = w38 * w3;
+        w43 = 2.675424484351598;
+        w9 = w43 * w9;
+        w3 = w3 + w9;
+        w9 = -5.685526961588504;
+        w33 = w9 * w33;
+        w3 = w3 + w33;
+        w33 = 3.5219323679207912;
+        w44 = w33 * w44;
+        w3 = w3 + w44;
+        w44 = -1.7672812570757455;
+        w52 = w44 * w52;
+        w3 = w3 + w52;
+        w52 = 2.382468931778144;
+        w6 = w52 * w6;
+        w3 = w3 + w6;
+        w3 = w1 * w3;
+        out3[0 * QC_DP5_BLOCK + l] = w3;
+        w27 = w38 * w27;
+        w39 = w43 * w39;
+        w27 = w27 + w39;
+        w50 = w9 * w50;
+        w27 = w27 + w50;
+        w59 = w33 * w59;
+        w27 = w27 + w59;
+        w46 = w44 * w46;
+        w27 = w27 + w46;
+        w19 = w52 * w19;
+        w27 = w27 + w19;
+        w27 = w1 * w27;
+        out3[1 * QC_DP5_BLOCK + l] = w27;
+        w23 = w38 * w23;
+        w36 = w43 * w36;
+        w23 = w23 + w36;
+        w48 = w9 * w48;
+        w23 = w23 + w48;
+        w57 = w33 * w57;
+        w23 = w23 + w57;
+        w61 = w44 * w61;
+        w23 = w23 + w61;
+        w13 = w52 * w13;
+        w23 = w23 + w13;
+        w23 = w1 * w23;
+        out3[2 * QC_DP5_BLOCK + l] = w23;
+        w8 = w38 * w8;
+        w24 = w43 * w24;
+        w8 = w8 + w24;
+        w28 = w9 * w28;
+        w8 = w8 + w28;
+        w14 = w33 * w14;
+        w8 = w8 + w14;
+        w42 = w44 * w42;
+        w8 = w8 + w42;
+        w11 = w52 * w11;
+        w8 = w8 + w11;
+        w8 = w1 * w8;
+        out3[3 * QC_DP5_BLOCK + l] = w8;
+        w20 = w38 * w20;
+        w51 = w43 * w51;
+        w20 = w20 + w51;
+        w60 = w9 * w60;
+        w20 = w20 + w60;
+        w45 = w33 * w45;
+        w20 = w20 + w45;
+        w34 = w44 * w34;
+        w20 = w20 + w34;
+        w40 = w52 * w40;
+        w20 = w20 + w40;
+        w20 = w1 * w20;
+        out3[4 * QC_DP5_BLOCK + l] = w20;
+        w38 = w38 * w15;
+        w43 = w43 * w49;
+        w38 = w38 + w43;
+        w9 = w9 * w58;
+        w38 = w38 + w9;
+        w33 = w33 * w62;
+        w38 = w38 + w33;
+        w44 = w44 * w10;
+        w38 = w38 + w44;
+        w52 = w52 * w37;
+        w38 = w38 + w52;
+        w1 = w1 * w38;
+        out3[5 * QC_DP5_BLOCK + l] = w1;
+    }
+}
+
+/* One attempt of the QC_DP5_BLOCK lanes rows[] of model quarter_seat with the blocked
+ * stages (their arrays lane-interleaved), then each lane's controller.
+ * Returns the number of lanes with an event. */
+QC_DP5_CLONES static int64_t quarter_seat_block_step(qc_dp5_lanes *s, const int64_t *rows) {
+    enum { W = QC_DP5_BLOCK, N = 6, S = 7 };
+    double y[N * W], k1[N * W], h[W], u[(S - 1) * 1 * W], p[8 * W], q[3 * W];
+    double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
+    double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
+    int64_t i, events = 0;
+    int l, j;
+    for (l = 0; l < W; ++l) {
+        i = rows[l];
+        h[l] = s->h[i];
+        for (j = 0; j < N; ++j) {
+            y[j * W + l] = s->y[i * N + j];
+            k1[j * W + l] = s->k[i * S * N + j];
+        }
+        road_stages(s, i, h[l], u + l, W);
+        for (j = 0; j < 8; ++j) p[j * W + l] = s->p[i * 8 + j];
+        q[0 * W + l] = 1.0 / p[0 * W + l];
+        q[1 * W + l] = 1.0 / p[1 * W + l];
+        q[2 * W + l] = 1.0 / p[2 * W + l];
+    }
+    quarter_seat_dp5_stages_block(y, k1, h, u, p, q, y_new, k, err, d5);
+    /* the error estimates and the controller's powers over the block (as error_norm) */
+    for (l = 0; l < W; ++l) norm[l] = 0.0;
+    for (j = 0; j < N; ++j) {
+        for (l = 0; l < W; ++l) {
+            double sk = s->atol + s->rtol * max2(fabs(y[j * W + l]), fabs(y_new[j * W + l]));
+            double ei = err[j * W + l] / sk;
+            norm[l] += ei * ei;
+        }
+    }
+    for (l = 0; l < W; ++l) norm[l] = sqrt(norm[l] / (double)N);
+    for (l = 0; l < W; ++l) facold[l] = s->facold[rows[l]];
+    for (l = 0; l < W; ++l) {  /* controller_pow: vectorised, then the rare others */
+        fac11[l] = qc_pow(norm[l], EXPO1);
+        facold_beta[l] = qc_pow(facold[l], BETA);
+    }
+    for (l = 0; l < W; ++l) {
+        if (!pow_applies(norm[l])) fac11[l] = pow(norm[l], EXPO1);
+        if (!pow_applies(facold[l])) facold_beta[l] = pow(facold[l], BETA);
+    }
+    for (l = 0; l < W; ++l) {
+        i = rows[l];
+        /* the state and the last stage (the controller, the dense output and
+         * FSAL need no other) */
+        for (j = 0; j < N; ++j) {
+            s->y_new[i * N + j] = y_new[j * W + l];
+            s->k[i * S * N + (S - 1) * N + j] = k[((S - 2) * N + j) * W + l];
+            d5_l[j] = d5[j * W + l];
+        }
+        if (decide_step(s, i, N, norm[l], fac11[l], facold_beta[l], d5_l, &hnew))
+            accept_step(s, i, N, hnew, 1.0, 0);
+        events += pending(s, i);
+    }
+    return events;
+}
+
+/* One attempted step of every active lane of model quarter_seat: whole
+ * blocks of lanes with the blocked stages, the rest lane by lane (the same
+ * arithmetic). Returns the number of lanes with an event. */
+int64_t quarter_seat_dp5_step(qc_dp5_lanes *s) {
+    int64_t i, events = 0;
+    int64_t rows[QC_DP5_BLOCK];
+    int n_rows = 0, r;
+    for (i = 0; i < s->n_lanes; ++i) {
+        if (s->event[i] != QC_DP5_NONE) continue;
+        rows[n_rows++] = i;
+        if (n_rows == QC_DP5_BLOCK) {
+            events += quarter_seat_block_step(s, rows);
+            n_rows = 0;
+        }
+    }
+    for (r = 0; r < n_rows; ++r) events += quarter_seat_lane_step(s, rows[r]);
+    return events;
+}
+
+/* One attempt of lane i of model half_car (p has 12 columns): the road at the
+ * stage times, then the stages, error terms and dense-output row in one
+ * CasADi function. Returns 1 when the lane has an event. */
+static int half_car_lane_step(qc_dp5_lanes *s, int64_t i) {
+    const casadi_real *arg[half_car_dp5_stages_SZ_ARG + 1] = {0};
+    casadi_real *res[half_car_dp5_stages_SZ_RES + 1] = {0};
+    casadi_int iw[half_car_dp5_stages_SZ_IW + 1];
+    casadi_real w[half_car_dp5_stages_SZ_W + 1];
+    double u[12], h = s->h[i], err_terms[8], d5_terms[8];
+    double q[4];  /* 1 / Mb, 1 / Iy, 1 / Muf, 1 / Mur */
+    const double *p = s->p + i * 12;
+    road_stages(s, i, h, u, 1);
+    q[0] = 1.0 / p[0];
+    q[1] = 1.0 / p[1];
+    q[2] = 1.0 / p[4];
+    q[3] = 1.0 / p[5];
+    arg[0] = s->y + i * 8;
+    arg[1] = s->k + i * 56;
+    arg[2] = &h;
+    arg[3] = u;
+    arg[4] = p;
+    arg[5] = q;
+    res[0] = s->y_new + i * 8;
+    res[1] = s->k + i * 56 + 8;
+    res[2] = err_terms;
+    res[3] = d5_terms;
+    half_car_dp5_stages(arg, res, iw, w, 0);
+    finish_step(s, i, 8, err_terms, d5_terms);
+    return pending(s, i);
+}
+
+/* half_car_dp5_stages over a block of QC_DP5_BLOCK lanes (derive/blocks.py). */
+QC_DP5_CLONES static void half_car_dp5_stages_block(const double *restrict in0, const double *restrict in1, const double *restrict in2, const double *restrict in3, const double *restrict in4, const double *restrict in5, double *restrict out0, double *restrict out1, double *restrict out2, double *restrict out3) {
+    int l;
+    for (l = 0; l < QC_DP5_BLOCK; ++l) {
+        double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11;
+        double w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23;
+        double w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35;
+        double w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47;
+        double w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59;
+        double w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71;
+        double w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83;
+        double w84;
+        w0 = in0[0 * QC_DP5_BLOCK + l];
+        w1 = in2[0 * QC_DP5_BLOCK + l];
+        w2 = 0.09114583333333333;
+        w3 = in1[0 * QC_DP5_BLOCK + l];
+        w4 = w2 * w3;
+        w5 = 0.44923629829290207;
+        w6 = in0[4 * QC_DP5_BLOCK + l];
+        w7 = 0.075;
+        w8 = in1[4 * QC_DP5_BLOCK + l];
+        w9 = w7 * w8;
+        w10 = 0.225;
+        w11 = in5[0 * QC_DP5_BLOCK + l];
+        w12 = in4[8 * QC_DP5_BLOCK + l];
+        w13 = in0[6 * QC_DP5_BLOCK + l];
+        w14 = 0.2;
+        w15 = in1[6 * QC_DP5_BLOCK + l];
+        w16 = w14 * w15;
+        w16 = w1 * w16;
+        w16 = w13 + w16;
+        w17 = w12 * w16;
+        w18 = in4[9 * QC_DP5_BLOCK + l];
+        w19 = in0[7 * QC_DP5_BLOCK + l];
+        w20 = in1[7 * QC_DP5_BLOCK + l];
+        w21 = w14 * w20;
+        w21 = w1 * w21;
+        w21 = w19 + w21;
+        w22 = w18 * w21;
+        w17 = w17 + w22;
+        w22 = in0[2 * QC_DP5_BLOCK + l];
+        w23 = in1[2 * QC_DP5_BLOCK + l];
+        w24 = w14 * w23;
+        w24 = w1 * w24;
+        w24 = w22 + w24;
+        w25 = in4[6 * QC_DP5_BLOCK + l];
+        w26 = w24 * w25;
+        w17 = w17 + w26;
+        w26 = in0[3 * QC_DP5_BLOCK + l];
+        w27 = in1[3 * QC_DP5_BLOCK + l];
+        w28 = w14 * w27;
+        w28 = w1 * w28;
+        w28 = w26 + w28;
+        w29 = in4[7 * QC_DP5_BLOCK + l];
+        w30 = w28 * w29;
+        w17 = w17 + w30;
+        w30 = w14 * w8;
+        w30 = w1 * w30;
+        w30 = w6 + w30;
+        w31 = w12 * w30;
+        w17 = w17 - w31;
+        w31 = w18 * w30;
+        w17 = w17 - w31;
+        w31 = w14 * w3;
+        w31 = w1 * w31;
+        w31 = w0 + w31;
+        w32 = w31 * w25;
+        w17 = w17 - w32;
+        w32 = w31 * w29;
+        w17 = w17 - w32;
+        w32 = in0[5 * QC_DP5_BLOCK + l];
+        w33 = in1[5 * QC_DP5_BLOCK + l];
+        w34 = w14 * w33;
+        w34 = w1 * w34;
+        w34 = w32 + w34;
+        w35 = w18 * w34;
+        w36 = in4[3 * QC_DP5_BLOCK + l];
+        w35 = w35 * w36;
+        w17 = w17 + w35;
+        w35 = in0[1 * QC_DP5_BLOCK + l];
+        w37 = in1[1 * QC_DP5_BLOCK + l];
+        w14 = w14 * w37;
+        w14 = w1 * w14;
+        w14 = w35 + w14;
+        w38 = w14 * w29;
+        w38 = w38 * w36;
+        w17 = w17 + w38;
+        w38 = w12 * w34;
+        w39 = in4[2 * QC_DP5_BLOCK + l];
+        w38 = w38 * w39;
+        w17 = w17 - w38;
+        w38 = w14 * w25;
+        w38 = w38 * w39;
+        w17 = w17 - w38;
+        w17 = w11 * w17;
+        w38 = w10 * w17;
+        w9 = w9 + w38;
+        w9 = w1 * w9;
+        w9 = w6 + w9;
+        w38 = w5 * w9;
+        w4 = w4 + w38;
+        w38 = 0.6510416666666666;
+        w40 = 0.9777777777777777;
+        w41 = w40 * w8;
+        w42 = -3.7333333333333334;
+        w43 = w42 * w17;
+        w41 = w41 + w43;
+        w43 = 3.5555555555555554;
+        w44 = w7 * w15;
+        w45 = in5[2 * QC_DP5_BLOCK + l];
+        w46 = w12 * w30;
+        w47 = in3[0 * QC_DP5_BLOCK + l];
+        w48 = in4[10 * QC_DP5_BLOCK + l];
+        w47 = w47 * w48;
+        w46 = w46 + w47;
+        w47 = w31 * w25;
+        w46 = w46 + w47;
+        w47 = w12 * w16;
+        w46 = w46 - w47;
+        w47 = w24 * w25;
+        w46 = w46 - w47;
+        w47 = w24 * w48;
+        w46 = w46 - w47;
+        w47 = w12 * w34;
+        w47 = w47 * w39;
+        w46 = w46 + w47;
+        w47 = w14 * w25;
+        w47 = w47 * w39;
+        w46 = w46 + w47;
+        w46 = w45 * w46;
+        w47 = w10 * w46;
+        w44 = w44 + w47;
+        w44 = w1 * w44;
+        w44 = w13 + w44;
+        w47 = w12 * w44;
+        w49 = w7 * w20;
+        w50 = in5[3 * QC_DP5_BLOCK + l];
+        w51 = w18 * w30;
+        w52 = in3[1 * QC_DP5_BLOCK + l];
+        w53 = in4[11 * QC_DP5_BLOCK + l];
+        w52 = w52 * w53;
+        w51 = w51 + w52;
+        w52 = w31 * w29;
+        w51 = w51 + w52;
+        w52 = w18 * w21;
+        w51 = w51 - w52;
+        w52 = w28 * w29;
+        w51 = w51 - w52;
+        w52 = w28 * w53;
+        w51 = w51 - w52;
+        w52 = w18 * w34;
+        w52 = w52 * w36;
+        w51 = w51 - w52;
+        w52 = w14 * w29;
+        w52 = w52 * w36;
+        w51 = w51 - w52;
+        w51 = w50 * w51;
+        w52 = w10 * w51;
+        w49 = w49 + w52;
+        w49 = w1 * w49;
+        w49 = w19 + w49;
+        w52 = w18 * w49;
+        w47 = w47 + w52;
+        w52 = w7 * w23;
+        w54 = w10 * w16;
+        w52 = w52 + w54;
+        w52 = w1 * w52;
+        w52 = w22 + w52;
+        w54 = w52 * w25;
+        w47 = w47 + w54;
+        w54 = w7 * w27;
+        w55 = w10 * w21;
+        w54 = w54 + w55;
+        w54 = w1 * w54;
+        w54 = w26 + w54;
+        w55 = w54 * w29;
+        w47 = w47 + w55;
+        w55 = w12 * w9;
+        w47 = w47 - w55;
+        w55 = w18 * w9;
+        w47 = w47 - w55;
+        w55 = w7 * w3;
+        w56 = w10 * w30;
+        w55 = w55 + w56;
+        w55 = w1 * w55;
+        w55 = w0 + w55;
+        w56 = w55 * w25;
+        w47 = w47 - w56;
+        w56 = w55 * w29;
+        w47 = w47 - w56;
+        w56 = w7 * w33;
+        w57 = in5[1 * QC_DP5_BLOCK + l];
+        w58 = w12 * w16;
+        w58 = w58 * w39;
+        w59 = w18 * w30;
+        w59 = w59 * w36;
+        w58 = w58 + w59;
+        w24 = w24 * w25;
+        w24 = w24 * w39;
+        w58 = w58 + w24;
+        w24 = w31 * w29;
+        w24 = w24 * w36;
+        w58 = w58 + w24;
+        w24 = w12 * w34;
+        w59 = w39 * w39;
+        w24 = w24 * w59;
+        w58 = w58 - w24;
+        w24 = w12 * w30;
+        w24 = w24 * w39;
+        w58 = w58 - w24;
+        w24 = w18 * w34;
+        w60 = w36 * w36;
+        w24 = w24 * w60;
+        w58 = w58 - w24;
+        w24 = w18 * w21;
+        w24 = w24 * w36;
+        w58 = w58 - w24;
+        w24 = w14 * w25;
+        w24 = w24 * w59;
+        w58 = w58 - w24;
+        w14 = w14 * w29;
+        w14 = w14 * w60;
+        w58 = w58 - w14;
+        w28 = w28 * w29;
+        w28 = w28 * w36;
+        w58 = w58 - w28;
+        w31 = w31 * w25;
+        w31 = w31 * w39;
+        w58 = w58 - w31;
+        w58 = w57 * w58;
+        w31 = w10 * w58;
+        w56 = w56 + w31;
+        w56 = w1 * w56;
+        w56 = w32 + w56;
+        w31 = w18 * w56;
+        w31 = w31 * w36;
+        w47 = w47 + w31;
+        w7 = w7 * w37;
+        w10 = w10 * w34;
+        w7 = w7 + w10;
+        w7 = w1 * w7;
+        w7 = w35 + w7;
+        w10 = w7 * w29;
+        w10 = w10 * w36;
+        w47 = w47 + w10;
+        w10 = w12 * w56;
+        w10 = w10 * w39;
+        w47 = w47 - w10;
+        w10 = w7 * w25;
+        w10 = w10 * w39;
+        w47 = w47 - w10;
+        w47 = w11 * w47;
+        w10 = w43 * w47;
+        w41 = w41 + w10;
+        w41 = w1 * w41;
+        w41 = w6 + w41;
+        w10 = w38 * w41;
+        w4 = w4 + w10;
+        w10 = -0.322376179245283;
+        w31 = 2.9525986892242035;
+        w28 = w31 * w8;
+        w14 = -11.595793324188385;
+        w24 = w14 * w17;
+        w28 = w28 + w24;
+        w24 = 9.822892851699436;
+        w61 = w24 * w47;
+        w28 = w28 + w61;
+        w61 = -0.2908093278463649;
+        w62 = w40 * w15;
+        w63 = w42 * w46;
+        w62 = w62 + w63;
+        w63 = w12 * w9;
+        w64 = in3[2 * QC_DP5_BLOCK + l];
+        w64 = w64 * w48;
+        w63 = w63 + w64;
+        w64 = w55 * w25;
+        w63 = w63 + w64;
+        w64 = w12 * w44;
+        w63 = w63 - w64;
+        w64 = w52 * w25;
+        w63 = w63 - w64;
+        w64 = w52 * w48;
+        w63 = w63 - w64;
+        w64 = w12 * w56;
+        w64 = w64 * w39;
+        w63 = w63 + w64;
+        w64 = w7 * w25;
+        w64 = w64 * w39;
+        w63 = w63 + w64;
+        w63 = w45 * w63;
+        w64 = w43 * w63;
+        w62 = w62 + w64;
+        w62 = w1 * w62;
+        w62 = w13 + w62;
+        w64 = w12 * w62;
+        w65 = w40 * w20;
+        w66 = w42 * w51;
+        w65 = w65 + w66;
+        w66 = w18 * w9;
+        w67 = in3[3 * QC_DP5_BLOCK + l];
+        w67 = w67 * w53;
+        w66 = w66 + w67;
+        w67 = w55 * w29;
+        w66 = w66 + w67;
+        w67 = w18 * w49;
+        w66 = w66 - w67;
+        w67 = w54 * w29;
+        w66 = w66 - w67;
+        w67 = w54 * w53;
+        w66 = w66 - w67;
+        w67 = w18 * w56;
+        w67 = w67 * w36;
+        w66 = w66 - w67;
+        w67 = w7 * w29;
+        w67 = w67 * w36;
+        w66 = w66 - w67;
+        w66 = w50 * w66;
+        w67 = w43 * w66;
+        w65 = w65 + w67;
+        w65 = w1 * w65;
+        w65 = w19 + w65;
+        w67 = w18 * w65;
+        w64 = w64 + w67;
+        w67 = w40 * w23;
+        w68 = w42 * w16;
+        w67 = w67 + w68;
+        w68 = w43 * w44;
+        w67 = w67 + w68;
+        w67 = w1 * w67;
+        w67 = w22 + w67;
+        w68 = w67 * w25;
+        w64 = w64 + w68;
+        w68 = w40 * w27;
+        w69 = w42 * w21;
+        w68 = w68 + w69;
+        w69 = w43 * w49;
+        w68 = w68 + w69;
+        w68 = w1 * w68;
+        w68 = w26 + w68;
+        w69 = w68 * w29;
+        w64 = w64 + w69;
+        w69 = w12 * w41;
+        w64 = w64 - w69;
+        w69 = w18 * w41;
+        w64 = w64 - w69;
+        w69 = w40 * w3;
+        w70 = w42 * w30;
+        w69 = w69 + w70;
+        w70 = w43 * w9;
+        w69 = w69 + w70;
+        w69 = w1 * w69;
+        w69 = w0 + w69;
+        w70 = w69 * w25;
+        w64 = w64 - w70;
+        w70 = w69 * w29;
+        w64 = w64 - w70;
+        w70 = w40 * w33;
+        w71 = w42 * w58;
+        w70 = w70 + w71;
+        w71 = w12 * w44;
+        w71 = w71 * w39;
+        w72 = w18 * w9;
+        w72 = w72 * w36;
+        w71 = w71 + w72;
+        w52 = w52 * w25;
+        w52 = w52 * w39;
+        w71 = w71 + w52;
+        w52 = w55 * w29;
+        w52 = w52 * w36;
+        w71 = w71 + w52;
+        w52 = w12 * w56;
+        w52 = w52 * w59;
+        w71 = w71 - w52;
+        w52 = w12 * w9;
+        w52 = w52 * w39;
+        w71 = w71 - w52;
+        w52 = w18 * w56;
+        w52 = w52 * w60;
+        w71 = w71 - w52;
+        w52 = w18 * w49;
+        w52 = w52 * w36;
+        w71 = w71 - w52;
+        w52 = w7 * w25;
+        w52 = w52 * w59;
+        w71 = w71 - w52;
+        w7 = w7 * w29;
+        w7 = w7 * w60;
+        w71 = w71 - w7;
+        w54 = w54 * w29;
+        w54 = w54 * w36;
+        w71 = w71 - w54;
+        w55 = w55 * w25;
+        w55 = w55 * w39;
+        w71 = w71 - w55;
+        w71 = w57 * w71;
+        w55 = w43 * w71;
+        w70 = w70 + w55;
+        w70 = w1 * w70;
+        w70 = w32 + w70;
+        w55 = w18 * w70;
+        w55 = w55 * w36;
+        w64 = w64 + w55;
+        w40 = w40 * w37;
+        w42 = w42 * w34;
+        w40 = w40 + w42;
+        w43 = w43 * w56;
+        w40 = w40 + w43;
+        w40 = w1 * w40;
+        w40 = w35 + w40;
+        w43 = w40 * w29;
+        w43 = w43 * w36;
+        w64 = w64 + w43;
+        w43 = w12 * w70;
+        w43 = w43 * w39;
+        w64 = w64 - w43;
+        w43 = w40 * w25;
+        w43 = w43 * w39;
+        w64 = w64 - w43;
+        w64 = w11 * w64;
+        w43 = w61 * w64;
+        w28 = w28 + w43;
+        w28 = w1 * w28;
+        w28 = w6 + w28;
+        w43 = w10 * w28;
+        w4 = w4 + w43;
+        w43 = 0.13095238095238096;
+        w42 = 2.8462752525252526;
+        w55 = w42 * w8;
+        w54 = -10.757575757575758;
+        w7 = w54 * w17;
+        w55 = w55 + w7;
+        w7 = 8.906422717743473;
+        w52 = w7 * w47;
+        w55 = w55 + w52;
+        w52 = 0.2784090909090909;
+        w72 = w52 * w64;
+        w55 = w55 + w72;
+        w72 = -0.2735313036020583;
+        w73 = w31 * w15;
+        w74 = w14 * w46;
+        w73 = w73 + w74;
+        w74 = w24 * w63;
+        w73 = w73 + w74;
+        w74 = w12 * w41;
+        w75 = in3[4 * QC_DP5_BLOCK + l];
+        w75 = w75 * w48;
+        w74 = w74 + w75;
+        w75 = w69 * w25;
+        w74 = w74 + w75;
+        w75 = w12 * w62;
+        w74 = w74 - w75;
+        w75 = w67 * w25;
+        w74 = w74 - w75;
+        w75 = w67 * w48;
+        w74 = w74 - w75;
+        w75 = w12 * w70;
+        w75 = w75 * w39;
+        w74 = w74 + w75;
+        w75 = w40 * w25;
+        w75 = w75 * w39;
+        w74 = w74 + w75;
+        w74 = w45 * w74;
+        w75 = w61 * w74;
+        w73 = w73 + w75;
+        w73 = w1 * w73;
+        w73 = w13 + w73;
+        w75 = w12 * w73;
+        w76 = w31 * w20;
+        w77 = w14 * w51;
+        w76 = w76 + w77;
+        w77 = w24 * w66;
+        w76 = w76 + w77;
+        w77 = w18 * w41;
+        w78 = in3[5 * QC_DP5_BLOCK + l];
+        w78 = w78 * w53;
+        w77 = w77 + w78;
+        w78 = w69 * w29;
+        w77 = w77 + w78;
+        w78 = w18 * w65;
+        w77 = w77 - w78;
+        w78 = w68 * w29;
+        w77 = w77 - w78;
+        w78 = w68 * w53;
+        w77 = w77 - w78;
+        w78 = w18 * w70;
+        w78 = w78 * w36;
+        w77 = w77 - w78;
+        w78 = w40 * w29;
+        w78 = w78 * w36;
+        w77 = w77 - w78;
+        w77 = w50 * w77;
+        w78 = w61 * w77;
+        w76 = w76 + w78;
+        w76 = w1 * w76;
+        w76 = w19 + w76;
+        w78 = w18 * w76;
+        w75 = w75 + w78;
+        w78 = w31 * w23;
+        w79 = w14 * w16;
+        w78 = w78 + w79;
+        w79 = w24 * w44;
+        w78 = w78 + w79;
+        w79 = w61 * w62;
+        w78 = w78 + w79;
+        w78 = w1 * w78;
+        w78 = w22 + w78;
+        w79 = w78 * w25;
+        w75 = w75 + w79;
+        w79 = w31 * w27;
+        w80 = w14 * w21;
+        w79 = w79 + w80;
+        w80 = w24 * w49;
+        w79 = w79 + w80;
+        w80 = w61 * w65;
+        w79 = w79 + w80;
+        w79 = w1 * w79;
+        w79 = w26 + w79;
+        w80 = w79 * w29;
+        w75 = w75 + w80;
+        w80 = w12 * w28;
+        w75 = w75 - w80;
+        w80 = w18 * w28;
+        w75 = w75 - w80;
+        w80 = w31 * w3;
+        w81 = w14 * w30;
+        w80 = w80 + w81;
+        w81 = w24 * w9;
+        w80 = w80 + w81;
+        w81 = w61 * w41;
+        w80 = w80 + w81;
+        w80 = w1 * w80;
+        w80 = w0 + w80;
+        w81 = w80 * w25;
+        w75 = w75 - w81;
+        w81 = w80 * w29;
+        w75 = w75 - w81;
+        w81 = w31 * w33;
+        w82 = w14 * w58;
+        w81 = w81 + w82;
+        w82 = w24 * w71;
+        w81 = w81 + w82;
+        w82 = w12 * w62;
+        w82 = w82 * w39;
+        w83 = w18 * w41;
+        w83 = w83 * w36;
+        w82 = w82 + w83;
+        w67 = w67 * w25;
+        w67 = w67 * w39;
+        w82 = w82 + w67;
+        w67 = w69 * w29;
+        w67 = w67 * w36;
+        w82 = w82 + w67;
+        w67 = w12 * w70;
+        w67 = w67 * w59;
+        w82 = w82 - w67;
+        w67 = w12 * w41;
+        w67 = w67 * w39;
+        w82 = w82 - w67;
+        w67 = w18 * w70;
+        w67 = w67 * w60;
+        w82 = w82 - w67;
+        w67 = w18 * w65;
+        w67 = w67 * w36;
+        w82 = w82 - w67;
+        w67 = w40 * w25;
+        w67 = w67 * w59;
+        w82 = w82 - w67;
+        w40 = w40 * w29;
+        w40 = w40 * w60;
+        w82 = w82 - w40;
+        w68 = w68 * w29;
+        w68 = w68 * w36;
+        w82 = w82 - w68;
+        w69 = w69 * w25;
+        w69 = w69 * w39;
+        w82 = w82 - w69;
+        w82 = w57 * w82;
+        w69 = w61 * w82;
+        w81 = w81 + w69;
+        w81 = w1 * w81;
+        w81 = w32 + w81;
+        w69 = w18 * w81;
+        w69 = w69 * w36;
+        w75 = w75 + w69;
+        w31 = w31 * w37;
+        w14 = w14 * w34;
+        w31 = w31 + w14;
+        w24 = w24 * w56;
+        w31 = w31 + w24;
+        w61 = w61 * w70;
+        w31 = w31 + w61;
+        w31 = w1 * w31;
+        w31 = w35 + w31;
+        w61 = w31 * w29;
+        w61 = w61 * w36;
+        w75 = w75 + w61;
+        w61 = w12 * w81;
+        w61 = w61 * w39;
+        w75 = w75 - w61;
+        w61 = w31 * w25;
+        w61 = w61 * w39;
+        w75 = w75 - w61;
+        w75 = w11 * w75;
+        w61 = w72 * w75;
+        w55 = w55 + w61;
+        w55 = w1 * w55;
+        w55 = w6 + w55;
+        w61 = w43 * w55;
+        w4 = w4 + w61;
+        w4 = w1 * w4;
+        w4 = w0 + w4;
+        out0[0 * QC_DP5_BLOCK + l] = w4;
+        w61 = w2 * w37;
+        w24 = w5 * w56;
+        w61 = w61 + w24;
+        w24 = w38 * w70;
+        w61 = w61 + w24;
+        w24 = w10 * w81;
+        w61 = w61 + w24;
+        w24 = w42 * w33;
+        w14 = w54 * w58;
+        w24 = w24 + w14;
+        w14 = w7 * w71;
+        w24 = w24 + w14;
+        w14 = w52 * w82;
+        w24 = w24 + w14;
+        w14 = w12 * w73;
+        w14 = w14 * w39;
+        w69 = w18 * w28;
+        w69 = w69 * w36;
+        w14 = w14 + w69;
+        w69 = w78 * w25;
+        w69 = w69 * w39;
+        w14 = w14 + w69;
+        w69 = w80 * w29;
+        w69 = w69 * w36;
+        w14 = w14 + w69;
+        w69 = w12 * w81;
+        w69 = w69 * w59;
+        w14 = w14 - w69;
+        w69 = w12 * w28;
+        w69 = w69 * w39;
+        w14 = w14 - w69;
+        w69 = w18 * w81;
+        w69 = w69 * w60;
+        w14 = w14 - w69;
+        w69 = w18 * w76;
+        w69 = w69 * w36;
+        w14 = w14 - w69;
+        w69 = w31 * w25;
+        w69 = w69 * w59;
+        w14 = w14 - w69;
+        w69 = w31 * w29;
+        w69 = w69 * w60;
+        w14 = w14 - w69;
+        w69 = w79 * w29;
+        w69 = w69 * w36;
+        w14 = w14 - w69;
+        w69 = w80 * w25;
+        w69 = w69 * w39;
+        w14 = w14 - w69;
+        w14 = w57 * w14;
+        w69 = w72 * w14;
+        w24 = w24 + w69;
+        w24 = w1 * w24;
+        w24 = w32 + w24;
+        w69 = w43 * w24;
+        w61 = w61 + w69;
+        w61 = w1 * w61;
+        w61 = w35 + w61;
+        out0[1 * QC_DP5_BLOCK + l] = w61;
+        w69 = w2 * w23;
+        w68 = w5 * w44;
+        w69 = w69 + w68;
+        w68 = w38 * w62;
+        w69 = w69 + w68;
+        w68 = w10 * w73;
+        w69 = w69 + w68;
+        w68 = w42 * w15;
+        w40 = w54 * w46;
+        w68 = w68 + w40;
+        w40 = w7 * w63;
+        w68 = w68 + w40;
+        w40 = w52 * w74;
+        w68 = w68 + w40;
+        w40 = w12 * w28;
+        w67 = in3[6 * QC_DP5_BLOCK + l];
+        w67 = w67 * w48;
+        w40 = w40 + w67;
+        w67 = w80 * w25;
+        w40 = w40 + w67;
+        w67 = w12 * w73;
+        w40 = w40 - w67;
+        w67 = w78 * w25;
+        w40 = w40 - w67;
+        w78 = w78 * w48;
+        w40 = w40 - w78;
+        w78 = w12 * w81;
+        w78 = w78 * w39;
+        w40 = w40 + w78;
+        w78 = w31 * w25;
+        w78 = w78 * w39;
+        w40 = w40 + w78;
+        w40 = w45 * w40;
+        w78 = w72 * w40;
+        w68 = w68 + w78;
+        w68 = w1 * w68;
+        w68 = w13 + w68;
+        w78 = w43 * w68;
+        w69 = w69 + w78;
+        w69 = w1 * w69;
+        w69 = w22 + w69;
+        out0[2 * QC_DP5_BLOCK + l] = w69;
+        w78 = w2 * w27;
+        w67 = w5 * w49;
+        w78 = w78 + w67;
+        w67 = w38 * w65;
+        w78 = w78 + w67;
+        w67 = w10 * w76;
+        w78 = w78 + w67;
+        w67 = w42 * w20;
+        w83 = w54 * w51;
+        w67 = w67 + w83;
+        w83 = w7 * w66;
+        w67 = w67 + w83;
+        w83 = w52 * w77;
+        w67 = w67 + w83;
+        w83 = w18 * w28;
+        w84 = in3[7 * QC_DP5_BLOCK + l];
+        w84 = w84 * w53;
+        w83 = w83 + w84;
+        w80 = w80 * w29;
+        w83 = w83 + w80;
+        w80 = w18 * w76;
+        w83 = w83 - w80;
+        w80 = w79 * w29;
+        w83 = w83 - w80;
+        w79 = w79 * w53;
+        w83 = w83 - w79;
+        w79 = w18 * w81;
+        w79 = w79 * w36;
+        w83 = w83 - w79;
+        w31 = w31 * w29;
+        w31 = w31 * w36;
+        w83 = w83 - w31;
+        w83 = w50 * w83;
+        w31 = w72 * w83;
+        w67 = w67 + w31;
+        w67 = w1 * w67;
+        w67 = w19 + w67;
+        w31 = w43 * w67;
+        w78 = w78 + w31;
+        w78 = w1 * w78;
+        w78 = w26 + w78;
+        out0[3 * QC_DP5_BLOCK + l] = w78;
+        w31 = w2 * w8;
+        w79 = w5 * w47;
+        w31 = w31 + w79;
+        w79 = w38 * w64;
+        w31 = w31 + w79;
+        w79 = w10 * w75;
+        w31 = w31 + w79;
+        w79 = w12 * w68;
+        w80 = w18 * w67;
+        w79 = w79 + w80;
+        w80 = w42 * w23;
+        w84 = w54 * w16;
+        w80 = w80 + w84;
+        w84 = w7 * w44;
+        w80 = w80 + w84;
+        w84 = w52 * w62;
+        w80 = w80 + w84;
+        w84 = w72 * w73;
+        w80 = w80 + w84;
+        w80 = w1 * w80;
+        w22 = w22 + w80;
+        w80 = w22 * w25;
+        w79 = w79 + w80;
+        w80 = w42 * w27;
+        w84 = w54 * w21;
+        w80 = w80 + w84;
+        w84 = w7 * w49;
+        w80 = w80 + w84;
+        w84 = w52 * w65;
+        w80 = w80 + w84;
+        w84 = w72 * w76;
+        w80 = w80 + w84;
+        w80 = w1 * w80;
+        w26 = w26 + w80;
+        w80 = w26 * w29;
+        w79 = w79 + w80;
+        w80 = w12 * w55;
+        w79 = w79 - w80;
+        w80 = w18 * w55;
+        w79 = w79 - w80;
+        w80 = w42 * w3;
+        w84 = w54 * w30;
+        w80 = w80 + w84;
+        w84 = w7 * w9;
+        w80 = w80 + w84;
+        w84 = w52 * w41;
+        w80 = w80 + w84;
+        w84 = w72 * w28;
+        w80 = w80 + w84;
+        w80 = w1 * w80;
+        w0 = w0 + w80;
+        w80 = w0 * w25;
+        w79 = w79 - w80;
+        w80 = w0 * w29;
+        w79 = w79 - w80;
+        w80 = w18 * w24;
+        w80 = w80 * w36;
+        w79 = w79 + w80;
+        w42 = w42 * w37;
+        w54 = w54 * w34;
+        w42 = w42 + w54;
+        w7 = w7 * w56;
+        w42 = w42 + w7;
+        w52 = w52 * w70;
+        w42 = w42 + w52;
+        w72 = w72 * w81;
+        w42 = w42 + w72;
+        w42 = w1 * w42;
+        w35 = w35 + w42;
+        w42 = w35 * w29;
+        w42 = w42 * w36;
+        w79 = w79 + w42;
+        w42 = w12 * w24;
+        w42 = w42 * w39;
+        w79 = w79 - w42;
+        w42 = w35 * w25;
+        w42 = w42 * w39;
+        w79 = w79 - w42;
+        w79 = w11 * w79;
+        w42 = w43 * w79;
+        w31 = w31 + w42;
+        w31 = w1 * w31;
+        w6 = w6 + w31;
+        out0[4 * QC_DP5_BLOCK + l] = w6;
+        w31 = w2 * w33;
+        w42 = w5 * w71;
+        w31 = w31 + w42;
+        w42 = w38 * w82;
+        w31 = w31 + w42;
+        w42 = w10 * w14;
+        w31 = w31 + w42;
+        w42 = w12 * w68;
+        w42 = w42 * w39;
+        w72 = w18 * w55;
+        w72 = w72 * w36;
+        w42 = w42 + w72;
+        w72 = w22 * w25;
+        w72 = w72 * w39;
+        w42 = w42 + w72;
+        w72 = w0 * w29;
+        w72 = w72 * w36;
+        w42 = w42 + w72;
+        w72 = w12 * w24;
+        w72 = w72 * w59;
+        w42 = w42 - w72;
+        w72 = w12 * w55;
+        w72 = w72 * w39;
+        w42 = w42 - w72;
+        w72 = w18 * w24;
+        w72 = w72 * w60;
+        w42 = w42 - w72;
+        w72 = w18 * w67;
+        w72 = w72 * w36;
+        w42 = w42 - w72;
+        w72 = w35 * w25;
+        w72 = w72 * w59;
+        w42 = w42 - w72;
+        w72 = w35 * w29;
+        w72 = w72 * w60;
+        w42 = w42 - w72;
+        w72 = w26 * w29;
+        w72 = w72 * w36;
+        w42 = w42 - w72;
+        w72 = w0 * w25;
+        w72 = w72 * w39;
+        w42 = w42 - w72;
+        w42 = w57 * w42;
+        w72 = w43 * w42;
+        w31 = w31 + w72;
+        w31 = w1 * w31;
+        w32 = w32 + w31;
+        out0[5 * QC_DP5_BLOCK + l] = w32;
+        w31 = w2 * w15;
+        w72 = w5 * w63;
+        w31 = w31 + w72;
+        w72 = w38 * w74;
+        w31 = w31 + w72;
+        w72 = w10 * w40;
+        w31 = w31 + w72;
+        w72 = w12 * w55;
+        w52 = in3[8 * QC_DP5_BLOCK + l];
+        w52 = w52 * w48;
+        w72 = w72 + w52;
+        w52 = w0 * w25;
+        w72 = w72 + w52;
+        w52 = w12 * w68;
+        w72 = w72 - w52;
+        w52 = w22 * w25;
+        w72 = w72 - w52;
+        w22 = w22 * w48;
+        w72 = w72 - w22;
+        w22 = w12 * w24;
+        w22 = w22 * w39;
+        w72 = w72 + w22;
+        w22 = w35 * w25;
+        w22 = w22 * w39;
+        w72 = w72 + w22;
+        w72 = w45 * w72;
+        w22 = w43 * w72;
+        w31 = w31 + w22;
+        w31 = w1 * w31;
+        w13 = w13 + w31;
+        out0[6 * QC_DP5_BLOCK + l] = w13;
+        w2 = w2 * w20;
+        w5 = w5 * w66;
+        w2 = w2 + w5;
+        w38 = w38 * w77;
+        w2 = w2 + w38;
+        w10 = w10 * w83;
+        w2 = w2 + w10;
+        w10 = w18 * w55;
+        w38 = in3[9 * QC_DP5_BLOCK + l];
+        w38 = w38 * w53;
+        w10 = w10 + w38;
+        w0 = w0 * w29;
+        w10 = w10 + w0;
+        w0 = w18 * w67;
+        w10 = w10 - w0;
+        w0 = w26 * w29;
+        w10 = w10 - w0;
+        w26 = w26 * w53;
+        w10 = w10 - w26;
+        w26 = w18 * w24;
+        w26 = w26 * w36;
+        w10 = w10 - w26;
+        w35 = w35 * w29;
+        w35 = w35 * w36;
+        w10 = w10 - w35;
+        w10 = w50 * w10;
+        w43 = w43 * w10;
+        w2 = w2 + w43;
+        w2 = w1 * w2;
+        w19 = w19 + w2;
+        out0[7 * QC_DP5_BLOCK + l] = w19;
+        out1[0 * QC_DP5_BLOCK + l] = w30;
+        out1[1 * QC_DP5_BLOCK + l] = w34;
+        out1[2 * QC_DP5_BLOCK + l] = w16;
+        out1[3 * QC_DP5_BLOCK + l] = w21;
+        out1[4 * QC_DP5_BLOCK + l] = w17;
+        out1[5 * QC_DP5_BLOCK + l] = w58;
+        out1[6 * QC_DP5_BLOCK + l] = w46;
+        out1[7 * QC_DP5_BLOCK + l] = w51;
+        out1[8 * QC_DP5_BLOCK + l] = w9;
+        out1[9 * QC_DP5_BLOCK + l] = w56;
+        out1[10 * QC_DP5_BLOCK + l] = w44;
+        out1[11 * QC_DP5_BLOCK + l] = w49;
+        out1[12 * QC_DP5_BLOCK + l] = w47;
+        out1[13 * QC_DP5_BLOCK + l] = w71;
+        out1[14 * QC_DP5_BLOCK + l] = w63;
+        out1[15 * QC_DP5_BLOCK + l] = w66;
+        out1[16 * QC_DP5_BLOCK + l] = w41;
+        out1[17 * QC_DP5_BLOCK + l] = w70;
+        out1[18 * QC_DP5_BLOCK + l] = w62;
+        out1[19 * QC_DP5_BLOCK + l] = w65;
+        out1[20 * QC_DP5_BLOCK + l] = w64;
+        out1[21 * QC_DP5_BLOCK + l] = w82;
+        out1[22 * QC_DP5_BLOCK + l] = w74;
+        out1[23 * QC_DP5_BLOCK + l] = w77;
+        out1[24 * QC_DP5_BLOCK + l] = w28;
+        out1[25 * QC_DP5_BLOCK + l] = w81;
+        out1[26 * QC_DP5_BLOCK + l] = w73;
+        out1[27 * QC_DP5_BLOCK + l] = w76;
+        out1[28 * QC_DP5_BLOCK + l] = w75;
+        out1[29 * QC_DP5_BLOCK + l] = w14;
+        out1[30 * QC_DP5_BLOCK + l] = w40;
+        out1[31 * QC_DP5_BLOCK + l] = w83;
+        out1[32 * QC_DP5_BLOCK + l] = w55;
+        out1[33 * QC_DP5_BLOCK + l] = w24;
+        out1[34 * QC_DP5_BLOCK + l] = w68;
+        out1[35 * QC_DP5_BLOCK + l] = w67;
+        out1[36 * QC_DP5_BLOCK + l] = w79;
+        out1[37 * QC_DP5_BLOCK + l] = w42;
+        out1[38 * QC_DP5_BLOCK + l] = w72;
+        out1[39 * QC_DP5_BLOCK + l] = w10;
+        out1[40 * QC_DP5_BLOCK + l] = w6;
+        out1[41 * QC_DP5_BLOCK + l] = w32;
+        out1[42 * QC_DP5_BLOCK + l] = w13;
+        out1[43 * QC_DP5_BLOCK + l] = w19;
+        w51 = w12 * w13;
+        w46 = w18 * w19;
+        w51 = w51 + w46;
+        w46 = w69 * w25;
+        w51 = w51 + w46;
+        w46 = w78 * w29;
+        w51 = w51 + w46;
+        w46 = w12 * w6;
+        w51 = w51 - w46;
+        w46 = w18 * w6;
+        w51 = w51 - w46;
+        w46 = w4 * w25;
+        w51 = w51 - w46;
+        w46 = w4 * w29;
+        w51 = w51 - w46;
+        w46 = w18 * w32;
+        w46 = w46 * w36;
+        w51 = w51 + w46;
+        w46 = w61 * w29;
+        w46 = w46 * w36;
+        w51 = w51 + w46;
+        w46 = w12 * w32;
+        w46 = w46 * w39;
+        w51 = w51 - w46;
+        w46 = w61 * w25;
+        w46 = w46 * w39;
+        w51 = w51 - w46;
+        w11 = w11 * w51;
+        out1[44 * QC_DP5_BLOCK + l] = w11;
+        w51 = w12 * w13;
+        w51 = w51 * w39;
+        w46 = w18 * w6;
+        w46 = w46 * w36;
+        w51 = w51 + w46;
+        w46 = w69 * w25;
+        w46 = w46 * w39;
+        w51 = w51 + w46;
+        w46 = w4 * w29;
+        w46 = w46 * w36;
+        w51 = w51 + w46;
+        w46 = w12 * w32;
+        w46 = w46 * w59;
+        w51 = w51 - w46;
+        w46 = w12 * w6;
+        w46 = w46 * w39;
+        w51 = w51 - w46;
+        w46 = w18 * w32;
+        w46 = w46 * w60;
+        w51 = w51 - w46;
+        w46 = w18 * w19;
+        w46 = w46 * w36;
+        w51 = w51 - w46;
+        w46 = w61 * w25;
+        w46 = w46 * w59;
+        w51 = w51 - w46;
+        w46 = w61 * w29;
+        w46 = w46 * w60;
+        w51 = w51 - w46;
+        w46 = w78 * w29;
+        w46 = w46 * w36;
+        w51 = w51 - w46;
+        w46 = w4 * w25;
+        w46 = w46 * w39;
+        w51 = w51 - w46;
+        w57 = w57 * w51;
+        out1[45 * QC_DP5_BLOCK + l] = w57;
+        w51 = w12 * w6;
+        w46 = in3[10 * QC_DP5_BLOCK + l];
+        w46 = w46 * w48;
+        w51 = w51 + w46;
+        w46 = w4 * w25;
+        w51 = w51 + w46;
+        w46 = w12 * w13;
+        w51 = w51 - w46;
+        w46 = w69 * w25;
+        w51 = w51 - w46;
+        w69 = w69 * w48;
+        w51 = w51 - w69;
+        w12 = w12 * w32;
+        w12 = w12 * w39;
+        w51 = w51 + w12;
+        w25 = w61 * w25;
+        w25 = w25 * w39;
+        w51 = w51 + w25;
+        w45 = w45 * w51;
+        out1[46 * QC_DP5_BLOCK + l] = w45;
+        w51 = w18 * w6;
+        w25 = in3[11 * QC_DP5_BLOCK + l];
+        w25 = w25 * w53;
+        w51 = w51 + w25;
+        w4 = w4 * w29;
+        w51 = w51 + w4;
+        w4 = w18 * w19;
+        w51 = w51 - w4;
+        w4 = w78 * w29;
+        w51 = w51 - w4;
+        w78 = w78 * w53;
+        w51 = w51 - w78;
+        w18 = w18 * w32;
+        w18 = w18 * w36;
+        w51 = w51 - w18;
+        w61 = w61 * w29;
+        w61 = w61 * w36;
+        w51 = w51 - w61;
+        w50 = w50 * w51;
+        out1[47 * QC_DP5_BLOCK + l] = w50;
+        w51 = 0.0012326388888888888;
+        w61 = w51 * w3;
+        w36 = -0.0042527702905061394;
+        w29 = w36 * w9;
+        w61 = w61 + w29;
+        w29 = 0.03697916666666667;
+        w18 = w29 * w41;
+        w61 = w61 + w18;
+        w18 = -0.05086379716981132;
+        w78 = w18 * w28;
+        w61 = w61 + w78;
+        w78 = 0.0419047619047619;
+        w53 = w78 * w55;
+        w61 = w61 + w53;
+        w53 = -0.025;
+        w4 = w53 * w6;
+        w61 = w61 + w4;
+        w61 = w1 * w61;
+        out2[0 * QC_DP5_BLOCK + l] = w61;
+        w61 = w51 * w37;
+        w4 = w36 * w56;
+        w61 = w61 + w4;
+        w4 = w29 * w70;
+        w61 = w61 + w4;
+        w4 = w18 * w81;
+        w61 = w61 + w4;
+        w4 = w78 * w24;
+        w61 = w61 + w4;
+        w4 = w53 * w32;
+        w61 = w61 + w4;
+        w61 = w1 * w61;
+        out2[1 * QC_DP5_BLOCK + l] = w61;
+        w61 = w51 * w23;
+        w4 = w36 * w44;
+        w61 = w61 + w4;
+        w4 = w29 * w62;
+        w61 = w61 + w4;
+        w4 = w18 * w73;
+        w61 = w61 + w4;
+        w4 = w78 * w68;
+        w61 = w61 + w4;
+        w4 = w53 * w13;
+        w61 = w61 + w4;
+        w61 = w1 * w61;
+        out2[2 * QC_DP5_BLOCK + l] = w61;
+        w61 = w51 * w27;
+        w4 = w36 * w49;
+        w61 = w61 + w4;
+        w4 = w29 * w65;
+        w61 = w61 + w4;
+        w4 = w18 * w76;
+        w61 = w61 + w4;
+        w4 = w78 * w67;
+        w61 = w61 + w4;
+        w4 = w53 * w19;
+        w61 = w61 + w4;
+        w61 = w1 * w61;
+        out2[3 * QC_DP5_BLOCK + l] = w61;
+        w61 = w51 * w8;
+        w4 = w36 * w47;
+        w61 = w61 + w4;
+        w4 = w29 * w64;
+        w61 = w61 + w4;
+        w4 = w18 * w75;
+        w61 = w61 + w4;
+        w4 = w78 * w79;
+        w61 = w61 + w4;
+        w4 = w53 * w11;
+        w61 = w61 + w4;
+        w61 = w1 * w61;
+        out2[4 * QC_DP5_BLOCK + l] = w61;
+        w61 = w51 * w33;
+        w4 = w36 * w71;
+        w61 = w61 + w4;
+        w4 = w29 * w82;
+        w61 = w61 + w4;
+        w4 = w18 * w14;
+        w61 = w61 + w4;
+        w4 = w78 * w42;
+        w61 = w61 + w4;
+        w4 = w53 * w57;
+        w61 = w61 + w4;
+        w61 = w1 * w61;
+        out2[5 * QC_DP5_BLOCK + l] = w61;
+        w61 = w51 * w15;
+        w4 = w36 * w63;
+        w61 = w61 + w4;
+        w4 = w29 * w74;
+        w61 = w61 + w4;
+        w4 = w18 * w40;
+        w61 = w61 + w4;
+        w4 = w78 * w72;
+        w61 = w61 + w4;
+        w4 = w53 * w45;
+        w61 = w61 + w4;
+        w61 = w1 * w61;
+        out2[6 * QC_DP5_BLOCK + l] = w61;
+        w51 = w51 * w20;
+        w36 = w36 * w66;
+        w51 = w51 + w36;
+        w29 = w29 * w77;
+        w51 = w51 + w29;
+        w18 = w18 * w83;
+        w51 = w51 + w18;
+        w78 = w78 * w10;
+        w51 = w51 + w78;
+        w53 = w53 * w50;
+        w51 = w51 + w53;
+        w51 = w1 * w51;
+        out2[7 * QC_DP5_BLOCK + l] = w51;
+        w51 = -1.1270175653862835;
+        w3 = w51 * w3;
+        w53 = 2.675424484351598;
+        w9 = w53 * w9;
+        w3 = w3 + w9;
+        w9 = -5.685526961588504;
+        w41 = w9 * w41;
+        w3 = w3 + w41;
+        w41 = 3.5219323679207912;
+        w28 = w41 * w28;
+        w3 = w3 + w28;
+        w28 = -1.7672812570757455;
+        w55 = w28 * w55;
+        w3 = w3 + w55;
+        w55 = 2.382468931778144;
+        w6 = w55 * w6;
+        w3 = w3 + w6;
+        w3 = w1 * w3;
+        out3[0 * QC_DP5_BLOCK + l] = w3;
+        w37 = w51 * w37;
+        w56 = w53 * w56;
+        w37 = w37 + w56;
+        w70 = w9 * w70;
+        w37 = w37 + w70;
+        w81 = w41 * w81;
+        w37 = w37 + w81;
+        w24 = w28 * w24;
+        w37 = w37 + w24;
+        w32 = w55 * w32;
+        w37 = w37 + w32;
+        w37 = w1 * w37;
+        out3[1 * QC_DP5_BLOCK + l] = w37;
+        w23 = w51 * w23;
+        w44 = w53 * w44;
+        w23 = w23 + w44;
+        w62 = w9 * w62;
+        w23 = w23 + w62;
+        w73 = w41 * w73;
+        w23 = w23 + w73;
+        w68 = w28 * w68;
+        w23 = w23 + w68;
+        w13 = w55 * w13;
+        w23 = w23 + w13;
+        w23 = w1 * w23;
+        out3[2 * QC_DP5_BLOCK + l] = w23;
+        w27 = w51 * w27;
+        w49 = w53 * w49;
+        w27 = w27 + w49;
+        w65 = w9 * w65;
+        w27 = w27 + w65;
+        w76 = w41 * w76;
+        w27 = w27 + w76;
+        w67 = w28 * w67;
+        w27 = w27 + w67;
+        w19 = w55 * w19;
+        w27 = w27 + w19;
+        w27 = w1 * w27;
+        out3[3 * QC_DP5_BLOCK + l] = w27;
+        w8 = w51 * w8;
+        w47 = w53 * w47;
+        w8 = w8 + w47;
+        w64 = w9 * w64;
+        w8 = w8 + w64;
+        w75 = w41 * w75;
+        w8 = w8 + w75;
+        w79 = w28 * w79;
+        w8 = w8 + w79;
+        w11 = w55 * w11;
+        w8 = w8 + w11;
+        w8 = w1 * w8;
+        out3[4 * QC_DP5_BLOCK + l] = w8;
+        w33 = w51 * w33;
+        w71 = w53 * w71;
+        w33 = w33 + w71;
+        w82 = w9 * w82;
+        w33 = w33 + w82;
+        w14 = w41 * w14;
+        w33 = w33 + w14;
+        w42 = w28 * w42;
+        w33 = w33 + w42;
+        w57 = w55 * w57;
+        w33 = w33 + w57;
+        w33 = w1 * w33;
+        out3[5 * QC_DP5_BLOCK + l] = w33;
+        w15 = w51 * w15;
+        w63 = w53 * w63;
+        w15 = w15 + w63;
+        w74 = w9 * w74;
+        w15 = w15 + w74;
+        w40 = w41 * w40;
+        w15 = w15 + w40;
+        w72 = w28 * w72;
+        w15 = w15 + w72;
+        w45 = w55 * w45;
+        w15 = w15 + w45;
+        w15 = w1 * w15;
+        out3[6 * QC_DP5_BLOCK + l] = w15;
+        w51 = w51 * w20;
+        w53 = w53 * w66;
+        w51 = w51 + w53;
+        w9 = w9 * w77;
+        w51 = w51 + w9;
+        w41 = w41 * w83;
+        w51 = w51 + w41;
+        w28 = w28 * w10;
+        w51 = w51 + w28;
+        w55 = w55 * w50;
+        w51 = w51 + w55;
+        w1 = w1 * w51;
+        out3[7 * QC_DP5_BLOCK + l] = w1;
+    }
+}
+
+/* One attempt of the QC_DP5_BLOCK lanes rows[] of model half_car with the blocked
+ * stages (their arrays lane-interleaved), then each lane's controller.
+ * Returns the number of lanes with an event. */
+QC_DP5_CLONES static int64_t half_car_block_step(qc_dp5_lanes *s, const int64_t *rows) {
+    enum { W = QC_DP5_BLOCK, N = 8, S = 7 };
+    double y[N * W], k1[N * W], h[W], u[(S - 1) * 2 * W], p[12 * W], q[4 * W];
+    double y_new[N * W], k[(S - 1) * N * W], err[N * W], d5[N * W], d5_l[N];
+    double norm[W], fac11[W], facold[W], facold_beta[W], hnew;
+    int64_t i, events = 0;
+    int l, j;
+    for (l = 0; l < W; ++l) {
+        i = rows[l];
+        h[l] = s->h[i];
+        for (j = 0; j < N; ++j) {
+            y[j * W + l] = s->y[i * N + j];
+            k1[j * W + l] = s->k[i * S * N + j];
+        }
+        road_stages(s, i, h[l], u + l, W);
+        for (j = 0; j < 12; ++j) p[j * W + l] = s->p[i * 12 + j];
+        q[0 * W + l] = 1.0 / p[0 * W + l];
+        q[1 * W + l] = 1.0 / p[1 * W + l];
+        q[2 * W + l] = 1.0 / p[4 * W + l];
+        q[3 * W + l] = 1.0 / p[5 * W + l];
+    }
+    half_car_dp5_stages_block(y, k1, h, u, p, q, y_new, k, err, d5);
+    /* the error estimates and the controller's powers over the block (as error_norm) */
+    for (l = 0; l < W; ++l) norm[l] = 0.0;
+    for (j = 0; j < N; ++j) {
+        for (l = 0; l < W; ++l) {
+            double sk = s->atol + s->rtol * max2(fabs(y[j * W + l]), fabs(y_new[j * W + l]));
+            double ei = err[j * W + l] / sk;
+            norm[l] += ei * ei;
+        }
+    }
+    for (l = 0; l < W; ++l) norm[l] = sqrt(norm[l] / (double)N);
+    for (l = 0; l < W; ++l) facold[l] = s->facold[rows[l]];
+    for (l = 0; l < W; ++l) {  /* controller_pow: vectorised, then the rare others */
+        fac11[l] = qc_pow(norm[l], EXPO1);
+        facold_beta[l] = qc_pow(facold[l], BETA);
+    }
+    for (l = 0; l < W; ++l) {
+        if (!pow_applies(norm[l])) fac11[l] = pow(norm[l], EXPO1);
+        if (!pow_applies(facold[l])) facold_beta[l] = pow(facold[l], BETA);
+    }
+    for (l = 0; l < W; ++l) {
+        i = rows[l];
+        /* the state and the last stage (the controller, the dense output and
+         * FSAL need no other) */
+        for (j = 0; j < N; ++j) {
+            s->y_new[i * N + j] = y_new[j * W + l];
+            s->k[i * S * N + (S - 1) * N + j] = k[((S - 2) * N + j) * W + l];
+            d5_l[j] = d5[j * W + l];
+        }
+        if (decide_step(s, i, N, norm[l], fac11[l], facold_beta[l], d5_l, &hnew))
+            accept_step(s, i, N, hnew, 1.0, 0);
+        events += pending(s, i);
+    }
+    return events;
+}
+
+/* One attempted step of every active lane of model half_car: whole
+ * blocks of lanes with the blocked stages, the rest lane by lane (the same
+ * arithmetic). Returns the number of lanes with an event. */
+int64_t half_car_dp5_step(qc_dp5_lanes *s) {
+    int64_t i, events = 0;
+    int64_t rows[QC_DP5_BLOCK];
+    int n_rows = 0, r;
+    for (i = 0; i < s->n_lanes; ++i) {
+        if (s->event[i] != QC_DP5_NONE) continue;
+        rows[n_rows++] = i;
+        if (n_rows == QC_DP5_BLOCK) {
+            events += half_car_block_step(s, rows);
+            n_rows = 0;
+        }
+    }
+    for (r = 0; r < n_rows; ++r) events += half_car_lane_step(s, rows[r]);
     return events;
 }

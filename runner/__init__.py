@@ -14,7 +14,8 @@ from ._library import MANIFEST, OUTPUT_NAMES, STATE_NAMES
 from .compiled import jacobian, outputs, rhs
 from .frequency import frequency_response
 from .metrics import metrics
-from .params import PAPER_PARAMS
+from .params import PAPER_PARAMS, default_params
+from .registry import register
 from .results import Solution, SweepResult
 from .simulation import simulate, sweep
 from .stationary import stationary_metrics
@@ -29,11 +30,13 @@ __all__ = [
     "STATE_NAMES",
     "Solution",
     "SweepResult",
+    "default_params",
     "dopri5",
     "frequency_response",
     "jacobian",
     "metrics",
     "outputs",
+    "register",
     "rhs",
     "roads",
     "simulate",

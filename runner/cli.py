@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import MODELS, OUTPUT_NAMES, STATE_NAMES, roads
+from . import MODELS, roads
 from .compiled import check_model
 from .files import write_csv, write_rows
-from .params import PAPER_PARAMS
+from .params import known_parameters
 from .simulation import MAX_STEPS, simulate
 
 
@@ -174,7 +174,7 @@ def _check_output(path: str) -> None:
 def _simulate(args: argparse.Namespace) -> None:
     _check_output(args.output)
     used = check_model(args.model)["parameters"]
-    unused = [name for name, _ in args.set if name not in used and name in PAPER_PARAMS]
+    unused = [name for name, _ in args.set if name not in used and name in known_parameters()]
     if unused:
         raise UsageError(f"--set {unused[0]}: the model {args.model} does not use it (its "
                          f"parameters: {', '.join(used)})")
@@ -195,14 +195,17 @@ def _simulate(args: argparse.Namespace) -> None:
         if times is None:
             for first in range(0, len(sol.t), _CHUNK_ROWS):
                 part = slice(first, first + _CHUNK_ROWS)
-                yield np.column_stack([sol.t[part], *sol.y[:, part], road(sol.t[part]),
-                                       *(sol.outputs[n][part] for n in OUTPUT_NAMES)])
+                yield np.column_stack([sol.t[part], *sol.y[:, part],
+                                       *sol.inputs.displacement(sol.t[part]).T,
+                                       *(sol.outputs[n][part] for n in names)])
             return
         for t in times:
             out = sol.outputs_at(t)
-            yield np.column_stack([t, *sol.sol(t), road(t), *(out[n] for n in OUTPUT_NAMES)])
+            yield np.column_stack([t, *sol.sol(t), *sol.inputs.displacement(t).T,
+                                   *(out[n] for n in names)])
 
-    header = ("t", *STATE_NAMES, "xr", *OUTPUT_NAMES)
+    names = tuple(sol.outputs)
+    header = ("t", *sol.state_names, *sol.inputs.names, *names)
     if args.output == "-":
         write_rows(sys.stdout, header, rows())
     else:

@@ -11,17 +11,8 @@ import ctypes
 
 import numpy as np
 
-from ._library import (
-    INPUT_NAMES,
-    MODEL_INFO,
-    OUTPUT_NAMES,
-    STATE_NAMES,
-    STATUS_NONFINITE,
-    c_function,
-)
+from ._library import MODEL_INFO, STATUS_NONFINITE, c_function
 
-_N_X = len(STATE_NAMES)
-_N_U = len(INPUT_NAMES)
 _F64 = np.dtype(np.float64)
 _byref = ctypes.byref
 _from_buffer = ctypes.c_char.from_buffer
@@ -67,8 +58,9 @@ def _common_lanes(*arrays: np.ndarray) -> tuple:
 class CompiledFunction:
     """One generated function of one model, evaluated lane by lane in C.
 
-    Call it as ``f(x, u, p)`` with ``x`` of shape (L, 4) or (4,), ``u`` (L, 1)
-    or (1,), ``p`` (L, n_params) or (n_params,), float64 (other real dtypes
+    Call it as ``f(x, u, p)`` with ``x`` of shape (L, n_states) or (n_states,),
+    ``u`` (L, n_inputs) or (n_inputs,), ``p`` (L, n_params) or (n_params,), in
+    the orders of the model's specification, float64 (other real dtypes
     are converted). One-dimensional arguments are shared by all lanes; the
     result has shape (L, *width) or (*width) when every argument is 1-D.
 
@@ -88,14 +80,15 @@ class CompiledFunction:
         self.parameter_names: tuple[str, ...] = tuple(info["parameters"])
         self.shape = shape
         self._n_p = len(self.parameter_names)
-        self._function = c_function(info["c_batch"][kind])
+        self._n_x, self._n_u = len(info["states"]), len(info["inputs"])
+        self._function = c_function(model, info["c_batch"][kind])
 
     def __repr__(self) -> str:
         return f"<compiled {self.model}_{self.kind}(x, u, p[{', '.join(self.parameter_names)}])>"
 
     def __call__(self, x: np.ndarray, u: np.ndarray, p: np.ndarray) -> np.ndarray:
-        x = _lanes("x", x, _N_X)
-        u = _lanes("u", u, _N_U)
+        x = _lanes("x", x, self._n_x)
+        u = _lanes("u", u, self._n_u)
         p = _lanes("p", p, self._n_p)
         out = self._evaluate(x, u, p)
         if not np.all(np.isfinite(out)):
@@ -125,10 +118,11 @@ class CompiledFunction:
     def _explain(self, p: np.ndarray) -> None:
         """A result that is not finite: ValueError naming a parameter out of its range,
         else the arguments (too large for the model's arithmetic)."""
-        from .params import check_value  # (params imports this module)
+        from .params import check_value, parameter_info  # (params imports this module)
 
+        info = parameter_info(self.model)
         for j, name in enumerate(self.parameter_names):
-            check_value(name, p[..., j])
+            check_value(name, p[..., j], info[name])
         raise ValueError(f"x, u: the {self.kind} of {self.model} is not finite here; expected "
                          "states and inputs the model's arithmetic can hold")
 
@@ -154,12 +148,18 @@ def _finite_rows(*arrays: np.ndarray) -> np.ndarray:
 
 
 def rhs(model: str) -> CompiledFunction:
-    """The compiled right-hand side ``xdot = f(x, u, p)`` of ``model``, (L, 4) -> (L, 4)."""
-    return CompiledFunction(model, "rhs", (_N_X,))
+    """The compiled right-hand side ``xdot = f(x, u, p)`` of ``model``:
+    x (L, n_states), u (L, n_inputs), p (L, n_params) -> (L, n_states)."""
+    return CompiledFunction(model, "rhs", (len(check_model(model)["states"]),))
+
+
+def output_names(model: str) -> tuple[str, ...]:
+    """The names of ``model``'s outputs, in the order of its output function's columns."""
+    return tuple(o["name"] for o in check_model(model)["outputs"])
 
 
 def outputs(model: str, sliding: bool = False) -> CompiledFunction:
-    """The compiled outputs of ``model``: (L, 5) columns in ``runner.OUTPUT_NAMES`` order.
+    """The compiled outputs of ``model``: (L, n_outputs), columns in :func:`output_names` order.
 
     With ``sliding``, the outputs while sliding on the switching surface (the
     models whose law's force jumps, ``skyhook_onoff``).
@@ -167,12 +167,21 @@ def outputs(model: str, sliding: bool = False) -> CompiledFunction:
     if sliding and "outputs_sliding" not in check_model(model)["c_batch"]:
         raise ValueError(f"model: {model!r} has no sliding motion")
     return CompiledFunction(model, "outputs_sliding" if sliding else "outputs",
-                            (len(OUTPUT_NAMES),))
+                            (len(output_names(model)),))
+
+
+def static_loads(model: str) -> CompiledFunction | None:
+    """The compiled static load [N] of each tyre of ``model`` (its ``tire_force`` outputs,
+    in order), a function of p only; None for a model without tyre forces."""
+    info = check_model(model)
+    if "static" not in info["c_batch"]:
+        return None
+    return CompiledFunction(model, "static", (info["n_static"],))
 
 
 def outputs_by_mode(model: str, x: np.ndarray, u: np.ndarray, p: np.ndarray,
                     mode: np.ndarray | None) -> np.ndarray:
-    """Outputs at lanes x (L, 4), u (L, 1), p (L, n_p), each in its mode (L,).
+    """Outputs at lanes x (L, n_states), u (L, n_inputs), p (L, n_p), each in its mode (L,).
 
     The mode is that of :attr:`runner.Solution.mode`: for the hybrid form of a
     switching model (``skyhook_onoff``) 0 below the switching surface, 1
@@ -181,17 +190,17 @@ def outputs_by_mode(model: str, x: np.ndarray, u: np.ndarray, p: np.ndarray,
     outputs of a run as they are: NaN where a state is not finite, inf where
     they overflow.
     """
-    if mode is None or not check_model(model)["sliding"]:
+    if mode is None or not check_model(model)["hybrid"]:
         return outputs(model).lanes(x, u, p)
     x, u, p = (np.ascontiguousarray(a, dtype=float) for a in (x, u, p))
     mode = np.ascontiguousarray(mode, dtype=np.int32)
-    y = np.full((len(x), len(OUTPUT_NAMES)), np.nan)
+    y = np.full((len(x), len(output_names(model))), np.nan)
     ok = _finite_rows(x, u, p)
     if not ok.all():  # the finite lanes alone; the others stay NaN
         if ok.any():
             y[ok] = outputs_by_mode(model, x[ok], u[ok], p[ok], mode[ok])
         return y
-    status = c_function(f"{model}_outputs_mode_batch", n_arrays=5)(
+    status = c_function(model, f"{model}_outputs_mode_batch", n_arrays=5)(
         len(x), *(_byref(_from_buffer(a)) for a in (x, u, p, mode, y)))
     if status:
         raise RuntimeError(f"{model}_outputs_mode_batch: generated code failed ({status})")
@@ -199,5 +208,6 @@ def outputs_by_mode(model: str, x: np.ndarray, u: np.ndarray, p: np.ndarray,
 
 
 def jacobian(model: str) -> CompiledFunction:
-    """The compiled Jacobian ``d xdot / d x`` of ``model``: (L, 4, 4), row i = d xdot_i."""
-    return CompiledFunction(model, "jac", (_N_X, _N_X))
+    """The compiled Jacobian ``d xdot / d x`` of ``model``: (L, n, n), row i = d xdot_i."""
+    n = len(check_model(model)["states"])
+    return CompiledFunction(model, "jac", (n, n))

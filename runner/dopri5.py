@@ -30,41 +30,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from derive.kernels import EVENTS, LANES_FIELDS
+from derive.kernels import DENSE_ROWS, EVENTS, FLAGS, LANES_FIELDS, history_row, history_width
 from derive.tableau import DOPRI5
 
-from ._library import LIB
+from ._library import LIB, _LanesStruct
 from .checks import count, positive_number
 
-_CTYPES = {
-    "int64_t": ctypes.c_int64,
-    "double": ctypes.c_double,
-    "double *": ctypes.c_void_p,
-    "int32_t *": ctypes.c_void_p,
-    "int64_t *": ctypes.c_void_p,
-}
 _ARRAY_DTYPES = {"double *": np.float64, "int32_t *": np.int32, "int64_t *": np.int64}
-
-
-class _LanesStruct(ctypes.Structure):
-    """ctypes mirror of ``qc_dp5_lanes`` (same field list as the C template)."""
-
-    _fields_ = [(name, _CTYPES[ctype]) for name, ctype, _ in LANES_FIELDS]
-
-
-LIB.quartercar_dp5_lanes_size.restype = ctypes.c_int64
-if LIB.quartercar_dp5_lanes_size() != ctypes.sizeof(_LanesStruct):
-    raise ImportError(
-        "the compiled library does not match derive/kernels.py: run make derive (or reinstall)"
-    )
-
-for _name in ("quartercar_dp5_prepare", "quartercar_dp5_finish"):
-    getattr(LIB, _name).argtypes = [ctypes.c_void_p]
-    getattr(LIB, _name).restype = ctypes.c_int64
 
 STATUS_SUCCESS = 0
 _COUNTERS = ("nfev", "nstep", "naccept", "nreject", "nslide")
-_FLAG_LAST = 2  # lane flag of the C kernels: the next step lands on t_stop
+_FLAG_LAST = FLAGS["LAST"]  # lane flag of the C kernels: the next step lands on t_stop
 MESSAGES = {
     STATUS_SUCCESS: "The solver successfully reached the end of the integration interval.",
     EVENTS["STEP_TOO_SMALL"]: "Step size fell below machine precision (0.1|h| <= |t| uround).",
@@ -75,7 +51,7 @@ MESSAGES = {
 # Lane arrays that follow their lane through compaction (name -> per-lane shape suffix).
 _PER_LANE = ("t", "h", "t_stop", "y", "k", "y_new", "facold", "flags", "event", "accepted",
              "t_old", "h_old", "dense", "nstep", "naccept", "nreject", "nfev", "nslide", "mode",
-             "peaks",
+             "peaks", "peak_weights",
              "next_eval", "lane_id", "stop_index", "p", "road_lo", "road_hi", "road_piece",
              "road_scale", "road_shift", "road_period", "road_level")
 
@@ -83,16 +59,20 @@ _PER_LANE = ("t", "h", "t_stop", "y", "k", "y_new", "facold", "flags", "event", 
 class _Lanes:
     """The active lanes: numpy arrays and the C struct that points at them."""
 
-    def __init__(self, n_lanes: int, n_states: int, n_peaks: int, n_params: int = 0) -> None:
+    def __init__(self, n_lanes: int, n_states: int, n_peaks: int, n_params: int = 0,
+                 n_inputs: int = 1) -> None:
         stages = DOPRI5.stages
         shapes = {"y": (n_states,), "k": (stages, n_states), "y_new": (n_states,),
-                  "dense": (5, n_states), "peaks": (n_peaks,), "p": (n_params,)}
+                  "dense": (DENSE_ROWS, n_states), "peaks": (n_peaks,), "p": (n_params,),
+                  "peak_weights": (n_peaks, n_states)}
+        shapes |= {name: (n_inputs,) for name in _PER_LANE if name.startswith("road_")}
         kinds = dict((name, ctype) for name, ctype, _ in LANES_FIELDS)
         for name in _PER_LANE:
             dtype = _ARRAY_DTYPES.get(kinds.get(name, "int64_t *"))
             setattr(self, name, np.zeros((n_lanes, *shapes.get(name, ())), dtype=dtype))
         self.struct = _LanesStruct()
         self.struct.n_params = n_params
+        self.struct.n_inputs = n_inputs
         self.pointer = ctypes.byref(self.struct)
 
     def bind(self) -> None:
@@ -250,6 +230,10 @@ class Stepper:
     """
 
     n_params = 0
+    #: road inputs per lane (the per-lane road arrays' second dimension)
+    n_inputs = 1
+    #: the compiled library whose kernels finish the steps
+    library = LIB
     #: retired lanes are dropped at once (True) or in bulk (False, when C skips them)
     compact_eagerly = False
 
@@ -379,18 +363,20 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     direction = 1.0 if t1 > t0 else -1.0
     hmax = min(max_step, abs(t1 - t0))
     t_eval = _check_t_eval(t_eval, t0, t1, direction)
-    weights = np.zeros((0, n)) if peak_weights is None else \
-        np.ascontiguousarray(peak_weights, dtype=float)
+    weights = np.zeros((n_lanes, 0, n)) if peak_weights is None else \
+        np.broadcast_to(np.asarray(peak_weights, dtype=float),
+                        (n_lanes, *np.shape(peak_weights)[-2:]))
     stops = _stops_table(tstops, t0, t1, n_lanes)
 
-    lanes = _Lanes(n_lanes, n, weights.shape[0], stepper.n_params)
+    lanes = _Lanes(n_lanes, n, weights.shape[1], stepper.n_params, stepper.n_inputs)
+    lanes.peak_weights[:] = weights
     lanes.lane_id[:] = np.arange(n_lanes)
     lanes.t[:] = t0
     lanes.y[:] = y0
     lanes.facold[:] = 1e-4
     lanes.stop_index[:] = _first_stop_index(stops, t0, direction)
     lanes.t_stop[:] = stops[np.arange(n_lanes), lanes.stop_index]
-    lanes.peaks[:] = np.abs(np.einsum("ln,pn->lp", y0, weights))
+    lanes.peaks[:] = np.abs(np.einsum("ln,lpn->lp", y0, weights))
     y_eval = np.full((n_lanes, n, len(t_eval)), np.nan)
     mode_eval = np.zeros((n_lanes, len(t_eval)), dtype=np.int32)
     at_start = (t_eval - t0) * direction <= 0
@@ -400,7 +386,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     s = lanes.struct
     s.n_states, s.rtol, s.atol, s.hmax, s.direction = n, rtol, atol, hmax, direction
     s.max_steps = int(max_steps)
-    s.n_peaks, s.peak_weights = weights.shape[0], weights.ctypes.data
+    s.n_peaks = weights.shape[1]
     s.n_eval, s.t_eval, s.y_eval = len(t_eval), t_eval.ctypes.data, y_eval.ctypes.data
     s.mode_eval = mode_eval.ctypes.data
     stepper.setup(lanes)
@@ -427,16 +413,17 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
         "status": np.zeros(n_lanes, dtype=int), "peaks": lanes.peaks.copy(),
         **{c: np.zeros(n_lanes, dtype=np.int64) for c in _COUNTERS},
     }
-    history = np.empty((1024 if keep_steps else 0, 4 + 6 * n))
+    history = np.empty((1024 if keep_steps else 0, history_width(n)))
     s.hist_capacity, s.hist_count, s.hist = len(history), 0, history.ctypes.data
     step, pointer = stepper.step, lanes.pointer
     s.t_end, s.n_finished = t1, 0
-    events = LIB.quartercar_dp5_prepare(pointer)
+    prepare = stepper.library.quartercar_dp5_prepare
+    events = prepare(pointer)
     failed = done = 0  # lanes that failed; lanes finished or failed
     while True:
         if events:
             failed += _handle_events(lanes, stepper, stops, direction, final)
-            events = LIB.quartercar_dp5_prepare(pointer)
+            events = prepare(pointer)
             if events:
                 continue
         if s.n_finished + failed != done:  # C finishes lanes on its own: collect in bulk
@@ -597,17 +584,18 @@ def single_solution(out: dict, t0: float) -> Solution:
     """The :class:`Solution` of lane 0 of an :func:`integrate` result started at ``t0``."""
     steps = out["steps"]
     n = out["y_final"].shape[1]
-    modes = steps[:, 3 + 6 * n].astype(int)
-    dense = DenseSolution(steps[:, 1].copy(), steps[:, 2].copy(),
-                          steps[:, 3 + n:3 + 6 * n].reshape(-1, 5, n), modes)
+    row = history_row(n)
+    modes = steps[:, row["mode"]][:, 0].astype(int)
+    dense = DenseSolution(steps[:, row["t_old"]][:, 0].copy(), steps[:, row["h"]][:, 0].copy(),
+                          steps[:, row["dense"]].reshape(-1, DENSE_ROWS, n), modes)
     status = int(out["status"][0])
     if len(out["t_eval"]):
         reached = ~np.isnan(out["y_eval"][0, 0])  # output times before a failure
         t, y = out["t_eval"][reached], out["y_eval"][0][:, reached]
         mode = out["mode_eval"][0][reached].astype(int)
     else:
-        t = np.concatenate([[t0], steps[:, 0]])
-        y = np.column_stack([out["y0"][0], steps[:, 3:3 + n].T])
+        t = np.concatenate([[t0], steps[:, row["t"]][:, 0]])
+        y = np.column_stack([out["y0"][0], steps[:, row["y"]].T])
         # a step's end point carries that step's mode, the start the first step's
         mode = np.concatenate([modes[:1] if len(modes) else [0], modes])
     return Solution(

@@ -16,20 +16,19 @@ from functools import cache
 
 import numpy as np
 
-from ._library import INPUT_NAMES, STATE_NAMES
-from .compiled import check_model, jacobian, outputs, rhs
+from .compiled import check_model, jacobian, output_names, outputs, rhs
 from .params import merged
 
-#: the outputs that have a transfer function to the road displacement
+#: the quarter car's outputs of the report's frequency responses
 OUTPUTS = ("body_acc", "deflection", "tire_deflection")
 
 
 def check_linear(model: str) -> dict:
-    """The manifest entry of a linear ``model``; ValueError for a switching one."""
+    """The specification of a linear ``model``; ValueError for a switching one."""
     info = check_model(model)
-    if "cmin" in info["parameters"]:  # a controllable damper: the law switches
-        raise ValueError(f"model: expected a linear model (passive, skyhook); {model!r} "
-                         "switches its damper, so it has no transfer function")
+    if not info["linear"]:  # a controllable damper: the law switches
+        raise ValueError(f"model: expected a linear model (passive, skyhook, ...); {model!r} "
+                         "is not linear (its damper switches), so it has no transfer function")
     return info
 
 
@@ -41,33 +40,42 @@ def state_space(model: str, values: Mapping[str, float]) -> tuple[np.ndarray, ..
     A : ndarray, shape (n, n)
     B : ndarray, shape (n, 1)
     C : ndarray, shape (n_outputs, n)
-        Rows in ``runner.OUTPUT_NAMES`` order.
+        Rows in the order of the model's outputs.
     D : ndarray, shape (n_outputs, 1)
+        (``B`` and ``D`` have one column per input.)
     """
     info = check_linear(model)
     p = np.array([values[name] for name in info["parameters"]], dtype=float)
-    n, m = len(STATE_NAMES), len(INPUT_NAMES)
+    n, m = len(info["states"]), len(info["inputs"])
     x = np.vstack([np.zeros(n), np.eye(n)])  # the origin, then each unit state
     u = np.zeros((n + 1, m))
     y = outputs(model)(x, u, np.tile(p, (n + 1, 1)))
     at_unit_input = outputs(model)(np.zeros(n), np.ones(m), p)
     A = jacobian(model)(np.zeros(n), np.zeros(m), p)
-    B = (rhs(model)(np.zeros(n), np.ones(m), p) - rhs(model)(np.zeros(n), np.zeros(m), p))
-    return A, B[:, None], (y[1:] - y[0]).T, (at_unit_input - y[0])[:, None]
+    if m == 1:
+        B = rhs(model)(np.zeros(n), np.ones(m), p) - rhs(model)(np.zeros(n), np.zeros(m), p)
+        return A, B[:, None], (y[1:] - y[0]).T, (at_unit_input - y[0])[:, None]
+    unit = np.vstack([np.zeros(m), np.eye(m)])
+    f = rhs(model)(np.zeros((m + 1, n)), unit, np.tile(p, (m + 1, 1)))
+    g = outputs(model)(np.zeros((m + 1, n)), unit, np.tile(p, (m + 1, 1)))
+    return A, (f[1:] - f[0]).T, (y[1:] - y[0]).T, (g[1:] - g[0]).T
 
 
 @cache
 def transfer_function(model: str, output: str) -> object:
-    """``H(s) = output / xr`` of ``model`` as a SymPy rational function of ``s``."""
+    """``H(s) = output / u_0`` of ``model`` (its first input) as a SymPy rational function
+    of ``s``."""
     import sympy as sp  # SymPy only when a frequency response is asked for
 
-    from derive import models
+    from derive import spec
 
-    d = models.derived(model)
-    x = sp.Matrix(d.model.states)
-    u = sp.Matrix(d.model.inputs)
-    index = [o.name for o in models.OUTPUTS].index(output)
-    y = models.outputs(model)[index]
+    from .registry import definition
+
+    m = definition(model)
+    d = spec.derived(m)
+    x = sp.Matrix(m.states)
+    u = sp.Matrix(m.input_symbols[:1])
+    y = spec.output_matrix(m)[[o.name for o in m.outputs].index(output)]
     A, B = d.rhs.jacobian(x), d.rhs.jacobian(u)
     C, D = sp.Matrix([y]).jacobian(x), sp.Matrix([y]).jacobian(u)
     s = sp.Symbol("s")
@@ -79,10 +87,10 @@ def transfer_function(model: str, output: str) -> object:
 def _numeric(model: str, output: str) -> Callable:
     import sympy as sp
 
-    from derive import models
+    from .registry import definition
 
-    m = models.BY_NAME[model]
-    return sp.lambdify([sp.Symbol("s"), m.parameters], transfer_function(model, output), "numpy")
+    return sp.lambdify([sp.Symbol("s"), definition(model).parameter_symbols],
+                       transfer_function(model, output), "numpy")
 
 
 def frequency_response(model: str, freqs_hz: object, *, params: Mapping | None = None,
@@ -105,11 +113,15 @@ def frequency_response(model: str, freqs_hz: object, *, params: Mapping | None =
     ndarray of complex, the shape of ``freqs_hz``
     """
     info = check_linear(model)
-    if output not in OUTPUTS:
-        raise ValueError(f"output: expected one of {', '.join(OUTPUTS)}, got {output!r}")
+    if len(info["inputs"]) != 1:
+        raise ValueError(f"model: expected a model of one road input; {model!r} has "
+                         f"{len(info['inputs'])} (its wheels see the road at different times)")
+    names = output_names(model)
+    if output not in names:
+        raise ValueError(f"output: expected one of {', '.join(names)}, got {output!r}")
     f = np.asarray(freqs_hz, dtype=float)
     if not np.all(np.isfinite(f)) or np.any(f < 0):
         raise ValueError("freqs_hz: expected finite frequencies >= 0 [Hz]")
-    values = merged(params)
+    values = merged(model, params)
     p = [values[name] for name in info["parameters"]]
     return np.asarray(_numeric(model, output)(2j * np.pi * f, p), dtype=complex) * np.ones_like(f)

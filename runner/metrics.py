@@ -6,15 +6,16 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from ._library import OUTPUT_NAMES
+from derive.spec import GRAVITY
+
 from .checks import positive_number
 from .comfort import weighted_rms
-from .compiled import outputs_by_mode
+from .compiled import check_model, outputs_by_mode, static_loads
 from .params import parameter_matrix
 from .results import Solution
-from .roads import Road
+from .roads.inputs import InputRoads
 
-G = 9.81  # m/s^2, for the static wheel load (Ms + Mu) g
+G = float(GRAVITY)  # m/s^2, of the static tyre loads
 
 
 def settling_time(t: np.ndarray, excursion: np.ndarray, band: np.ndarray | float) -> np.ndarray:
@@ -101,6 +102,7 @@ def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float
     Returns
     -------
     dict
+        :func:`metric_names` of the model. For the quarter car:
         ``peak_xs``, ``peak_xu``, ``max_deflection`` [m] (peaks of absolute
         values); ``rms_body_acc`` and ``rms_body_acc_wk`` [m/s^2] (ISO 2631-1
         Wk weighted); ``rms_deflection``, ``rms_tire_deflection`` [m] and
@@ -110,7 +112,9 @@ def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float
         tyre force falls below minus the static load (Ms + Mu) g, else 0.0);
         ``min_tire_force`` and ``static_load`` [N]; ``settling_time`` [s]
         (when xs stays within ``settle_band`` of its largest excursion around
-        the final road displacement; inf if it has not by the end).
+        the final road displacement; inf if it has not by the end). Other
+        models have the same per output of each kind (``rms_seat_acc_wk`` at
+        the seat, ``max_deflection_front``, ``min_tire_force_rear``, ...).
     """
     if not isinstance(solution, Solution) or solution.road is None:
         raise ValueError("solution: expected the result of runner.simulate")
@@ -121,16 +125,79 @@ def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float
     settle_band = positive_number("settle_band", settle_band, "-")
     t = metric_samples(float(solution.sol.t_min), float(solution.sol.t_max), sample_rate,
                        t_start)
-    values = lanes_metrics(solution.model, solution.params, solution.road, t,
+    values = lanes_metrics(solution.model, solution.params, solution.inputs, t,
                            solution.sol(t)[None], solution.sol.mode(t)[None],
                            settle_band=settle_band)
     return {name: float(value[0]) for name, value in values.items()}
 
 
-#: the metrics of :func:`metrics` and :func:`lanes_metrics`, in order
+def _kinds(model: str) -> dict[str, list[str]]:
+    """The model's output names by kind (its specification's ``kind`` of each output)."""
+    out: dict[str, list[str]] = {}
+    for o in check_model(model)["outputs"]:
+        out.setdefault(o["kind"], []).append(o["name"])
+    return out
+
+
+def _suffix(tire_force: str) -> str:
+    return tire_force.removeprefix("tire_force")
+
+
+def peak_metrics(model: str) -> tuple[str, ...]:
+    """The exact peak metrics of ``model`` (over the dense output, in sweeps): ``peak_<q>``
+    of each position state q, ``max_<d>`` of each deflection output d [m]."""
+    positions = check_model(model)["positions"]
+    return (*(f"peak_{q}" for q in positions),
+            *(f"max_{d}" for d in _kinds(model).get("deflection", [])))
+
+
+def sampled_metrics(model: str) -> tuple[str, ...]:
+    """The metrics of ``model`` computed from samples (as ``sweep(metrics=True)`` adds):
+    RMS of each acceleration (and ISO 2631-1 Wk weighted where people sit), deflection and
+    tyre deflection; RMS and minimum of each dynamic tyre load; ``travel_exceeded``,
+    ``lift_off`` and ``settling_time``."""
+    kinds = _kinds(model)
+    names = []
+    for o in kinds.get("comfort", []):
+        names += [f"rms_{o}", f"rms_{o}_wk"]
+    names += [f"rms_{o}" for o in kinds.get("acceleration", [])]
+    names += [f"rms_{o}" for o in kinds.get("deflection", []) + kinds.get("tire_deflection", [])]
+    for o in kinds.get("tire_force", []):
+        names += [f"rms_dynamic_tire_load{_suffix(o)}", f"min_tire_force{_suffix(o)}"]
+    return (*names, "travel_exceeded", "lift_off", "settling_time")
+
+
+def metric_names(model: str) -> tuple[str, ...]:
+    """Every metric of :func:`metrics` for ``model``, in order."""
+    loads = [f"static_load{_suffix(o)}" for o in _kinds(model).get("tire_force", [])]
+    return (*peak_metrics(model), *sampled_metrics(model), *loads)
+
+
+#: the metrics of the quarter car (``passive`` and the laws), in order
 METRIC_NAMES = ("peak_xs", "peak_xu", "max_deflection", "rms_body_acc", "rms_body_acc_wk",
                 "rms_deflection", "rms_tire_deflection", "rms_dynamic_tire_load",
                 "travel_exceeded", "lift_off", "min_tire_force", "static_load", "settling_time")
+
+
+def peak_weights(model: str, p: np.ndarray) -> np.ndarray:
+    """Weights w of :func:`peak_metrics` per lane, the metric being max |w . x(t)|:
+    shape (L, P, n). Deflections are taken linear in the states (w from the outputs
+    at unit states)."""
+    info = check_model(model)
+    n, n_lanes = len(info["states"]), p.shape[0]
+    positions = [s["name"] for s in info["states"]].index
+    rows = [np.broadcast_to(np.eye(n)[positions(q)], (n_lanes, n)) for q in info["positions"]]
+    deflections = _kinds(model).get("deflection", [])
+    if deflections:
+        names = [o["name"] for o in info["outputs"]]
+        x = np.tile(np.vstack([np.zeros(n), np.eye(n)]), (n_lanes, 1))
+        u = np.zeros((len(x), len(info["inputs"])))
+        y = outputs_by_mode(model, x, u, np.repeat(p, n + 1, axis=0), None)
+        y = y.reshape(n_lanes, n + 1, len(names))
+        rows += [y[:, 1:, names.index(d)] - y[:, :1, names.index(d)] for d in deflections]
+    return np.ascontiguousarray(np.stack(rows, axis=1))
+
+
 #: working memory [bytes] of one chunk of lanes in :func:`lanes_metrics` (the Wk
 #: weighting is one pass over all of them: :data:`PASS_BYTES_PER_SAMPLE` a sample)
 CHUNK_BYTES = 32 * 2**20
@@ -138,18 +205,20 @@ CHUNK_BYTES = 32 * 2**20
 PASS_BYTES_PER_SAMPLE = 32
 
 
-def _chunk_lane_bytes(n_samples: int, n_states: int, n_params: int) -> int:
+def _chunk_lane_bytes(model: str, n_samples: int) -> int:
     """Memory [bytes] of one lane in a chunk of :func:`lanes_metrics`: the states (twice),
-    road, parameters and outputs (twice) of every sample."""
-    return n_samples * 8 * (2 * n_states + 2 + n_params + 2 * len(OUTPUT_NAMES))
+    inputs, parameters and outputs (twice) of every sample."""
+    info = check_model(model)
+    return n_samples * 8 * (2 * len(info["states"]) + 2 * len(info["inputs"])
+                            + len(info["parameters"]) + 2 * len(info["outputs"]))
 
 
-def chunk_memory(n_samples: int, n_states: int, n_params: int) -> int:
+def chunk_memory(model: str, n_samples: int) -> int:
     """The most memory [bytes] a chunk of :func:`lanes_metrics` takes (at least one lane)."""
-    return max(CHUNK_BYTES, _chunk_lane_bytes(n_samples, n_states, n_params))
+    return max(CHUNK_BYTES, _chunk_lane_bytes(model, n_samples))
 
 
-def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.ndarray,
+def lanes_metrics(model: str, params: Mapping[str, object], road: InputRoads, t: np.ndarray,
                   x: np.ndarray, mode: np.ndarray | None = None, *,
                   settle_band: float = 0.02) -> dict[str, np.ndarray]:
     """The metrics of :func:`metrics` of L lanes, vectorised over them.
@@ -159,11 +228,11 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.nd
     model : str
     params : dict
         Merged parameter values: numbers, or arrays of shape (L,) per lane.
-    road : Road
-        Of one lane, or of the L lanes.
+    road : InputRoads
+        The roads of the model's inputs, of one lane or of the L lanes.
     t : ndarray, shape (n,)
         Uniform sample times [s].
-    x : ndarray, shape (L, 4, n)
+    x : ndarray, shape (L, n_states, n)
         The states at ``t``.
     mode : ndarray of int, shape (L, n), optional
         The integration mode at each sample (:attr:`runner.Solution.mode`); by
@@ -173,44 +242,60 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: Road, t: np.nd
     Returns
     -------
     dict of name -> ndarray, shape (L,)
-        :data:`METRIC_NAMES`.
+        :func:`metric_names` of the model.
     """
+    info = check_model(model)
     n_lanes, n_states, n = x.shape
     p = parameter_matrix(model, params, n_lanes)
-    lane_values = {name: np.broadcast_to(np.asarray(params[name], dtype=float), (n_lanes,))
-                   for name in ("Ms", "Mu", "x_def_max")}
-    static = (lane_values["Ms"] + lane_values["Mu"]) * G
-    out = {name: np.empty(n_lanes) for name in METRIC_NAMES}
-    body_acc = np.empty((n_lanes, n))  # weighted in one pass over every lane, at the end
-    chunk = max(1, CHUNK_BYTES // _chunk_lane_bytes(n, n_states, p.shape[1]))
+    names = [o["name"] for o in info["outputs"]]
+    kinds = _kinds(model)
+    limit = np.broadcast_to(np.asarray(params["x_def_max"], dtype=float), (n_lanes,))
+    loads = static_loads(model)
+    static = loads.lanes(np.zeros((n_lanes, n_states)), np.zeros((n_lanes, len(info["inputs"]))),
+                         p) if loads is not None else np.zeros((n_lanes, 0))
+    out = {name: np.empty(n_lanes) for name in metric_names(model)}
+    comfort = {o: np.empty((n_lanes, n)) for o in kinds.get("comfort", [])}  # weighted at the end
+    chunk = max(1, CHUNK_BYTES // _chunk_lane_bytes(model, n))
     road_rows = np.arange(n_lanes) if road.n_lanes > 1 else np.zeros(n_lanes, dtype=np.int64)
+    positions = [[s["name"] for s in info["states"]].index(q) for q in info["positions"]]
     for first in range(0, n_lanes, chunk):
         rows = np.arange(first, min(first + chunk, n_lanes))
-        xr = road.pieces.evaluate(np.broadcast_to(t, (len(rows), n)), road_rows[rows])
+        u = road.pieces.evaluate(np.broadcast_to(t, (len(rows), n)), road_rows[rows])
         states = np.ascontiguousarray(x[rows].transpose(0, 2, 1)).reshape(-1, n_states)
-        y = outputs_by_mode(model, states, xr.reshape(-1, 1), np.repeat(p[rows], n, axis=0),
+        y = outputs_by_mode(model, states, u.reshape(-1, u.shape[-1]),
+                            np.repeat(p[rows], n, axis=0),
                             None if mode is None else mode[rows].reshape(-1))
-        y = y.reshape(len(rows), n, len(OUTPUT_NAMES))
-        o = {name: y[:, :, i] for i, name in enumerate(OUTPUT_NAMES)}
-        body_acc[rows] = o["body_acc"]
-        xs, deflection, tire_force = x[rows, 0], o["deflection"], o["tire_force"]
-        excursion = xs - xr[:, -1:]
-        values = {
-            "peak_xs": np.max(np.abs(xs), axis=1),
-            "peak_xu": np.max(np.abs(x[rows, 1]), axis=1),
-            "max_deflection": np.max(np.abs(deflection), axis=1),
-            "rms_body_acc": np.sqrt(np.mean(o["body_acc"] ** 2, axis=1)),
-            "rms_deflection": np.sqrt(np.mean(deflection**2, axis=1)),
-            "rms_tire_deflection": np.sqrt(np.mean(o["tire_deflection"] ** 2, axis=1)),
-            "rms_dynamic_tire_load": np.sqrt(np.mean(tire_force**2, axis=1)),
-            "min_tire_force": np.min(tire_force, axis=1),
-            "settling_time": settled_after(t, excursion, settle_band),
-        }
-        values["travel_exceeded"] = np.maximum(
-            0.0, values["max_deflection"] - lane_values["x_def_max"][rows])
-        values["lift_off"] = (values["min_tire_force"] < -static[rows]).astype(float)
-        values["static_load"] = static[rows]
+        y = y.reshape(len(rows), n, len(names))
+        o = {name: y[:, :, i] for i, name in enumerate(names)}
+
+        def rms(v: np.ndarray) -> np.ndarray:
+            return np.sqrt(np.mean(v**2, axis=1))
+
+        values = {f"peak_{info['positions'][k]}": np.max(np.abs(x[rows, j]), axis=1)
+                  for k, j in enumerate(positions)}
+        travel = np.zeros(len(rows))
+        for d in kinds.get("deflection", []):
+            values[f"max_{d}"] = np.max(np.abs(o[d]), axis=1)
+            travel = np.maximum(travel, values[f"max_{d}"] - limit[rows])
+        for name in comfort:
+            comfort[name][rows] = o[name]
+            values[f"rms_{name}"] = rms(o[name])
+        for name in (kinds.get("acceleration", []) + kinds.get("deflection", [])
+                     + kinds.get("tire_deflection", [])):
+            values[f"rms_{name}"] = rms(o[name])
+        lift = np.zeros(len(rows), dtype=bool)
+        for k, name in enumerate(kinds.get("tire_force", [])):
+            sfx = _suffix(name)
+            values[f"rms_dynamic_tire_load{sfx}"] = rms(o[name])
+            values[f"min_tire_force{sfx}"] = np.min(o[name], axis=1)
+            values[f"static_load{sfx}"] = static[rows, k]
+            lift |= values[f"min_tire_force{sfx}"] < -static[rows, k]
+        values["travel_exceeded"] = travel
+        values["lift_off"] = lift.astype(float)
+        excursion = x[rows, positions[0]] - u[:, -1:, 0]
+        values["settling_time"] = settled_after(t, excursion, settle_band)
         for name, value in values.items():
             out[name][rows] = value
-    out["rms_body_acc_wk"] = np.atleast_1d(weighted_rms(body_acc, t[1] - t[0]))
+    for name, signal in comfort.items():
+        out[f"rms_{name}_wk"] = np.atleast_1d(weighted_rms(signal, t[1] - t[0]))
     return out

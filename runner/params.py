@@ -1,7 +1,10 @@
-"""Model parameters: merging overrides over the paper values, and validation.
+"""Model parameters: defaults, merging overrides, and validation against each model's ranges.
 
-Ranges and units come from the manifest of the compiled library (the
-parameter catalogue of ``derive/parameters.py``).
+Every model's specification (``manifest.json``) lists its parameters with
+their defaults, units and valid ranges; ``x_def_max``, which the metrics use,
+belongs to every model. A name that some known model uses is accepted for any
+model (one dict can drive every model) and ignored where unused; values are
+checked against the range of the model's own parameter of that name.
 """
 
 from __future__ import annotations
@@ -11,22 +14,49 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from ._library import PARAMETER_INFO
+from ._library import MODEL_INFO, PARAMETER_INFO
 from .compiled import check_model
 
-PAPER_PARAMS: dict[str, float] = {n: p["paper_value"] for n, p in PARAMETER_INFO.items()}
+#: the paper's values (section 2.1), and the semi-active laws' defaults
+PAPER_PARAMS: dict[str, float] = {n: p["default"] for n, p in PARAMETER_INFO.items()
+                                  if p.get("paper")}
+
+
+def parameter_info(model: str) -> dict[str, dict]:
+    """Name -> specification entry of every parameter ``model`` uses (its own, then the
+    metrics' ``x_def_max``)."""
+    info = check_model(model)
+    return {p["name"]: p for p in (*info["parameter_info"], *info["metric_parameters"])}
+
+
+def default_params(model: str) -> dict[str, float]:
+    """Every parameter ``model`` uses, with its default value.
+
+    For the paper's models these are the paper's values (``runner.PAPER_PARAMS``).
+    """
+    return {name: p["default"] for name, p in parameter_info(model).items()}
+
+
+def known_parameters() -> dict[str, dict]:
+    """Name -> entry of every parameter of every known model (the first model's entry)."""
+    known: dict[str, dict] = {}
+    for model in MODEL_INFO:
+        for name, entry in parameter_info(model).items():
+            known.setdefault(name, entry)
+    return known
 
 
 def range_text(info: dict) -> str:
-    """The range of a manifest parameter entry as text: ``(0, inf)``, ``[0, 1]``."""
+    """The range of a parameter entry as text: ``(0, inf)``, ``[0, 1]``."""
     low = "[" if info["minimum_inclusive"] else "("
     high = "inf)" if info["maximum"] is None else f"{info['maximum']:g}]"
     return f"{low}{info['minimum']:g}, {high}"
 
 
-def check_value(name: str, value: object) -> np.ndarray:
-    """``value`` (a number or an array) as floats, checked against the range of ``name``."""
-    info = PARAMETER_INFO[name]
+def check_value(name: str, value: object, info: dict | None = None) -> np.ndarray:
+    """``value`` (a number or an array) as floats, checked against the range of ``name``
+    (``info``: its entry; by default that of a known model)."""
+    info = info or known_parameters()[name]
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -45,26 +75,30 @@ def check_value(name: str, value: object) -> np.ndarray:
     return array
 
 
-def merged(params: Mapping[str, object] | None) -> dict[str, object]:
-    """``params`` over :data:`PAPER_PARAMS`, every value checked; unknown names refused."""
+def merged(model: str, params: Mapping[str, object] | None) -> dict[str, object]:
+    """``params`` over :func:`default_params` of ``model``, every value checked; names no
+    known model uses are refused, names ``model`` does not use are ignored."""
+    own = parameter_info(model)
+    out: dict[str, object] = {name: p["default"] for name, p in own.items()}
     if params is None:
-        return dict(PAPER_PARAMS)
+        return out
     if not isinstance(params, Mapping):
         raise ValueError(f"params: expected a dict of parameter values, got {params!r}")
     names = [name for name in params if not isinstance(name, str)]
     if names:
         raise ValueError(f"params: expected parameter names (str), got {names[0]!r}")
-    unknown = sorted(set(params) - set(PAPER_PARAMS))
+    known = known_parameters()
+    unknown = sorted(set(params) - set(known))
     if unknown:
         raise ValueError(
             f"params: unknown parameter {', '.join(map(repr, unknown))}; "
-            f"expected names among {', '.join(PAPER_PARAMS)}"
+            f"expected names among {', '.join(known)}"
         )
-    out: dict[str, object] = dict(PAPER_PARAMS)
     for name, value in params.items():
-        checked = check_value(name, value)
-        out[name] = float(checked) if checked.ndim == 0 else checked
-    if np.any(np.asarray(out["cmin"]) > np.asarray(out["cmax"])):
+        checked = check_value(name, value, own.get(name, known[name]))
+        if name in own:
+            out[name] = float(checked) if checked.ndim == 0 else checked
+    if {"cmin", "cmax"} <= set(out) and np.any(np.asarray(out["cmin"]) > np.asarray(out["cmax"])):
         raise ValueError(
             f"cmin, cmax: expected cmin <= cmax [N s/m], got cmin = {np.max(out['cmin']):g} "
             f"and cmax = {np.min(out['cmax']):g}"
@@ -87,3 +121,26 @@ def parameter_matrix(model: str, values: Mapping[str, object], n_lanes: int) -> 
                              f"(a sweep varies a parameter through its grid)")
         columns.append(np.broadcast_to(value.reshape(-1), (n_lanes,)))
     return np.ascontiguousarray(np.column_stack(columns))
+
+
+def behind(model: str, values: Mapping[str, object], n_lanes: int) -> np.ndarray:
+    """Each wheel's distance behind the front axle [m] at ``values``: shape (L or 1, m)."""
+    rows = []
+    for entry in check_model(model)["inputs"]:
+        spec = entry["behind"]
+        total = np.asarray(spec["constant"], dtype=float)
+        for name, coefficient in spec["terms"].items():
+            total = total + coefficient * np.asarray(values[name], dtype=float)
+        rows.append(total)
+    lanes = max(np.size(r) for r in rows)
+    out = np.column_stack([np.broadcast_to(r, (lanes,)) for r in rows])
+    return out if lanes == n_lanes or lanes == 1 else np.broadcast_to(out, (n_lanes, len(rows)))
+
+
+def paper_merged(params: Mapping[str, object] | None) -> dict[str, object]:
+    """``params`` over :data:`PAPER_PARAMS` (checked as :func:`merged` does): one dict for
+    every paper model."""
+    out = dict(PAPER_PARAMS)
+    for model in ("skyhook", "passive", "hybrid"):  # (between them, every paper parameter)
+        out |= merged(model, params)
+    return out

@@ -19,8 +19,11 @@ import numpy as np
 
 from derive.to_casadi import casadi_functions
 
-from .params import merged, parameter_matrix
+from .compiled import check_model
+from .params import behind, merged, parameter_matrix
+from .registry import definition
 from .roads import Road
+from .roads.inputs import input_roads
 
 PLUGINS = ("cvodes", "rk")
 
@@ -33,8 +36,9 @@ def casadi_simulate(model: str, road: Road, t_eval: np.ndarray, *,
     Parameters
     ----------
     model : str
-    road : Road
-        Numbers only (one lane), a closed-form road (Step, Pothole, Bump, Sine).
+    road : Road or tuple of Road
+        Numbers only (one lane), closed-form roads (Step, Pothole, Bump, Sine), as
+        :func:`runner.simulate` takes them.
     t_eval : ndarray, shape (E,)
         Increasing output times [s] > 0.
     params : dict, optional
@@ -47,33 +51,41 @@ def casadi_simulate(model: str, road: Road, t_eval: np.ndarray, *,
 
     Returns
     -------
-    ndarray, shape (4, E)
+    ndarray, shape (n_states, E)
     """
     if plugin not in PLUGINS:
         raise ValueError(f"plugin: expected one of {', '.join(PLUGINS)}, got {plugin!r}")
     t_eval = np.asarray(t_eval, dtype=float)
     if t_eval.ndim != 1 or t_eval.size == 0 or np.any(t_eval <= 0) or np.any(np.diff(t_eval) <= 0):
         raise ValueError("t_eval: expected increasing times > 0")
-    rhs = casadi_functions(model)["rhs"]
-    p = parameter_matrix(model, merged(params), 1)[0]
-    pieces = road.pieces
+    rhs = casadi_functions(definition(model))["rhs"]
+    values = merged(model, params)
+    p = parameter_matrix(model, values, 1)[0]
+    inputs = input_roads(check_model(model), road, behind(model, values, 1))
+    pieces = inputs.pieces
     if pieces.n_lanes != 1 or np.any(pieces.seg_hi != pieces.seg_lo):
-        raise ValueError("road: expected a closed-form road of one lane (Step, Pothole, Bump, "
+        raise ValueError("road: expected closed-form roads of one lane (Step, Pothole, Bump, "
                          "Sine), one piece per segment")
     breaks = [b for b in pieces.breaks[0] if 0 < b < t_eval[-1]]
     edges = [0.0, *breaks, float(t_eval[-1])]
-    t, x, pp = ca.SX.sym("t"), ca.SX.sym("x", 4), ca.SX.sym("p", len(p))
-    state = np.zeros(4)
-    out = np.empty((4, t_eval.size))
+    n = len(check_model(model)["states"])
+    t, x, pp = ca.SX.sym("t"), ca.SX.sym("x", n), ca.SX.sym("p", len(p))
+    state = np.zeros(n)
+    out = np.empty((n, t_eval.size))
     for a, b in itertools.pairwise(edges):
-        j = int(pieces.seg_lo[0, pieces.segment(np.array([[a]]), np.array([0]))[0, 0]])
-        arg = float(pieces.scale[0]) * t + float(pieces.shift[0])
-        d = arg - float(pieces.knots[j])
-        c0, c1, c2, c3 = (float(c) for c in pieces.coef[j])
-        xr = c0 + d * (c1 + d * (c2 + d * c3)) - float(pieces.level[0])
-        if pieces.wave is not None:
-            amp, omega, phase = (float(w) for w in pieces.wave[j])
-            xr = xr + amp * ca.cos(omega * arg + phase)
+        segment = pieces.segment(np.array([[a]]), np.array([0]))[0, 0]
+        xr = []
+        for k in range(pieces.scale.shape[1]):
+            j = int(pieces.seg_lo[0, segment, k])
+            arg = float(pieces.scale[0, k]) * t + float(pieces.shift[0, k])
+            d = arg - float(pieces.knots[j])
+            c0, c1, c2, c3 = (float(c) for c in pieces.coef[j])
+            value = c0 + d * (c1 + d * (c2 + d * c3)) - float(pieces.level[0, k])
+            if pieces.wave is not None:
+                amp, omega, phase = (float(w) for w in pieces.wave[j])
+                value = value + amp * ca.cos(omega * arg + phase)
+            xr.append(value)
+        xr = ca.vertcat(*xr)
         inside = (t_eval > a) & (t_eval <= b)
         grid = [*t_eval[inside], *([] if inside.any() and t_eval[inside][-1] == b else [b])]
         dae = {"t": t, "x": x, "p": pp, "ode": rhs(x, xr, pp)}

@@ -14,11 +14,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import dopri5
-from ._library import OUTPUT_NAMES, STATE_NAMES
-from .compiled import check_model, outputs_by_mode
+from ._library import STATE_NAMES
+from .compiled import check_model, output_names, outputs_by_mode
 from .files import write_csv
 from .params import parameter_matrix
 from .roads import Road
+from .roads.inputs import InputRoads
 from .units import unit
 
 if TYPE_CHECKING:
@@ -38,14 +39,14 @@ def _optional(module: str) -> Any:
                           f"pip install 'quartercar[data]'") from None
 
 
-def outputs_of(model: str, values: Mapping, road: Road, t: np.ndarray, x: np.ndarray,
+def outputs_of(model: str, values: Mapping, inputs: InputRoads, t: np.ndarray, x: np.ndarray,
                mode: np.ndarray) -> dict[str, np.ndarray]:
-    """The outputs of a run at ``t`` (n,) from its states ``x`` (4, n) and modes (n,)."""
+    """The outputs of a run at ``t`` (n,) from its states ``x`` (n_states, n) and modes (n,)."""
     p = parameter_matrix(model, values, 1)
     with np.errstate(invalid="ignore", over="ignore"):  # (a run that overflowed: inf, NaN)
-        y = outputs_by_mode(model, np.ascontiguousarray(x.T), road.displacement(t)[:, None],
+        y = outputs_by_mode(model, np.ascontiguousarray(x.T), inputs.displacement(t),
                             np.repeat(p, len(t), axis=0), mode)
-    return {name: y[:, i] for i, name in enumerate(OUTPUT_NAMES)}
+    return {name: y[:, i] for i, name in enumerate(output_names(model))}
 
 
 def _scalar_params(model_parameters: Sequence[str], values: Mapping) -> dict[str, float]:
@@ -58,15 +59,18 @@ def _scalar_params(model_parameters: Sequence[str], values: Mapping) -> dict[str
 class Solution(dopri5.Solution):
     """One simulated trajectory of a model (scipy-like, see :class:`runner.dopri5.Solution`).
 
-    Extra attributes: ``model``, ``params`` (the merged values), ``road``,
-    ``state_names``, and ``outputs``: body_acc [m/s^2], deflection [m],
-    tire_deflection [m], damper_force [N], tire_force [N] at ``.t``.
-    ``sol["xs"]`` gives a state by name.
+    Extra attributes: ``model``, ``params`` (the merged values), ``road`` (as
+    given: a road, or one per input), ``inputs`` (the roads of the model's
+    inputs), ``state_names``, and ``outputs``, the model's outputs at ``.t``
+    (for the quarter car body_acc [m/s^2], deflection [m], tire_deflection
+    [m], damper_force [N], tire_force [N]). ``sol["xs"]`` gives a state or an
+    output by name.
     """
 
     model: str = ""
     params: dict = field(default_factory=dict)
-    road: Road | None = None
+    road: Road | tuple | None = None
+    inputs: InputRoads | None = None
     state_names: tuple[str, ...] = STATE_NAMES
     outputs: dict[str, np.ndarray] = field(default_factory=dict)
 
@@ -85,11 +89,12 @@ class Solution(dopri5.Solution):
     def outputs_at(self, t: np.ndarray) -> dict[str, np.ndarray]:
         """The outputs at times ``t`` (n,) [s] from the dense output, each in its mode."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        return outputs_of(self.model, self.params, self.road, t, self.sol(t), self.sol.mode(t))
+        return outputs_of(self.model, self.params, self.inputs, t, self.sol(t), self.sol.mode(t))
 
     def _columns(self) -> dict[str, np.ndarray]:
-        return {**{n: self[n] for n in self.state_names}, "xr": self.road.displacement(self.t),
-                **self.outputs}
+        roads = self.inputs.displacement(self.t)
+        return {**{n: self[n] for n in self.state_names},
+                **{n: roads[:, k] for k, n in enumerate(self.inputs.names)}, **self.outputs}
 
     def to_pandas(self) -> pandas.DataFrame:
         """The states, the road and the outputs at ``.t``, as a DataFrame indexed by time [s]
@@ -216,7 +221,7 @@ class SweepResult:
         coords = {n: (n, self.axes[n], {"units": unit(n, self.road)}) for n in dims}
         if self.y is not None:
             states = self.y.reshape(*self.shape, *self.y.shape[1:])
-            for i, name in enumerate(STATE_NAMES):
+            for i, name in enumerate(s["name"] for s in check_model(self.model)["states"]):
                 variables[name] = ((*dims, "t"), states[..., i, :], {"units": unit(name)})
             coords["t"] = ("t", self.t, {"units": "s"})
         attrs = {"model": self.model, "road": repr(self.road), "rtol": self.rtol,

@@ -14,23 +14,25 @@ from concurrent.futures import Executor, ThreadPoolExecutor
 
 import numpy as np
 
-from derive.kernels import EVENTS, MODES
+from derive.kernels import EVENTS, MODES, history_width
 
 from . import dopri5
-from ._library import LIB, OUTPUT_NAMES, STATE_NAMES
+from ._library import model_library
 from .checks import count, positive_number
 from .compiled import check_model, rhs
-from .metrics import PASS_BYTES_PER_SAMPLE, chunk_memory, lanes_metrics, sample_window
-from .params import merged, parameter_matrix
+from .metrics import (
+    PASS_BYTES_PER_SAMPLE,
+    chunk_memory,
+    lanes_metrics,
+    peak_metrics,
+    peak_weights,
+    sampled_metrics,
+    sample_window,
+)
+from .params import behind, merged, parameter_matrix
 from .results import Solution, SweepResult, outputs_of
 from .roads import Road
-
-#: Peak metrics of a sweep: name -> weights w, the metric is max |w . x(t)| over the run.
-PEAK_METRICS: dict[str, tuple[float, ...]] = {
-    "peak_xs": (1.0, 0.0, 0.0, 0.0),
-    "peak_xu": (0.0, 1.0, 0.0, 0.0),
-    "max_deflection": (1.0, -1.0, 0.0, 0.0),
-}
+from .roads.inputs import InputRoads, input_roads
 
 
 class CompiledStepper(dopri5.Stepper):
@@ -39,24 +41,27 @@ class CompiledStepper(dopri5.Stepper):
     Parameters
     ----------
     model : str
-    road : Road
-        Numbers, or per-lane arrays aligned with the lanes.
+    inputs : InputRoads
+        The roads of the model's inputs: numbers, or per-lane arrays aligned
+        with the lanes.
     p : ndarray, shape (L, n_params)
     """
 
-    def __init__(self, model: str, road: Road, p: np.ndarray) -> None:
+    def __init__(self, model: str, inputs: InputRoads, p: np.ndarray) -> None:
         self.model = model
-        self.pieces = road.pieces
+        self.pieces = inputs.pieces
         self.p = p
         self.n_params = p.shape[1]
+        self.n_inputs = len(inputs.names)
+        self.library = model_library(model)
         self._rhs = rhs(model)
-        self._kernel = getattr(LIB, f"{model}_dp5_step")
+        self._kernel = getattr(self.library, f"{model}_dp5_step")
         self._kernel.argtypes = [ctypes.c_void_p]
         self._kernel.restype = ctypes.c_int64
-        self._per_lane_road = road.n_lanes > 1
-        self._hybrid = check_model(model)["sliding"]
+        self._per_lane_road = self.pieces.n_lanes > 1
+        self._hybrid = check_model(model)["hybrid"]
         if self._hybrid:  # integrated mode by mode: C chooses the mode of each lane
-            self._restart = getattr(LIB, f"{model}_dp5_restart")
+            self._restart = getattr(self.library, f"{model}_dp5_restart")
             self._restart.argtypes = [ctypes.c_void_p, ctypes.c_int64, ctypes.c_void_p]
             self._restart.restype = None
 
@@ -66,7 +71,7 @@ class CompiledStepper(dopri5.Stepper):
 
     def rhs(self, t: np.ndarray, y: np.ndarray, lanes: np.ndarray) -> np.ndarray:
         t = np.broadcast_to(np.reshape(np.asarray(t, dtype=float), (-1, 1)), (len(lanes), 1))
-        u = self.pieces.evaluate(t, self._road_rows(lanes))
+        u = self.pieces.evaluate(t, self._road_rows(lanes))[:, 0]
         with np.errstate(invalid="ignore", over="ignore"):  # (a lane that overflows fails)
             return self._rhs.lanes(y, u, self.p[lanes])
 
@@ -110,20 +115,18 @@ MAX_MEMORY = 2 * 2**30
 #: sized from it
 BATCH_MEMORY = 1 << 30
 _LANE_BYTES = 1024  # a lane's integration state (stages, dense output, counters)
-_STEP_BYTES = 8 * (4 + 6 * 4) + 16  # an accepted step a single run keeps (and its t, y)
+
+
+def _step_bytes(n_states: int) -> int:
+    """Memory [bytes] of an accepted step a single run keeps (its history row, t and y)."""
+    return 8 * (history_width(n_states) + n_states) + 16
 
 
 class LaneFailureWarning(RuntimeWarning):
     """Some points of a sweep did not reach the end of the run."""
 
 
-def _check_road(road: object) -> Road:
-    if not isinstance(road, Road):
-        raise ValueError(f"road: expected a runner.roads road (Step, Pothole, ...), got {road!r}")
-    return road
-
-
-def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = None,
+def simulate(model: str, road: Road | tuple, t_end: float, *, params: Mapping | None = None,
              rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
              max_step: float = math.inf, first_step: float | None = None,
              max_steps: int = MAX_STEPS, max_memory: float = MAX_MEMORY) -> Solution:
@@ -133,14 +136,17 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
     ----------
     model : str
         One of ``runner.MODELS``.
-    road : Road
-        The road displacement xr(t); its breakpoints become stops. A run that
-        needs a profile beyond its end is refused before it starts; one longer
-        than a period of an ISO 8608 profile gets a warning.
+    road : Road or tuple of Road
+        The road displacement under the tyres; its breakpoints become stops.
+        For a model with several wheels (``half_car``), one road that each
+        wheel follows at its distance behind the front axle (the road needs a
+        speed), or a tuple of one road per input. A run that needs a profile
+        beyond its ends is refused before it starts; one longer than a period
+        of an ISO 8608 profile gets a warning.
     t_end : float
         End time [s], > 0.
     params : dict, optional
-        Overrides of ``runner.PAPER_PARAMS`` by name.
+        Overrides of ``runner.default_params(model)`` by name.
     rtol, atol, t_eval, max_step, first_step
         As for :func:`runner.dopri5.solve`.
     max_steps : int
@@ -156,30 +162,32 @@ def simulate(model: str, road: Road, t_end: float, *, params: Mapping | None = N
     -------
     Solution
     """
-    check_model(model)
-    road = _check_road(road)
-    if road.n_lanes > 1:
+    info = check_model(model)
+    values = merged(model, params)
+    inputs = input_roads(info, road, behind(model, values, 1))
+    if inputs.n_lanes > 1:
         raise ValueError("road: expected numbers, not per-lane arrays (use sweep for many lanes)")
     t_end = positive_number("t_end", t_end, "s")
-    road.check_span(t_end)
+    inputs.check_span(t_end)
+    n_x = len(info["states"])
     steps, n_eval = count("max_steps", max_steps), np.size(t_eval) if t_eval is not None else 0
-    need = steps * _STEP_BYTES + n_eval * 8 * (2 * len(STATE_NAMES) + len(OUTPUT_NAMES) + 2)
+    need = steps * _step_bytes(n_x) + n_eval * 8 * (2 * n_x + len(info["outputs"]) + 2)
     limit = positive_number("max_memory", max_memory, "bytes")
     if need > limit:
         raise ValueError(f"max_steps, t_eval: the solution could need {need / 2**30:.3g} GiB "
                          f"({steps} steps kept, {n_eval} output times); expected at most "
                          f"{limit / 2**30:.3g} GiB (max_memory)")
-    values = merged(params)
     p = parameter_matrix(model, values, 1)
-    stepper = CompiledStepper(model, road, p)
-    out = dopri5.integrate(stepper, (0.0, t_end), np.zeros((1, len(STATE_NAMES))), rtol=rtol,
+    stepper = CompiledStepper(model, inputs, p)
+    out = dopri5.integrate(stepper, (0.0, t_end), np.zeros((1, n_x)), rtol=rtol,
                            atol=atol, first_step=first_step, max_step=max_step, t_eval=t_eval,
-                           tstops=road.breakpoints(), max_steps=max_steps, keep_steps=True)
+                           tstops=inputs.breakpoints(), max_steps=max_steps, keep_steps=True)
     base = dopri5.single_solution(out, 0.0)
     if base.status == EVENTS["NONFINITE"]:
         base.message += f"; the road {road!r} or the parameters overflow the model"
-    return Solution(**vars(base), model=model, params=values, road=road,
-                    outputs=outputs_of(model, values, road, base.t, base.y, base.mode))
+    return Solution(**vars(base), model=model, params=values, road=road, inputs=inputs,
+                    state_names=tuple(s["name"] for s in info["states"]),
+                    outputs=outputs_of(model, values, inputs, base.t, base.y, base.mode))
 
 
 # ---- sweeps ----
@@ -200,14 +208,7 @@ def _grid_points(grid: Mapping[str, Sequence[float]]) -> tuple[dict[str, np.ndar
     return axes, {name: m.ravel() for name, m in zip(axes, mesh)}
 
 
-#: The metrics of runner.metrics that sweeps add with ``metrics=True`` (the peaks are
-#: the exact ones above).
-SAMPLED_METRICS = ("rms_body_acc", "rms_body_acc_wk", "rms_deflection", "rms_tire_deflection",
-                   "rms_dynamic_tire_load", "travel_exceeded", "lift_off", "min_tire_force",
-                   "settling_time")
-
-
-def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: float, atol: float,
+def _sweep_batch(model: str, road: InputRoads, p: np.ndarray, t_end: float, rtol: float, atol: float,
                  t_eval: object, max_steps: int, max_step: float,
                  samples: np.ndarray | None = None,
                  others: Mapping | None = None,
@@ -215,18 +216,18 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
     """Integrate one batch of lanes (a module-level function, so executors can pickle it).
 
     With ``samples`` (uniform times), each lane is also sampled there and reduced
-    to :data:`SAMPLED_METRICS` here, vectorised over the batch, so that only
+    to the model's :func:`runner.metrics.sampled_metrics` here, vectorised over the batch, so that only
     scalars leave it; ``others`` holds the other values they use
     (``x_def_max``), per lane. Lanes that failed get NaN metrics. ``stop``
     (set by Ctrl-C) ends the integration between two steps.
     """
-    weights = np.array(list(PEAK_METRICS.values()))
+    weights = peak_weights(model, p)
     out = dopri5.integrate(CompiledStepper(model, road, p), (0.0, t_end),
-                           np.zeros((p.shape[0], len(STATE_NAMES))), rtol=rtol, atol=atol,
+                           np.zeros((p.shape[0], weights.shape[2])), rtol=rtol, atol=atol,
                            t_eval=samples if samples is not None else t_eval,
                            tstops=road.breakpoints(), peak_weights=weights, max_steps=max_steps,
                            max_step=max_step, stop=stop)
-    result = {name: out["peaks"][:, i] for i, name in enumerate(PEAK_METRICS)}
+    result = {name: out["peaks"][:, i] for i, name in enumerate(peak_metrics(model))}
     result |= {c: out[c] for c in ("nfev", "naccept", "nreject", "nslide", "status")}
     if samples is not None:
         ok = np.flatnonzero(out["status"] == dopri5.STATUS_SUCCESS)
@@ -234,12 +235,13 @@ def _sweep_batch(model: str, road: Road, p: np.ndarray, t_end: float, rtol: floa
         values = {**{k: v[every] for k, v in (others or {}).items()},
                   **{name: p[every, i] for i, name in
                      enumerate(check_model(model)["parameters"])}}
-        result |= {name: np.full(p.shape[0], np.nan) for name in SAMPLED_METRICS}
+        sampled = sampled_metrics(model)
+        result |= {name: np.full(p.shape[0], np.nan) for name in sampled}
         if len(ok):
             lane_road = road.take(ok) if road.n_lanes > 1 and len(ok) < p.shape[0] else road
             reduced = lanes_metrics(model, values, lane_road, samples, out["y_eval"][every],
                                     out["mode_eval"][every])
-            for name in SAMPLED_METRICS:
+            for name in sampled:
                 result[name][ok] = reduced[name]
     elif t_eval is not None:
         result["y"] = out["y_eval"]
@@ -273,7 +275,7 @@ class _Progress:
                   flush=True)
 
 
-def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[float]], *,
+def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Sequence[float]], *,
           params: Mapping | None = None, rtol: float = 1e-6, atol: float = 1e-9,
           t_eval: object = None, executor: Executor | None = None, batch_size: int = 8192,
           threads: int | None = None, progress: bool | None = None,
@@ -305,7 +307,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
         Progress on stderr; by default only when stderr is a terminal.
     metrics : bool
         Also the ride and road-holding metrics of :func:`runner.metrics`
-        (:data:`SAMPLED_METRICS`): each lane is sampled at ``sample_rate`` [Hz]
+        (:func:`runner.metrics.sampled_metrics`): each lane is sampled at ``sample_rate`` [Hz]
         from ``t_start`` (as :func:`runner.metrics`) inside its batch and
         reduced there, vectorised over the batch, so that only the metrics
         leave it. A lane's metrics equal ``runner.metrics`` of its single run;
@@ -325,23 +327,25 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     SweepResult
     """
     check_model(model)
-    road = _check_road(road)
     t_end = positive_number("t_end", t_end, "s")
     batch_size = count("batch_size", batch_size)
     axes, points = _grid_points(grid)
-    road_names = set(road.field_names)
-    merged(params)  # (checked alone first: its errors name params)
-    values = merged({**(params or {}), **{k: v for k, v in points.items() if k not in road_names}})
+    road_names = set(road.field_names) if not isinstance(road, tuple | list) else set()
+    merged(model, params)  # (checked alone first: its errors name params)
+    values = merged(model, {**(params or {}),
+                            **{k: v for k, v in points.items() if k not in road_names}})
     n_points = len(next(iter(points.values())))
     road_points = {k: v for k, v in points.items() if k in road_names}
     try:
         lanes_road = dataclasses.replace(road, **road_points) if road_points else road
     except ValueError as error:
         raise ValueError(f"grid: {error}") from None
-    if lanes_road.n_lanes not in (1, n_points):
+    info = check_model(model)
+    inputs = input_roads(info, lanes_road, behind(model, values, n_points))
+    if inputs.n_lanes not in (1, n_points):
         raise ValueError(f"road: per-lane fields must have one value per grid point "
-                         f"({n_points}), got {lanes_road.n_lanes}; make them grid names")
-    lanes_road.check_span(t_end)
+                         f"({n_points}), got {inputs.n_lanes}; make them grid names")
+    inputs.check_span(t_end)
     p = parameter_matrix(model, values, n_points)
     t_eval_array = None if t_eval is None else np.asarray(t_eval, dtype=float)
     window = None
@@ -362,12 +366,13 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
                          f"submit), got {executor!r}")
     n_out = window[2] if window is not None else (
         0 if t_eval_array is None else t_eval_array.size)
-    per_sample = 8 * len(STATE_NAMES) + 4 + (PASS_BYTES_PER_SAMPLE if metrics else 0)
-    per_lane = _LANE_BYTES + n_out * per_sample + lanes_road.bytes_per_lane()
-    fixed = chunk_memory(n_out, len(STATE_NAMES), p.shape[1]) if metrics else 0
+    n_x = len(info["states"])
+    per_sample = 8 * n_x + 4 + (PASS_BYTES_PER_SAMPLE if metrics else 0)
+    per_lane = _LANE_BYTES + n_out * per_sample + inputs.bytes_per_lane()
+    fixed = chunk_memory(model, n_out) if metrics else 0
     limit = positive_number("max_memory", max_memory, "bytes")
     result_bytes = n_points * (8 * (len(points) + 20) + (
-        0 if metrics else n_out * (8 * len(STATE_NAMES) + 4)))
+        0 if metrics else n_out * (8 * n_x + 4)))
     if result_bytes + fixed + per_lane > limit:
         what = (f"t_eval: the states of {n_points} points at {n_out} output times"
                 if not metrics else f"the metrics' {n_out} samples of each lane (t_end x "
@@ -380,7 +385,7 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
     stop = threading.Event()  # set on Ctrl-C: the running batches stop between steps
 
     def args(ids: np.ndarray, own_threads: bool) -> tuple:
-        batch_road = lanes_road.take(ids) if lanes_road.n_lanes > 1 else lanes_road
+        batch_road = inputs.take(ids) if inputs.n_lanes > 1 else inputs
         return (model, batch_road, np.ascontiguousarray(p[ids]), t_end, rtol, atol, t_eval_array,
                 max_steps, max_step, samples, {k: v[ids] for k, v in others.items()},
                 stop if own_threads else None)
@@ -408,7 +413,8 @@ def sweep(model: str, road: Road, t_end: float, grid: Mapping[str, Sequence[floa
             if executor is None:
                 pool.shutdown(wait=True, cancel_futures=True)
     columns = {name: points[name] for name in points}
-    for key in (*PEAK_METRICS, *(SAMPLED_METRICS if metrics else ()), "nfev", "naccept",
+    for key in (*peak_metrics(model), *(sampled_metrics(model) if metrics else ()), "nfev",
+                "naccept",
                 "nreject", "nslide", "status"):
         columns[key] = np.concatenate([r[key] for r in results])
     y = np.concatenate([r["y"] for r in results]) if t_eval is not None else None

@@ -30,13 +30,15 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from ._library import OUTPUT_NAMES
 from .comfort import wk_state_space
+from .compiled import output_names
 from .frequency import check_linear, state_space
+from .metrics import _kinds, _suffix
 from .params import merged
 from .roads import ISO8608, ISO8608_BAND, ISO8608_GD0, ISO8608_N0
 
-#: The stationary metrics: name -> the output whose RMS it is (body_acc_wk: Wk-weighted).
+#: The quarter car's stationary metrics: name -> the output whose RMS it is (body_acc_wk:
+#: Wk-weighted).
 STATIONARY_METRICS: dict[str, str] = {
     "rms_body_acc": "body_acc",
     "rms_body_acc_wk": "body_acc_wk",
@@ -44,6 +46,19 @@ STATIONARY_METRICS: dict[str, str] = {
     "rms_tire_deflection": "tire_deflection",
     "rms_dynamic_tire_load": "tire_force",
 }
+
+
+def stationary_metric_names(model: str) -> dict[str, str]:
+    """``model``'s stationary metrics: name -> the output whose RMS it is (``<o>_wk``: the
+    comfort output o, Wk-weighted); in :func:`runner.metrics.sampled_metrics` order."""
+    kinds = _kinds(model)
+    out = {}
+    for o in kinds.get("comfort", []):
+        out |= {f"rms_{o}": o, f"rms_{o}_wk": f"{o}_wk"}
+    for kind in ("acceleration", "deflection", "tire_deflection"):
+        out |= {f"rms_{o}": o for o in kinds.get(kind, [])}
+    out |= {f"rms_dynamic_tire_load{_suffix(o)}": o for o in kinds.get("tire_force", [])}
+    return out
 #: largest condition number of F's eigenvectors for the logarithm in their basis
 _MAX_EIGENVECTOR_CONDITION = 1e8
 
@@ -69,7 +84,9 @@ def stationary_metrics(model: str, road: ISO8608, *,
     Parameters
     ----------
     model : str
-        A linear model (``"passive"``, ``"skyhook"``); a switching one is a ValueError.
+        A linear model of one road input (``"passive"``, ``"skyhook"``,
+        ``"quarter_seat"``); a switching one, or one whose wheels see the road at
+        different times (``"half_car"``), is a ValueError.
     road : ISO8608
         Its class and speed set the PSD (its length and seed do not matter:
         the values are those of the continuous spectrum on the band
@@ -80,33 +97,48 @@ def stationary_metrics(model: str, road: ISO8608, *,
     Returns
     -------
     dict
-        ``rms_body_acc``, ``rms_body_acc_wk`` [m/s^2] (ISO 2631-1 Wk
-        weighted), ``rms_deflection``, ``rms_tire_deflection`` [m],
+        :func:`stationary_metric_names`; for the quarter car ``rms_body_acc``,
+        ``rms_body_acc_wk`` [m/s^2] (ISO 2631-1 Wk weighted),
+        ``rms_deflection``, ``rms_tire_deflection`` [m],
         ``rms_dynamic_tire_load`` [N]. Exact but for rounding (1e-11 relative
         or better at 1-100 m/s, see the module docstring); inf when the model
         is not asymptotically stable (an undamped suspension). A call takes
         about 0.4 ms.
     """
-    check_linear(model)
+    info = check_linear(model)
+    if len(info["inputs"]) != 1:
+        raise ValueError(f"model: expected a model of one road input; the wheels of {model!r} "
+                         "see the road at different times (use a time-domain run)")
     if not isinstance(road, ISO8608) or road.n_lanes > 1:
         raise ValueError(f"road: expected an ISO8608 road of one lane (numbers for its "
                          f"fields), got {road!r}")
-    values = merged(params)
+    values = merged(model, params)
     A, B, C, D = state_space(model, values)
     G0 = np.linalg.solve(A, B)  # H(s) / s = C (s I - A)^-1 A^-1 B when H(0) = 0
     if np.any(np.abs(D - C @ G0) > 1e-9 * (np.abs(D) + np.abs(C) @ np.abs(G0) + 1e-300)):
         raise ValueError(f"model: {model!r} has an output that does not vanish at DC")
-    # the model, then Wk driven by its body acceleration: states (x, x_wk)
+    # the model, then a Wk filter driven by each comfort acceleration: states (x, x_wk...)
     Aw, Bw, Cw, Dw = wk_state_space()
-    acc = C[OUTPUT_NAMES.index("body_acc")][None, :]
+    names = output_names(model)
+    metrics = stationary_metric_names(model)
+    comfort = [o for o in metrics.values() if o.endswith("_wk")]
     n, m = A.shape[0], Aw.shape[0]
-    F = np.block([[A, np.zeros((n, m))], [Bw @ acc, Aw]])
-    G = np.vstack([G0, np.zeros((m, 1))])
-    rows = {name: np.hstack([C[i], np.zeros(m)]) for i, name in enumerate(OUTPUT_NAMES)}
-    rows["body_acc_wk"] = np.hstack([(Dw @ acc)[0], Cw[0]])
+    N = n + m * len(comfort)
+    F = np.zeros((N, N))
+    F[:n, :n] = A
+    rows = {name: np.concatenate([C[i], np.zeros(N - n)]) for i, name in enumerate(names)}
+    for k, weighted in enumerate(comfort):
+        acc = C[names.index(weighted.removesuffix("_wk"))][None, :]
+        block = slice(n + k * m, n + (k + 1) * m)
+        F[block, :n] = Bw @ acc
+        F[block, block] = Aw
+        rows[weighted] = np.zeros(N)
+        rows[weighted][:n] = (Dw @ acc)[0]
+        rows[weighted][block] = Cw[0]
+    G = np.vstack([G0, np.zeros((N - n, 1))])
     lam, vectors = np.linalg.eig(F)
     if not np.all(lam.real < 0):
-        return dict.fromkeys(STATIONARY_METRICS, np.inf)
+        return dict.fromkeys(metrics, np.inf)
     v = road.speed
     q = 2 * np.pi**2 * ISO8608_GD0[road.road_class] * ISO8608_N0**2 * v  # Gv / 2
     from scipy.linalg import solve_continuous_lyapunov
@@ -117,4 +149,4 @@ def stationary_metrics(model: str, road: ISO8608, *,
     S = _log_ratio(F, w2, eig) - _log_ratio(F, w1, eig)
     P_band = S @ P + P @ S.T
     return {metric: float(np.sqrt(max(rows[out] @ P_band @ rows[out], 0.0)))
-            for metric, out in STATIONARY_METRICS.items()}
+            for metric, out in metrics.items()}

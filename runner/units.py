@@ -1,36 +1,45 @@
-"""The unit of every named quantity of a result: states, outputs, parameters, road fields,
-metrics and counters (for axis labels and data-variable attributes)."""
+"""The unit of every named quantity of a result: states, inputs, outputs, parameters, road
+fields, metrics and counters (for axis labels and data-variable attributes)."""
 
 from __future__ import annotations
 
-from ._library import MANIFEST, PARAMETER_INFO
+from ._library import MODEL_INFO, PARAMETER_INFO
 from .roads import Road
 
-#: the metrics of runner.metrics and of sweeps, and their units
-METRIC_UNITS: dict[str, str] = {
-    "peak_xs": "m", "peak_xu": "m", "max_deflection": "m",
-    "rms_body_acc": "m/s^2", "rms_body_acc_wk": "m/s^2", "rms_deflection": "m",
-    "rms_tire_deflection": "m", "rms_dynamic_tire_load": "N", "travel_exceeded": "m",
-    "lift_off": "-", "min_tire_force": "N", "static_load": "N", "settling_time": "s",
-}
 #: the integration counters and status of a sweep's points (numbers, no unit)
 COUNTERS = ("nfev", "naccept", "nreject", "nslide", "status")
-_UNITS: dict[str, str] = {
-    **{s["name"]: s["unit"] for s in MANIFEST["states"]},
-    **{s["name"]: s["unit"] for s in MANIFEST["inputs"]},
-    **{o["name"]: o["unit"] for o in MANIFEST["outputs"]},
-    **{name: p["unit"] for name, p in PARAMETER_INFO.items()},
-    **METRIC_UNITS,
-    **dict.fromkeys(COUNTERS, "-"),
-    "t": "s",
-}
+_FIXED: dict[str, str] = {"travel_exceeded": "m", "lift_off": "-", "settling_time": "s",
+                          **dict.fromkeys(COUNTERS, "-"), "t": "s"}
+#: metric prefixes whose unit is that of the quantity after them
+_OF = ("peak_", "max_", "rms_")
+#: metric prefixes of tyre loads [N]
+_LOADS = ("rms_dynamic_tire_load", "min_tire_force", "static_load")
+
+
+def _quantities() -> dict[str, str]:
+    """Name -> unit of every model's states, inputs, outputs and parameters."""
+    out = {name: p["unit"] for name, p in PARAMETER_INFO.items()}
+    for info in MODEL_INFO.values():
+        for key in ("states", "inputs", "outputs", "parameter_info"):
+            out |= {entry["name"]: entry["unit"] for entry in info[key]}
+    return out
 
 
 def unit(name: str, road: Road | None = None) -> str:
     """The unit of ``name`` (a road field of ``road`` first); "" when it has none known."""
-    if road is not None and name in type(road).units:
+    if road is not None and not isinstance(road, tuple) and name in type(road).units:
         return type(road).units[name]
-    return _UNITS.get(name, "")
+    if name in _FIXED:
+        return _FIXED[name]
+    if name.startswith(_LOADS):
+        return "N"
+    known = _quantities()
+    if name in known:
+        return known[name]
+    for prefix in _OF:
+        if name.startswith(prefix):
+            return known.get(name.removeprefix(prefix).removesuffix("_wk"), "")
+    return ""
 
 
 def label(name: str, road: Road | None = None) -> str:

@@ -135,7 +135,7 @@ def test_undamped_skyhook_model_conserves_energy():
 
 def test_outputs_are_the_element_forces_and_deflections():
     out = models.outputs("skyhook")
-    names = [o.name for o in models.OUTPUTS]
+    names = [o.name for o in models.SKYHOOK.outputs]
     assert names == ["body_acc", "deflection", "tire_deflection", "damper_force", "tire_force"]
     assert sp.simplify(out[0] - models.derived("skyhook").rhs[2]) == 0
     assert out[1] == xs - xu and out[2] == xu - xr

@@ -6,7 +6,10 @@ import pytest
 import runner
 from runner.comfort import weighted_rms, wk
 from runner.roads import ISO8608, ISO8608_GD0, ProfileRepeatsWarning, Sine, Step
-from runner.simulation import SAMPLED_METRICS, LaneFailureWarning
+from runner.metrics import sampled_metrics
+from runner.simulation import LaneFailureWarning
+
+SAMPLED_METRICS = sampled_metrics("passive")
 
 # ISO 2631-1:1997, table 3: Wk at the one-third-octave centre frequencies (factor x 1000),
 # 0.1 to 160 Hz (above, the table's band-limiting is steeper than the second-order

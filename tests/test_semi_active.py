@@ -15,7 +15,7 @@ LAWS = ("skyhook_onoff", "skyhook_clipped", "groundhook", "hybrid")
 @pytest.mark.parametrize("name", LAWS)
 def test_the_law_stays_in_its_bounds_and_only_dissipates(name):
     law = sp.lambdify([models.vs, models.vu, models.cmin, models.cmax, models.Csky, models.Cgnd,
-                       models.alpha], models.SWITCHING[name], "math")
+                       models.alpha], models.DAMPER_LAWS[name], "math")
     rng = np.random.default_rng(7)
     for vs, vu in rng.normal(0, 1, (2000, 2)):
         c = law(vs, vu, 300.0, 10000.0, 1500.0, 1500.0, 0.4)

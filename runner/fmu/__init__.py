@@ -28,11 +28,14 @@ from pathlib import Path
 import jinja2
 import sympy as sp
 
-from derive import models
+from derive import spec
 from derive.kernels import N_INDICATORS
 
-from .._library import MANIFEST
-from ..params import range_text
+from .._library import MANIFEST, MODEL_INFO
+from ..compiled import check_model
+from ..params import parameter_info, range_text
+from ..registry import definition
+from ..registry import sources as model_sources
 
 ROOT = Path(__file__).resolve().parents[2]
 GENERATED = ROOT / "generated"
@@ -44,16 +47,27 @@ _UNITS = {"-": "1"}  # unit names as FMI tools expect them
 
 
 def guid(model: str) -> str:
-    """The FMU's GUID: a name-based UUID of the model and the manifest's input hash."""
-    return "{" + str(uuid.uuid5(uuid.NAMESPACE_OID,
-                                f"quartercar/{model}/{MANIFEST['inputs_sha256']}")) + "}"
+    """The FMU's GUID: a name-based UUID of the model, its definition's fingerprint and the
+    manifest's input hash."""
+    key = f"quartercar/{model}/{check_model(model)['fingerprint']}/{MANIFEST['inputs_sha256']}"
+    return "{" + str(uuid.uuid5(uuid.NAMESPACE_OID, key)) + "}"
+
+
+def fmu_output_names(model: str) -> list[str]:
+    """The FMU's outputs: for the quarter car those of INTERFACE.md (:data:`FMU_OUTPUTS`),
+    for the other models every output with a kind (see :mod:`derive.spec`)."""
+    info = check_model(model)
+    names = [o["name"] for o in info["outputs"]]
+    if names == [o["name"] for o in MODEL_INFO["passive"]["outputs"]]:
+        return list(FMU_OUTPUTS)
+    return [o["name"] for o in info["outputs"] if o["kind"] is not None]
 
 
 def _unit(name: str) -> str:
     return _UNITS.get(name, name)
 
 
-def _checks(names: list[str]) -> list[dict]:
+def _checks(model: str, names: list[str]) -> list[dict]:
     """The range checks of the parameters ``names`` for the C wrapper's ``invalid_parameters``.
 
     Parameters
@@ -68,7 +82,7 @@ def _checks(names: list[str]) -> list[dict]:
         ``low_op`` with ``minimum`` (``>=`` when the minimum is inclusive, else ``>``),
         ``maximum`` (None when unbounded) as C literals, and the ``range`` as text.
     """
-    params = {p["name"]: p for p in MANIFEST["parameters"]}
+    params = parameter_info(model)
     return [{"index": i, "name": n, "unit": params[n]["unit"],
              "low_op": ">=" if params[n]["minimum_inclusive"] else ">",
              "minimum": repr(float(params[n]["minimum"])),
@@ -79,41 +93,42 @@ def _checks(names: list[str]) -> list[dict]:
 
 def _description(model: str) -> dict:
     """Variables (in value-reference order) and ModelStructure of ``model``."""
-    info = next(m for m in MANIFEST["models"] if m["name"] == model)
-    derived = models.derived(model)
-    m = derived.model
-    params = {p["name"]: p for p in MANIFEST["parameters"]}
-    outputs = {o["name"]: o for o in MANIFEST["outputs"]}
-    names = [s["name"] for s in MANIFEST["states"]]
+    info = check_model(model)
+    m = definition(model)
+    params = parameter_info(model)
+    outputs = {o["name"]: o for o in info["outputs"]}
+    names = [s["name"] for s in info["states"]]
     variables = []
-    for s in MANIFEST["states"]:
+    for s in info["states"]:
         variables.append({"name": s["name"], "description": f"state {s['name']}",
                           "causality": "output", "variability": "continuous",
                           "initial": "exact", "unit": _unit(s["unit"]), "start": "0",
                           "derivative": None})
-    for i, s in enumerate(MANIFEST["states"]):
+    for i, s in enumerate(info["states"]):
         variables.append({"name": f"der({s['name']})", "description": f"d{s['name']}/dt",
                           "causality": "local", "variability": "continuous",
                           "initial": "calculated", "unit": None, "start": None,
                           "derivative": i + 1})
-    variables.append({"name": "xr", "description": "road displacement under the tyre",
-                      "causality": "input", "variability": "continuous", "initial": None,
-                      "unit": "m", "start": "0", "derivative": None})
+    for entry in info["inputs"]:
+        variables.append({"name": entry["name"], "description": entry["description"],
+                          "causality": "input", "variability": "continuous", "initial": None,
+                          "unit": _unit(entry["unit"]), "start": "0", "derivative": None})
     for name in info["parameters"]:
         p = params[name]
         variables.append({"name": name, "description": p["description"],
                           "causality": "parameter", "variability": "fixed", "initial": "exact",
-                          "unit": _unit(p["unit"]), "start": repr(p["paper_value"]),
+                          "unit": _unit(p["unit"]), "start": repr(p["default"]),
                           "derivative": None})
-    output_names = [o.name for o in models.OUTPUTS]
-    for name in FMU_OUTPUTS:
+    output_names = [o["name"] for o in info["outputs"]]
+    fmu_outputs = fmu_output_names(model)
+    for name in fmu_outputs:
         variables.append({"name": name, "description": outputs[name]["description"],
                           "causality": "output", "variability": "continuous",
                           "initial": "calculated", "unit": _unit(outputs[name]["unit"]),
                           "start": None, "derivative": None})
     for vr, v in enumerate(variables):
         v["vr"], v["type"] = vr, "Real"
-    if info["sliding"]:  # the discrete mode of the hybrid form, Integer value reference 0
+    if info["hybrid"]:  # the discrete mode of the hybrid form, Integer value reference 0
         variables.append({"name": "mode", "type": "Integer", "vr": 0,
                           "description": "damper mode: 0 below the switching surface "
                                          "(cmin), 1 sliding on it, 2 above it (cmax)",
@@ -121,18 +136,18 @@ def _description(model: str) -> dict:
                           "initial": "calculated", "unit": None, "start": None,
                           "derivative": None})
     index = {v["name"]: i + 1 for i, v in enumerate(variables)}
-    knowns = dict(zip(m.states, names)) | {models.xr: "xr"}
+    knowns = dict(zip(m.states, names)) | {i.symbol: i.name for i in m.inputs}
 
     def depends(expr: sp.Expr) -> list[int]:
         return sorted(index[knowns[s]] for s in expr.free_symbols if s in knowns)
 
-    exprs = dict(zip(output_names, models.outputs(model)))
+    exprs = dict(zip(output_names, spec.output_matrix(m)))
     structure = {
         "outputs": [{"index": index[n], "dependencies": [index[n]]} for n in names]
-        + [{"index": index[n], "dependencies": depends(exprs[n])} for n in FMU_OUTPUTS],
+        + [{"index": index[n], "dependencies": depends(exprs[n])} for n in fmu_outputs],
         "derivatives": [{"index": index[f"der({n})"], "dependencies": depends(e)}
-                        for n, e in zip(names, derived.rhs)],
-        "initial": [{"index": index[n]} for n in FMU_OUTPUTS]
+                        for n, e in zip(names, spec.derived(m).rhs)],
+        "initial": [{"index": index[n]} for n in fmu_outputs]
         + [{"index": index[f"der({n})"]} for n in names],
     }
     units = sorted({v["unit"] for v in variables if v["unit"]})
@@ -140,15 +155,17 @@ def _description(model: str) -> dict:
         "model": info, "guid": guid(model), "variables": variables, "structure": structure,
         "units": [{"name": u, "base": None} for u in units],
         "tools": ", ".join(f"{k} {v}" for k, v in MANIFEST["tools"].items()),
-        "n_states": len(names), "n_params": len(info["parameters"]),
-        "n_outputs": len(FMU_OUTPUTS), "n_generated_outputs": len(output_names),
-        "starts": [repr(params[n]["paper_value"]) for n in info["parameters"]],
-        "outputs": [{"name": n, "column": output_names.index(n)} for n in FMU_OUTPUTS],
+        "n_states": len(names), "n_inputs": len(info["inputs"]),
+        "n_params": len(info["parameters"]),
+        "state_names": names, "input_names": [i["name"] for i in info["inputs"]],
+        "n_outputs": len(fmu_outputs), "n_generated_outputs": len(output_names),
+        "starts": [repr(params[n]["default"]) for n in info["parameters"]],
+        "outputs": [{"name": n, "column": output_names.index(n)} for n in fmu_outputs],
         "refs": [f"{v['vr']} {v['name']}" for v in variables],
-        "hybrid": info["sliding"],
-        "n_indicators": N_INDICATORS if info["sliding"] else 0,
+        "hybrid": info["hybrid"],
+        "n_indicators": N_INDICATORS if info["hybrid"] else 0,
         "real_names": [v["name"] for v in variables if v["type"] == "Real"],
-        "checks": _checks(info["parameters"]),
+        "checks": _checks(model, info["parameters"]),
         # cmin <= cmax, as runner.params.merged requires, where the model has both
         "cmin_cmax": ([info["parameters"].index(n) for n in ("cmin", "cmax")]
                       if {"cmin", "cmax"} <= set(info["parameters"]) else None),
@@ -191,9 +208,9 @@ def build_fmu(model: str, outdir: Path, compiler: str | None = None) -> Path:
         root = Path(tmp) / model
         sources = root / "sources"
         sources.mkdir(parents=True)
-        for path in sorted(GENERATED.iterdir()):
+        for path in sorted(model_sources(model).iterdir()):
             # the model's C; not the runner's Dormand-Prince kernels (an FMU's solver is the tool's)
-            if path.suffix in {".c", ".h"} and path.name != "quartercar_dopri5.c":
+            if path.suffix in {".c", ".h"} and path.name not in {"quartercar_dopri5.c", "qc_dp5.c"}:
                 shutil.copyfile(path, sources / path.name)
         wrapper = f"{model}_fmi2.c"
         (sources / wrapper).write_text(env.get_template("fmi2_model.c.j2").render(context))
@@ -210,6 +227,12 @@ def build_fmu(model: str, outdir: Path, compiler: str | None = None) -> Path:
         archive = outdir / f"{model}.fmu"
         _zip(root, archive)
     return archive
+
+
+def build(model: str, folder: str | os.PathLike) -> Path:
+    """Build ``folder/<model>.fmu`` for a shipped or registered model; returns its path."""
+    check_model(model)
+    return build_fmu(model, Path(folder))
 
 
 def build_all(outdir: str | os.PathLike = "fmu") -> list[Path]:

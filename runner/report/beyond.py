@@ -11,7 +11,7 @@ import numpy as np
 
 from ..frequency import OUTPUTS, frequency_response
 from ..metrics import metric_samples, metrics
-from ..params import merged
+from ..params import paper_merged
 from ..roads import ISO8608, Bump, Road, Step
 from ..simulation import simulate, sweep
 from ..stationary import stationary_metrics
@@ -135,7 +135,7 @@ def run_beyond(models: tuple[str, ...], config: BeyondConfig | None = None,
     stationary values of the linear ones on the random roads), a long run against them,
     and the trade-off sweeps of the semi-active laws."""
     c = config or BeyondConfig()
-    base = merged(params)
+    base = paper_merged(params)
     freqs = np.asarray(c.freqs)
     bode = {(m, o): np.abs(frequency_response(m, freqs, params=base, output=o))
             for m in LINEAR_MODELS for o in OUTPUTS}

@@ -14,7 +14,7 @@ import numpy as np
 import sympy as sp
 
 from derive import models, parameters
-from derive.freebody import LinearDamper, force_on
+from derive.freebody import FreeBodyModel, LinearDamper, force_on, generalized_force
 from derive.tableau import HAIRER
 
 from .beyond import Beyond
@@ -23,9 +23,12 @@ from .figures import Figure
 from .studies import SETTLING_BAND, Studies
 
 _NAMES = {
-    **parameters.latex_names(),
-    models.xs: "x_s", models.xu: "x_u", models.xr: "x_r",
-    models.vs: r"\dot{x}_s", models.vu: r"\dot{x}_u",
+    **{p.symbol: p.tex for p in parameters.PARAMETERS},
+    **{c.position: c.latex[0] for m in models.MODELS for c in m.mechanics.coordinates},
+    **{c.velocity: rf"\dot{{{c.latex[0]}}}" for m in models.MODELS
+       for c in m.mechanics.coordinates},
+    **{i.symbol: sp.latex(sp.Symbol(i.name[0] + "_" + i.name[1:])) for m in models.MODELS
+       for i in m.inputs},
 }
 
 
@@ -41,9 +44,8 @@ class Row:
     cells: tuple[str, ...]
 
 
-def _acceleration(position: sp.Symbol) -> str:
-    base, _, index = position.name.partition("_")
-    return rf"\ddot{{{base}}}_{{{index}}}"
+def _acceleration(coordinate: object) -> str:
+    return rf"\ddot{{{coordinate.latex[0]}}}"
 
 
 def _grouped(expr: sp.Expr, symbols: tuple[sp.Symbol, ...]) -> sp.Expr:
@@ -90,8 +92,7 @@ def _law_definitions(symbol: sp.Symbol, law: sp.Expr, first: int) -> list:
 
 def model_equations(name: str) -> ModelEquations:
     """The equations of model ``name`` as the report shows them (:class:`ModelEquations`)."""
-    d = models.derived(name)
-    m = d.model
+    m = models.BY_NAME[name].mechanics
     laws = [e for e in m.elements
             if isinstance(e, LinearDamper) and e.coefficient.has(sp.Piecewise)]
     symbols = [sp.Symbol("c")] if len(laws) == 1 else \
@@ -102,9 +103,15 @@ def model_equations(name: str) -> ModelEquations:
     for e, c in zip(laws, symbols):  # (the q_k are numbered across the laws)
         terms = sum(s.name.startswith("q_") for s, _ in definitions)
         definitions += _law_definitions(c, e.coefficient, terms + 1)
-    equations = {body: sum(force_on(e, body) for e in elements if body in (e.a, e.b))
-                 for body in m.bodies}
+    shown_model = FreeBodyModel(m.name, m.bodies, m.frames, elements)
+    equations = {c: generalized_force(shown_model, c) for c in m.coordinates}
     return ModelEquations(elements, tuple(definitions), equations)
+
+
+def _ends_on(element: object, body: object) -> list:
+    """The ends of ``element`` on ``body`` (its centre of mass or a point of it)."""
+    return [end for end in (element.a, element.b)
+            if end is body or getattr(end, "body", None) is body]
 
 
 def _kind(element: object) -> str:
@@ -112,16 +119,18 @@ def _kind(element: object) -> str:
 
 
 def _model_context(name: str) -> dict:
-    m = models.derived(name).model
+    definition = models.BY_NAME[name]
+    m = definition.mechanics
     shown = model_equations(name)
-    collect = (*m.parameters, *(c for c, _ in shown.definitions))
+    collect = (*definition.parameter_symbols, *(c for c, _ in shown.definitions))
     bodies = [{
         "name": body.name,
         "mass": tex(body.mass),
-        "forces": [{"element": e.name, "kind": _kind(e), "force": tex(force_on(e, body))}
-                   for e in shown.elements if body in (e.a, e.b)],
-        "equation": f"{tex(body.mass)} {_acceleration(body.position)} = "
-                    f"{tex(_grouped(shown.equations[body], collect))}",
+        "forces": [{"element": e.name, "kind": _kind(e), "force": tex(force_on(e, end))}
+                   for e in shown.elements for end in _ends_on(e, body)],
+        "equation": " \\quad ".join(
+            f"{tex(c.inertia)} {_acceleration(c)} = "
+            f"{tex(_grouped(shown.equations[c], collect))}" for c in body.coordinates),
     } for body in m.bodies]
     elements = [{"name": e.name, "kind": _kind(e), "between": f"{e.a.name} and {e.b.name}",
                  "coefficient": tex(e.coefficient if isinstance(e, LinearDamper) else
@@ -129,7 +138,7 @@ def _model_context(name: str) -> dict:
                 for e in shown.elements]
     return {"name": name, "description": m.description, "bodies": bodies, "elements": elements,
             "definitions": [{"symbol": tex(c), "law": tex(law)} for c, law in shown.definitions],
-            "parameters": ", ".join(s.name for s in m.parameters)}
+            "parameters": ", ".join(p.name for p in definition.parameters)}
 
 
 def _fmt(value: float, digits: int = 4) -> str:
@@ -228,9 +237,9 @@ def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figur
     return {
         "models": [_model_context(m.name) for m in models.MODELS],
         "parameters": [
-            {"name": p.name, "symbol": p.latex, "unit": p.unit, "description": p.description,
-             "value": _fmt(studies.params[p.name], 6),
-             "paper": _fmt(p.paper_value, 6)}
+            {"name": p.name, "symbol": p.tex, "unit": p.unit, "description": p.description,
+             "value": _fmt(studies.params.get(p.name, p.default), 6),
+             "paper": _fmt(p.default, 6) if p.paper else "-"}
             for p in parameters.PARAMETERS
         ],
         "solver": {"rtol": _fmt(c.rtol), "atol": _fmt(c.atol), "t_end": _fmt(c.t_end),

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..metrics import G, settled_after
-from ..params import merged
+from ..params import paper_merged
 from ..roads import Step
 from ..simulation import sweep
 
@@ -83,7 +83,7 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
     if np.any(columns["status"] != 0):
         raise RuntimeError(f"{study}: an integration failed")
     heights = columns["height"] if varied == "height" else np.full(len(values), height)
-    values_all = merged(params)
+    values_all = paper_merged(params)
     kt, static = values_all["Kt"], (values_all["Ms"] + values_all["Mu"]) * G
     tire_force = kt * (heights[:, None] - y[:, 1])  # dynamic, compression positive (t >= 0)
     metrics = {
@@ -123,7 +123,7 @@ def run_studies(config: StudyConfig | None = None,
                 params: Mapping[str, float] | None = None) -> Studies:
     """Run every study of the report with ``params`` over the paper values."""
     config = config or StudyConfig()
-    base = merged(params)
+    base = paper_merged(params)
     damping = np.asarray(config.figure_damping)
     figures = [
         _run("figures", "passive", "Cs", damping, {}, config.figure_height, base, config),

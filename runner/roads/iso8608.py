@@ -131,6 +131,7 @@ class ISO8608(Road):
     positive_fields: ClassVar[tuple[str, ...]] = ("speed", "length")
     other_fields: ClassVar[tuple[str, ...]] = ("road_class",)
     units: ClassVar[dict[str, str]] = {"speed": "m/s", "length": "m", "seed": "-"}
+    relative: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         if not isinstance(self.road_class, str) or self.road_class.upper() not in ISO8608_GD0:

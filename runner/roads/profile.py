@@ -77,6 +77,7 @@ class Profile(Road):
     positive_fields: ClassVar[tuple[str, ...]] = ("speed",)
     other_fields: ClassVar[tuple[str, ...]] = ("distance", "elevation")
     units: ClassVar[dict[str, str]] = {"speed": "m/s", "start": "m"}
+    relative: ClassVar[bool] = True
     _cached: ClassVar[tuple[str, ...]] = ("pieces", "_spline")
 
     def __post_init__(self) -> None:

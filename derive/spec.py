@@ -1,0 +1,389 @@
+"""A model as data: its definition, and the specification everything downstream reads.
+
+A :class:`ModelDefinition` is what a model's author writes (the shipped models
+in :mod:`derive.models`, a user's in their own file): the free bodies and
+elements (:mod:`derive.freebody`), the road inputs, the parameters with their
+defaults, and the outputs. :func:`specification` derives from it the one
+contract between ``derive/`` and everything downstream, the model's entry of
+``manifest.json``: states, inputs (with each wheel's distance behind the front
+axle), outputs, parameters (defaults, units, ranges) and capabilities (linear
+or not, hybrid or not). The C header, the runner, the metrics, the FMUs, the
+report and the CLI read that entry and nothing else about a model's shape.
+
+Output kinds tell the metrics what an output is:
+
+``"comfort"``
+    a vertical acceleration where people sit [m/s^2]: RMS, and RMS with
+    ISO 2631-1's Wk weighting;
+``"acceleration"``
+    another acceleration: RMS;
+``"deflection"``
+    a suspension deflection [m]: its peak (exact, on the dense output) and RMS,
+    checked against the travel limit ``x_def_max``;
+``"tire_deflection"``
+    a tyre deflection [m]: RMS;
+``"tire_force"``
+    the dynamic force of a tyre [N] (named ``tire_force...``): RMS, minimum,
+    and lift-off against its static load, derived from static equilibrium
+    under gravity;
+``None``
+    reported only.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from functools import cache
+
+import sympy as sp
+
+from .freebody import Body, DerivedModel, Element, Frame, FreeBodyModel, Point, derive
+from .parameters import METRIC_PARAMETERS, Parameter
+
+#: the output kinds (see the module docstring)
+OUTPUT_KINDS = ("comfort", "acceleration", "deflection", "tire_deflection", "tire_force")
+#: gravity [m/s^2] of the static loads
+GRAVITY = sp.Rational(981, 100)
+
+
+@dataclass(frozen=True)
+class Input:
+    """A road input: the height of the road under one tyre.
+
+    Parameters
+    ----------
+    name : str
+        Its name ("xr", "xrf").
+    unit : str
+    description : str
+    behind : number or sympy.Expr
+        The wheel's distance behind the front axle [m]: a number, or a sum of
+        parameters times numbers (``lf + lr``). A single road given to the
+        model reaches this wheel later by ``behind / speed``.
+    """
+
+    name: str
+    unit: str = "m"
+    description: str = "road height under the tyre"
+    behind: sp.Expr = sp.Integer(0)
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.name, str) and self.name.isidentifier() and self.name.isascii()):
+            raise ValueError(f"input name: expected a C identifier, got {self.name!r}")
+        object.__setattr__(self, "behind", sp.sympify(self.behind))
+
+    @property
+    def symbol(self) -> sp.Symbol:
+        return sp.Symbol(self.name, real=True)
+
+
+@dataclass(frozen=True)
+class Output:
+    """An output quantity: a SymPy expression of the states, inputs, parameters and the
+    accelerations of the coordinates (:func:`acceleration`).
+
+    Parameters
+    ----------
+    name, unit, description : str
+    expression : sympy.Expr
+    kind : str, optional
+        One of :data:`OUTPUT_KINDS`, or None (see the module docstring).
+    """
+
+    name: str
+    unit: str
+    description: str
+    expression: sp.Expr
+    kind: str | None = None
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.name, str) and self.name.isidentifier() and self.name.isascii()):
+            raise ValueError(f"output name: expected a C identifier, got {self.name!r}")
+        if self.kind is not None and self.kind not in OUTPUT_KINDS:
+            raise ValueError(f"output {self.name!r}: kind expected one of "
+                             f"{', '.join(OUTPUT_KINDS)} or None, got {self.kind!r}")
+        if self.kind == "tire_force" and not self.name.startswith("tire_force"):
+            raise ValueError(f"output {self.name!r}: a tire_force output's name starts with "
+                             "'tire_force' (its metrics are named after the rest)")
+        object.__setattr__(self, "expression", sp.sympify(self.expression))
+
+
+def acceleration(node: Body | Point) -> sp.Expr:
+    """The vertical acceleration [m/s^2] of a body's centre of mass, or of a point of it,
+    as an output expression (in the coordinates' acceleration symbols)."""
+    body = node.body if isinstance(node, Point) else node
+    heave, *pitch = body.coordinates
+    if isinstance(node, Point):
+        return heave.acceleration + node.offset * pitch[0].acceleration
+    return heave.acceleration
+
+
+@dataclass(frozen=True)
+class ModelDefinition:
+    """A model as its author writes it.
+
+    Parameters
+    ----------
+    name : str
+        A C identifier, the name every runner function takes.
+    description : str
+        One line for the report and the manifest.
+    bodies, frames, elements
+        As :class:`derive.freebody.FreeBodyModel`.
+    inputs : tuple of Input
+        The road inputs, front first; the frames' heights are their symbols.
+    parameters : tuple of Parameter
+        Every parameter the model uses, in the order of the generated ``p``
+        argument, each with its default.
+    outputs : tuple of Output
+    """
+
+    name: str
+    description: str
+    bodies: tuple[Body, ...]
+    frames: tuple[Frame, ...]
+    elements: tuple[Element, ...]
+    inputs: tuple[Input, ...]
+    parameters: tuple[Parameter, ...]
+    outputs: tuple[Output, ...]
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.name, str) and self.name.isidentifier() and self.name.isascii()):
+            raise ValueError(f"name: expected a C identifier, got {self.name!r}")
+        for what, kind in (("bodies", Body), ("frames", Frame), ("inputs", Input),
+                           ("parameters", Parameter), ("outputs", Output)):
+            values = getattr(self, what)
+            if not isinstance(values, tuple | list) or not all(isinstance(v, kind)
+                                                               for v in values):
+                raise ValueError(f"model {self.name!r}: {what} expected a tuple of "
+                                 f"{kind.__name__}, got {values!r}")
+            object.__setattr__(self, what, tuple(values))
+        object.__setattr__(self, "elements", tuple(self.elements))
+        mechanics = self.mechanics  # (checks the bodies, frames and elements)
+        names = {}
+        for kind, items in (("state", [s.name for s in mechanics.states]),
+                            ("input", [i.name for i in self.inputs]),
+                            ("parameter", [p.name for p in self.parameters]),
+                            ("output", [o.name for o in self.outputs])):
+            for item in items:
+                if item in names and not (kind == "output" and names[item] != "output"):
+                    raise ValueError(f"model {self.name!r}: the name {item!r} is both a "
+                                     f"{names[item]} and a {kind}")
+                if item in names:
+                    raise ValueError(f"model {self.name!r}: two outputs are called {item!r}")
+                names[item] = kind
+        if not self.inputs:
+            raise ValueError(f"model {self.name!r}: expected at least one road input")
+        if not self.outputs:
+            raise ValueError(f"model {self.name!r}: expected at least one output")
+        declared = {p.symbol for p in self.parameters} | {i.symbol for i in self.inputs}
+        declared |= set(mechanics.states)
+        accelerations = {c.acceleration for c in mechanics.coordinates}
+        by_name = {s.name: s for s in declared}
+        used: set[sp.Symbol] = set()
+        for e in self.elements:
+            used |= e.force_on_a().free_symbols
+        for b in self.bodies:
+            used |= b.mass.free_symbols | (b.inertia.free_symbols if b.inertia is not None
+                                           else set())
+        for f in self.frames:
+            used |= sp.sympify(f.position).free_symbols
+        for o in self.outputs:
+            used |= o.expression.free_symbols - accelerations
+        for i in self.inputs:
+            used |= i.behind.free_symbols
+        wrong = sorted(s.name for s in used if s not in declared)
+        if wrong:
+            mismatched = [n for n in wrong if n in by_name]
+            if mismatched:
+                raise ValueError(f"model {self.name!r}: the symbols {mismatched} differ in "
+                                 "their assumptions from the declared ones; use Parameter."
+                                 "symbol and the states' symbols")
+            raise ValueError(f"model {self.name!r}: the symbols {wrong} are not declared; "
+                             "declare each as a Parameter with a default (or an Input)")
+        for i in self.inputs:
+            if not i.behind.is_polynomial() or sp.Poly(i.behind, *(i.behind.free_symbols or
+                                                                  [sp.Dummy()])).total_degree() > 1:
+                raise ValueError(f"input {i.name!r}: behind expected a number or a sum of "
+                                 f"parameters times numbers, got {i.behind}")
+
+    @property
+    def mechanics(self) -> FreeBodyModel:
+        """The free-body part, whose derivation gives the equations of motion."""
+        return FreeBodyModel(self.name, self.bodies, self.frames, self.elements)
+
+    @property
+    def states(self) -> tuple[sp.Symbol, ...]:
+        return self.mechanics.states
+
+    @property
+    def parameter_symbols(self) -> tuple[sp.Symbol, ...]:
+        return tuple(p.symbol for p in self.parameters)
+
+    @property
+    def input_symbols(self) -> tuple[sp.Symbol, ...]:
+        return tuple(i.symbol for i in self.inputs)
+
+    def element(self, name: str) -> Element:
+        return self.mechanics.element(name)
+
+    def output(self, name: str) -> Output:
+        """The output called ``name``."""
+        for o in self.outputs:
+            if o.name == name:
+                return o
+        raise KeyError(name)
+
+    def fingerprint(self) -> str:
+        """SHA-256 of the definition's content (its expressions as ``srepr``): the same
+        definition gives the same text in any process."""
+        def node(n: object) -> str:
+            if isinstance(n, Point):
+                return f"point({node(n.body)}, {sp.srepr(n.offset)})"
+            if isinstance(n, Body):
+                return f"body({n.name})"
+            return f"frame({n.name})"
+
+        parts = [self.name, self.description]
+        for b in self.bodies:
+            parts.append(repr((b.name, sp.srepr(b.mass), b.position.name, b.velocity.name,
+                               sp.srepr(b.inertia) if b.inertia is not None else None,
+                               getattr(b.angle, "name", None),
+                               getattr(b.angular_velocity, "name", None),
+                               sorted(b.latex.items()))))
+        for f in self.frames:
+            parts.append(repr((f.name, sp.srepr(sp.sympify(f.position)),
+                               None if f.velocity is None else sp.srepr(sp.sympify(f.velocity)))))
+        for e in self.elements:
+            parts.append(repr((type(e).__name__, e.name, sp.srepr(e.force_on_a()),
+                               node(e.a), node(e.b))))
+        parts += [repr((i.name, i.unit, i.description, sp.srepr(i.behind))) for i in self.inputs]
+        parts += [repr(sorted(p.as_dict().items())) for p in self.parameters]
+        parts += [repr((o.name, o.unit, o.description, sp.srepr(o.expression), o.kind))
+                  for o in self.outputs]
+        return hashlib.sha256("\n".join(parts).encode()).hexdigest()
+
+
+@cache
+def derived(definition: ModelDefinition) -> DerivedModel:
+    """The derived equations of motion of ``definition``."""
+    return derive(definition.mechanics)
+
+
+def _resolve(definition: ModelDefinition, expr: sp.Expr) -> sp.Expr:
+    d = derived(definition)
+    return expr.xreplace({c.acceleration: a for c, a in d.accelerations.items()})
+
+
+@cache
+def output_matrix(definition: ModelDefinition) -> sp.Matrix:
+    """The outputs in the states, inputs and parameters, in the definition's order."""
+    return sp.Matrix([_resolve(definition, o.expression) for o in definition.outputs])
+
+
+@cache
+def jacobian(definition: ModelDefinition) -> sp.Matrix:
+    """``d xdot / d x``, shape (n, n)."""
+    return derived(definition).rhs.jacobian(sp.Matrix(definition.states))
+
+
+def _smooth_linear(exprs: sp.Matrix, variables: list[sp.Symbol]) -> bool:
+    if any(e.has(sp.Piecewise, sp.Max, sp.Min, sp.Abs, sp.sign, sp.Heaviside) for e in exprs):
+        return False
+    return not exprs.jacobian(variables).free_symbols & set(variables)
+
+
+@cache
+def is_linear(definition: ModelDefinition) -> bool:
+    """Whether the right-hand side and the outputs are linear in the states and inputs."""
+    variables = [*definition.states, *definition.input_symbols]
+    return (_smooth_linear(derived(definition).rhs, variables)
+            and _smooth_linear(output_matrix(definition), variables))
+
+
+@cache
+def static_loads(definition: ModelDefinition) -> tuple[sp.Expr, ...]:
+    """The static load [N] of each ``tire_force`` output: the tyre's force at static
+    equilibrium under gravity :data:`GRAVITY` (positive: the road pushes up)."""
+    d = derived(definition)
+    mechanics = definition.mechanics
+    # gravity acts at the centres of mass: -m g on each heave coordinate, no moment
+    weights = {c.position: -c.inertia * GRAVITY if c.unit == "m" else sp.Integer(0)
+               for c in mechanics.coordinates}
+    at_rest = {c.velocity: 0 for c in mechanics.coordinates}
+    at_rest |= {s: 0 for s in definition.input_symbols}
+    positions = [c.position for c in mechanics.coordinates]
+    equations = [sp.expand(generalized.subs(at_rest)) + weights[c.position]
+                 for c, generalized in zip(mechanics.coordinates, _forces(d))]
+    solution = sp.solve(equations, positions, dict=True)
+    if len(solution) != 1:
+        raise ValueError(f"model {definition.name!r}: no unique static equilibrium under "
+                         "gravity (is every body held by a spring?)")
+    sag = solution[0] | at_rest
+    out = []
+    for o in definition.outputs:
+        if o.kind == "tire_force":
+            out.append(sp.simplify(_resolve(definition, o.expression).subs(sag)))
+    return tuple(out)
+
+
+def _forces(d: DerivedModel) -> list[sp.Expr]:
+    """The generalized force on each coordinate, from d'Alembert's equations."""
+    return [eq + c.inertia * c.acceleration for c, eq in zip(d.model.coordinates, d.equilibrium)]
+
+
+def behind_terms(expr: sp.Expr) -> dict:
+    """A wheel's distance behind the front axle as ``{"constant": c, "terms": {name: k}}``."""
+    expr = sp.expand(expr)
+    terms = {s.name: float(expr.coeff(s)) for s in sorted(expr.free_symbols, key=str)}
+    constant = float(expr.subs({s: 0 for s in expr.free_symbols}))
+    return {"constant": constant, "terms": terms}
+
+
+def specification(definition: ModelDefinition, functions: dict[str, str] | None = None,
+                  extra: dict | None = None) -> dict:
+    """The model's entry of ``manifest.json`` (see the module docstring).
+
+    ``functions``: the generated functions (kind -> C name); ``extra``: further
+    fields (the hybrid form's).
+    """
+    mechanics = definition.mechanics
+    coordinates = mechanics.coordinates
+    states = [{"name": c.position.name, "unit": c.unit, "latex": c.latex[0]}
+              for c in coordinates]
+    states += [{"name": c.velocity.name, "unit": c.unit + "/s", "latex": c.latex[1]}
+               for c in coordinates]
+    loads = iter(static_loads(definition))
+    outputs = []
+    for o in definition.outputs:
+        entry = {"name": o.name, "unit": o.unit, "description": o.description, "kind": o.kind}
+        if o.kind == "tire_force":
+            entry["static_load"] = str(next(loads))
+        outputs.append(entry)
+    parameters = [p.as_dict() for p in definition.parameters]
+    own = {p.name for p in definition.parameters}
+    metric = [p.as_dict() for p in METRIC_PARAMETERS if p.name not in own]
+    return {
+        "name": definition.name,
+        "description": definition.description,
+        "states": states,
+        "positions": [c.position.name for c in coordinates],
+        "inputs": [{"name": i.name, "unit": i.unit, "description": i.description,
+                    "behind": behind_terms(i.behind)} for i in definition.inputs],
+        "outputs": outputs,
+        "parameters": [p["name"] for p in parameters],
+        "parameter_info": parameters,
+        "metric_parameters": metric,
+        "linear": is_linear(definition),
+        "hybrid": False,
+        "fingerprint": definition.fingerprint(),
+        **(extra or {}),
+        **({"functions": functions} if functions else {}),
+    }
+
+
+def outputs_of_kind(definition: ModelDefinition, kind: str) -> list[Output]:
+    """The outputs of ``kind``."""
+    return [o for o in definition.outputs if o.kind == kind]
+

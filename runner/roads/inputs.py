@@ -1,0 +1,240 @@
+"""The roads of a model's inputs: one road per wheel, or one road the wheels follow.
+
+A model has one road input per wheel (``manifest.json``: each input's
+distance behind the front axle). :func:`input_roads` turns what a user
+passes into :class:`InputRoads`:
+
+* a tuple of roads, one per input: each wheel sees its own road as it is;
+* a single road, for a model with one input: that road;
+* a single road, for a model with several: each wheel sees it delayed by its
+  distance behind the front axle over the road's speed, ``xr_k(t) =
+  xr(t - behind_k / speed)``. A road without a speed (Step, Sine) is refused.
+  A road measured from where the car starts (a profile, an ISO 8608 road)
+  is measured from where each wheel starts, so the car starts level.
+
+The inputs become :class:`InputPieces`: the roads' pieces end to end, and
+per lane and input a segment table, argument, period and level, which the C
+kernels index as row ``lane * n_inputs + input``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from functools import cached_property
+
+import numpy as np
+
+from .base import Road
+from .pieces import RoadPieces, concatenated
+
+
+@dataclass(frozen=True)
+class InputPieces:
+    """The pieces of every input of L lanes (see the module docstring).
+
+    Attributes
+    ----------
+    knots, coef, wave
+        As :class:`RoadPieces`, the inputs' pieces end to end.
+    breaks : ndarray, shape (L, S)
+        The stops of each lane [s] (every input's jumps and kinks; +inf pads).
+    seg_lo, seg_hi : ndarray of int64, shape (L, S + 1, m)
+        First and last piece of each input in each segment of each lane.
+    scale, shift, period, level : ndarray, shape (L, m)
+    inputs : tuple of RoadPieces
+        Each input's pieces alone, for numpy's evaluation.
+    """
+
+    knots: np.ndarray
+    coef: np.ndarray
+    wave: np.ndarray | None
+    breaks: np.ndarray
+    seg_lo: np.ndarray
+    seg_hi: np.ndarray
+    scale: np.ndarray
+    shift: np.ndarray
+    period: np.ndarray
+    level: np.ndarray
+    inputs: tuple[RoadPieces, ...]
+
+    @property
+    def n_lanes(self) -> int:
+        return self.scale.shape[0]
+
+    def segment(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
+        """Segment of each time t (r, k) of lanes (r,): shape (r, k) (as RoadPieces)."""
+        breaks = self.breaks[lanes][:, None, :]
+        below = breaks < t[:, :, None] if left else breaks <= t[:, :, None]
+        return below.sum(axis=-1)
+
+    def evaluate(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
+        """The inputs at times ``t`` (r, k) [s] of ``lanes`` (r,): shape (r, k, m) [m]."""
+        return np.stack([p.evaluate(t, lanes, left) for p in self.inputs], axis=-1)
+
+
+def _delayed(pieces: RoadPieces, delay: np.ndarray, relative: bool) -> RoadPieces:
+    """``pieces`` seen ``delay`` (L,) [s] later; a ``relative`` road re-levelled at t = 0."""
+    n = max(pieces.n_lanes, len(delay))
+    lanes = np.arange(n) if pieces.n_lanes > 1 else np.zeros(n, dtype=np.int64)
+    scale = pieces.scale[lanes]
+    out = replace(pieces, breaks=pieces.breaks[lanes] + delay[:, None],
+                  seg_lo=pieces.seg_lo[lanes], seg_hi=pieces.seg_hi[lanes], scale=scale,
+                  shift=pieces.shift[lanes] - scale * delay, period=pieces.period[lanes],
+                  level=np.zeros(n), extent=pieces.extent)
+    if relative:
+        at_start = out.evaluate(np.zeros((n, 1)), np.arange(n))[:, 0]
+        out = replace(out, level=at_start)
+    else:
+        out = replace(out, level=pieces.level[lanes])
+    return out
+
+
+def _combine(inputs: list[RoadPieces]) -> InputPieces:
+    """The inputs' pieces end to end, on the lanes' merged stops."""
+    n = max(p.n_lanes for p in inputs)
+    lanes = [np.arange(n) if p.n_lanes > 1 else np.zeros(n, dtype=np.int64) for p in inputs]
+    tables = [(p.knots, p.coef) for p in inputs]
+    knots, coef, starts = concatenated(tables)
+    waves = [p.wave for p in inputs]
+    wave = None
+    if any(w is not None for w in waves):
+        wave = np.concatenate([w if w is not None else np.zeros((len(p.knots), 3))
+                               for w, p in zip(waves, inputs)])
+    shifted = [replace(p, knots=knots, coef=coef, wave=wave, seg_lo=p.seg_lo + start,
+                       seg_hi=p.seg_hi + start) for p, start in zip(inputs, starts)]
+    merged = [np.unique(np.concatenate([p.breaks[rows[i]] for p, rows in zip(inputs, lanes)]))
+              for i in range(n)]
+    width = max((len(b) for b in merged), default=0)
+    breaks = np.full((n, width), np.inf)
+    for i, b in enumerate(merged):
+        breaks[i, :len(b)] = b
+    # the segment of each input that holds each merged segment (from its start)
+    starts_t = np.column_stack([np.full(n, -np.inf), breaks])
+    seg_lo = np.empty((n, width + 1, len(inputs)), dtype=np.int64)
+    seg_hi = np.empty_like(seg_lo)
+    for k, (p, rows) in enumerate(zip(shifted, lanes)):
+        own = p.segment(starts_t, rows)
+        seg_lo[:, :, k] = p.seg_lo[rows[:, None], own]
+        seg_hi[:, :, k] = p.seg_hi[rows[:, None], own]
+
+    def per_lane(name: str) -> np.ndarray:
+        return np.ascontiguousarray(np.column_stack(
+            [getattr(p, name)[rows] for p, rows in zip(shifted, lanes)]))
+
+    return InputPieces(knots=knots, coef=coef, wave=wave, breaks=breaks, seg_lo=seg_lo,
+                       seg_hi=seg_hi, scale=per_lane("scale"), shift=per_lane("shift"),
+                       period=per_lane("period"), level=per_lane("level"),
+                       inputs=tuple(shifted))
+
+
+@dataclass(frozen=True)
+class InputRoads:
+    """The roads of a model's inputs (see the module docstring).
+
+    Attributes
+    ----------
+    roads : tuple of Road
+        One per input, or one that every input follows.
+    behind : ndarray, shape (L or 1, m)
+        Each wheel's distance behind the front axle [m], per lane (used when one
+        road is followed).
+    names : tuple of str
+        The inputs' names.
+    """
+
+    roads: tuple[Road, ...]
+    behind: np.ndarray
+    names: tuple[str, ...]
+
+    @property
+    def followed(self) -> bool:
+        """One road that the wheels follow (delayed), rather than one per input."""
+        return len(self.roads) == 1 and len(self.names) > 1
+
+    @property
+    def n_lanes(self) -> int:
+        return max(self.behind.shape[0], *(r.n_lanes for r in self.roads))
+
+    def take(self, lanes: np.ndarray) -> InputRoads:
+        """The inputs restricted to ``lanes`` (indices)."""
+        behind = self.behind[lanes] if self.behind.shape[0] > 1 else self.behind
+        return InputRoads(tuple(r.take(lanes) for r in self.roads), behind, self.names)
+
+    def _delays(self) -> np.ndarray:
+        """The delay [s] of each input, (L, m)."""
+        road = self.roads[0]
+        speed = road.lane_values("speed")[:, None] if road.n_lanes > 1 else \
+            np.asarray(road.lane_values("speed"))[:1, None]
+        return self.behind / speed
+
+    @cached_property
+    def pieces(self) -> InputPieces:
+        """The inputs as pieces, built once."""
+        if not self.followed:
+            return _combine([r.pieces for r in self.roads])
+        road, delays = self.roads[0], self._delays()
+        return _combine([_delayed(road.pieces, delays[:, k], road.relative)
+                         for k in range(len(self.names))])
+
+    def breakpoints(self) -> np.ndarray:
+        """Stops [s]: shape (S,), or (L, S) per lane."""
+        breaks = self.pieces.breaks
+        return breaks if self.n_lanes > 1 else breaks[0]
+
+    def bytes_per_lane(self) -> int:
+        return sum(r.bytes_per_lane() for r in self.roads)
+
+    def check_span(self, t_end: float) -> None:
+        """Refuse (or warn about) what the roads cannot give a run of [0, t_end] [s]: as each
+        road's own check, and for a followed profile, the wheels behind its start."""
+        for road in self.roads:
+            road.check_span(t_end)
+        if not self.followed:
+            return
+        for name, pieces in zip(self.names, self.pieces.inputs):
+            if pieces.extent is None:
+                continue
+            first = pieces.shift  # the argument at t = 0 (the distance of the wheel)
+            if np.any(first < pieces.extent[0] - 1e-12 * max(abs(pieces.extent[0]), 1.0)):
+                worst = float(np.min(first))
+                raise ValueError(
+                    f"road: the wheel of input {name!r} starts at {worst:g} m, before the "
+                    f"profile's first sample at {pieces.extent[0]:g} m; give a start at "
+                    f"least its distance behind the front axle past the first sample")
+
+    def displacement(self, t: np.ndarray) -> np.ndarray:
+        """The inputs at times ``t`` (n,) [s] of a one-lane road: shape (n, m) [m]."""
+        t = np.asarray(t, dtype=float).reshape(1, -1)
+        return self.pieces.evaluate(t, np.zeros(1, dtype=np.int64))[0]
+
+
+def input_roads(info: dict, road: object, behind: np.ndarray) -> InputRoads:
+    """The :class:`InputRoads` of a model (``info``: its specification) for ``road``.
+
+    Parameters
+    ----------
+    info : dict
+        The model's specification.
+    road : Road or tuple of Road
+    behind : ndarray, shape (L or 1, m)
+        The wheels' distances behind the front axle [m].
+    """
+    names = tuple(i["name"] for i in info["inputs"])
+    if isinstance(road, tuple | list):
+        if len(road) != len(names) or not all(isinstance(r, Road) for r in road):
+            raise ValueError(f"road: expected a tuple of {len(names)} roads, one per input "
+                             f"({', '.join(names)}), got {road!r}")
+        roads = tuple(road)
+        lanes = {r.n_lanes for r in roads} - {1}
+        if len(lanes) > 1:
+            raise ValueError("road: the roads' per-lane fields must have one length")
+        return InputRoads(roads, np.zeros((1, len(names))), names)
+    if not isinstance(road, Road):
+        raise ValueError(f"road: expected a runner.roads road (Step, Pothole, ...) or a tuple "
+                         f"of one per input, got {road!r}")
+    if len(names) > 1 and "speed" not in road.field_names:
+        raise ValueError(
+            f"road: {type(road).__name__} has no speed, so the wheels of {info['name']!r} "
+            f"cannot follow it at their distances behind the front axle; pass one road per "
+            f"input, a tuple ({', '.join(names)})")
+    return InputRoads((road,), np.asarray(behind, dtype=float), names)
