@@ -18,8 +18,8 @@ import jinja2
 import sympy as sp
 
 from . import blocks, kernels, models, parameters, spec
-from .tableau import DOPRI5, HAIRER
 from .spec import ModelDefinition
+from .tableau import DOPRI5, HAIRER
 from .to_casadi import casadi_functions, dp5_stages_function, is_hybrid, reciprocal_parameters
 
 #: The tool versions that write ``generated/``; ``make derive`` refuses others.

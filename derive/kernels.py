@@ -5,14 +5,15 @@ output at ``t_eval``, the road) is plain C in ``derive/c/qc_dp5_core.h`` and
 ``derive/c/qc_dp5.c``, copied into ``generated/``; the constants it shares with
 Python (this module's, and the tableau's) are written once into
 ``qc_dp5_constants.h``. ``make derive`` renders ``quartercar_dopri5.c`` from
-``templates/quartercar_dopri5.c.j2``: per model, a step kernel that computes the seven stages with the model's CasADi right-hand
-side and the road, as pieces (:mod:`runner.roads.pieces`: a cubic, and for the
-closed-form roads a cosine, on each piece; a per-lane cursor finds the piece
-in O(1)), so a step needs no Python arithmetic.
-Whole blocks of :data:`BLOCK_LANES` lanes compute their stages together
-(:mod:`derive.blocks`); a switching model's lanes each step in their mode
-(:data:`MODES`). Python (:mod:`runner.dopri5`) builds a ``ctypes.Structure``
-from :data:`LANES_FIELDS`, the same list the template declares the C struct from.
+``templates/quartercar_dopri5.c.j2``: per model, a step kernel that computes
+the seven stages with the model's CasADi right-hand side and the road, as
+pieces (:mod:`runner.roads.pieces`: a cubic, and for the closed-form roads a
+cosine, on each piece; a per-lane cursor per input finds the piece in O(1)), so
+a step needs no Python arithmetic. Whole blocks of :data:`BLOCK_LANES` lanes
+compute their stages together (:mod:`derive.blocks`); a hybrid model's lanes
+each step in their mode (:data:`MODES`). Python (:mod:`runner.dopri5`) builds a
+``ctypes.Structure`` from :data:`LANES_FIELDS`, the same list
+``qc_dp5_constants.h`` declares the C struct from.
 """
 
 from __future__ import annotations

@@ -66,7 +66,7 @@ class Input:
     name: str
     unit: str = "m"
     description: str = "road height under the tyre"
-    behind: sp.Expr = sp.Integer(0)
+    behind: sp.Expr | float = 0.0
 
     def __post_init__(self) -> None:
         if not (isinstance(self.name, str) and self.name.isidentifier() and self.name.isascii()):

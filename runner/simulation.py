@@ -26,8 +26,8 @@ from .metrics import (
     lanes_metrics,
     peak_metrics,
     peak_weights,
-    sampled_metrics,
     sample_window,
+    sampled_metrics,
 )
 from .params import behind, merged, parameter_matrix
 from .results import Solution, SweepResult, outputs_of
@@ -118,8 +118,9 @@ _LANE_BYTES = 1024  # a lane's integration state (stages, dense output, counters
 
 
 def _step_bytes(n_states: int) -> int:
-    """Memory [bytes] of an accepted step a single run keeps (its history row, t and y)."""
-    return 8 * (history_width(n_states) + n_states) + 16
+    """Memory [bytes] of an accepted step a single run keeps (its history row, and 16 bytes
+    of its bookkeeping)."""
+    return 8 * history_width(n_states) + 16
 
 
 class LaneFailureWarning(RuntimeWarning):
@@ -208,7 +209,8 @@ def _grid_points(grid: Mapping[str, Sequence[float]]) -> tuple[dict[str, np.ndar
     return axes, {name: m.ravel() for name, m in zip(axes, mesh)}
 
 
-def _sweep_batch(model: str, road: InputRoads, p: np.ndarray, t_end: float, rtol: float, atol: float,
+def _sweep_batch(model: str, road: InputRoads, p: np.ndarray, t_end: float, rtol: float,
+                 atol: float,
                  t_eval: object, max_steps: int, max_step: float,
                  samples: np.ndarray | None = None,
                  others: Mapping | None = None,
@@ -216,8 +218,8 @@ def _sweep_batch(model: str, road: InputRoads, p: np.ndarray, t_end: float, rtol
     """Integrate one batch of lanes (a module-level function, so executors can pickle it).
 
     With ``samples`` (uniform times), each lane is also sampled there and reduced
-    to the model's :func:`runner.metrics.sampled_metrics` here, vectorised over the batch, so that only
-    scalars leave it; ``others`` holds the other values they use
+    to the model's :func:`runner.metrics.sampled_metrics` here, vectorised over the
+    batch, so that only scalars leave it; ``others`` holds the other values they use
     (``x_def_max``), per lane. Lanes that failed get NaN metrics. ``stop``
     (set by Ctrl-C) ends the integration between two steps.
     """

@@ -26,6 +26,8 @@ from derive.models import (
     xs,
     xu,
 )
+from derive.parameters import BY_NAME as CATALOGUE
+from derive.spec import ModelDefinition, Output
 
 # The paper's equations, as printed (eqs. 1-4), solved for the accelerations.
 PAPER = {
@@ -143,26 +145,30 @@ def test_outputs_are_the_element_forces_and_deflections():
     assert sp.simplify(out[4] - Kt * (xr - xu)) == 0
 
 
+def _definition(bodies, frames, elements, inputs, parameters):
+    """A model definition of catalogue parameters, with one output."""
+    return ModelDefinition("bad", "", bodies, frames, elements, inputs,
+                           tuple(CATALOGUE[s.name] for s in parameters),
+                           (Output("x", "m", "", bodies[0].position),))
+
+
 def test_a_damper_to_the_road_is_refused_because_its_velocity_is_unknown():
     with pytest.raises(ValueError, match="frame 'road' has no known velocity"):
-        FreeBodyModel(
-            "bad", "damper to the road", (SPRUNG, UNSPRUNG), (ROAD, SKY),
-            (LinearDamper("tyre damper", Cs, UNSPRUNG, ROAD),), (xr,), (Ms, Mu, Cs),
-        )
+        _definition((SPRUNG, UNSPRUNG), (ROAD, SKY),
+                    (LinearDamper("tyre damper", Cs, UNSPRUNG, ROAD),), (models.ROAD_INPUT,),
+                    (Ms, Mu, Cs))
 
 
 def test_elements_must_attach_to_declared_nodes_and_symbols():
     with pytest.raises(ValueError, match="neither a body nor a frame"):
-        FreeBodyModel("bad", "", (SPRUNG,), (SKY,),
-                      (LinearSpring("s", Ks, SPRUNG, UNSPRUNG),), (), (Ms, Ks))
-    with pytest.raises(ValueError, match=r"undeclared symbols \['Ks'\]"):
-        FreeBodyModel("bad", "", (SPRUNG, UNSPRUNG), (SKY,),
-                      (LinearSpring("s", Ks, SPRUNG, UNSPRUNG),), (), (Ms, Mu))
+        FreeBodyModel("bad", (SPRUNG,), (SKY,), (LinearSpring("s", Ks, SPRUNG, UNSPRUNG),))
+    with pytest.raises(ValueError, match=r"the symbols \['Ks'\] are not declared"):
+        _definition((SPRUNG, UNSPRUNG), (ROAD, SKY), (LinearSpring("s", Ks, SPRUNG, UNSPRUNG),),
+                    (models.ROAD_INPUT,), (Ms, Mu))
 
 
 def test_derivation_of_a_one_body_oscillator():
-    model = FreeBodyModel("mass_spring", "", (SPRUNG,), (SKY,),
-                          (LinearSpring("k", Ks, SPRUNG, SKY), LinearDamper("c", Cs, SPRUNG, SKY)),
-                          (), (Ms, Ks, Cs))
+    model = FreeBodyModel("mass_spring", (SPRUNG,), (SKY,),
+                          (LinearSpring("k", Ks, SPRUNG, SKY), LinearDamper("c", Cs, SPRUNG, SKY)))
     d = derive(model)
     assert sp.simplify(d.rhs[1] - (-Ks * xs - Cs * vs) / Ms) == 0

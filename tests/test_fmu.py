@@ -59,7 +59,11 @@ def test_model_description_names_values_and_structure(fmus):
     assert sorted(v.name for v in der_vu.dependencies) == ["vs", "vu", "xr", "xs", "xu"]
 
 
-@pytest.mark.parametrize("model", runner.MODELS)
+#: the models of one road input (the half car's FMU has two: its own test below)
+ONE_INPUT = [m for m in runner.MODELS if m != "half_car"]
+
+
+@pytest.mark.parametrize("model", ONE_INPUT)
 def test_fmpy_simulates_each_fmu_as_runner_simulate(fmus, model):
     signal = np.array([(0.0, 0.1), (3.0, 0.1)], dtype=[("time", float), ("xr", float)])
     res = fmpy.simulate_fmu(str(fmus[model]), stop_time=3.0, input=signal,
@@ -155,3 +159,19 @@ def test_on_off_fmu_changes_mode_at_its_event_indicators_and_restores_it(fmus, t
     finally:
         fmu.terminate()
         fmu.freeInstance()
+
+
+def test_fmpy_simulates_the_half_car_fmu_with_one_road_per_wheel(fmus):
+    md = fmpy.read_model_description(str(fmus["half_car"]))
+    inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+    assert inputs == ["xrf", "xrr"]
+    signal = np.array([(0.0, 0.05, 0.02), (3.0, 0.05, 0.02)],
+                      dtype=[("time", float), ("xrf", float), ("xrr", float)])
+    res = fmpy.simulate_fmu(str(fmus["half_car"]), stop_time=3.0, input=signal,
+                            output=["zb", "theta", "xuf", "xur", "body_acc", "tire_force_rear"],
+                            solver="CVode", relative_tolerance=1e-10, output_interval=0.01)
+    sol = runner.simulate("half_car", (Step(0.05), Step(0.02)), 3.0, t_eval=res["time"],
+                          rtol=1e-10, atol=1e-13)
+    for name in ("zb", "theta", "xuf", "xur"):
+        assert np.max(np.abs(res[name] - sol[name])) < 1e-6, name
+    assert np.max(np.abs(res["tire_force_rear"] - sol.outputs["tire_force_rear"])) < 1e-6 * 210000

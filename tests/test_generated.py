@@ -23,11 +23,17 @@ MODEL_NAMES = [m.name for m in models.MODELS]
 def _random_points(name, n, seed):
     """n random (x, u, p) lanes in physically sensible ranges."""
     rng = np.random.default_rng(seed)
-    x = np.column_stack([rng.uniform(-0.3, 0.3, (n, 2)), rng.uniform(-3, 3, (n, 2))])
-    u = rng.uniform(-0.3, 0.3, (n, 1))
+    m = models.BY_NAME[name]
+    half = len(m.states) // 2  # positions, then velocities
+    x = np.column_stack([rng.uniform(-0.3, 0.3, (n, half)), rng.uniform(-3, 3, (n, half))])
+    u = rng.uniform(-0.3, 0.3, (n, len(m.inputs)))
     ranges = {"Ms": (100, 600), "Mu": (20, 80), "Ks": (1e4, 1e5), "Cs": (0, 1e4),
               "Kt": (1e5, 4e5), "Csky": (0, 1e4), "alpha": (0, 1), "cmin": (0, 1000),
-              "cmax": (1000, 1e4), "Cgnd": (0, 1e4)}
+              "cmax": (1000, 1e4), "Cgnd": (0, 1e4), "Mh": (40, 120), "Kh": (1e4, 1e5),
+              "Ch": (0, 3000), "Mb": (300, 1000), "Iy": (400, 2000), "lf": (0.8, 1.6),
+              "lr": (0.8, 1.6), "Muf": (20, 80), "Mur": (20, 80), "Ksf": (1e4, 1e5),
+              "Ksr": (1e4, 1e5), "Csf": (0, 1e4), "Csr": (0, 1e4), "Ktf": (1e5, 4e5),
+              "Ktr": (1e5, 4e5)}
     names = runner.rhs(name).parameter_names
     p = np.column_stack([rng.uniform(*ranges[k], n) for k in names])
     return x, u, p
@@ -40,7 +46,7 @@ def _heaviside(x, h0=0.5):
 def _lambdified(name, exprs):
     """Scalar Python evaluation (Piecewise as conditional expressions)."""
     m = models.BY_NAME[name]
-    return sp.lambdify([m.states, m.inputs, m.parameters], exprs.tolist(),
+    return sp.lambdify([m.states, m.input_symbols, m.parameter_symbols], exprs.tolist(),
                        [{"Heaviside": _heaviside}, "math"])
 
 
@@ -72,7 +78,7 @@ def test_jacobian_matches_central_differences(name):
     x, u, p = _random_points(name, 50, seed=3)
     f, jac = runner.rhs(name), runner.jacobian(name)
     J = jac(x, u, p)
-    for j in range(4):
+    for j in range(x.shape[1]):
         h = 1e-6 * np.maximum(1.0, np.abs(x[:, j]))
         dx = np.zeros_like(x)
         dx[:, j] = h
@@ -123,13 +129,25 @@ def test_compiled_library_is_built_from_the_committed_generated_folder():
 
 def test_interface_names_orders_and_paper_values():
     assert runner.MODELS == ("passive", "skyhook", "skyhook_onoff", "skyhook_clipped",
-                             "groundhook", "hybrid")
+                             "groundhook", "hybrid", "quarter_seat", "half_car")
     assert runner.STATE_NAMES == ("xs", "xu", "vs", "vu")
     assert runner.rhs("passive").parameter_names == ("Ms", "Mu", "Ks", "Cs", "Kt")
     assert runner.rhs("skyhook").parameter_names == ("Ms", "Mu", "Ks", "Kt", "Csky", "alpha")
     assert runner.rhs("skyhook_onoff").parameter_names == ("Ms", "Mu", "Ks", "Kt", "cmin", "cmax")
     assert runner.rhs("hybrid").parameter_names == ("Ms", "Mu", "Ks", "Kt", "cmin", "cmax",
                                                     "Csky", "Cgnd", "alpha")
+    assert runner.rhs("quarter_seat").parameter_names == ("Ms", "Mu", "Mh", "Ks", "Cs", "Kt",
+                                                          "Kh", "Ch")
+    assert runner.rhs("half_car").parameter_names == ("Mb", "Iy", "lf", "lr", "Muf", "Mur",
+                                                      "Ksf", "Ksr", "Csf", "Csr", "Ktf", "Ktr")
+    info = runner.MANIFEST["models"]
+    assert [s["name"] for s in info[-1]["states"]] == ["zb", "theta", "xuf", "xur", "vb",
+                                                       "omega", "vuf", "vur"]
+    assert [i["name"] for i in info[-1]["inputs"]] == ["xrf", "xrr"]
+    assert [s["name"] for s in info[-2]["states"]] == ["xs", "xu", "xh", "vs", "vu", "vh"]
+    assert runner.default_params("skyhook") == {k: runner.PAPER_PARAMS[k] for k in
+                                                ("Ms", "Mu", "Ks", "Kt", "Csky", "alpha",
+                                                 "x_def_max")}
     assert runner.PAPER_PARAMS == {"Ms": 315.0, "Mu": 37.5, "Ks": 29500.0, "Cs": 1500.0,
                                    "Kt": 210000.0, "Csky": 1500.0, "alpha": 0.5,
                                    "x_def_max": 0.1, "cmin": 300.0, "cmax": 10000.0,
@@ -202,7 +220,7 @@ def test_plain_c99_program_uses_generated_folder_alone(tmp_path):
 
 def test_unknown_model_lists_the_models():
     with pytest.raises(ValueError, match=r"model: expected one of passive, skyhook, .*hybrid, "
-                                         r"got 'nosuch'"):
+                                         r"quarter_seat, half_car, got 'nosuch'"):
         runner.rhs("nosuch")
 
 

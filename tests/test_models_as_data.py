@@ -89,7 +89,7 @@ def test_quarter_seat_against_hand_written_equations_and_cvodes():
 
 
 def test_a_road_without_speed_is_refused_for_two_wheels():
-    with pytest.raises(ValueError, match="no speed.*one road per\n?.*input"):
+    with pytest.raises(ValueError, match=r"no speed.*one road per\n?.*input"):
         runner.simulate("half_car", roads.Step(0.1), 1.0)
     with pytest.raises(ValueError, match="tuple of 2 roads"):
         runner.simulate("half_car", (roads.Step(0.1),), 1.0)
@@ -130,8 +130,9 @@ def test_user_model_round_trip(tmp_path, monkeypatch):
     # a second register, in a fresh process, only loads the cached library
     folders = sorted(tmp_path.glob("models/*"))
     script = ("import sys, time; sys.path.insert(0, 'examples'); import runner, user_model; "
-              "t = time.perf_counter(); runner.register(user_model.definition('my_seat_roundtrip'));"
-              " print(time.perf_counter() - t)")
+              "t = time.perf_counter(); "
+              "runner.register(user_model.definition('my_seat_roundtrip')); "
+              "print(time.perf_counter() - t)")
     out = subprocess.run([sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True,
                          env={"QUARTERCAR_CACHE": str(tmp_path), "PATH": "/usr/bin:/bin"},
                          check=True)

@@ -5,8 +5,8 @@ import pytest
 
 import runner
 from runner.comfort import weighted_rms, wk
-from runner.roads import ISO8608, ISO8608_GD0, ProfileRepeatsWarning, Sine, Step
 from runner.metrics import sampled_metrics
+from runner.roads import ISO8608, ISO8608_GD0, ProfileRepeatsWarning, Sine, Step
 from runner.simulation import LaneFailureWarning
 
 SAMPLED_METRICS = sampled_metrics("passive")

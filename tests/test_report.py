@@ -15,6 +15,7 @@ from runner.cli import main
 from runner.report import BeyondConfig, StudyConfig, build
 from runner.report import builder as build_module
 from runner.report import folder as report_folder
+from runner.report.builder import QUARTER_CARS
 from runner.report.claims import CLAIMS, evaluate
 from runner.report.context import _grouped, model_equations
 from runner.report.studies import run_studies
@@ -37,8 +38,13 @@ def test_markdown_has_the_models_figures_claims_and_validity(report):
     md = (folder / "report.md").read_text()
     for m in models.MODELS:
         assert f"### Model `{m.name}`" in md
-    n = len(models.MODELS)
-    assert md.count(r"M_s \ddot{x}_{s} =") == n and md.count(r"M_u \ddot{x}_{u} =") == n
+    n = sum(models.SPRUNG in m.bodies for m in models.MODELS)  # the quarter cars
+    assert n == 7
+    # (a long equation is set one element per line: "&=")
+    for lhs, count in ((r"M_s \ddot{x}_{s}", n), (r"M_u \ddot{x}_{u}", n),
+                       (r"M_h \ddot{x}_{h}", 1), (r"I_y \ddot{\theta}", 1),
+                       (r"M_b \ddot{z}_{b}", 1)):
+        assert len(re.findall(re.escape(lhs) + " &?=", md)) == count, lhs
     links = re.findall(r"!\[[^\]]*\]\((figures/[^)]+\.png)\)", md)
     assert len(links) >= 8
     for fig in ("fig4_sprung_1500", "fig5_unsprung_1500", "fig6_sprung_10000",
@@ -49,8 +55,8 @@ def test_markdown_has_the_models_figures_claims_and_validity(report):
         assert (folder / "figures" / f"{fig}.pdf").read_bytes().startswith(b"%PDF")
     assert "## 6. The paper's claims" in md and "## 7. Validity of the linear model" in md
     assert "## 8. Beyond the paper" in md
-    for m in models.MODELS:  # every model on every road of the table
-        assert md.count(f"| {m.name} |") >= 3
+    for m in QUARTER_CARS:  # every quarter-car model on every road of the table
+        assert md.count(f"| {m} |") >= 3
     for claim in CLAIMS:
         assert f"| {claim.key} |" in md
     assert md.count("**holds") + md.count("**does not hold**") == len(CLAIMS)
@@ -60,12 +66,12 @@ def test_the_equations_shown_are_the_derived_ones():
     for m in models.MODELS:
         d = models.derived(m.name)
         shown = model_equations(m.name)
-        collect = (*m.parameters, *(c for c, _ in shown.definitions))
-        for body in m.bodies:
-            equation = _grouped(shown.equations[body], collect)
+        collect = (*m.parameter_symbols, *(c for c, _ in shown.definitions))
+        for c in m.mechanics.coordinates:
+            equation = _grouped(shown.equations[c], collect)
             for symbol, law in shown.definitions:  # the laws put back, c then its terms
                 equation = equation.xreplace({symbol: law})
-            assert sp.simplify(equation - body.mass * d.accelerations[body]) == 0, m.name
+            assert sp.simplify(equation - c.inertia * d.accelerations[c]) == 0, m.name
     laws = {m.name: model_equations(m.name).definitions for m in models.MODELS}
     assert laws["passive"] == () and laws["skyhook"] == ()  # no law: coefficients shown
     assert [str(c) for c, _ in laws["hybrid"]] == ["c", "q_1", "q_2"]

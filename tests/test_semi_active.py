@@ -166,12 +166,12 @@ def test_on_off_hybrid_agrees_with_an_event_driven_scipy_reference():
 
     sl = models.sliding("skyhook_onoff")
     m = models.BY_NAME["skyhook_onoff"]
-    args = (list(m.states), models.xr, list(m.parameters))
+    args = (list(m.states), models.xr, list(m.parameter_symbols))
     damped = sp.lambdify((*args, models.C_DAMPER), list(sl.rhs_damper))
     sliding = sp.lambdify(args, list(sl.rhs))
     surface, coefficient = (sp.lambdify(args, e) for e in (sl.surface, sl.coefficient))
     rate = sp.lambdify((*args, models.C_DAMPER), sl.rate[0] + sl.rate[1] * models.C_DAMPER)
-    p = [runner.PAPER_PARAMS[s.name] for s in m.parameters]
+    p = [runner.PAPER_PARAMS[s.name] for s in m.parameter_symbols]
     cmin, cmax, xr = runner.PAPER_PARAMS["cmin"], runner.PAPER_PARAMS["cmax"], 0.1
 
     def f(mode):

@@ -236,5 +236,10 @@ def build(model: str, folder: str | os.PathLike) -> Path:
 
 
 def build_all(outdir: str | os.PathLike = "fmu") -> list[Path]:
-    """One FMU per model of ``runner.MODELS`` in ``outdir``."""
-    return [build_fmu(m["name"], Path(outdir)) for m in MANIFEST["models"]]
+    """One FMU per model of ``runner.MODELS`` in ``outdir``, built in parallel (each is a
+    compiler run), in the models' order."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    names = [m["name"] for m in MANIFEST["models"]]
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        return list(pool.map(lambda name: build_fmu(name, Path(outdir)), names))

@@ -20,6 +20,7 @@ import jinja2
 import numpy as np
 
 from .. import MODELS
+from .._library import MODEL_INFO
 from ..files import write_csv
 from .beyond import STATIONARY_COLUMNS, TABLE_METRICS, Beyond, BeyondConfig, run_beyond
 from .claims import evaluate
@@ -32,6 +33,11 @@ TEMPLATES = Path(__file__).resolve().parent / "templates"
 _TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#",
                 "_": r"\_", "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}",
                 "^": r"\textasciicircum{}", "<": r"$<$", ">": r"$>$"}
+
+#: the models of the quarter car's shape (the paper's and the semi-active laws), compared
+#: with one another on every road
+QUARTER_CARS = tuple(m for m in MODELS
+                     if MODEL_INFO[m]["states"] == MODEL_INFO["passive"]["states"])
 
 
 def tex_escape(text: object) -> str:
@@ -189,7 +195,7 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
         studies = run_studies(config, params)
         verdicts = evaluate(studies)
         _say("beyond the paper: roads, semi-active laws, frequency responses", progress)
-        extra = run_beyond(MODELS, beyond, params)
+        extra = run_beyond(QUARTER_CARS, beyond, params)
         _say("drawing the figures", progress)
         figures = draw(studies, work / "figures")
         extra_figures = draw_beyond(extra, work / "figures")

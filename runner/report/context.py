@@ -22,10 +22,17 @@ from .claims import VERDICTS, Verdict
 from .figures import Figure
 from .studies import SETTLING_BAND, Studies
 
+
+def _accented(accent: str, latex: str) -> str:
+    """``\\dot{x}_{s}`` (``accent`` "dot") of the symbol ``x_s``: the accent on its base."""
+    base, _, index = latex.partition("_")
+    return rf"\{accent}{{{base}}}" + (f"_{{{index.strip('{}')}}}" if index else "")
+
+
 _NAMES = {
     **{p.symbol: p.tex for p in parameters.PARAMETERS},
     **{c.position: c.latex[0] for m in models.MODELS for c in m.mechanics.coordinates},
-    **{c.velocity: rf"\dot{{{c.latex[0]}}}" for m in models.MODELS
+    **{c.velocity: _accented("dot", c.latex[0]) for m in models.MODELS
        for c in m.mechanics.coordinates},
     **{i.symbol: sp.latex(sp.Symbol(i.name[0] + "_" + i.name[1:])) for m in models.MODELS
        for i in m.inputs},
@@ -45,7 +52,8 @@ class Row:
 
 
 def _acceleration(coordinate: object) -> str:
-    return rf"\ddot{{{coordinate.latex[0]}}}"
+    """The coordinate's second derivative: ``\\ddot{x}_{s}`` for ``x_s``."""
+    return _accented("ddot", coordinate.latex[0])
 
 
 def _grouped(expr: sp.Expr, symbols: tuple[sp.Symbol, ...]) -> sp.Expr:
@@ -114,6 +122,31 @@ def _ends_on(element: object, body: object) -> list:
             if end is body or getattr(end, "body", None) is body]
 
 
+#: an equation longer than this much LaTeX is set one element per line
+_LONG_EQUATION = 160
+
+
+def _equation(c: object, shown: ModelEquations, collect: tuple) -> str:
+    """The equation of motion of coordinate ``c`` in LaTeX: one line, or when that is long,
+    one line per element's force (times its lever arm, for pitch) in an ``aligned`` block."""
+    left = f"{tex(c.inertia)} {_acceleration(c)}"
+    line = f"{left} = {tex(_grouped(shown.equations[c], collect))}"
+    if len(line) <= _LONG_EQUATION:
+        return line
+    pieces = []
+    for e in shown.elements:
+        for end in (e.a, e.b):
+            lever = sp.diff(end.height, c.position)
+            if lever == 0:
+                continue
+            force = tex(_grouped(force_on(e, end), collect))
+            piece = force if lever == 1 else rf"{tex(lever)} \left({force}\right)"
+            sign = "" if not pieces else " - " if piece.startswith("-") else " + "
+            pieces.append(sign + (piece.removeprefix("-").lstrip() if sign == " - " else piece))
+    body = " \\\\ &\\quad".join(pieces)
+    return rf"\begin{{aligned}} {left} &= {body} \end{{aligned}}"
+
+
 def _kind(element: object) -> str:
     return "damper" if isinstance(element, LinearDamper) else "spring"
 
@@ -128,15 +161,14 @@ def _model_context(name: str) -> dict:
         "mass": tex(body.mass),
         "forces": [{"element": e.name, "kind": _kind(e), "force": tex(force_on(e, end))}
                    for e in shown.elements for end in _ends_on(e, body)],
-        "equation": " \\quad ".join(
-            f"{tex(c.inertia)} {_acceleration(c)} = "
-            f"{tex(_grouped(shown.equations[c], collect))}" for c in body.coordinates),
+        "equations": [_equation(c, shown, collect) for c in body.coordinates],
     } for body in m.bodies]
     elements = [{"name": e.name, "kind": _kind(e), "between": f"{e.a.name} and {e.b.name}",
                  "coefficient": tex(e.coefficient if isinstance(e, LinearDamper) else
                                     e.stiffness)}
                 for e in shown.elements]
-    return {"name": name, "description": m.description, "bodies": bodies, "elements": elements,
+    return {"name": name, "description": definition.description, "bodies": bodies,
+            "elements": elements,
             "definitions": [{"symbol": tex(c), "law": tex(law)} for c, law in shown.definitions],
             "parameters": ", ".join(p.name for p in definition.parameters)}
 

@@ -61,6 +61,12 @@ class InputPieces:
     def n_lanes(self) -> int:
         return self.scale.shape[0]
 
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the arrays [bytes] (the inputs' own tables share them)."""
+        return sum(value.nbytes for value in self.__dict__.values()
+                   if isinstance(value, np.ndarray))
+
     def segment(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
         """Segment of each time t (r, k) of lanes (r,): shape (r, k) (as RoadPieces)."""
         breaks = self.breaks[lanes][:, None, :]
