@@ -38,7 +38,16 @@ from functools import cache
 
 import sympy as sp
 
-from .freebody import Body, DerivedModel, Element, Frame, FreeBodyModel, Point, derive
+from .freebody import (
+    Body,
+    DerivedModel,
+    Element,
+    Frame,
+    FreeBodyModel,
+    Point,
+    derive,
+    generalized_force,
+)
 from .parameters import METRIC_PARAMETERS, Parameter
 
 #: the output kinds (see the module docstring)
@@ -167,11 +176,10 @@ class ModelDefinition:
                             ("parameter", [p.name for p in self.parameters]),
                             ("output", [o.name for o in self.outputs])):
             for item in items:
-                if item in names and not (kind == "output" and names[item] != "output"):
-                    raise ValueError(f"model {self.name!r}: the name {item!r} is both a "
-                                     f"{names[item]} and a {kind}")
                 if item in names:
-                    raise ValueError(f"model {self.name!r}: two outputs are called {item!r}")
+                    what = (f"used by two {kind}s" if names[item] == kind
+                            else f"both a {names[item]} and a {kind}")
+                    raise ValueError(f"model {self.name!r}: the name {item!r} is {what}")
                 names[item] = kind
         if not self.inputs:
             raise ValueError(f"model {self.name!r}: expected at least one road input")
@@ -306,7 +314,6 @@ def is_linear(definition: ModelDefinition) -> bool:
 def static_loads(definition: ModelDefinition) -> tuple[sp.Expr, ...]:
     """The static load [N] of each ``tire_force`` output: the tyre's force at static
     equilibrium under gravity :data:`GRAVITY` (positive: the road pushes up)."""
-    d = derived(definition)
     mechanics = definition.mechanics
     # gravity acts at the centres of mass: -m g on each heave coordinate, no moment
     weights = {c.position: -c.inertia * GRAVITY if c.unit == "m" else sp.Integer(0)
@@ -314,8 +321,8 @@ def static_loads(definition: ModelDefinition) -> tuple[sp.Expr, ...]:
     at_rest = {c.velocity: 0 for c in mechanics.coordinates}
     at_rest |= {s: 0 for s in definition.input_symbols}
     positions = [c.position for c in mechanics.coordinates]
-    equations = [sp.expand(generalized.subs(at_rest)) + weights[c.position]
-                 for c, generalized in zip(mechanics.coordinates, _forces(d))]
+    equations = [sp.expand(generalized_force(mechanics, c).subs(at_rest)) + weights[c.position]
+                 for c in mechanics.coordinates]
     solution = sp.solve(equations, positions, dict=True)
     if len(solution) != 1:
         raise ValueError(f"model {definition.name!r}: no unique static equilibrium under "
@@ -328,11 +335,6 @@ def static_loads(definition: ModelDefinition) -> tuple[sp.Expr, ...]:
     return tuple(out)
 
 
-def _forces(d: DerivedModel) -> list[sp.Expr]:
-    """The generalized force on each coordinate, from d'Alembert's equations."""
-    return [eq + c.inertia * c.acceleration for c, eq in zip(d.model.coordinates, d.equilibrium)]
-
-
 def behind_terms(expr: sp.Expr) -> dict:
     """A wheel's distance behind the front axle as ``{"constant": c, "terms": {name: k}}``."""
     expr = sp.expand(expr)
@@ -341,13 +343,9 @@ def behind_terms(expr: sp.Expr) -> dict:
     return {"constant": constant, "terms": terms}
 
 
-def specification(definition: ModelDefinition, functions: dict[str, str] | None = None,
-                  extra: dict | None = None) -> dict:
-    """The model's entry of ``manifest.json`` (see the module docstring).
-
-    ``functions``: the generated functions (kind -> C name); ``extra``: further
-    fields (the hybrid form's).
-    """
+def specification(definition: ModelDefinition, extra: dict | None = None) -> dict:
+    """The model's entry of ``manifest.json`` (see the module docstring); ``extra``: further
+    fields (the generated functions, the hybrid form's)."""
     mechanics = definition.mechanics
     coordinates = mechanics.coordinates
     states = [{"name": c.position.name, "unit": c.unit, "latex": c.latex[0]}
@@ -379,11 +377,7 @@ def specification(definition: ModelDefinition, functions: dict[str, str] | None 
         "hybrid": False,
         "fingerprint": definition.fingerprint(),
         **(extra or {}),
-        **({"functions": functions} if functions else {}),
     }
 
 
-def outputs_of_kind(definition: ModelDefinition, kind: str) -> list[Output]:
-    """The outputs of ``kind``."""
-    return [o for o in definition.outputs if o.kind == kind]
 

@@ -173,12 +173,6 @@ def metric_names(model: str) -> tuple[str, ...]:
     return (*peak_metrics(model), *sampled_metrics(model), *loads)
 
 
-#: the metrics of the quarter car (``passive`` and the laws), in order
-METRIC_NAMES = ("peak_xs", "peak_xu", "max_deflection", "rms_body_acc", "rms_body_acc_wk",
-                "rms_deflection", "rms_tire_deflection", "rms_dynamic_tire_load",
-                "travel_exceeded", "lift_off", "min_tire_force", "static_load", "settling_time")
-
-
 def peak_weights(model: str, p: np.ndarray) -> np.ndarray:
     """Weights w of :func:`peak_metrics` per lane, the metric being max |w . x(t)|:
     shape (L, P, n). Deflections are taken linear in the states (w from the outputs

@@ -37,16 +37,6 @@ from .metrics import _kinds, _suffix
 from .params import merged
 from .roads import ISO8608, ISO8608_BAND, ISO8608_GD0, ISO8608_N0
 
-#: The quarter car's stationary metrics: name -> the output whose RMS it is (body_acc_wk:
-#: Wk-weighted).
-STATIONARY_METRICS: dict[str, str] = {
-    "rms_body_acc": "body_acc",
-    "rms_body_acc_wk": "body_acc_wk",
-    "rms_deflection": "deflection",
-    "rms_tire_deflection": "tire_deflection",
-    "rms_dynamic_tire_load": "tire_force",
-}
-
 
 def stationary_metric_names(model: str) -> dict[str, str]:
     """``model``'s stationary metrics: name -> the output whose RMS it is (``<o>_wk``: the

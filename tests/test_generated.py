@@ -14,6 +14,7 @@ import sympy as sp
 import runner
 from derive import codegen, models
 from derive.to_casadi import casadi_functions, to_casadi
+from runner.metrics import metric_names
 
 ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated"
@@ -140,6 +141,13 @@ def test_interface_names_orders_and_paper_values():
                                                           "Kh", "Ch")
     assert runner.rhs("half_car").parameter_names == ("Mb", "Iy", "lf", "lr", "Muf", "Mur",
                                                       "Ksf", "Ksr", "Csf", "Csr", "Ktf", "Ktr")
+    assert metric_names("passive") == (
+        "peak_xs", "peak_xu", "max_deflection", "rms_body_acc", "rms_body_acc_wk",
+        "rms_deflection", "rms_tire_deflection", "rms_dynamic_tire_load", "min_tire_force",
+        "travel_exceeded", "lift_off", "settling_time", "static_load")
+    assert list(runner.stationary_metrics("passive", runner.roads.ISO8608("C", 20, 1000))) == [
+        "rms_body_acc", "rms_body_acc_wk", "rms_deflection", "rms_tire_deflection",
+        "rms_dynamic_tire_load"]
     info = runner.MANIFEST["models"]
     assert [s["name"] for s in info[-1]["states"]] == ["zb", "theta", "xuf", "xur", "vb",
                                                        "omega", "vuf", "vur"]

@@ -37,8 +37,6 @@ from ..params import parameter_info, range_text
 from ..registry import definition
 from ..registry import sources as model_sources
 
-ROOT = Path(__file__).resolve().parents[2]
-GENERATED = ROOT / "generated"
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 
 #: FMU outputs (INTERFACE.md) and their column in the generated outputs function
