@@ -176,3 +176,24 @@ def test_definition_errors_are_clear_value_errors(tmp_path, monkeypatch):
     assert runner.register(ok) == "my_thing"
     with pytest.raises(ValueError, match="taken by another registered model"):
         runner.register(make((LinearSpring("s", 2 * k.symbol, body, road),)))
+
+
+#: the quarter-car models' numbers at fixed points, written by the code before the models
+#: became data (commit 657b6a1, its runner on the paper's values)
+BEFORE = ROOT / "tests" / "data" / "quarter_car_657b6a1.npz"
+QUARTER_CARS = ("passive", "skyhook", "skyhook_onoff", "skyhook_clipped", "groundhook", "hybrid")
+
+
+@pytest.mark.parametrize("model", QUARTER_CARS)
+def test_the_old_models_give_the_same_numbers_as_before(model):
+    before = np.load(BEFORE)
+    x, u = before["x"], before["u"]
+    f = runner.rhs(model)
+    p = np.array([runner.PAPER_PARAMS[n] for n in f.parameter_names])
+    for kind, compiled in (("rhs", f), ("outputs", runner.outputs(model)),
+                           ("jac", runner.jacobian(model))):
+        np.testing.assert_array_equal(compiled(x, u, p), before[f"{model}_{kind}"])
+    res = runner.sweep(model, roads.Bump(0.1, 2.0, 10.0), 2.0, {"height": [0.05, 0.1, 0.2]},
+                       metrics=True, threads=1)
+    for k in ("peak_xs", "peak_xu", "max_deflection", "rms_body_acc_wk", "naccept", "nreject"):
+        np.testing.assert_array_equal(res[k], before[f"{model}_sweep_{k}"], err_msg=k)
