@@ -2,8 +2,9 @@
 
 Every scenario is integrated by :func:`runner.sweep` (peaks found exactly on
 the dense output) with the states also sampled on a fine time grid, from
-which the time-series figures, settling times, tyre forces and the validity
-checks are computed.
+which the time-series figures and settling times are computed, and the tyre
+forces and static loads of the validity checks by
+:func:`runner.metrics.lanes_metrics`, the metrics' one home.
 """
 
 from __future__ import annotations
@@ -13,9 +14,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..metrics import G, settled_after
-from ..params import paper_merged
+from ..compiled import check_model
+from ..metrics import lanes_metrics, settled_after
+from ..params import behind, merged, paper_merged
 from ..roads import Step
+from ..roads.inputs import input_roads
 from ..simulation import sweep
 
 #: settled: within 2 % of the largest excursion, for good (runner.metrics.settled_after)
@@ -84,8 +87,10 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
         raise RuntimeError(f"{study}: an integration failed")
     heights = columns["height"] if varied == "height" else np.full(len(values), height)
     values_all = paper_merged(params)
-    kt, static = values_all["Kt"], (values_all["Ms"] + values_all["Mu"]) * G
-    tire_force = kt * (heights[:, None] - y[:, 1])  # dynamic, compression positive (t >= 0)
+    lanes = merged(model, {**params, **({} if varied == "height" else {varied: values})})
+    road = input_roads(check_model(model), Step(heights if len(heights) > 1 else height),
+                       behind(model, lanes, len(values)))
+    loads = lanes_metrics(model, lanes, road, t, y)
     metrics = {
         "peak_xs": columns["peak_xs"],
         "peak_xu": columns["peak_xu"],
@@ -93,11 +98,11 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
         "overshoot_xs": np.max(y[:, 0], axis=1) / heights - 1.0,
         "settling_xs": settled_after(t, y[:, 0] - heights[:, None], SETTLING_BAND),
         "settling_xu": settled_after(t, y[:, 1] - heights[:, None], SETTLING_BAND),
-        "min_tire_force": np.min(tire_force, axis=1),
-        "static_load": np.full(len(values), static),
+        "min_tire_force": loads["min_tire_force"],
+        "static_load": loads["static_load"],
+        "lift_off": loads["lift_off"],
         "nfev": columns["nfev"],
     }
-    metrics["lift_off"] = (metrics["min_tire_force"] < -static).astype(float)
     metrics["travel_exceeded"] = (metrics["max_deflection"] > values_all["x_def_max"]).astype(float)
     return Scenario(study, model, varied, values, dict(fixed), height, metrics, t, y)
 
