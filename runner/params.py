@@ -14,7 +14,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from ._library import MODEL_INFO, PARAMETER_INFO
+from ._library import MODEL_INFO, PARAMETER_INFO, SHIPPED
 from .compiled import check_model
 
 #: the paper's values (section 2.1), and the semi-active laws' defaults
@@ -137,10 +137,10 @@ def behind(model: str, values: Mapping[str, object], n_lanes: int) -> np.ndarray
     return out if lanes == n_lanes or lanes == 1 else np.broadcast_to(out, (n_lanes, len(rows)))
 
 
-def paper_merged(params: Mapping[str, object] | None) -> dict[str, object]:
-    """``params`` over :data:`PAPER_PARAMS` (checked as :func:`merged` does): one dict for
-    every paper model."""
-    out = dict(PAPER_PARAMS)
-    for model in ("skyhook", "passive", "hybrid"):  # (between them, every paper parameter)
+def merged_all(params: Mapping[str, object] | None) -> dict[str, object]:
+    """``params`` over the defaults of every shipped model (checked as :func:`merged` does):
+    one dict that drives every shipped model."""
+    out: dict[str, object] = {}
+    for model in SHIPPED:
         out |= merged(model, params)
     return out

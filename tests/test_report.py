@@ -19,7 +19,7 @@ from runner.report.builder import QUARTER_CARS
 from runner.report.claims import CLAIMS, evaluate
 from runner.report.context import _grouped, model_equations
 from runner.report.studies import run_studies
-from runner.roads import ISO8608
+from runner.roads import ISO8608, Bump
 
 QUICK = StudyConfig.quick()
 BEYOND = BeyondConfig.quick()
@@ -232,3 +232,31 @@ def test_captions_are_the_same_in_markdown_and_pdf(report):
     for _, text in captions:
         assert f"\\caption{{{tex_escape(text)}}}" in tex, text
         assert "Data: data/" in text and "Paper figure" not in text
+
+
+def test_the_seat_and_half_car_studies_are_reported_with_their_numbers(report):
+    folder, _ = report
+    md = (folder / "report.md").read_text()
+    assert "### Beyond the quarter car: a seat, and a half car" in md
+    for fig in ("seat_comfort", "half_car_bump"):
+        assert f"figures/{fig}.png" in md
+        assert (folder / "figures" / f"{fig}.pdf").read_bytes().startswith(b"%PDF")
+    with open(folder / "data" / "seat_comfort.csv") as handle:
+        seat = list(csv.DictReader(handle))
+    assert [float(r["Ch"]) for r in seat] == list(BEYOND.seat_dampings)
+    road = ISO8608(BEYOND.trade_off_class, BEYOND.speed, 1000.0)
+    for r in seat:  # the stationary values at the seat, and the body's beside them
+        exact = runner.stationary_metrics("quarter_seat", road, params={"Ch": float(r["Ch"])})
+        assert float(r["rms_seat_acc_wk"]) == exact["rms_seat_acc_wk"]
+        assert float(r["rms_body_acc_wk"]) == exact["rms_body_acc_wk"]
+    with open(folder / "data" / "half_car_bump.csv") as handle:
+        half = list(csv.DictReader(handle))
+    assert [float(r["speed"]) for r in half] == list(BEYOND.half_car_speeds)
+    height, length = BEYOND.half_car_bump
+    for r in half:  # each speed's peaks are those of a single run of the half car
+        v = float(r["speed"])
+        assert float(r["delay"]) == pytest.approx(2.6 / v, rel=1e-12)
+        sol = runner.simulate("half_car", Bump(height, length, v), BEYOND.half_car_t_end)
+        single = runner.metrics(sol, sample_rate=20000.0)
+        assert float(r["peak_theta"]) == pytest.approx(single["peak_theta"], rel=1e-4)
+        assert float(r["peak_zb"]) == pytest.approx(single["peak_zb"], rel=1e-4)

@@ -11,10 +11,11 @@ import numpy as np
 
 from ..frequency import OUTPUTS, frequency_response
 from ..metrics import metric_samples, metrics
-from ..params import paper_merged
+from ..params import merged_all
 from ..roads import ISO8608, Bump, Road, Step
 from ..simulation import simulate, sweep
 from ..stationary import stationary_metrics
+from .more_models import HalfCarStudy, SeatStudy, half_car_study, seat_study
 
 #: (label, model, the parameter swept) of the trade-off figure
 TRADE_OFF_LAWS = (
@@ -47,12 +48,19 @@ class BeyondConfig:
     trade_off_class: str = "C"
     trade_off_values: tuple[float, ...] = (500.0, 1000.0, 2000.0, 4000.0, 7000.0, 10000.0)
     freqs: tuple[float, ...] = tuple(np.geomspace(0.1, 30.0, 200))
+    seat_dampings: tuple[float, ...] = (300.0, 600.0, 1200.0, 2400.0, 4800.0)  # Ch [N s/m]
+    half_car_speeds: tuple[float, ...] = (5.0, 10.0, 20.0, 30.0)  # m/s
+    half_car_bump: tuple[float, float] = (0.05, 1.0)  # height, length [m]
+    half_car_t_end: float = 2.0  # s
+    half_car_samples: int = 1001
 
     @classmethod
     def quick(cls) -> BeyondConfig:
         """Small, for tests."""
         return cls(iso_length=100.0, iso_t_start=1.0, convergence_length=400.0, iso_classes=("C",),
-                   trade_off_values=(1000.0, 6000.0), freqs=tuple(np.geomspace(0.1, 30.0, 40)))
+                   trade_off_values=(1000.0, 6000.0), freqs=tuple(np.geomspace(0.1, 30.0, 40)),
+                   seat_dampings=(600.0, 2400.0), half_car_speeds=(5.0, 20.0),
+                   half_car_samples=201)
 
 
 @dataclass
@@ -66,6 +74,8 @@ class Beyond:
     stationary: dict[tuple[str, str], dict[str, float]]  # (linear model, ISO road) -> exact
     convergence: Convergence
     trade_off: dict[str, dict[str, np.ndarray]]  # law label -> x, y, values
+    seat: SeatStudy
+    half_car: HalfCarStudy
 
 
 @dataclass
@@ -135,7 +145,7 @@ def run_beyond(models: tuple[str, ...], config: BeyondConfig | None = None,
     stationary values of the linear ones on the random roads), a long run against them,
     and the trade-off sweeps of the semi-active laws."""
     c = config or BeyondConfig()
-    base = paper_merged(params)
+    base = merged_all(params)
     freqs = np.asarray(c.freqs)
     bode = {(m, o): np.abs(frequency_response(m, freqs, params=base, output=o))
             for m in LINEAR_MODELS for o in OUTPUTS}
@@ -153,4 +163,8 @@ def run_beyond(models: tuple[str, ...], config: BeyondConfig | None = None,
                     t_start=c.iso_t_start, progress=False)
         trade_off[label] = {"x": res["rms_body_acc_wk"], "y": res["rms_dynamic_tire_load"],
                             "values": np.asarray(c.trade_off_values), "swept": swept}
-    return Beyond(c, bode, list(roads), table, stationary, _convergence(c, base), trade_off)
+    seat = seat_study(c.trade_off_class, c.speed, c.seat_dampings, base)
+    half = half_car_study(*c.half_car_bump, c.half_car_speeds, c.half_car_t_end,
+                          c.half_car_samples, base)
+    return Beyond(c, bode, list(roads), table, stationary, _convergence(c, base), trade_off,
+                  seat, half)

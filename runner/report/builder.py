@@ -27,6 +27,7 @@ from .claims import evaluate
 from .context import build_context, validity_rows
 from .figures import draw, draw_beyond
 from .folder import commit, discard, stage
+from .more_models import HALF_CAR_METRICS, SEAT_METRICS
 from .studies import Scenario, Studies, StudyConfig, run_studies
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
@@ -126,6 +127,14 @@ def _write_beyond(extra: Beyond, folder: Path) -> None:
                    f"law{k}_rms_dynamic_tire_load"]
         columns += [data["values"], data["x"], data["y"]]
     write_csv(folder / "trade_off.csv", header, np.column_stack(columns))
+    seat = extra.seat
+    write_csv(folder / "seat_comfort.csv", ["Ch", *SEAT_METRICS],
+              np.column_stack([seat.dampings, *(seat.metrics[k] for k in SEAT_METRICS)]))
+    half = extra.half_car
+    header = ["speed", "delay", *HALF_CAR_METRICS]
+    write_csv(folder / "half_car_bump.csv", header,
+              np.column_stack([half.speeds, half.delays,
+                               *(half.metrics[k] for k in HALF_CAR_METRICS)]))
 
 
 def latex_engine() -> list[str] | None:

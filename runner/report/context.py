@@ -250,7 +250,33 @@ def _beyond_context(extra: Beyond, figures: list[dict]) -> dict:
     final = ", ".join(f"{m} {metric.removeprefix('rms_').replace('_', ' ')} "
                       f"{(ratio - 1) * 100:+.2f} %" for (m, metric), ratio in conv.final.items())
     c = extra.config
+    seat, half = extra.seat, extra.half_car
+    best = int(np.argmin(seat.metrics["rms_seat_acc_wk"]))
+    seat_context = {
+        "road": seat.road, "dampings": ", ".join(_fmt(v) for v in seat.dampings),
+        "best": _fmt(seat.dampings[best]),
+        "best_seat": _fmt(seat.metrics["rms_seat_acc_wk"][best], 3),
+        "best_body": _fmt(seat.metrics["rms_body_acc_wk"][best], 3),
+        "softest": _fmt(seat.dampings[0]),
+        "softest_above": bool(seat.metrics["rms_seat_acc_wk"][0]
+                              > seat.metrics["rms_body_acc_wk"][0]),
+        "rows": [Row((_fmt(ch), _fmt(seat.metrics["rms_seat_acc_wk"][k], 3),
+                      _fmt(seat.metrics["rms_body_acc_wk"][k], 3)))
+                 for k, ch in enumerate(seat.dampings)]}
+    pitch = half.metrics["peak_theta"]
+    half_context = {
+        "road": half.road,
+        "pitch_first": _fmt(pitch[0] * 1000, 3), "pitch_last": _fmt(pitch[-1] * 1000, 3),
+        "speed_first": _fmt(half.speeds[0]), "speed_last": _fmt(half.speeds[-1]),
+        "pitch_falls": bool(np.all(np.diff(pitch) < 0)),
+        "rows": [Row((_fmt(v), _fmt(half.delays[k], 3),
+                      _fmt(half.metrics["peak_zb"][k] * 1000, 3),
+                      _fmt(half.metrics["peak_theta"][k] * 1000, 3),
+                      _fmt(half.metrics["max_deflection_front"][k] * 1000, 3),
+                      _fmt(half.metrics["max_deflection_rear"][k] * 1000, 3)))
+                 for k, v in enumerate(half.speeds)]}
     return {"rows": rows, "figures": {f["name"]: f for f in figures},
+            "seat": seat_context, "half_car": half_context,
             "speed": _fmt(c.speed), "iso_length": _fmt(c.iso_length),
             "iso_t_start": _fmt(c.iso_t_start), "iso_duration": _fmt(c.iso_length / c.speed),
             "convergence_road": conv.road, "convergence_final": final,

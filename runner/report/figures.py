@@ -189,6 +189,30 @@ def draw_beyond(beyond: Beyond, folder: Path) -> list[Figure]:
     fig.suptitle(f"Time-domain RMS over the exact stationary value, {conv.road}", fontsize=10)
     fig.tight_layout()
     _save(fig, folder, "convergence")
+    seat = beyond.seat
+    fig, ax = plt.subplots(figsize=(6.4, 3.8), layout="constrained")
+    for metric, text, color in (("rms_seat_acc_wk", "at the seat", "tab:blue"),
+                                ("rms_body_acc_wk", "at the body (sprung mass)", "black")):
+        ax.plot(seat.dampings, seat.metrics[metric], marker="o", color=color, label=text)
+    ax.set_xscale("log")
+    ax.set_xlabel("seat damping Ch [N s/m]")
+    ax.set_ylabel("ISO 2631-1 Wk weighted RMS acceleration [m/s^2]")
+    ax.set_title(f"quarter_seat on {seat.road} (exact, stationary)", fontsize=10)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    _save(fig, folder, "seat_comfort")
+    half = beyond.half_car
+    fig, axes = plt.subplots(1, 2, figsize=(10.5, 3.6), sharex=True)
+    for k, (speed, delay) in enumerate(zip(half.speeds, half.delays)):
+        style = {"color": f"C{k}", "label": f"{speed:g} m/s (rear {delay:.3g} s later)"}
+        time_history(axes[0], half.t, half.zb[k], "zb", **style)
+        time_history(axes[1], half.t, half.theta[k], "theta", **style)
+    axes[0].set_title("body heave at the centre of mass", fontsize=9)
+    axes[1].set_title("body pitch (nose up positive)", fontsize=9)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"half_car over {half.road} at several speeds", fontsize=10)
+    fig.tight_layout()
+    _save(fig, folder, "half_car_bump")
     c = beyond.config
     return [Figure("bode", "Frequency responses of the passive and ideal sky-hook models: "
                            "body acceleration, suspension deflection, tyre deflection.",
@@ -202,7 +226,15 @@ def draw_beyond(beyond: Beyond, folder: Path) -> list[Figure]:
                                 f"gain ({', '.join(f'{v:g}' for v in c.trade_off_values)} "
                                 f"N s/m, low to high) on ISO 8608 class {c.trade_off_class}, "
                                 "the passive suspension's Cs the reference; lower left is "
-                                "better.", "data/trade_off.csv")]
+                                "better.", "data/trade_off.csv"),
+            Figure("seat_comfort", "The quarter car with a seat (quarter_seat): the exact "
+                                   "stationary Wk-weighted RMS acceleration at the seat and at "
+                                   f"the body against the seat damping Ch, on {seat.road}.",
+                   "data/seat_comfort.csv"),
+            Figure("half_car_bump", f"The half car over {half.road}: body heave and pitch at "
+                                    f"{', '.join(f'{v:g}' for v in half.speeds)} m/s; the rear "
+                                    "wheel meets the bump (lf + lr) / speed after the front "
+                                    "one.", "data/half_car_bump.csv")]
 
 
 def draw(studies: Studies, folder: Path) -> list[Figure]:

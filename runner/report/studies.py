@@ -16,7 +16,7 @@ import numpy as np
 
 from ..compiled import check_model
 from ..metrics import lanes_metrics, settled_after
-from ..params import behind, merged, paper_merged
+from ..params import behind, merged, merged_all
 from ..roads import Step
 from ..roads.inputs import input_roads
 from ..simulation import sweep
@@ -86,7 +86,7 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
     if np.any(columns["status"] != 0):
         raise RuntimeError(f"{study}: an integration failed")
     heights = columns["height"] if varied == "height" else np.full(len(values), height)
-    values_all = paper_merged(params)
+    values_all = merged_all(params)
     lanes = merged(model, {**params, **({} if varied == "height" else {varied: values})})
     road = input_roads(check_model(model), Step(heights if len(heights) > 1 else height),
                        behind(model, lanes, len(values)))
@@ -128,7 +128,7 @@ def run_studies(config: StudyConfig | None = None,
                 params: Mapping[str, float] | None = None) -> Studies:
     """Run every study of the report with ``params`` over the paper values."""
     config = config or StudyConfig()
-    base = paper_merged(params)
+    base = merged_all(params)
     damping = np.asarray(config.figure_damping)
     figures = [
         _run("figures", "passive", "Cs", damping, {}, config.figure_height, base, config),
