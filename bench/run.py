@@ -1,6 +1,7 @@
 """``make bench``: every benchmark of bench/, one after the other."""
 
 import dopri5_vs_scipy
+import models
 import rhs
 import roads
 
@@ -10,3 +11,5 @@ if __name__ == "__main__":
     dopri5_vs_scipy.main()
     print()
     roads.main()
+    print()
+    models.main()
