@@ -8,6 +8,7 @@ repeating ISO 8608 profile) are one line each on stderr.
 from __future__ import annotations
 
 import argparse
+import inspect
 import math
 import sys
 import warnings
@@ -62,30 +63,51 @@ def _assignment(text: str) -> tuple[str, float]:
     return name.strip(), _number(value)
 
 
-#: road name -> the CLI options it takes (its fields); the last ones may be omitted
-_ROAD_OPTIONS = {
-    "step": ("height", "t0"),
-    "pothole": ("depth", "length", "speed", "t0"),
-    "bump": ("height", "length", "speed", "t0"),
-    "sine": ("amplitude", "frequency", "t0"),
-    "iso8608": ("road_class", "speed", "length", "seed"),
-    "profile": ("profile", "speed", "start"),
-}
-_OPTIONAL = ("t0", "seed", "start")
-#: every road option: its type and help
-_ROAD_ARGUMENTS = {
-    "height": (_number, "step or bump height [m]"),
-    "depth": (_number, "pothole depth [m]"),
-    "length": (_number, "pothole or bump length, or the ISO 8608 profile's length [m]"),
-    "speed": (_number, "forward speed [m/s]"),
-    "amplitude": (_number, "sine amplitude [m]"),
-    "frequency": (_number, "sine frequency [Hz]"),
-    "t0": (_number, "time the step, pothole, bump or sine starts [s] (default 0)"),
+#: the roads of ``--road``: those built from numbers, and a profile read from a CSV file
+_ROADS: dict[str, type[roads.Road]] = {**roads.ROADS, "profile": roads.Profile}
+#: options that are not numbers: their type and help (every other one is a number)
+_OTHER_OPTIONS = {
     "road_class": (str, "ISO 8608 class, A to H"),
-    "seed": (_integer(0), "ISO 8608 seed of the random phases (default 0)"),
+    "seed": (_integer(0), "ISO 8608 seed of the random phases"),
     "profile": (str, "CSV file of distance, elevation [m] (an optional header line)"),
-    "start": (_number, "distance along the profile under the tyre at t = 0 [m] (default 0)"),
 }
+
+
+def _constructor(name: str) -> Callable:
+    """What builds the road ``name`` from its options (a profile: from its CSV file)."""
+    return roads.Profile.from_csv if name == "profile" else _ROADS[name]
+
+
+def _road_options(name: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The options of the road ``name``, in its constructor's order, and the optional ones
+    (those with a default); a profile's file is ``profile``."""
+    parameters = inspect.signature(_constructor(name)).parameters.values()
+    names = tuple("profile" if p.name == "path" else p.name for p in parameters)
+    optional = tuple(n for n, p in zip(names, parameters) if p.default is not p.empty)
+    return names, optional
+
+
+_ROAD_OPTIONS = {name: _road_options(name) for name in _ROADS}
+
+
+def _road_arguments() -> dict[str, tuple[Callable, str]]:
+    """Every road option: its type and help (unit, the roads that take it, its default)."""
+    out = {}
+    for option in dict.fromkeys(o for names, _ in _ROAD_OPTIONS.values() for o in names):
+        takers = [n for n, (names, _) in _ROAD_OPTIONS.items() if option in names]
+        units = {_ROADS[n].units.get(option) for n in takers} - {None}
+        kind, text = _OTHER_OPTIONS.get(option, (_number, option.replace("_", " ")))
+        text += f" [{units.pop()}]" if len(units) == 1 else ""
+        text += f" (--road {', '.join(takers)})"
+        defaults = {inspect.signature(_constructor(n)).parameters[
+            "path" if option == "profile" else option].default for n in takers}
+        if len(defaults) == 1 and (default := defaults.pop()) is not inspect.Parameter.empty:
+            text += f", default {default:g}"
+        out[option] = (kind, text)
+    return out
+
+
+_ROAD_ARGUMENTS = _road_arguments()
 
 
 def _parser() -> _Parser:
@@ -115,9 +137,9 @@ def _parser() -> _Parser:
 
 
 def _road(args: argparse.Namespace) -> roads.Road:
-    fields = _ROAD_OPTIONS[args.road]
+    fields, optional = _ROAD_OPTIONS[args.road]
     given = {f: getattr(args, f) for f in fields if getattr(args, f) is not None}
-    missing = [f for f in fields if f not in _OPTIONAL and f not in given]
+    missing = [f for f in fields if f not in optional and f not in given]
     if missing:
         raise UsageError(f"--road {args.road} needs --{' --'.join(missing)}".replace("_", "-"))
     extra = [f for f in _ROAD_ARGUMENTS if f not in fields and getattr(args, f) is not None]
@@ -130,7 +152,7 @@ def _road(args: argparse.Namespace) -> roads.Road:
             return roads.Profile.from_csv(path, **given)
         except OSError as error:
             raise UsageError(f"--profile: cannot read {path!r}: {error.strerror}") from None
-    return roads.ROADS[args.road](**given)
+    return _ROADS[args.road](**given)
 
 
 #: most rows ``simulate -o`` writes (``--dt`` makes t-end / dt of them)

@@ -197,3 +197,27 @@ def test_the_old_models_give_the_same_numbers_as_before(model):
                        metrics=True, threads=1)
     for k in ("peak_xs", "peak_xu", "max_deflection", "rms_body_acc_wk", "naccept", "nreject"):
         np.testing.assert_array_equal(res[k], before[f"{model}_sweep_{k}"], err_msg=k)
+
+
+def test_the_command_line_runs_every_model_with_its_own_columns(tmp_path, capsys):
+    from runner.cli import main
+
+    out = tmp_path / "half.csv"
+    assert main(["simulate", "--model", "half_car", "--road", "bump", "--height", "0.05",
+                 "--length", "1", "--speed", "10", "--t-end", "1", "--dt", "0.01",
+                 "-o", str(out)]) == 0
+    header = out.read_text().splitlines()[0].split(",")
+    assert header[:11] == ["t", "zb", "theta", "xuf", "xur", "vb", "omega", "vuf", "vur",
+                           "xrf", "xrr"]
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    sol = runner.simulate("half_car", roads.Bump(0.05, 1.0, 10.0), 1.0)
+    np.testing.assert_allclose(data[:, 1:9], sol.sol(data[:, 0]).T, rtol=0, atol=1e-12)
+    # the rear input is the front one 2.6 m / 10 m/s later
+    np.testing.assert_allclose(data[:, 10], roads.Bump(0.05, 1.0, 10.0, t0=0.26)(data[:, 0]),
+                               atol=1e-15)
+    bad = tmp_path / "bad.csv"
+    assert main(["simulate", "--model", "half_car", "--road", "step", "--height", "0.05",
+                 "--t-end", "1", "-o", str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "Step has no speed" in err[0]
+    assert not bad.exists()
