@@ -172,3 +172,65 @@ def test_derivation_of_a_one_body_oscillator():
                           (LinearSpring("k", Ks, SPRUNG, SKY), LinearDamper("c", Cs, SPRUNG, SKY)))
     d = derive(model)
     assert sp.simplify(d.rhs[1] - (-Ks * xs - Cs * vs) / Ms) == 0
+
+
+def _half_car_by_kane():
+    """The half car from sympy.physics.mechanics (Kane's method) with exact rotation:
+    a rigid body pitching about its centre of mass (nose up positive), the suspension
+    points at lf ahead and lr behind on it, the wheels moving vertically below them; the
+    elements act vertically. Returns (accelerations, q, u, inputs)."""
+    zb, th, xuf, xur, vb, om, vuf, vur = me.dynamicsymbols("zb th xuf xur vb om vuf vur")
+    xrf, xrr = sp.symbols("xrf xrr", real=True)
+    p = {n: sp.Symbol(n, positive=True) for n in
+         ("Mb", "Iy", "lf", "lr", "Muf", "Mur", "Ksf", "Ksr", "Csf", "Csr", "Ktf", "Ktr")}
+    N = me.ReferenceFrame("N")
+    B = N.orientnew("B", "Axis", [th, -N.y])  # B.x = cos(th) N.x + sin(th) N.z: nose up
+    B.set_ang_vel(N, -om * N.y)
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    G = O.locatenew("G", zb * N.z)
+    G.set_vel(N, vb * N.z)
+    front, rear = G.locatenew("F", p["lf"] * B.x), G.locatenew("R", -p["lr"] * B.x)
+    front.v2pt_theory(G, N, B)
+    rear.v2pt_theory(G, N, B)
+    wf = O.locatenew("Wf", p["lf"] * N.x + xuf * N.z)
+    wf.set_vel(N, vuf * N.z)
+    wr = O.locatenew("Wr", -p["lr"] * N.x + xur * N.z)
+    wr.set_vel(N, vur * N.z)
+    loads = []
+    for point, wheel, k, c, kt, road in ((front, wf, "Ksf", "Csf", "Ktf", xrf),
+                                         (rear, wr, "Ksr", "Csr", "Ktr", xrr)):
+        stretch = (point.pos_from(O) - wheel.pos_from(O)).dot(N.z)
+        rate = (point.vel(N) - wheel.vel(N)).dot(N.z)
+        force = -(p[k] * stretch + p[c] * rate)  # on the body's point, vertical
+        loads += [(point, force * N.z), (wheel, -force * N.z),
+                  (wheel, -p[kt] * (wheel.pos_from(O).dot(N.z) - road) * N.z)]
+    body = me.RigidBody("B", G, B, p["Mb"], (me.inertia(B, 0, p["Iy"], 0), G))
+    bodies = [body, me.Particle("wf", wf, p["Muf"]), me.Particle("wr", wr, p["Mur"])]
+    q, u = [zb, th, xuf, xur], [vb, om, vuf, vur]
+    kane = me.KanesMethod(N, q_ind=q, u_ind=u, kd_eqs=[a.diff() - b for a, b in zip(q, u)])
+    kane.kanes_equations(bodies, loads)
+    return kane.rhs()[4:, 0], q, u, [xrf, xrr], p
+
+
+def test_half_car_against_kane_linearised_about_equilibrium():
+    """Ours is the small-angle model: the exact (Kane) equations linearised about the
+    level car at rest have the same state and input matrices."""
+    theirs, q, u, inputs, p = _half_car_by_kane()
+    d = models.derived("half_car")
+    m = models.HALF_CAR
+    ours = d.rhs[4:, :]
+    ours_x = list(m.states)
+    at_rest = {s: 0 for s in [*q, *u, *inputs]}
+    values = dict(zip(p.values(), (630.0, 907.0, 1.2, 1.4, 37.5, 40.0, 29500.0, 27000.0,
+                                   1500.0, 1700.0, 210000.0, 200000.0)))
+    ours_values = {s: values[p[s.name]] for s in m.parameter_symbols}
+    A_theirs = sp.Matrix(theirs).jacobian([*q, *u]).subs(at_rest).subs(values)
+    B_theirs = sp.Matrix(theirs).jacobian(inputs).subs(at_rest).subs(values)
+    A_ours = ours.jacobian(ours_x).subs(ours_values)
+    B_ours = ours.jacobian(list(m.input_symbols)).subs(ours_values)
+    np.testing.assert_allclose(np.array(A_ours, dtype=float), np.array(A_theirs, dtype=float),
+                               rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(np.array(B_ours, dtype=float), np.array(B_theirs, dtype=float),
+                               rtol=1e-12, atol=1e-9)
+    assert not (ours.jacobian(ours_x).free_symbols & set(ours_x))  # ours is linear
