@@ -186,25 +186,25 @@ def _half_car_by_kane():
     N = me.ReferenceFrame("N")
     B = N.orientnew("B", "Axis", [th, -N.y])  # B.x = cos(th) N.x + sin(th) N.z: nose up
     B.set_ang_vel(N, -om * N.y)
-    O = me.Point("O")
-    O.set_vel(N, 0)
-    G = O.locatenew("G", zb * N.z)
+    origin = me.Point("O")
+    origin.set_vel(N, 0)
+    G = origin.locatenew("G", zb * N.z)
     G.set_vel(N, vb * N.z)
     front, rear = G.locatenew("F", p["lf"] * B.x), G.locatenew("R", -p["lr"] * B.x)
     front.v2pt_theory(G, N, B)
     rear.v2pt_theory(G, N, B)
-    wf = O.locatenew("Wf", p["lf"] * N.x + xuf * N.z)
+    wf = origin.locatenew("Wf", p["lf"] * N.x + xuf * N.z)
     wf.set_vel(N, vuf * N.z)
-    wr = O.locatenew("Wr", -p["lr"] * N.x + xur * N.z)
+    wr = origin.locatenew("Wr", -p["lr"] * N.x + xur * N.z)
     wr.set_vel(N, vur * N.z)
     loads = []
     for point, wheel, k, c, kt, road in ((front, wf, "Ksf", "Csf", "Ktf", xrf),
                                          (rear, wr, "Ksr", "Csr", "Ktr", xrr)):
-        stretch = (point.pos_from(O) - wheel.pos_from(O)).dot(N.z)
+        stretch = (point.pos_from(origin) - wheel.pos_from(origin)).dot(N.z)
         rate = (point.vel(N) - wheel.vel(N)).dot(N.z)
         force = -(p[k] * stretch + p[c] * rate)  # on the body's point, vertical
         loads += [(point, force * N.z), (wheel, -force * N.z),
-                  (wheel, -p[kt] * (wheel.pos_from(O).dot(N.z) - road) * N.z)]
+                  (wheel, -p[kt] * (wheel.pos_from(origin).dot(N.z) - road) * N.z)]
     body = me.RigidBody("B", G, B, p["Mb"], (me.inertia(B, 0, p["Iy"], 0), G))
     bodies = [body, me.Particle("wf", wf, p["Muf"]), me.Particle("wr", wr, p["Mur"])]
     q, u = [zb, th, xuf, xur], [vb, om, vuf, vur]

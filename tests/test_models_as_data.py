@@ -113,6 +113,7 @@ def _user_model():
     return module
 
 
+@pytest.mark.slow
 def test_user_model_round_trip(tmp_path, monkeypatch):
     monkeypatch.setenv("QUARTERCAR_CACHE", str(tmp_path))
     module = _user_model()
@@ -140,6 +141,7 @@ def test_user_model_round_trip(tmp_path, monkeypatch):
     assert sorted(tmp_path.glob("models/*")) == folders
 
 
+@pytest.mark.slow
 def test_user_model_c_is_plain_c99(tmp_path, monkeypatch):
     monkeypatch.setenv("QUARTERCAR_CACHE", str(tmp_path))
     runner.register(_user_model().definition("my_seat_c99"))
@@ -149,6 +151,7 @@ def test_user_model_c_is_plain_c99(tmp_path, monkeypatch):
                     *c_files], cwd=tmp_path, check=True, capture_output=True)
 
 
+@pytest.mark.slow
 def test_definition_errors_are_clear_value_errors(tmp_path, monkeypatch):
     monkeypatch.setenv("QUARTERCAR_CACHE", str(tmp_path))
     Ms = Parameter("Ms", "kg", "mass", 300.0)

@@ -24,6 +24,8 @@ from runner.roads import ISO8608, Bump
 QUICK = StudyConfig.quick()
 BEYOND = BeyondConfig.quick()
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):

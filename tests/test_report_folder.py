@@ -13,6 +13,8 @@ from runner.report.folder import MARKER, check_target, commit, stage
 
 QUICK = ["report", "--quick", "--no-pdf", "-o"]
 
+pytestmark = pytest.mark.slow
+
 
 def _dead_pid() -> int:
     """The PID of a process that has ended."""
