@@ -342,16 +342,66 @@ def _stops_table(tstops: object, t0: float, t1: float, n_lanes: int) -> np.ndarr
     return np.ascontiguousarray(np.column_stack([table, np.full(n_lanes, t1)]))
 
 
+@dataclass
+class Integration:
+    """What :func:`integrate` returns: every lane's results, in the order of ``y0``.
+
+    Attributes
+    ----------
+    t_final : ndarray, shape (L,)
+        Time each lane reached (the end of the interval on success).
+    y_final : ndarray, shape (L, n)
+    status : ndarray of int, shape (L,)
+        0 on success, else the lane's event (``derive.kernels.EVENTS``).
+    peaks : ndarray, shape (L, P)
+        Maxima of ``|w_k . y(t)|`` over the run, on the dense output.
+    nfev, nstep, naccept, nreject, nslide : ndarray of int64, shape (L,)
+    y0 : ndarray, shape (L, n)
+    t_eval : ndarray, shape (E,)
+    y_eval : ndarray, shape (L, n, E)
+        States at ``t_eval`` (NaN past a lane's failure).
+    mode_eval : ndarray of int32, shape (L, E)
+    steps : ndarray, shape (S, history_width(n))
+        The accepted steps of lane 0 (``keep_steps``), rows as ``derive.kernels.history_row``.
+    """
+
+    t_final: np.ndarray
+    y_final: np.ndarray
+    status: np.ndarray
+    peaks: np.ndarray
+    nfev: np.ndarray
+    nstep: np.ndarray
+    naccept: np.ndarray
+    nreject: np.ndarray
+    nslide: np.ndarray
+    y0: np.ndarray
+    t_eval: np.ndarray
+    y_eval: np.ndarray
+    mode_eval: np.ndarray
+    steps: np.ndarray = field(default_factory=lambda: np.empty((0, 0)))
+
+    def retire(self, lanes: _Lanes, rows: np.ndarray, status: np.ndarray | int) -> None:
+        """Keep the results of the active ``rows``, and mark them retired."""
+        out = lanes.lane_id[rows]
+        self.t_final[out] = lanes.t[rows]
+        self.y_final[out] = lanes.y[rows]
+        self.status[out] = status
+        self.peaks[out] = lanes.peaks[rows]
+        for counter in _COUNTERS:
+            getattr(self, counter)[out] = getattr(lanes, counter)[rows]
+        lanes.event[rows] = EVENTS["RETIRED"]
+
+
 def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol: float = 1e-6,
               atol: float = 1e-9, first_step: float | None = None, max_step: float = math.inf,
               t_eval: np.ndarray | None = None, tstops: object = (), max_steps: int = 100_000,
               peak_weights: np.ndarray | None = None, keep_steps: bool = False,
-              stop: threading.Event | None = None) -> dict:
+              stop: threading.Event | None = None) -> Integration:
     """Integrate the lanes of ``y0`` (L, n) with ``stepper``; the engine behind :func:`solve`.
 
-    Returns a dict of arrays per lane (and the accepted steps when ``keep_steps``).
-    When ``stop`` is set (from another thread), raises KeyboardInterrupt before the
-    next step.
+    ``peak_weights``: (P, n) or per lane (L, P, n). The accepted steps of lane 0
+    are kept when ``keep_steps``. When ``stop`` is set (from another thread),
+    raises KeyboardInterrupt before the next step.
     """
     t0, t1 = _check_span(t_span)
     y0 = np.asarray(y0, dtype=float)
@@ -367,7 +417,20 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
         np.broadcast_to(np.asarray(peak_weights, dtype=float),
                         (n_lanes, *np.shape(peak_weights)[-2:]))
     stops = _stops_table(tstops, t0, t1, n_lanes)
+    lanes, result = _start(stepper, t0, y0, direction, stops, weights, t_eval)
+    s = lanes.struct
+    s.rtol, s.atol, s.hmax, s.direction = rtol, atol, hmax, direction
+    s.max_steps, s.t_end = int(max_steps), t1
+    _first_steps(stepper, lanes, t0, t1, y0, direction, rtol, atol, hmax, first_step)
+    result.steps = _run(stepper, lanes, stops, direction, result, keep_steps, stop)
+    return result
 
+
+def _start(stepper: Stepper, t0: float, y0: np.ndarray, direction: float, stops: np.ndarray,
+           weights: np.ndarray, t_eval: np.ndarray) -> tuple[_Lanes, Integration]:
+    """The lanes at ``t0`` (on their first stop and road segment, with k[:, 0]) and the
+    result they fill, its outputs at ``t_eval`` up to ``t0`` already written."""
+    n_lanes, n = y0.shape
     lanes = _Lanes(n_lanes, n, weights.shape[1], stepper.n_params, stepper.n_inputs)
     lanes.peak_weights[:] = weights
     lanes.lane_id[:] = np.arange(n_lanes)
@@ -382,20 +445,28 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     at_start = (t_eval - t0) * direction <= 0
     y_eval[:, :, at_start] = y0[:, :, None]
     lanes.next_eval[:] = int(np.count_nonzero(at_start))
-
     s = lanes.struct
-    s.n_states, s.rtol, s.atol, s.hmax, s.direction = n, rtol, atol, hmax, direction
-    s.max_steps = int(max_steps)
-    s.n_peaks = weights.shape[1]
+    s.n_states, s.n_peaks = n, weights.shape[1]
     s.n_eval, s.t_eval, s.y_eval = len(t_eval), t_eval.ctypes.data, y_eval.ctypes.data
     s.mode_eval = mode_eval.ctypes.data
     stepper.setup(lanes)
     stepper.enter_segment(lanes, np.arange(n_lanes))
     lanes.bind()
-
     stepper.restart(lanes, np.arange(n_lanes))
-    f0 = lanes.k[:, 0].copy()
     mode_eval[:, at_start] = lanes.mode[:, None]
+    result = Integration(
+        t_final=np.full(n_lanes, t0), y_final=y0.copy(), status=np.zeros(n_lanes, dtype=int),
+        peaks=lanes.peaks.copy(), **{c: np.zeros(n_lanes, dtype=np.int64) for c in _COUNTERS},
+        y0=y0, t_eval=t_eval, y_eval=y_eval, mode_eval=mode_eval)
+    return lanes, result
+
+
+def _first_steps(stepper: Stepper, lanes: _Lanes, t0: float, t1: float, y0: np.ndarray,
+                 direction: float, rtol: float, atol: float, hmax: float,
+                 first_step: float | None) -> None:
+    """Each lane's first step (Hairer's HINIT unless given) and its counters; a lane whose
+    derivative at the start is not finite fails at once."""
+    f0 = lanes.k[:, 0].copy()
     if first_step is None:
         lanes.h[:] = initial_step(stepper.rhs, t0, y0, f0, direction, rtol, atol, hmax,
                                   lanes.lane_id)
@@ -408,21 +479,22 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
     if not np.all(np.isfinite(f0)):
         lanes.event[~np.all(np.isfinite(f0), axis=1)] = EVENTS["NONFINITE"]
 
-    final = {
-        "t_final": np.full(n_lanes, t0), "y_final": y0.copy(),
-        "status": np.zeros(n_lanes, dtype=int), "peaks": lanes.peaks.copy(),
-        **{c: np.zeros(n_lanes, dtype=np.int64) for c in _COUNTERS},
-    }
-    history = np.empty((1024 if keep_steps else 0, history_width(n)))
+
+def _run(stepper: Stepper, lanes: _Lanes, stops: np.ndarray, direction: float,
+         result: Integration, keep_steps: bool, stop: threading.Event | None) -> np.ndarray:
+    """Step every lane to the end or to its failure; returns the accepted steps of lane 0
+    (``keep_steps``)."""
+    s, n_lanes = lanes.struct, lanes.t.shape[0]
+    history = np.empty((1024 if keep_steps else 0, history_width(s.n_states)))
     s.hist_capacity, s.hist_count, s.hist = len(history), 0, history.ctypes.data
     step, pointer = stepper.step, lanes.pointer
-    s.t_end, s.n_finished = t1, 0
+    s.n_finished = 0
     prepare = stepper.library.quartercar_dp5_prepare
     events = prepare(pointer)
     failed = done = 0  # lanes that failed; lanes finished or failed
     while True:
         if events:
-            failed += _handle_events(lanes, stepper, stops, direction, final)
+            failed += _handle_events(lanes, stepper, stops, direction, result)
             events = prepare(pointer)
             if events:
                 continue
@@ -432,7 +504,7 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
                 break
             waiting = lanes.t.shape[0] - (n_lanes - done)  # done, not yet dropped
             if stepper.compact_eagerly or waiting > max(64, lanes.t.shape[0] // 4):
-                _collect_finished(lanes, final)
+                _collect_finished(lanes, result)
                 lanes.compact()
         if stop is not None and stop.is_set():
             raise KeyboardInterrupt
@@ -440,13 +512,8 @@ def integrate(stepper: Stepper, t_span: Sequence[float], y0: np.ndarray, *, rtol
         if s.hist_count == s.hist_capacity and keep_steps:
             history = np.concatenate([history, np.empty_like(history)])
             s.hist_capacity, s.hist = len(history), history.ctypes.data
-    _collect_finished(lanes, final)
-    final["y0"] = y0
-    final["t_eval"] = t_eval
-    final["y_eval"] = y_eval
-    final["mode_eval"] = mode_eval
-    final["steps"] = history[:s.hist_count]
-    return final
+    _collect_finished(lanes, result)
+    return history[:s.hist_count]
 
 
 def _first_stop_index(stops: np.ndarray, t: np.ndarray | float, direction: float) -> np.ndarray:
@@ -457,9 +524,9 @@ def _first_stop_index(stops: np.ndarray, t: np.ndarray | float, direction: float
 
 
 def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction: float,
-                   final: dict) -> int:
+                   result: Integration) -> int:
     """Move lanes that reached a stop on to the next one; retire failed lanes (their
-    results go to ``final``; the C kernels skip them until compaction).
+    results go to ``result``; the C kernels skip them until compaction).
 
     Returns the number of lanes retired.
     """
@@ -476,25 +543,13 @@ def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction
         stepper.restart(lanes, rows)
         lanes.event[rows] = EVENTS["NONE"]
     rows = np.flatnonzero(event < 0)
-    _retire(lanes, rows, event[rows], final)
+    result.retire(lanes, rows, event[rows])
     return len(rows)
 
 
-def _collect_finished(lanes: _Lanes, final: dict) -> None:
+def _collect_finished(lanes: _Lanes, result: Integration) -> None:
     """Retire the lanes that reached the end of the interval, with their results."""
-    rows = np.flatnonzero(lanes.event == EVENTS["FINISHED"])
-    _retire(lanes, rows, STATUS_SUCCESS, final)
-
-
-def _retire(lanes: _Lanes, rows: np.ndarray, status: np.ndarray | int, final: dict) -> None:
-    out = lanes.lane_id[rows]
-    final["t_final"][out] = lanes.t[rows]
-    final["y_final"][out] = lanes.y[rows]
-    final["status"][out] = status
-    final["peaks"][out] = lanes.peaks[rows]
-    for counter in _COUNTERS:
-        final[counter][out] = getattr(lanes, counter)[rows]
-    lanes.event[rows] = EVENTS["RETIRED"]
+    result.retire(lanes, np.flatnonzero(lanes.event == EVENTS["FINISHED"]), STATUS_SUCCESS)
 
 
 def _check_span(t_span: Sequence[float]) -> tuple[float, float]:
@@ -580,42 +635,42 @@ def solve(f: Callable, t_span: Sequence[float], y0: object, *, rtol: float = 1e-
     return single_solution(out, float(t_span[0])) if single else lanes_result(out)
 
 
-def single_solution(out: dict, t0: float) -> Solution:
+def single_solution(out: Integration, t0: float) -> Solution:
     """The :class:`Solution` of lane 0 of an :func:`integrate` result started at ``t0``."""
-    steps = out["steps"]
-    n = out["y_final"].shape[1]
+    steps = out.steps
+    n = out.y_final.shape[1]
     row = history_row(n)
     modes = steps[:, row["mode"]][:, 0].astype(int)
     dense = DenseSolution(steps[:, row["t_old"]][:, 0].copy(), steps[:, row["h"]][:, 0].copy(),
                           steps[:, row["dense"]].reshape(-1, DENSE_ROWS, n), modes)
-    status = int(out["status"][0])
-    if len(out["t_eval"]):
-        reached = ~np.isnan(out["y_eval"][0, 0])  # output times before a failure
-        t, y = out["t_eval"][reached], out["y_eval"][0][:, reached]
-        mode = out["mode_eval"][0][reached].astype(int)
+    status = int(out.status[0])
+    if len(out.t_eval):
+        reached = ~np.isnan(out.y_eval[0, 0])  # output times before a failure
+        t, y = out.t_eval[reached], out.y_eval[0][:, reached]
+        mode = out.mode_eval[0][reached].astype(int)
     else:
         t = np.concatenate([[t0], steps[:, row["t"]][:, 0]])
-        y = np.column_stack([out["y0"][0], steps[:, row["y"]].T])
+        y = np.column_stack([out.y0[0], steps[:, row["y"]].T])
         # a step's end point carries that step's mode, the start the first step's
         mode = np.concatenate([modes[:1] if len(modes) else [0], modes])
     return Solution(
-        t=t, y=y, sol=dense, nfev=int(out["nfev"][0]), nstep=int(out["nstep"][0]),
-        naccept=int(out["naccept"][0]), nreject=int(out["nreject"][0]),
-        nslide=int(out["nslide"][0]), status=status,
-        message=_message(status, out["t_final"][0]), mode=mode,
+        t=t, y=y, sol=dense, nfev=int(out.nfev[0]), nstep=int(out.nstep[0]),
+        naccept=int(out.naccept[0]), nreject=int(out.nreject[0]),
+        nslide=int(out.nslide[0]), status=status,
+        message=_message(status, out.t_final[0]), mode=mode,
     )
 
 
-def lanes_result(out: dict) -> LanesResult:
+def lanes_result(out: Integration) -> LanesResult:
     """The :class:`LanesResult` of an :func:`integrate` result."""
-    has_eval = len(out["t_eval"]) > 0
+    has_eval = len(out.t_eval) > 0
     return LanesResult(
-        t_final=out["t_final"], y_final=out["y_final"],
-        t=out["t_eval"] if has_eval else None, y=out["y_eval"] if has_eval else None,
-        peaks=out["peaks"] if out["peaks"].shape[1] else None,
-        nfev=out["nfev"], nstep=out["nstep"], naccept=out["naccept"], nreject=out["nreject"],
-        nslide=out["nslide"], status=out["status"],
-        message=[_message(int(s), t) for s, t in zip(out["status"], out["t_final"])],
+        t_final=out.t_final, y_final=out.y_final,
+        t=out.t_eval if has_eval else None, y=out.y_eval if has_eval else None,
+        peaks=out.peaks if out.peaks.shape[1] else None,
+        nfev=out.nfev, nstep=out.nstep, naccept=out.naccept, nreject=out.nreject,
+        nslide=out.nslide, status=out.status,
+        message=[_message(int(s), t) for s, t in zip(out.status, out.t_final)],
     )
 
 

@@ -229,10 +229,10 @@ def _sweep_batch(model: str, road: InputRoads, p: np.ndarray, t_end: float, rtol
                            t_eval=samples if samples is not None else t_eval,
                            tstops=road.breakpoints(), peak_weights=weights, max_steps=max_steps,
                            max_step=max_step, stop=stop)
-    result = {name: out["peaks"][:, i] for i, name in enumerate(peak_metrics(model))}
-    result |= {c: out[c] for c in ("nfev", "naccept", "nreject", "nslide", "status")}
+    result = {name: out.peaks[:, i] for i, name in enumerate(peak_metrics(model))}
+    result |= {c: getattr(out, c) for c in ("nfev", "naccept", "nreject", "nslide", "status")}
     if samples is not None:
-        ok = np.flatnonzero(out["status"] == dopri5.STATUS_SUCCESS)
+        ok = np.flatnonzero(out.status == dopri5.STATUS_SUCCESS)
         every = slice(None) if len(ok) == p.shape[0] else ok  # (a view, not a copy)
         values = {**{k: v[every] for k, v in (others or {}).items()},
                   **{name: p[every, i] for i, name in
@@ -241,13 +241,13 @@ def _sweep_batch(model: str, road: InputRoads, p: np.ndarray, t_end: float, rtol
         result |= {name: np.full(p.shape[0], np.nan) for name in sampled}
         if len(ok):
             lane_road = road.take(ok) if road.n_lanes > 1 and len(ok) < p.shape[0] else road
-            reduced = lanes_metrics(model, values, lane_road, samples, out["y_eval"][every],
-                                    out["mode_eval"][every])
+            reduced = lanes_metrics(model, values, lane_road, samples, out.y_eval[every],
+                                    out.mode_eval[every])
             for name in sampled:
                 result[name][ok] = reduced[name]
     elif t_eval is not None:
-        result["y"] = out["y_eval"]
-        result["mode"] = out["mode_eval"]
+        result["y"] = out.y_eval
+        result["mode"] = out.mode_eval
     return result
 
 
