@@ -9,7 +9,7 @@ import os
 import sys
 import threading
 import warnings
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Executor, ThreadPoolExecutor
 
 import numpy as np
@@ -332,22 +332,8 @@ def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Seque
     t_end = positive_number("t_end", t_end, "s")
     batch_size = count("batch_size", batch_size)
     axes, points = _grid_points(grid)
-    road_names = set(road.field_names) if not isinstance(road, tuple | list) else set()
-    merged(model, params)  # (checked alone first: its errors name params)
-    values = merged(model, {**(params or {}),
-                            **{k: v for k, v in points.items() if k not in road_names}})
+    values, inputs = _sweep_lanes(model, road, t_end, points, params)
     n_points = len(next(iter(points.values())))
-    road_points = {k: v for k, v in points.items() if k in road_names}
-    try:
-        lanes_road = dataclasses.replace(road, **road_points) if road_points else road
-    except ValueError as error:
-        raise ValueError(f"grid: {error}") from None
-    info = check_model(model)
-    inputs = input_roads(info, lanes_road, behind(model, values, n_points))
-    if inputs.n_lanes not in (1, n_points):
-        raise ValueError(f"road: per-lane fields must have one value per grid point "
-                         f"({n_points}), got {inputs.n_lanes}; make them grid names")
-    inputs.check_span(t_end)
     p = parameter_matrix(model, values, n_points)
     t_eval_array = None if t_eval is None else np.asarray(t_eval, dtype=float)
     window = None
@@ -361,27 +347,14 @@ def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Seque
     # the values the metrics use beside the model's parameters (x_def_max), per point
     others = {k: np.broadcast_to(v, (n_points,)) for k, v in values.items()
               if metrics and k not in check_model(model)["parameters"]}
-
     threads = (os.cpu_count() or 1) if threads is None else count("threads", threads)
     if executor is not None and not callable(getattr(executor, "submit", None)):
         raise ValueError(f"executor: expected a concurrent.futures.Executor (an object with "
                          f"submit), got {executor!r}")
     n_out = window[2] if window is not None else (
         0 if t_eval_array is None else t_eval_array.size)
-    n_x = len(info["states"])
-    per_sample = 8 * n_x + 4 + (PASS_BYTES_PER_SAMPLE if metrics else 0)
-    per_lane = _LANE_BYTES + n_out * per_sample + inputs.bytes_per_lane()
-    fixed = chunk_memory(model, n_out) if metrics else 0
-    limit = positive_number("max_memory", max_memory, "bytes")
-    result_bytes = n_points * (8 * (len(points) + 20) + (
-        0 if metrics else n_out * (8 * n_x + 4)))
-    if result_bytes + fixed + per_lane > limit:
-        what = (f"t_eval: the states of {n_points} points at {n_out} output times"
-                if not metrics else f"the metrics' {n_out} samples of each lane (t_end x "
-                f"sample_rate)")
-        raise ValueError(f"{what} need about {(result_bytes + fixed + per_lane) / 2**30:.3g} "
-                         f"GiB; expected at most {limit / 2**30:.3g} GiB (max_memory)")
-    size = _batch_size(n_points, per_lane, batch_size, threads, fixed)
+    size = _batch_plan(model, inputs, n_points, len(points), n_out, metrics, batch_size,
+                       threads, max_memory)
     samples = np.linspace(*window) if window is not None else None
     batches = [np.arange(i, min(i + size, n_points)) for i in range(0, n_points, size)]
     stop = threading.Event()  # set on Ctrl-C: the running batches stop between steps
@@ -392,44 +365,94 @@ def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Seque
                 max_steps, max_step, samples, {k: v[ids] for k, v in others.items()},
                 stop if own_threads else None)
 
-    bar = _Progress(n_points, progress)
+    results = _run_batches(batches, args, executor, threads, stop, _Progress(n_points, progress))
+    columns = {name: points[name] for name in points}
+    for key in (*peak_metrics(model), *(sampled_metrics(model) if metrics else ()), "nfev",
+                "naccept", "nreject", "nslide", "status"):
+        columns[key] = np.concatenate([r[key] for r in results])
+    y = np.concatenate([r["y"] for r in results]) if t_eval is not None else None
+    mode = np.concatenate([r["mode"] for r in results]) if t_eval is not None else None
+    _warn_failures(columns["status"], metrics)
+    fixed = {k: v for k, v in values.items() if k not in points}
+    return SweepResult(model, tuple(points), columns, t_eval_array, y, mode, axes=axes, road=road,
+                       rtol=rtol, atol=atol, params=fixed)
+
+
+def _sweep_lanes(model: str, road: Road | tuple, t_end: float, points: dict[str, np.ndarray],
+                 params: Mapping | None) -> tuple[dict[str, object], InputRoads]:
+    """The merged parameter values of every grid point (arrays where the grid varies them)
+    and the roads of the model's inputs (per point where the grid varies a road field)."""
+    road_names = set(road.field_names) if not isinstance(road, tuple | list) else set()
+    merged(model, params)  # (checked alone first: its errors name params)
+    values = merged(model, {**(params or {}),
+                            **{k: v for k, v in points.items() if k not in road_names}})
+    n_points = len(next(iter(points.values())))
+    road_points = {k: v for k, v in points.items() if k in road_names}
+    try:
+        lanes_road = dataclasses.replace(road, **road_points) if road_points else road
+    except ValueError as error:
+        raise ValueError(f"grid: {error}") from None
+    inputs = input_roads(check_model(model), lanes_road, behind(model, values, n_points))
+    if inputs.n_lanes not in (1, n_points):
+        raise ValueError(f"road: per-lane fields must have one value per grid point "
+                         f"({n_points}), got {inputs.n_lanes}; make them grid names")
+    inputs.check_span(t_end)
+    return values, inputs
+
+
+def _batch_plan(model: str, inputs: InputRoads, n_points: int, n_names: int, n_out: int,
+                metrics: bool, batch_size: int, threads: int, max_memory: float) -> int:
+    """Lanes per batch (:func:`_batch_size`), after refusing a sweep whose result would not
+    fit in ``max_memory`` [bytes]."""
+    n_x = len(check_model(model)["states"])
+    per_sample = 8 * n_x + 4 + (PASS_BYTES_PER_SAMPLE if metrics else 0)
+    per_lane = _LANE_BYTES + n_out * per_sample + inputs.bytes_per_lane()
+    fixed = chunk_memory(model, n_out) if metrics else 0
+    limit = positive_number("max_memory", max_memory, "bytes")
+    result_bytes = n_points * (8 * (n_names + 20) + (0 if metrics else n_out * (8 * n_x + 4)))
+    if result_bytes + fixed + per_lane > limit:
+        what = (f"t_eval: the states of {n_points} points at {n_out} output times"
+                if not metrics else f"the metrics' {n_out} samples of each lane (t_end x "
+                f"sample_rate)")
+        raise ValueError(f"{what} need about {(result_bytes + fixed + per_lane) / 2**30:.3g} "
+                         f"GiB; expected at most {limit / 2**30:.3g} GiB (max_memory)")
+    return _batch_size(n_points, per_lane, batch_size, threads, fixed)
+
+
+def _run_batches(batches: list[np.ndarray], args: Callable, executor: Executor | None,
+                 threads: int, stop: threading.Event, bar: _Progress) -> list[dict]:
+    """Every batch's result, in order: here, on ``threads`` threads, or on ``executor``.
+    Ctrl-C (or a batch that fails) sets ``stop`` and cancels the batches not started."""
     results = []
     if executor is None and (threads == 1 or len(batches) == 1):
         for ids in batches:
             results.append(_sweep_batch(*args(ids, False)))
             bar.advance(len(ids))
-    else:
-        pool = executor or ThreadPoolExecutor(max_workers=threads)
-        futures = []
-        try:
-            futures = [pool.submit(_sweep_batch, *args(ids, executor is None)) for ids in batches]
-            for ids, future in zip(batches, futures):
-                results.append(future.result())
-                bar.advance(len(ids))
-        except BaseException:  # Ctrl-C, or a batch that failed: stop the others
-            stop.set()
-            for future in futures:
-                future.cancel()
-            raise
-        finally:
-            if executor is None:
-                pool.shutdown(wait=True, cancel_futures=True)
-    columns = {name: points[name] for name in points}
-    for key in (*peak_metrics(model), *(sampled_metrics(model) if metrics else ()), "nfev",
-                "naccept",
-                "nreject", "nslide", "status"):
-        columns[key] = np.concatenate([r[key] for r in results])
-    y = np.concatenate([r["y"] for r in results]) if t_eval is not None else None
-    mode = np.concatenate([r["mode"] for r in results]) if t_eval is not None else None
-    failed = columns["status"] != dopri5.STATUS_SUCCESS
-    if failed.any():
-        codes = ", ".join(f"{c}: {dopri5.MESSAGES[c]}"
-                          for c in np.unique(columns["status"][failed]))
-        warnings.warn(f"sweep: {failed.sum()} of {n_points} points did not reach t_end (status "
-                      f"{codes}); their results cover part of the run"
-                      f"{', their metrics are NaN' if metrics else ''}", LaneFailureWarning,
-                      stacklevel=2)
-    fixed = {k: v for k, v in values.items() if k not in points}
-    return SweepResult(model, tuple(points), columns, t_eval_array, y, mode, axes=axes, road=road,
-                       rtol=rtol, atol=atol, params=fixed)
+        return results
+    pool = executor or ThreadPoolExecutor(max_workers=threads)
+    futures = []
+    try:
+        futures = [pool.submit(_sweep_batch, *args(ids, executor is None)) for ids in batches]
+        for ids, future in zip(batches, futures):
+            results.append(future.result())
+            bar.advance(len(ids))
+    except BaseException:  # Ctrl-C, or a batch that failed: stop the others
+        stop.set()
+        for future in futures:
+            future.cancel()
+        raise
+    finally:
+        if executor is None:
+            pool.shutdown(wait=True, cancel_futures=True)
+    return results
 
+
+def _warn_failures(status: np.ndarray, metrics: bool) -> None:
+    """A :class:`LaneFailureWarning` counting the points that did not reach the end."""
+    failed = status != dopri5.STATUS_SUCCESS
+    if failed.any():
+        codes = ", ".join(f"{c}: {dopri5.MESSAGES[c]}" for c in np.unique(status[failed]))
+        warnings.warn(f"sweep: {failed.sum()} of {len(status)} points did not reach t_end "
+                      f"(status {codes}); their results cover part of the run"
+                      f"{', their metrics are NaN' if metrics else ''}", LaneFailureWarning,
+                      stacklevel=3)
