@@ -94,9 +94,10 @@ def model_entry(model: ModelDefinition) -> dict:
     })
 
 
-def manifest(definitions: tuple[ModelDefinition, ...] = models.MODELS) -> dict:
-    """The manifest: the models' specifications, the parameter catalogue, tool versions
-    and input hash."""
+def manifest(definitions: tuple[ModelDefinition, ...] | None = None) -> dict:
+    """The manifest of ``definitions`` (default: the shipped models): the models'
+    specifications, the parameter catalogue, tool versions and input hash."""
+    definitions = models.MODELS if definitions is None else definitions
     return {
         "format": 2,
         "tools": dict(PINNED_TOOLS),
@@ -135,8 +136,10 @@ def _history_macros() -> dict[str, str]:
     return out
 
 
-def render_sources(definitions: tuple[ModelDefinition, ...] = models.MODELS) -> dict[str, str]:
-    """All files of a ``generated/`` folder for ``definitions``, by file name, as text."""
+def render_sources(definitions: tuple[ModelDefinition, ...] | None = None) -> dict[str, str]:
+    """All files of a ``generated/`` folder for ``definitions`` (default: the shipped
+    models), by file name, as text."""
+    definitions = models.MODELS if definitions is None else definitions
     check_tool_versions()
     meta = manifest(definitions)
     manifest_text = json.dumps(meta, indent=2, sort_keys=False) + "\n"
@@ -193,8 +196,9 @@ def render_sources(definitions: tuple[ModelDefinition, ...] = models.MODELS) -> 
     return dict(sorted(files.items()))
 
 
-def write(outdir: Path, definitions: tuple[ModelDefinition, ...] = models.MODELS) -> list[Path]:
-    """Write the generated files into ``outdir``; return the paths that changed."""
+def write(outdir: Path, definitions: tuple[ModelDefinition, ...] | None = None) -> list[Path]:
+    """Write the generated files of ``definitions`` (default: the shipped models) into
+    ``outdir``; return the paths that changed."""
     outdir.mkdir(parents=True, exist_ok=True)
     changed = []
     for name, text in render_sources(definitions).items():

@@ -174,7 +174,7 @@ def metric_names(model: str) -> tuple[str, ...]:
 
 
 def peak_weights(model: str, p: np.ndarray) -> np.ndarray:
-    """Weights w of :func:`peak_metrics` per lane, the metric being max |w . x(t)|:
+    """Weights w of :func:`peak_metrics` per lane, the metric being ``max |w . x(t)|``:
     shape (L, P, n). Deflections are taken linear in the states (w from the outputs
     at unit states)."""
     info = check_model(model)

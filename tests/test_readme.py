@@ -60,12 +60,14 @@ def test_python_snippets_run_in_order(tmp_path, monkeypatch):
     """Every Python block but the Dask one (the next test), in one namespace, from an
     empty folder (they write sweep.csv and profile.csv there)."""
     monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("QUARTERCAR_CACHE", str(tmp_path / "cache"))  # (its registered model)
     namespace = {"__name__": "__main__"}
     for code in code_blocks("python"):
         if "LocalCluster" not in code:
             exec(compile(code, "README.md", "exec"), namespace)
     assert (tmp_path / "sweep.csv").is_file()
     assert namespace["sol"].success
+    assert namespace["name"] == "my_oscillator" and namespace["half"].success
 
 
 def test_dask_snippet_gives_the_threads_1_results(monkeypatch, tmp_path):

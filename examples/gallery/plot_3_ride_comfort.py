@@ -54,9 +54,10 @@ ax.grid(alpha=0.3)
 ax.legend(fontsize=8)
 
 # %%
-# At the paper's values (``runner.PAPER_PARAMS``), one run of each model:
+# At the paper's values (``runner.PAPER_PARAMS``), one run of each quarter-car model:
 
-for model in runner.MODELS:
+QUARTER_CARS = ("passive", "skyhook", "skyhook_onoff", "skyhook_clipped", "groundhook", "hybrid")
+for model in QUARTER_CARS:
     m = runner.metrics(runner.simulate(model, road, 60.0), t_start=5.0)
     line = (f"{model:16s} Wk-weighted body acc. {m['rms_body_acc_wk']:.3f} m/s^2, "
             f"dynamic tyre load {m['rms_dynamic_tire_load']:6.0f} N")
