@@ -128,6 +128,21 @@ def test_user_model_round_trip(tmp_path, monkeypatch):
     p = [runner.default_params(name)[k] for k in ("Ms", "Mu", "Mh", "Ks", "Cs", "Kt", "Kh", "Ch")]
     assert np.allclose(runner.rhs(name)(x, np.zeros((5, 1)), p),
                        runner.rhs("quarter_seat")(x, np.zeros((5, 1)), p), rtol=1e-14)
+    # its FMU: valid, and FMPy's CVode gives the runner's states
+    fmpy = pytest.importorskip("fmpy")
+    from fmpy.validation import validate_fmu
+
+    from runner import fmu
+
+    archive = fmu.build(name, tmp_path / "fmu")
+    assert archive.name == f"{name}.fmu" and validate_fmu(str(archive)) == []
+    signal = np.array([(0.0, 0.05), (2.0, 0.05)], dtype=[("time", float), ("xr", float)])
+    res = fmpy.simulate_fmu(str(archive), stop_time=2.0, input=signal, output=["xs", "xh"],
+                            solver="CVode", relative_tolerance=1e-10, output_interval=0.01)
+    sol = runner.simulate(name, roads.Step(0.05), 2.0, t_eval=res["time"], rtol=1e-10,
+                          atol=1e-13)
+    for state in ("xs", "xh"):
+        assert np.max(np.abs(res[state] - sol[state])) < 1e-6, state
     # a second register, in a fresh process, only loads the cached library
     folders = sorted(tmp_path.glob("models/*"))
     script = ("import sys, time; sys.path.insert(0, 'examples'); import runner, user_model; "

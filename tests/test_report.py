@@ -73,7 +73,9 @@ def test_the_equations_shown_are_the_derived_ones():
             equation = _grouped(shown.equations[c], collect)
             for symbol, law in shown.definitions:  # the laws put back, c then its terms
                 equation = equation.xreplace({symbol: law})
-            assert sp.simplify(equation - c.inertia * d.accelerations[c]) == 0, m.name
+            difference = sp.expand(equation - c.inertia * d.accelerations[c])
+            # (expanding settles the linear models; simplify the laws' Piecewise)
+            assert difference == 0 or sp.simplify(difference) == 0, m.name
     laws = {m.name: model_equations(m.name).definitions for m in models.MODELS}
     assert laws["passive"] == () and laws["skyhook"] == ()  # no law: coefficients shown
     assert [str(c) for c, _ in laws["hybrid"]] == ["c", "q_1", "q_2"]
@@ -93,8 +95,8 @@ def test_latex_has_no_overfull_box_wider_than_10_pt(report, tmp_path):
 
 
 def test_csvs_hold_the_plotted_numbers(report):
-    folder, _ = report
-    studies = run_studies(QUICK)
+    folder, result = report
+    studies = result.studies  # (what the build computed, drew and wrote)
     with open(folder / "data" / "study1_height.csv") as handle:
         rows = list(csv.DictReader(handle))
     passive, skyhook = studies.study1
@@ -188,8 +190,8 @@ def test_the_readme_figure_is_the_reports(tmp_path):
 
 
 def test_claims_state_their_criteria_and_give_per_case_verdicts(report):
-    folder, _ = report
-    verdicts = {v.claim.key: v for v in evaluate(run_studies(QUICK))}
+    folder, result = report
+    verdicts = {v.claim.key: v for v in evaluate(result.studies)}
     assert all(v.claim.criterion for v in verdicts.values())
     a4 = verdicts["A4"]
     assert a4.verdict == "holds in part"
@@ -208,8 +210,8 @@ def test_numbers_are_written_for_people():
 
 
 def test_validity_is_summarised_by_study_with_every_scenario_in_the_csv(report):
-    folder, _ = report
-    studies = run_studies(QUICK)
+    folder, result = report
+    studies = result.studies
     n = sum(len(s.values) for s in studies.all())
     with open(folder / "data" / "validity.csv") as handle:
         rows = list(csv.DictReader(handle))

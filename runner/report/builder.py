@@ -13,7 +13,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import jinja2
@@ -53,12 +53,14 @@ def md_escape(text: object) -> str:
 
 @dataclass(frozen=True)
 class BuildResult:
-    """What :func:`build` wrote."""
+    """What :func:`build` wrote, and the studies it computed them from."""
 
     folder: Path
     pdf: bool
     pdf_note: str
     seconds: float
+    studies: Studies = field(repr=False)
+    beyond: Beyond = field(repr=False)
 
 
 def _environment() -> jinja2.Environment:
@@ -226,4 +228,5 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
     except BaseException:
         discard(work)
         raise
-    return BuildResult(folder, pdf and engine is not None, note, time.perf_counter() - start)
+    return BuildResult(folder, pdf and engine is not None, note, time.perf_counter() - start,
+                       studies, extra)
