@@ -25,11 +25,11 @@ from functools import cached_property
 import numpy as np
 
 from .base import Road
-from .pieces import RoadPieces, concatenated
+from .pieces import LaneSegments, RoadPieces, concatenated
 
 
 @dataclass(frozen=True)
-class InputPieces:
+class InputPieces(LaneSegments):
     """The pieces of every input of L lanes (see the module docstring).
 
     Attributes
@@ -56,22 +56,6 @@ class InputPieces:
     period: np.ndarray
     level: np.ndarray
     inputs: tuple[RoadPieces, ...]
-
-    @property
-    def n_lanes(self) -> int:
-        return self.scale.shape[0]
-
-    @property
-    def nbytes(self) -> int:
-        """Memory held by the arrays [bytes] (the inputs' own tables share them)."""
-        return sum(value.nbytes for value in self.__dict__.values()
-                   if isinstance(value, np.ndarray))
-
-    def segment(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
-        """Segment of each time t (r, k) of lanes (r,): shape (r, k) (as RoadPieces)."""
-        breaks = self.breaks[lanes][:, None, :]
-        below = breaks < t[:, :, None] if left else breaks <= t[:, :, None]
-        return below.sum(axis=-1)
 
     def evaluate(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
         """The inputs at times ``t`` (r, k) [s] of ``lanes`` (r,): shape (r, k, m) [m]."""

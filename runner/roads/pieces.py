@@ -28,8 +28,34 @@ from dataclasses import dataclass
 import numpy as np
 
 
+class LaneSegments:
+    """What tables of pieces over lanes share: their lanes (``scale`` has one row per
+    lane), their memory, and the segment of a time (``breaks``: each lane's stops)."""
+
+    scale: np.ndarray
+    breaks: np.ndarray
+
+    @property
+    def n_lanes(self) -> int:
+        """Lanes L the per-lane arrays describe."""
+        return self.scale.shape[0]
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the arrays [bytes]."""
+        return sum(value.nbytes for value in self.__dict__.values()
+                   if isinstance(value, np.ndarray))
+
+    def segment(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
+        """Segment of each time t (m, k) of lanes (m,): the one starting at t, or
+        with ``left`` the one ending at t. Shape (m, k)."""
+        breaks = self.breaks[lanes][:, None, :]
+        below = breaks < t[:, :, None] if left else breaks <= t[:, :, None]
+        return below.sum(axis=-1)
+
+
 @dataclass(frozen=True)
-class RoadPieces:
+class RoadPieces(LaneSegments):
     """A road as pieces (see the module docstring), shared knots, lanes first.
 
     Attributes
@@ -63,24 +89,6 @@ class RoadPieces:
     period: np.ndarray
     level: np.ndarray
     extent: tuple[float, float] | None = None
-
-    @property
-    def n_lanes(self) -> int:
-        """Lanes L the per-lane arrays describe."""
-        return self.scale.shape[0]
-
-    @property
-    def nbytes(self) -> int:
-        """Memory held by the arrays [bytes]."""
-        return sum(value.nbytes for value in self.__dict__.values()
-                   if isinstance(value, np.ndarray))
-
-    def segment(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
-        """Segment of each time t (m, k) of lanes (m,): the one starting at t, or
-        with ``left`` the one ending at t. Shape (m, k)."""
-        breaks = self.breaks[lanes][:, None, :]
-        below = breaks < t[:, :, None] if left else breaks <= t[:, :, None]
-        return below.sum(axis=-1)
 
     def evaluate(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
         """The road at times ``t`` (m, k) [s] of ``lanes`` (m,) (indices of lanes): (m, k) [m].
