@@ -123,8 +123,9 @@ def parameter_matrix(model: str, values: Mapping[str, object], n_lanes: int) -> 
     return np.ascontiguousarray(np.column_stack(columns))
 
 
-def behind(model: str, values: Mapping[str, object], n_lanes: int) -> np.ndarray:
-    """Each wheel's distance behind the front axle [m] at ``values``: shape (L or 1, m)."""
+def behind(model: str, values: Mapping[str, object]) -> np.ndarray:
+    """Each wheel's distance behind the front axle [m] at ``values`` (numbers, or arrays of
+    one value per lane): shape (1, m), or (L, m) where a value varies per lane."""
     rows = []
     for entry in check_model(model)["inputs"]:
         spec = entry["behind"]
@@ -133,8 +134,7 @@ def behind(model: str, values: Mapping[str, object], n_lanes: int) -> np.ndarray
             total = total + coefficient * np.asarray(values[name], dtype=float)
         rows.append(total)
     lanes = max(np.size(r) for r in rows)
-    out = np.column_stack([np.broadcast_to(r, (lanes,)) for r in rows])
-    return out if lanes == n_lanes or lanes == 1 else np.broadcast_to(out, (n_lanes, len(rows)))
+    return np.column_stack([np.broadcast_to(r, (lanes,)) for r in rows])
 
 
 def merged_all(params: Mapping[str, object] | None) -> dict[str, object]:

@@ -61,7 +61,7 @@ def casadi_simulate(model: str, road: Road, t_eval: np.ndarray, *,
     rhs = casadi_functions(definition(model))["rhs"]
     values = merged(model, params)
     p = parameter_matrix(model, values, 1)[0]
-    inputs = input_roads(check_model(model), road, behind(model, values, 1))
+    inputs = input_roads(check_model(model), road, behind(model, values))
     pieces = inputs.pieces
     if pieces.n_lanes != 1 or np.any(pieces.seg_hi != pieces.seg_lo):
         raise ValueError("road: expected closed-form roads of one lane (Step, Pothole, Bump, "

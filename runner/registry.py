@@ -46,6 +46,7 @@ def cache_root() -> Path:
 
 
 def _compiler() -> list[str]:
+    """The C compiler command: ``$CC``, else the one Python was built with, else cc."""
     cc = os.environ.get("CC") or sysconfig.get_config_var("CC") or "cc"
     return cc.split()
 
@@ -80,6 +81,9 @@ def _build(definition: ModelDefinition, folder: Path) -> None:
         for name, text in sources.items():
             (tmp / name).write_text(text)
         c_files = sorted(str(tmp / n) for n in sources if n.endswith(".c"))
+        if shutil.which(_compiler()[0]) is None:
+            raise RuntimeError(f"register: no C compiler {_compiler()[0]!r} to compile "
+                               f"{definition.name!r} (set CC)")
         done = subprocess.run([*_compiler(), *CFLAGS, "-I", str(tmp), *c_files, "-lm",
                                "-o", str(tmp / _LIBRARY)], capture_output=True, text=True)
         if done.returncode:

@@ -165,7 +165,7 @@ def simulate(model: str, road: Road | tuple, t_end: float, *, params: Mapping | 
     """
     info = check_model(model)
     values = merged(model, params)
-    inputs = input_roads(info, road, behind(model, values, 1))
+    inputs = input_roads(info, road, behind(model, values))
     if inputs.n_lanes > 1:
         raise ValueError("road: expected numbers, not per-lane arrays (use sweep for many lanes)")
     t_end = positive_number("t_end", t_end, "s")
@@ -392,7 +392,7 @@ def _sweep_lanes(model: str, road: Road | tuple, t_end: float, points: dict[str,
         lanes_road = dataclasses.replace(road, **road_points) if road_points else road
     except ValueError as error:
         raise ValueError(f"grid: {error}") from None
-    inputs = input_roads(check_model(model), lanes_road, behind(model, values, n_points))
+    inputs = input_roads(check_model(model), lanes_road, behind(model, values))
     if inputs.n_lanes not in (1, n_points):
         raise ValueError(f"road: per-lane fields must have one value per grid point "
                          f"({n_points}), got {inputs.n_lanes}; make them grid names")

@@ -89,7 +89,7 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
     values_all = merged_all(params)
     lanes = merged(model, {**params, **({} if varied == "height" else {varied: values})})
     road = input_roads(check_model(model), Step(heights if len(heights) > 1 else height),
-                       behind(model, lanes, len(values)))
+                       behind(model, lanes))
     loads = lanes_metrics(model, lanes, road, t, y)
     metrics = {
         "peak_xs": columns["peak_xs"],
