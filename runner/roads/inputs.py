@@ -70,13 +70,10 @@ def _delayed(pieces: RoadPieces, delay: np.ndarray, relative: bool) -> RoadPiece
     out = replace(pieces, breaks=pieces.breaks[lanes] + delay[:, None],
                   seg_lo=pieces.seg_lo[lanes], seg_hi=pieces.seg_hi[lanes], scale=scale,
                   shift=pieces.shift[lanes] - scale * delay, period=pieces.period[lanes],
-                  level=np.zeros(n), extent=pieces.extent)
-    if relative:
-        at_start = out.evaluate(np.zeros((n, 1)), np.arange(n))[:, 0]
-        out = replace(out, level=at_start)
-    else:
-        out = replace(out, level=pieces.level[lanes])
-    return out
+                  level=np.zeros(n))
+    level = out.evaluate(np.zeros((n, 1)), np.arange(n))[:, 0] if relative else \
+        pieces.level[lanes]
+    return replace(out, level=level)
 
 
 def _combine(inputs: list[RoadPieces]) -> InputPieces:
@@ -152,10 +149,7 @@ class InputRoads:
 
     def _delays(self) -> np.ndarray:
         """The delay [s] of each input, (L, m)."""
-        road = self.roads[0]
-        speed = road.lane_values("speed")[:, None] if road.n_lanes > 1 else \
-            np.asarray(road.lane_values("speed"))[:1, None]
-        return self.behind / speed
+        return self.behind / self.roads[0].lane_values("speed")[:, None]
 
     @cached_property
     def pieces(self) -> InputPieces:
@@ -179,17 +173,18 @@ class InputRoads:
         road's own check, and for a followed profile, the wheels behind its start."""
         for road in self.roads:
             road.check_span(t_end)
-        if not self.followed:
+        own = self.roads[0].pieces
+        if not self.followed or own.extent is None:
             return
-        for name, pieces in zip(self.names, self.pieces.inputs):
-            if pieces.extent is None:
-                continue
-            first = pieces.shift  # the argument at t = 0 (the distance of the wheel)
-            if np.any(first < pieces.extent[0] - 1e-12 * max(abs(pieces.extent[0]), 1.0)):
-                worst = float(np.min(first))
+        # each wheel's argument at t = 0 (its distance along the profile), before any is built
+        first = own.shift[:, None] - own.scale[:, None] * self._delays()
+        lowest = own.extent[0] - 1e-12 * max(abs(own.extent[0]), 1.0)
+        for k, name in enumerate(self.names):
+            if np.any(first[:, k] < lowest):
+                worst = float(np.min(first[:, k]))
                 raise ValueError(
                     f"road: the wheel of input {name!r} starts at {worst:g} m, before the "
-                    f"profile's first sample at {pieces.extent[0]:g} m; give a start at "
+                    f"profile's first sample at {own.extent[0]:g} m; give a start at "
                     f"least its distance behind the front axle past the first sample")
 
     def displacement(self, t: np.ndarray) -> np.ndarray:
