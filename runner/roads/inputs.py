@@ -173,8 +173,10 @@ class InputRoads:
         road's own check, and for a followed profile, the wheels behind its start."""
         for road in self.roads:
             road.check_span(t_end)
+        if not self.followed:
+            return
         own = self.roads[0].pieces
-        if not self.followed or own.extent is None:
+        if own.extent is None:
             return
         # each wheel's argument at t = 0 (its distance along the profile), before any is built
         first = own.shift[:, None] - own.scale[:, None] * self._delays()
