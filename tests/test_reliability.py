@@ -96,7 +96,8 @@ def test_sweep_arguments_are_checked(kwargs, message):
 
 
 SIGINT_SCRIPT = textwrap.dedent("""
-    import sys, numpy as np, runner
+    import faulthandler, signal, sys, numpy as np, runner
+    faulthandler.register(signal.SIGUSR1)  # (the test asks for the stacks of a run that hangs)
     from runner.roads import ISO8608
     grid = {"Csky": np.linspace(500, 10000, 64), "alpha": np.linspace(0, 1, 64)}
     print("started", flush=True)
@@ -119,6 +120,12 @@ def test_ctrl_c_stops_a_threaded_sweep_within_a_second():
     run.send_signal(signal.SIGINT)
     try:
         out, err = run.communicate(timeout=10)
+    except subprocess.TimeoutExpired:
+        run.send_signal(signal.SIGUSR1)  # every thread's stack on stderr, then the failure
+        time.sleep(1.0)
+        run.kill()
+        out, err = run.communicate()
+        raise AssertionError(f"the run did not stop; its threads:\n{err}") from None
     finally:
         run.kill()
     assert time.perf_counter() - sent < 3.0, "took too long to stop"
