@@ -111,9 +111,16 @@ SIGINT_SCRIPT = textwrap.dedent("""
 """)
 
 
+def _sigint_as_in_a_terminal() -> None:
+    """The child's SIGINT as a program started from a terminal has it (a suite run in the
+    background inherits it ignored, and Python then installs no KeyboardInterrupt)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_stops_a_threaded_sweep_within_a_second():
     run = subprocess.Popen([sys.executable, "-c", SIGINT_SCRIPT], stdout=subprocess.PIPE,
-                           stderr=subprocess.PIPE, text=True)
+                           stderr=subprocess.PIPE, text=True,
+                           preexec_fn=_sigint_as_in_a_terminal)
     assert run.stdout.readline().strip() == "started"
     time.sleep(1.5)  # well inside the sweep (it takes minutes)
     sent = time.perf_counter()
