@@ -255,3 +255,18 @@ def test_a_followed_profile_is_each_wheels_own_profile_from_where_it_starts():
     # the rear wheel behind the profile's first sample is refused before the run
     with pytest.raises(ValueError, match=r"wheel of input 'xrr' starts at -1\.6 m"):
         runner.simulate("half_car", roads.Profile(x, z, 15.0, start=1.0), 1.0)
+
+
+@pytest.mark.slow
+def test_a_register_that_cannot_compile_leaves_nothing_behind(tmp_path, monkeypatch):
+    monkeypatch.setenv("QUARTERCAR_CACHE", str(tmp_path))
+    definition = _user_model().definition("my_seat_uncompiled")
+    monkeypatch.setenv("CC", "false")  # a compiler that always fails
+    with pytest.raises(RuntimeError, match="compiling 'my_seat_uncompiled' failed"):
+        runner.register(definition)
+    monkeypatch.setenv("CC", "no-such-compiler-here")
+    with pytest.raises(RuntimeError, match="no C compiler 'no-such-compiler-here'"):
+        runner.register(definition)
+    assert list((tmp_path / "models").iterdir()) == []  # no folder, whole or half-written
+    with pytest.raises(ValueError, match="model: expected one of"):
+        runner.rhs("my_seat_uncompiled")  # and the name was not taken
