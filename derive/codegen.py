@@ -19,8 +19,15 @@ import sympy as sp
 
 from . import blocks, kernels, models, parameters, spec
 from .spec import ModelDefinition
+from .switches import SLIDE_SHIFT, hybrid_form, output_switches
 from .tableau import DOPRI5, HAIRER
-from .to_casadi import casadi_functions, dp5_stages_function, is_hybrid, reciprocal_parameters
+from .to_casadi import (
+    casadi_functions,
+    dp5_stages_function,
+    is_hybrid,
+    reciprocal_parameters,
+    sliding_switches,
+)
 
 #: The tool versions that write ``generated/``; ``make derive`` refuses others.
 PINNED_TOOLS = {"sympy": "1.14.0", "casadi": "3.8.2"}
@@ -61,18 +68,24 @@ def inputs_sha256() -> str:
 
 def _functions(model: ModelDefinition) -> tuple[str, ...]:
     """The functions of ``model`` with plain and batched C wrappers."""
-    return (("rhs", "outputs", "jac") + (("static",) if spec.static_loads(model) else ())
-            + (("outputs_sliding",) if is_hybrid(model) else ()))
+    return ("rhs", "outputs", "jac") + (("static",) if spec.static_loads(model) else ())
 
 
-def _branch_parameters(model: ModelDefinition) -> list[str]:
-    """The parameters that are the law's coefficient below and above the switching surface."""
-    branches = models.sliding(model.name).branches
-    names = {s: s.name for s in model.parameter_symbols}
-    if not all(b in names for b in branches):
-        raise ValueError(f"{model.name}: the law's branch coefficients {branches} must be "
-                         "parameters")
-    return [names[b] for b in branches]
+def _hybrid_entry(model: ModelDefinition, outputs: list[dict]) -> dict:
+    """The manifest fields of a hybrid model (:mod:`derive.switches`): its switches, the
+    number of event indicators, and each contact or stop-force output's switches."""
+    form = hybrid_form(model)
+    if form is None:
+        return {"hybrid": False}
+    for k, o in enumerate(outputs):
+        if o["kind"] in ("contact", "stop_force"):
+            o["switches"] = output_switches(model, k)
+    sliding = sliding_switches(form)
+    return {"hybrid": True,
+            "switches": [{"indicator": str(s.indicator), "discontinuous": s.discontinuous}
+                         for s in form.switches],
+            "sliding": sliding,
+            "n_indicators": len(form.switches) + (2 if sliding else 0)}
 
 
 def model_entry(model: ModelDefinition) -> dict:
@@ -82,16 +95,17 @@ def model_entry(model: ModelDefinition) -> dict:
                          f"{kernels.MAX_INPUTS} inputs, got {len(model.states)} and "
                          f"{len(model.inputs)}")
     functions = _functions(model)
-    hybrid = is_hybrid(model)
-    return spec.specification(model, extra={
-        "hybrid": hybrid,
-        **({"branches": _branch_parameters(model)} if hybrid else {}),
+    entry = spec.specification(model, extra={
         "n_static": len(spec.static_loads(model)),
         "reciprocals": [s.name for s in reciprocal_parameters(model)],
         "functions": {f: f"{model.name}_{f}" for f in functions},
         "c_eval": {f: f"{model.name}_{f}_eval" for f in functions},
         "c_batch": {f: f"{model.name}_{f}_batch" for f in functions},
     })
+    hybrid = _hybrid_entry(model, entry["outputs"])
+    position = list(entry).index("hybrid")
+    items = list(entry.items())
+    return dict(items[:position] + list(hybrid.items()) + items[position + 1:])
 
 
 def manifest(definitions: tuple[ModelDefinition, ...] | None = None) -> dict:
@@ -173,7 +187,7 @@ def render_sources(definitions: tuple[ModelDefinition, ...] | None = None) -> di
         "block_lanes": kernels.BLOCK_LANES,
         "blocks": _stage_blocks(definitions),
         "modes": kernels.MODES,
-        "n_indicators": kernels.N_INDICATORS,
+        "slide_shift": SLIDE_SHIFT,
     }
     files = {name: env.get_template(name + ".j2").render(context)
              for name in (HEADER, CONSTANTS, WRAPPERS, KERNELS)}
@@ -184,8 +198,10 @@ def render_sources(definitions: tuple[ModelDefinition, ...] | None = None) -> di
     for m in definitions:
         for function in casadi_functions(m).values():
             generator.add(function)
-        # a hybrid model is integrated mode by mode (see derive.models.Sliding)
-        variants = ("rhs_damper", "rhs_sliding") if is_hybrid(m) else ("rhs",)
+        # a hybrid model is integrated mode by mode (see derive.switches)
+        form = hybrid_form(m)
+        variants = (("rhs_mode", *(f"rhs_slide{j}" for j in sliding_switches(form)))
+                    if form is not None else ("rhs",))
         for rhs in variants:
             generator.add(dp5_stages_function(m, rhs))
     with tempfile.TemporaryDirectory() as tmp:

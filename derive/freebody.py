@@ -255,7 +255,51 @@ class LinearDamper:
         return -self.coefficient * (_velocity(self.a, self.name) - _velocity(self.b, self.name))
 
 
-Element = LinearSpring | LinearDamper
+@dataclass(frozen=True)
+class BumpStop:
+    """A one-sided spring that engages beyond a clearance, between ``a`` and ``b``.
+
+    With ``d = z_a - z_b`` (from static equilibrium), its force on ``a`` is
+    ``-stiffness * (max(d - clearance, 0) + min(d + clearance, 0))``: zero while
+    ``|d| <= clearance``, then a spring against the overtravel on either side.
+    The force is continuous where it engages.
+    """
+
+    name: str
+    stiffness: sp.Expr
+    clearance: sp.Expr
+    a: Node
+    b: Node
+
+    def force_on_a(self) -> sp.Expr:
+        """Force [N] of the element on node ``a``, positive up."""
+        d = self.a.height - self.b.height
+        return -self.stiffness * (sp.Max(d - self.clearance, 0) + sp.Min(d + self.clearance, 0))
+
+
+@dataclass(frozen=True)
+class UnilateralSpring:
+    """A linear spring that can push and never pull, between ``a`` and ``b``: a tyre.
+
+    In deviations from static equilibrium, where it carries the static load
+    ``preload`` [N], its dynamic force on ``a`` is
+    ``max(-stiffness * (z_a - z_b), -preload)``: the total force
+    ``preload + dynamic`` never falls below zero, and ``a`` leaves ``b`` (the wheel
+    flies) where the spring would pull.
+    """
+
+    name: str
+    stiffness: sp.Expr
+    preload: sp.Expr
+    a: Node
+    b: Node
+
+    def force_on_a(self) -> sp.Expr:
+        """Force [N] of the element on node ``a``, positive up."""
+        return sp.Max(-self.stiffness * (self.a.height - self.b.height), -self.preload)
+
+
+Element = LinearSpring | LinearDamper | BumpStop | UnilateralSpring
 
 
 def force_on(element: Element, node: Node) -> sp.Expr:

@@ -49,7 +49,7 @@ LANES_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("naccept", "int64_t *", "(L,) accepted steps"),
     ("nreject", "int64_t *", "(L,) rejected steps after the first accepted one"),
     ("nfev", "int64_t *", "(L,) right-hand-side evaluations, Hairer's count"),
-    ("mode", "int32_t *", "(L,) mode of a switching model (MODES: 1 sliding); 0 for the others"),
+    ("mode", "int32_t *", "(L,) mode of a hybrid model (derive/switches.py); 0 for the others"),
     ("nslide", "int64_t *", "(L,) times a lane entered a sliding motion"),
     ("n_peaks", "int64_t", "number P of peak quantities"),
     ("peak_weights", "double *", "(L, P, n) peak quantity k of a lane is |peak_weights[k] . y(t)|"),
@@ -92,12 +92,12 @@ EVENTS: dict[str, int] = {
     "FINISHED": 3,
 }
 
-#: Modes of the hybrid form of a switching law (see :class:`derive.models.Sliding`):
-#: below the switching surface (s <= 0), sliding on it, above it (s > 0);
-#: UNKNOWN before the first decision, at the start.
-MODES: dict[str, int] = {"UNKNOWN": -1, "BELOW": 0, "SLIDING": 1, "ABOVE": 2}
-#: Event indicators of the hybrid form: a mode holds while all of them are >= 0.
-N_INDICATORS = 3
+#: Modes of a hybrid model (:mod:`derive.switches`): bit k set while switch k is,
+#: plus ``(j + 1) << SLIDE_SHIFT`` while sliding on switch j's surface; UNKNOWN
+#: before the first decision, at the start.
+MODES: dict[str, int] = {"UNKNOWN": -1}
+#: Event indicators of a mode (each switch's, two of a sliding motion): the mode
+#: holds while all of them are >= 0.
 MAX_INDICATORS = 8
 
 #: Lanes whose stages are computed together (SIMD) by the blocked step kernels.

@@ -11,14 +11,20 @@ from :func:`derive.freebody.derive`.
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
-from functools import cache
 
 import sympy as sp
 
 from . import spec
-from .freebody import Body, DerivedModel, Frame, LinearDamper, LinearSpring, force_on
-from .freebody import derive as derive_mechanics
+from .freebody import (
+    Body,
+    BumpStop,
+    DerivedModel,
+    Frame,
+    LinearDamper,
+    LinearSpring,
+    UnilateralSpring,
+    force_on,
+)
 from .parameters import BY_NAME as CATALOGUE
 from .parameters import symbol
 from .spec import Input, ModelDefinition, Output, acceleration
@@ -112,10 +118,11 @@ _SEMI_ACTIVE_BASE = ("Ms", "Mu", "Ks", "Kt", "cmin", "cmax")
 
 
 def _semi_active(name: str, description: str, law: sp.Expr,
-                 extra: tuple[str, ...]) -> ModelDefinition:
-    return _quarter_car(name, description,
-                        (LinearDamper("suspension damper", law, SPRUNG, UNSPRUNG),),
-                        _SEMI_ACTIVE_BASE + extra)
+                 extra: tuple[str, ...], events: bool = True) -> ModelDefinition:
+    definition = _quarter_car(name, description,
+                              (LinearDamper("suspension damper", law, SPRUNG, UNSPRUNG),),
+                              _SEMI_ACTIVE_BASE + extra)
+    return dataclasses.replace(definition, events=events)
 
 
 SKYHOOK_ONOFF = _semi_active(
@@ -124,14 +131,20 @@ SKYHOOK_ONOFF = _semi_active(
 SKYHOOK_CLIPPED = _semi_active(
     "skyhook_clipped",
     "clipped sky-hook: c = clip(Csky vs / (vs - vu), cmin, cmax) when vs (vs - vu) > 0, else cmin",
-    SKYHOOK_CLIPPED_LAW, ("Csky",))
+    SKYHOOK_CLIPPED_LAW, ("Csky",), events=False)
 GROUNDHOOK = _semi_active(
     "groundhook",
     "ground-hook: c = clip(Cgnd (-vu) / (vs - vu), cmin, cmax) when -vu (vs - vu) > 0, else cmin",
-    GROUNDHOOK_LAW, ("Cgnd",))
+    GROUNDHOOK_LAW, ("Cgnd",), events=False)
 HYBRID = _semi_active(
     "hybrid", "hybrid: alpha-weighted sky-hook and ground-hook demand, clipped to [cmin, cmax]",
-    HYBRID_LAW, ("Csky", "Cgnd", "alpha"))
+    HYBRID_LAW, ("Csky", "Cgnd", "alpha"), events=False)
+
+# The on-off law's force jumps where vs (vs - vu) changes sign: it is integrated
+# mode by mode (derive.switches), sliding where both sides head into the
+# surface. The clipped laws' forces are continuous and their switching functions
+# ratios of velocities (singular where vs = vu): they are integrated across their
+# kinks (events=False), as before.
 
 #: Model name -> its damper law, for the semi-active models.
 DAMPER_LAWS: dict[str, sp.Expr] = {
@@ -222,8 +235,39 @@ def _half_car() -> ModelDefinition:
 
 HALF_CAR = _half_car()
 
+# ---- the paper's models under realistic limits: bump stops and a tyre that only pushes ----
+x_def_max, Kbs, g = map(symbol, ("x_def_max", "Kbs", "g"))
+
+
+def _limits(base: ModelDefinition) -> ModelDefinition:
+    """``base`` with bump stops beyond +-x_def_max and a unilateral tyre."""
+    tyre = UnilateralSpring("tyre", Kt, (Ms + Mu) * g, UNSPRUNG, ROAD)
+    stops = BumpStop("bump stops", Kbs, x_def_max, SPRUNG, UNSPRUNG)
+    elements = (*(tyre if e.name == "tyre" else e for e in base.elements), stops)
+    outputs = tuple(dataclasses.replace(o, expression=force_on(tyre, UNSPRUNG),
+                                        description=o.description + "; >= -(Ms + Mu) g")
+                    if o.name == "tire_force" else o for o in base.outputs)
+    contact = Kt * (xr - xu) + (Ms + Mu) * g > 0
+    outputs += (
+        Output("tire_contact", "-", "1 while the tyre touches the road, 0 while the wheel "
+               "flies", sp.Piecewise((1, contact), (0, True)), "contact"),
+        Output("bump_stop_force", "N", "force of the bump stops on the sprung mass, positive "
+               "up (0 within +-x_def_max)", force_on(stops, SPRUNG), "stop_force"),
+    )
+    return dataclasses.replace(
+        base, name=f"{base.name}_limits",
+        description=f"{base.name} with bump stops beyond +-x_def_max (Kbs) and a unilateral "
+                    "tyre (its dynamic force >= -(Ms + Mu) g)",
+        elements=elements, outputs=outputs,
+        parameters=base.parameters + _parameters("x_def_max", "Kbs", "g"))
+
+
+PASSIVE_LIMITS = _limits(PASSIVE)
+SKYHOOK_LIMITS = _limits(SKYHOOK)
+
 MODELS: tuple[ModelDefinition, ...] = (PASSIVE, SKYHOOK, SKYHOOK_ONOFF, SKYHOOK_CLIPPED,
-                                       GROUNDHOOK, HYBRID, QUARTER_SEAT, HALF_CAR)
+                                       GROUNDHOOK, HYBRID, QUARTER_SEAT, HALF_CAR,
+                                       PASSIVE_LIMITS, SKYHOOK_LIMITS)
 BY_NAME: dict[str, ModelDefinition] = {m.name: m for m in MODELS}
 
 
@@ -240,78 +284,3 @@ def outputs(name: str) -> sp.Matrix:
 def jacobian(name: str) -> sp.Matrix:
     """``d xdot / d x`` of model ``name``."""
     return spec.jacobian(BY_NAME[name])
-
-
-# ---- sliding: where the on-off law's force jumps, the Filippov solution ----
-# The on-off sky-hook switches its force where s = vs (vs - vu) changes sign
-# (with vs - vu != 0). It is integrated as a hybrid system with three modes: below
-# the surface (s <= 0) with the law's coefficient there, above it (s > 0) with the
-# other, and sliding along it. When the motion on both sides heads into the
-# surface, the exact (Filippov) solution slides with the coefficient c_eq between
-# the two that keeps it there: the right-hand side is affine in the damper
-# coefficient, so c_eq solves d/dt s(x) = -s / SLIDING_TAU: d s/dt = 0 on the
-# surface, and a motion that starts sliding a little off it is drawn onto it
-# (Baumgarte). The mode logic itself is in derive/templates/quartercar_wrappers.c.j2.
-
-C_DAMPER = sp.Symbol("c_damper", real=True)
-SLIDING_TAU = sp.Rational(1, 1000)  # s
-
-#: The models integrated as hybrid systems (their law's force jumps), with the
-#: switching function s(x) of their law.
-SWITCHING_SURFACES: dict[str, sp.Expr] = {"skyhook_onoff": vs * v_rel}
-
-
-@dataclass(frozen=True)
-class Sliding:
-    """The hybrid form of a model whose law switches on the surface s(x) = 0.
-
-    Attributes
-    ----------
-    surface : sympy.Expr
-        s(x).
-    branches : tuple of sympy.Expr
-        The law's damper coefficient below (s <= 0) and above (s > 0) the surface.
-    rate : tuple of sympy.Expr
-        (a, b) with d s / dt = a + b c for a damper coefficient c.
-    coefficient : sympy.Expr
-        c_eq(x), the coefficient with d s / dt = -s / SLIDING_TAU.
-    rhs_damper : sympy.Matrix
-        The right-hand side with the damper coefficient :data:`C_DAMPER` [N s/m].
-    outputs_damper : sympy.Matrix
-        The outputs with the damper coefficient :data:`C_DAMPER`.
-    rhs : sympy.Matrix
-        The right-hand side while sliding: c = clip(c_eq, cmin, cmax).
-    outputs : sympy.Matrix
-        The outputs while sliding.
-    """
-
-    surface: sp.Expr
-    branches: tuple[sp.Expr, sp.Expr]
-    rate: tuple[sp.Expr, sp.Expr]
-    coefficient: sp.Expr
-    rhs_damper: sp.Matrix
-    outputs_damper: sp.Matrix
-    rhs: sp.Matrix
-    outputs: sp.Matrix
-
-
-@cache
-def sliding(name: str) -> Sliding:
-    """The hybrid form of ``name`` (one of :data:`SWITCHING_SURFACES`)."""
-    m = BY_NAME[name]
-    law = DAMPER_LAWS[name]
-    mechanics = m.mechanics
-    with_c = tuple(dataclasses.replace(e, coefficient=C_DAMPER)
-                   if e.name == "suspension damper" else e for e in mechanics.elements)
-    affine = derive_mechanics(dataclasses.replace(mechanics, elements=with_c))
-    surface = SWITCHING_SURFACES[name]
-    branches = (law.xreplace({surface > 0: sp.false}), law.xreplace({surface > 0: sp.true}))
-    rate = sp.expand((sp.Matrix([surface]).jacobian(sp.Matrix(m.states)) * affine.rhs)[0])
-    a, b = rate.subs(C_DAMPER, 0), rate.coeff(C_DAMPER)
-    c_eq = sp.simplify((-surface / SLIDING_TAU - a) / b)
-    accelerations = {c.acceleration: e for c, e in affine.accelerations.items()}
-    outputs_damper = sp.Matrix([o.expression.xreplace({law: C_DAMPER}).xreplace(accelerations)
-                                for o in m.outputs])
-    c_sliding = {C_DAMPER: sp.Min(sp.Max(c_eq, cmin), cmax)}
-    return Sliding(surface, branches, (a, b), c_eq, affine.rhs, outputs_damper,
-                   affine.rhs.subs(c_sliding), outputs_damper.subs(c_sliding))

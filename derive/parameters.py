@@ -99,8 +99,11 @@ PARAMETERS: tuple[Parameter, ...] = (
        paper=True),
     _p("alpha", "-", "sky-hook mixing constant", 0.5, r"\alpha", zero=True, maximum=1.0,
        paper=True),
-    _p("x_def_max", "m", "suspension travel limit (used by validity checks only)", 0.1,
-       "X_{defSuspmax}", paper=True),
+    _p("x_def_max", "m", "suspension travel limit (of the validity checks; where the bump "
+       "stops of the *_limits models engage)", 0.1, "X_{defSuspmax}", paper=True),
+    # The limit models' bump stops and gravity (not the paper's: its model is linear).
+    _p("Kbs", "N/m", "bump-stop stiffness, beyond the travel limit", 3.0e5, "K_{bs}", zero=True),
+    _p("g", "m/s^2", "gravitational acceleration (the static tyre load (Ms + Mu) g)", 9.81, "g"),
     # The controllable damper of the semi-active models. These are not the
     # paper's (it has only the ideal sky-hook): cmin is the residual damping of
     # a real damper switched off, cmax the coefficient the paper's study 2 goes

@@ -26,6 +26,12 @@ Output kinds tell the metrics what an output is:
     the dynamic force of a tyre [N] (named ``tire_force...``): RMS, minimum,
     and lift-off against its static load, derived from static equilibrium
     under gravity;
+``"contact"``
+    1 while a tyre touches the road, 0 while its wheel flies (named
+    ``tire_contact...``): the airborne time;
+``"stop_force"``
+    the force of a bump stop [N], 0 while it is free (named
+    ``bump_stop_force...``): the number of impacts and the peak force;
 ``None``
     reported only.
 """
@@ -51,8 +57,12 @@ from .freebody import (
 from .parameters import METRIC_PARAMETERS, Parameter
 
 #: the output kinds (see the module docstring)
-OUTPUT_KINDS = ("comfort", "acceleration", "deflection", "tire_deflection", "tire_force")
-#: gravity [m/s^2] of the static loads
+OUTPUT_KINDS = ("comfort", "acceleration", "deflection", "tire_deflection", "tire_force",
+                "contact", "stop_force")
+#: the name each output kind's names start with (its metrics are named after the rest)
+KIND_PREFIX = {"tire_force": "tire_force", "contact": "tire_contact",
+               "stop_force": "bump_stop_force"}
+#: gravity [m/s^2] of the static loads, unless the model has a parameter ``g``
 GRAVITY = sp.Rational(981, 100)
 
 
@@ -112,9 +122,10 @@ class Output:
         if self.kind is not None and self.kind not in OUTPUT_KINDS:
             raise ValueError(f"output {self.name!r}: kind expected one of "
                              f"{', '.join(OUTPUT_KINDS)} or None, got {self.kind!r}")
-        if self.kind == "tire_force" and not self.name.startswith("tire_force"):
-            raise ValueError(f"output {self.name!r}: a tire_force output's name starts with "
-                             "'tire_force' (its metrics are named after the rest)")
+        prefix = KIND_PREFIX.get(self.kind)
+        if prefix and not self.name.startswith(prefix):
+            raise ValueError(f"output {self.name!r}: a {self.kind} output's name starts with "
+                             f"{prefix!r} (its metrics are named after the rest)")
         object.__setattr__(self, "expression", sp.sympify(self.expression))
 
 
@@ -146,6 +157,13 @@ class ModelDefinition:
         Every parameter the model uses, in the order of the generated ``p``
         argument, each with its default.
     outputs : tuple of Output
+    events : bool
+        Whether the switches of the right-hand side (its ``Piecewise``, ``Max``,
+        ``Min``, ... conditions of the states and inputs) are located as events and
+        the model integrated mode by mode (:mod:`derive.switches`, the default).
+        False integrates across them as one function whose kinks the step-size
+        control meets (as Modelica's ``noEvent``): for a force that is continuous
+        and whose switching functions are singular (a ratio of velocities).
     """
 
     name: str
@@ -156,6 +174,7 @@ class ModelDefinition:
     inputs: tuple[Input, ...]
     parameters: tuple[Parameter, ...]
     outputs: tuple[Output, ...]
+    events: bool = True
 
     def __post_init__(self) -> None:
         if not (isinstance(self.name, str) and self.name.isidentifier() and self.name.isascii()):
@@ -253,7 +272,7 @@ class ModelDefinition:
                 return f"body({n.name})"
             return f"frame({n.name})"
 
-        parts = [self.name, self.description]
+        parts = [self.name, self.description, repr(self.events)]
         for b in self.bodies:
             parts.append(repr((b.name, sp.srepr(b.mass), b.position.name, b.velocity.name,
                                sp.srepr(b.inertia) if b.inertia is not None else None,
@@ -313,15 +332,21 @@ def is_linear(definition: ModelDefinition) -> bool:
 @cache
 def static_loads(definition: ModelDefinition) -> tuple[sp.Expr, ...]:
     """The static load [N] of each ``tire_force`` output: the tyre's force at static
-    equilibrium under gravity :data:`GRAVITY` (positive: the road pushes up)."""
+    equilibrium under gravity (the parameter ``g`` if the model has one, else
+    :data:`GRAVITY`; positive: the road pushes up). A piecewise model is taken in
+    its mode at rest (:mod:`derive.switches`: every switch clear)."""
+    from .switches import in_rest_mode  # (switches derives from this module)
+
     mechanics = definition.mechanics
+    gravity = {p.name: p.symbol for p in definition.parameters}.get("g", GRAVITY)
     # gravity acts at the centres of mass: -m g on each heave coordinate, no moment
-    weights = {c.position: -c.inertia * GRAVITY if c.unit == "m" else sp.Integer(0)
+    weights = {c.position: -c.inertia * gravity if c.unit == "m" else sp.Integer(0)
                for c in mechanics.coordinates}
     at_rest = {c.velocity: 0 for c in mechanics.coordinates}
     at_rest |= {s: 0 for s in definition.input_symbols}
     positions = [c.position for c in mechanics.coordinates]
-    equations = [sp.expand(generalized_force(mechanics, c).subs(at_rest)) + weights[c.position]
+    equations = [sp.expand(in_rest_mode(definition, generalized_force(mechanics, c))
+                           .subs(at_rest)) + weights[c.position]
                  for c in mechanics.coordinates]
     solution = sp.solve(equations, positions, dict=True)
     if len(solution) != 1:
@@ -331,7 +356,8 @@ def static_loads(definition: ModelDefinition) -> tuple[sp.Expr, ...]:
     out = []
     for o in definition.outputs:
         if o.kind == "tire_force":
-            out.append(sp.simplify(_resolve(definition, o.expression).subs(sag)))
+            load = in_rest_mode(definition, _resolve(definition, o.expression))
+            out.append(sp.simplify(load.subs(sag)))
     return tuple(out)
 
 

@@ -17,6 +17,7 @@ import sympy as sp
 
 from . import models, spec
 from .spec import ModelDefinition
+from .switches import HybridForm, hybrid_form
 from .tableau import DOPRI5
 
 _RELATIONS = {
@@ -145,13 +146,17 @@ def casadi_functions(model: str | ModelDefinition) -> dict[str, ca.Function]:
         ``"jac"``: ``M_jac(x, u, p) -> jac[n x n]`` (dense, d xdot / d x);
         ``"static"`` (models with tyre forces): ``M_static(x, u, p) -> loads``,
         the static load [N] of each ``tire_force`` output (x and u unused); for
-        the models of :data:`derive.models.SWITCHING_SURFACES` also (see
-        :class:`derive.models.Sliding`) ``"slide"``: ``M_slide(x, u, p) -> (s,
-        c_eq, a, b, c_below, c_above)`` (ds/dt = a + b c; the law's coefficients
-        on either side of s = 0); ``"rhs_damper"`` and ``"outputs_damper"``:
-        ``M_rhs_damper(x, u, p, c)`` and ``M_outputs_damper(x, u, p, c)``, the
-        model with the damper coefficient c; ``"rhs_sliding"`` and
-        ``"outputs_sliding"``: the model while sliding on s = 0.
+        a hybrid model (:func:`derive.switches.hybrid_form`, K switches) also
+        ``"switch"``: ``M_switch(x, u, p) -> g[K]``, the indicators;
+        ``"rates"``: ``M_rates(x, u, p, b[K]) -> (rate_clear[K], rate_set[K])``,
+        d g_k / dt with switch k clear or set (the others as ``b``);
+        ``"rhs_mode"`` and ``"outputs_mode"``: ``M_rhs_mode(x, u, p, b)`` and
+        ``M_outputs_mode(x, u, p, b)``, the model in the mode of bits ``b``; and
+        for each discontinuous switch j, ``"rhs_slide<j>"``,
+        ``"outputs_slide<j>"`` (the model sliding on its surface) and
+        ``"margins<j>"``: ``M_margins<j>(x, u, p, b) -> (to_clear, to_set)``,
+        the sliding motion's margins (it holds while both are positive,
+        :meth:`derive.switches.HybridForm.sliding_margins`).
     """
     m = definition_of(model)
     name = m.name
@@ -172,26 +177,29 @@ def casadi_functions(model: str | ModelDefinition) -> dict[str, ca.Function]:
     if loads:
         extra["static"] = ca.Function(f"{name}_static", args, [_matrix(sp.Matrix(loads), symbols)],
                                       names_in, ["loads"])
-    if is_hybrid(m):
-        slide = models.sliding(name)
-        extra["slide"] = ca.Function(
-            f"{name}_slide", args,
-            [to_casadi(e, symbols) for e in (slide.surface, slide.coefficient, *slide.rate,
-                                             *slide.branches)],
-            names_in, ["s", "c_eq", "a", "b", "c_below", "c_above"])
-        c = ca.SX.sym("c")
-        with_c = symbols | {models.C_DAMPER: c}
-        extra["rhs_damper"] = ca.Function(f"{name}_rhs_damper", [*args, c],
-                                          [_matrix(slide.rhs_damper, with_c)],
-                                          [*names_in, "c"], ["xdot"])
-        extra["outputs_damper"] = ca.Function(
-            f"{name}_outputs_damper", [*args, c],
-            ca.vertsplit(_matrix(slide.outputs_damper, with_c)), [*names_in, "c"], output_names)
-        extra["rhs_sliding"] = ca.Function(f"{name}_rhs_sliding", args,
-                                           [_matrix(slide.rhs, symbols)], names_in, ["xdot"])
-        extra["outputs_sliding"] = ca.Function(
-            f"{name}_outputs_sliding", args,
-            ca.vertsplit(_matrix(slide.outputs, symbols)), names_in, output_names)
+    form = hybrid_form(m)
+    if form is not None:
+        b = ca.SX.sym("b", len(form.bits))
+        with_b = symbols | {bit: b[k] for k, bit in enumerate(form.bits)}
+        args_b, names_b = [*args, b], [*names_in, "b"]
+        extra["switch"] = ca.Function(
+            f"{name}_switch", args, [_matrix(sp.Matrix([s.indicator for s in form.switches]),
+                                             symbols)], names_in, ["g"])
+        rates = [[form.rate(k, v) for k in range(len(form.switches))] for v in (0, 1)]
+        extra["rates"] = ca.Function(f"{name}_rates", args_b,
+                                     [_matrix(sp.Matrix(r), with_b) for r in rates],
+                                     names_b, ["rate_clear", "rate_set"])
+        for suffix, rhs_k, outputs_k in _mode_variants(form):
+            extra[f"rhs_{suffix}"] = ca.Function(f"{name}_rhs_{suffix}", args_b,
+                                                 [_matrix(rhs_k, with_b)], names_b, ["xdot"])
+            extra[f"outputs_{suffix}"] = ca.Function(
+                f"{name}_outputs_{suffix}", args_b, ca.vertsplit(_matrix(outputs_k, with_b)),
+                names_b, output_names)
+        for j in sliding_switches(form):
+            extra[f"margins{j}"] = ca.Function(
+                f"{name}_margins{j}", args_b,
+                [to_casadi(e, with_b) for e in form.sliding_margins(j)], names_b,
+                ["to_clear", "to_set"])
     return extra | {
         "rhs": ca.Function(f"{name}_rhs", args, [xdot], names_in, ["xdot"]),
         "outputs": ca.Function(f"{name}_outputs", args, ca.vertsplit(outputs), names_in,
@@ -202,8 +210,21 @@ def casadi_functions(model: str | ModelDefinition) -> dict[str, ca.Function]:
 
 def is_hybrid(model: str | ModelDefinition) -> bool:
     """Whether ``model`` is integrated as a hybrid system (mode by mode)."""
-    m = definition_of(model)
-    return m.name in models.SWITCHING_SURFACES and m is models.BY_NAME.get(m.name)
+    return hybrid_form(definition_of(model)) is not None
+
+
+def sliding_switches(form: HybridForm) -> list[int]:
+    """The discontinuous switches of ``form``: those the motion may slide on."""
+    return [k for k, s in enumerate(form.switches) if s.discontinuous]
+
+
+def _mode_variants(form: HybridForm) -> list[tuple[str, sp.Matrix, sp.Matrix]]:
+    """(suffix, right-hand side, outputs) of the mode's smooth form ("mode") and of a
+    sliding motion on each discontinuous switch j ("slide<j>")."""
+    out = [("mode", form.rhs, form.outputs)]
+    for j in sliding_switches(form):
+        out.append((f"slide{j}", form.sliding(form.rhs, j), form.sliding(form.outputs, j)))
+    return out
 
 
 def reciprocal_parameters(model: str | ModelDefinition) -> tuple[sp.Symbol, ...]:
@@ -220,8 +241,8 @@ def reciprocal_parameters(model: str | ModelDefinition) -> tuple[sp.Symbol, ...]
 def _stage_rhs(model: ModelDefinition, rhs: str) -> sp.Matrix:
     if rhs == "rhs":
         return spec.derived(model).rhs
-    return {"rhs_sliding": models.sliding(model.name).rhs,
-            "rhs_damper": models.sliding(model.name).rhs_damper}[rhs]
+    variants = {f"rhs_{suffix}": f for suffix, f, _ in _mode_variants(hybrid_form(model))}
+    return variants[rhs]
 
 
 def dp5_stages_function(model: str | ModelDefinition, rhs: str = "rhs") -> ca.Function:
@@ -233,9 +254,9 @@ def dp5_stages_function(model: str | ModelDefinition, rhs: str = "rhs") -> ca.Fu
     :func:`reciprocal_parameters`, ``k`` the stages 2..7 (row-major, 6 x n),
     ``err = h sum_j e_j k_j`` and ``d5 = h sum_j d_j k_j`` (Shampine's fifth
     dense-output row). Zero tableau entries drop out. ``rhs`` names the
-    right-hand side: ``"rhs"``, or for the hybrid models ``"rhs_sliding"``
-    (``M_dp5_stages_sliding``) and ``"rhs_damper"`` (``M_dp5_stages_damper``,
-    with the damper coefficient ``c`` as a last argument).
+    right-hand side: ``"rhs"``, or for a hybrid model ``"rhs_mode"``
+    (``M_dp5_stages_mode``) and ``"rhs_slide<j>"`` (``M_dp5_stages_slide<j>``),
+    both with the mode's bits ``b`` as a last argument (:func:`casadi_functions`).
     """
     model = definition_of(model)
     n, n_u = len(model.states), len(model.inputs)
@@ -245,13 +266,14 @@ def dp5_stages_function(model: str | ModelDefinition, rhs: str = "rhs") -> ca.Fu
     p = ca.SX.sym("p", len(model.parameters))
     reciprocals = reciprocal_parameters(model)
     q = ca.SX.sym("q", len(reciprocals))
-    extra = [ca.SX.sym("c")] if rhs == "rhs_damper" else []
+    form = hybrid_form(model) if rhs != "rhs" else None
+    extra = [ca.SX.sym("b", len(form.bits))] if form is not None else []
     x, ur = ca.SX.sym("x", n), ca.SX.sym("ur", n_u)
     symbols = {s: x[i] for i, s in enumerate(model.states)}
     symbols |= {s: ur[i] for i, s in enumerate(model.input_symbols)}
     symbols |= {s: p[i] for i, s in enumerate(model.parameter_symbols)}
     symbols |= {sp.Pow(s, -1): q[i] for i, s in enumerate(reciprocals)}
-    symbols |= {models.C_DAMPER: extra[0]} if extra else {}
+    symbols |= {bit: extra[0][k] for k, bit in enumerate(form.bits)} if extra else {}
     f = ca.Function("f", [x, ur, p, q, *extra], [_matrix(_stage_rhs(model, rhs), symbols)])
     a = DOPRI5.a_
     stages = [k1]
@@ -267,6 +289,6 @@ def dp5_stages_function(model: str | ModelDefinition, rhs: str = "rhs") -> ca.Fu
     return ca.Function(
         f"{model.name}_dp5_stages" + rhs.removeprefix("rhs"), [y, k1, h, u, p, q, *extra],
         [y_stage, ca.vertcat(*stages[1:]), weighted(DOPRI5.e_), weighted(DOPRI5.d_)],
-        ["y", "k1", "h", "u", "p", "q", *(e.name() for e in extra)],
+        ["y", "k1", "h", "u", "p", "q", *(["b"] if extra else [])],
         ["y_new", "k", "err", "d5"],
     )

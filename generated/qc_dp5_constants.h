@@ -56,12 +56,11 @@ static const double STRETCH = 1.01;
 #define QC_DP5_HIST_MODE(n) (3 + 6 * (n))
 #define QC_DP5_HIST_WIDTH(n) (4 + 6 * (n))
 
-/* Modes of the hybrid form of a switching law (the models with *_mode_eval):
- * below the switching surface s(x) = 0 (s <= 0), sliding on it, above it (s > 0). */
+/* Modes of a hybrid model (the models with *_mode_eval, derive/switches.py): bit
+ * k set while switch k is, plus (j + 1) << QUARTERCAR_SLIDE_SHIFT while sliding
+ * on switch j's surface; UNKNOWN before the first decision. */
+#define QUARTERCAR_SLIDE_SHIFT 8
 #define QUARTERCAR_MODE_UNKNOWN (-1)
-#define QUARTERCAR_MODE_BELOW (0)
-#define QUARTERCAR_MODE_SLIDING (1)
-#define QUARTERCAR_MODE_ABOVE (2)
 
 /* The state of L lanes integrated together; arrays are row-major. */
 typedef struct {
@@ -92,7 +91,7 @@ typedef struct {
     int64_t *naccept;  /* (L,) accepted steps */
     int64_t *nreject;  /* (L,) rejected steps after the first accepted one */
     int64_t *nfev;  /* (L,) right-hand-side evaluations, Hairer's count */
-    int32_t *mode;  /* (L,) mode of a switching model (MODES: 1 sliding); 0 for the others */
+    int32_t *mode;  /* (L,) mode of a hybrid model (derive/switches.py); 0 for the others */
     int64_t *nslide;  /* (L,) times a lane entered a sliding motion */
     int64_t n_peaks;  /* number P of peak quantities */
     double *peak_weights;  /* (L, P, n) peak quantity k of a lane is |peak_weights[k] . y(t)| */

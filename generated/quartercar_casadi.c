@@ -70,8 +70,28 @@ extern "C" {
 #define casadi_f43 CASADI_PREFIX(f43)
 #define casadi_f44 CASADI_PREFIX(f44)
 #define casadi_f45 CASADI_PREFIX(f45)
+#define casadi_f46 CASADI_PREFIX(f46)
+#define casadi_f47 CASADI_PREFIX(f47)
+#define casadi_f48 CASADI_PREFIX(f48)
+#define casadi_f49 CASADI_PREFIX(f49)
 #define casadi_f5 CASADI_PREFIX(f5)
+#define casadi_f50 CASADI_PREFIX(f50)
+#define casadi_f51 CASADI_PREFIX(f51)
+#define casadi_f52 CASADI_PREFIX(f52)
+#define casadi_f53 CASADI_PREFIX(f53)
+#define casadi_f54 CASADI_PREFIX(f54)
+#define casadi_f55 CASADI_PREFIX(f55)
+#define casadi_f56 CASADI_PREFIX(f56)
+#define casadi_f57 CASADI_PREFIX(f57)
+#define casadi_f58 CASADI_PREFIX(f58)
+#define casadi_f59 CASADI_PREFIX(f59)
 #define casadi_f6 CASADI_PREFIX(f6)
+#define casadi_f60 CASADI_PREFIX(f60)
+#define casadi_f61 CASADI_PREFIX(f61)
+#define casadi_f62 CASADI_PREFIX(f62)
+#define casadi_f63 CASADI_PREFIX(f63)
+#define casadi_f64 CASADI_PREFIX(f64)
+#define casadi_f65 CASADI_PREFIX(f65)
 #define casadi_f7 CASADI_PREFIX(f7)
 #define casadi_f8 CASADI_PREFIX(f8)
 #define casadi_f9 CASADI_PREFIX(f9)
@@ -93,6 +113,7 @@ extern "C" {
 #define casadi_s7 CASADI_PREFIX(s7)
 #define casadi_s8 CASADI_PREFIX(s8)
 #define casadi_s9 CASADI_PREFIX(s9)
+#define casadi_sign CASADI_PREFIX(sign)
 #define casadi_sq CASADI_PREFIX(sq)
 
 /* Symbol visibility in DLLs */
@@ -129,6 +150,8 @@ casadi_real casadi_fmin(casadi_real x, casadi_real y) {
   return fmin(x, y);
 #endif
 }
+
+casadi_real casadi_sign(casadi_real x) { return x<0 ? -1 : x>0 ? 1 : x;}
 
 /* Configuration this file was compiled with */
 CASADI_SYMBOL_EXPORT void quartercar_casadi_casadi_version(int* major, int* minor, int* patch) {
@@ -2306,151 +2329,46 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_static_work_bytes(casadi_int *sz_arg, cas
   return 0;
 }
 
-/* skyhook_onoff_slide:(x[4],u,p[6])->(s,c_eq,a,b,c_below,c_above) */
+/* skyhook_onoff_switch:(x[4],u,p[6])->(g) */
 static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
-  casadi_real a12, a13;
-  a00=arg[0]? arg[0][2] : 0;
-  a01=arg[0]? arg[0][3] : 0;
-  a02=(a00-a01);
-  a02=(a00*a02);
-  if (res[0]!=0) res[0][0]=a02;
-  a02=arg[2]? arg[2][0] : 0;
-  a03=(a00*a02);
-  a04=arg[0]? arg[0][1] : 0;
-  a05=arg[2]? arg[2][2] : 0;
-  a06=(a04*a05);
-  a07=arg[2]? arg[2][3] : 0;
-  a08=(a04*a07);
-  a06=(a06+a08);
-  a08=arg[1]? arg[1][0] : 0;
-  a09=(a08*a07);
-  a06=(a06-a09);
-  a09=arg[0]? arg[0][0] : 0;
-  a10=(a09*a05);
-  a06=(a06-a10);
-  a03=(a03*a06);
-  a06=arg[2]? arg[2][1] : 0;
-  a10=(a05*a06);
-  a11=(a01*a09);
-  a12=(a01*a04);
-  a11=(a11-a12);
-  a12=-2.;
-  a13=(a12*a00);
-  a13=(a13*a09);
-  a11=(a11+a13);
-  a13=(2.*a00);
-  a13=(a13*a04);
-  a11=(a11+a13);
-  a10=(a10*a11);
-  a03=(a03+a10);
-  a10=1000.;
-  a10=(a10*a00);
-  a10=(a10*a02);
-  a10=(a10*a06);
-  a11=(a00-a01);
-  a10=(a10*a11);
-  a03=(a03+a10);
-  a10=casadi_sq(a01);
-  a13=casadi_sq(a00);
-  a13=(2.*a13);
-  a10=(a10+a13);
-  a13=-3.;
-  a13=(a13*a00);
-  a13=(a13*a01);
-  a10=(a10+a13);
-  a10=(a06*a10);
-  a13=(a00*a02);
-  a13=(a13*a11);
-  a10=(a10+a13);
-  a03=(a03/a10);
-  if (res[1]!=0) res[1][0]=a03;
-  a03=(a00*a04);
-  a03=(a03*a05);
-  a03=(a03/a06);
-  a10=(a00*a04);
-  a10=(a10*a07);
-  a10=(a10/a06);
-  a03=(a03+a10);
-  a10=(a01*a09);
-  a10=(a10*a05);
-  a10=(a10/a02);
-  a03=(a03+a10);
-  a08=(a00*a08);
-  a08=(a08*a07);
-  a08=(a08/a06);
-  a03=(a03-a08);
-  a08=(a00*a09);
-  a08=(a08*a05);
-  a08=(a08/a06);
-  a03=(a03-a08);
-  a08=(a01*a04);
-  a08=(a08*a05);
-  a08=(a08/a02);
-  a03=(a03-a08);
-  a08=(a12*a00);
-  a08=(a08*a09);
-  a08=(a08*a05);
-  a08=(a08/a02);
-  a03=(a03+a08);
-  a08=(2.*a00);
-  a08=(a08*a04);
-  a08=(a08*a05);
-  a08=(a08/a02);
-  a03=(a03+a08);
-  if (res[2]!=0) res[2][0]=a03;
-  a03=casadi_sq(a00);
-  a12=(a12*a03);
-  a12=(a12/a02);
-  a03=(a03/a06);
-  a08=casadi_sq(a01);
-  a08=(a08/a02);
-  a03=(a03+a08);
-  a12=(a12-a03);
-  a03=(a00*a01);
-  a03=(a03/a06);
-  a12=(a12+a03);
-  a03=3.;
-  a03=(a03*a00);
-  a03=(a03*a01);
-  a03=(a03/a02);
-  a12=(a12+a03);
-  if (res[3]!=0) res[3][0]=a12;
-  a12=arg[2]? arg[2][4] : 0;
-  if (res[4]!=0) res[4][0]=a12;
-  a12=arg[2]? arg[2][5] : 0;
-  if (res[5]!=0) res[5][0]=a12;
+  casadi_real a0, a1, a2;
+  a0=arg[0]? arg[0][2] : 0;
+  a1=casadi_sq(a0);
+  a2=arg[0]? arg[0][3] : 0;
+  a0=(a0*a2);
+  a1=(a1-a0);
+  if (res[0]!=0) res[0][0]=a1;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_slide(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+CASADI_SYMBOL_EXPORT int skyhook_onoff_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
   return casadi_f11(arg, res, iw, w, mem);
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_checkout(void) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_switch_checkout(void) {
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_slide_release(int mem) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_switch_release(int mem) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_slide_incref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_switch_incref(void) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_slide_decref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_switch_decref(void) {
 }
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_slide_n_in(void) { return 3;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_switch_n_in(void) { return 3;}
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_slide_n_out(void) { return 6;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_switch_n_out(void) { return 1;}
 
-CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_slide_default_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_switch_default_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_slide_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_switch_name_in(casadi_int i) {
   switch (i) {
     case 0: return "x";
     case 1: return "u";
@@ -2459,19 +2377,14 @@ CASADI_SYMBOL_EXPORT const char* skyhook_onoff_slide_name_in(casadi_int i) {
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_slide_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_switch_name_out(casadi_int i) {
   switch (i) {
-    case 0: return "s";
-    case 1: return "c_eq";
-    case 2: return "a";
-    case 3: return "b";
-    case 4: return "c_below";
-    case 5: return "c_above";
+    case 0: return "g";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_slide_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_switch_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s1;
@@ -2480,236 +2393,153 @@ CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_slide_sparsity_in(casadi_in
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_slide_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_switch_sparsity_out(casadi_int i) {
   switch (i) {
     case 0: return casadi_s1;
-    case 1: return casadi_s1;
-    case 2: return casadi_s1;
-    case 3: return casadi_s1;
-    case 4: return casadi_s1;
-    case 5: return casadi_s1;
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3;
-  if (sz_res) *sz_res = 6;
-  if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int skyhook_onoff_slide_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 6*sizeof(casadi_real*);
-  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
-  if (sz_w) *sz_w = 0*sizeof(casadi_real);
-  return 0;
-}
-
-/* skyhook_onoff_rhs_damper:(x[4],u,p[6],c)->(xdot[4]) */
-static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a0, a1, a2, a3, a4, a5, a6, a7;
-  a0=arg[0]? arg[0][2] : 0;
-  if (res[0]!=0) res[0][0]=a0;
-  a1=arg[0]? arg[0][3] : 0;
-  if (res[0]!=0) res[0][1]=a1;
-  a2=arg[3]? arg[3][0] : 0;
-  a3=(a2*a1);
-  a4=arg[0]? arg[0][1] : 0;
-  a5=arg[2]? arg[2][2] : 0;
-  a6=(a4*a5);
-  a3=(a3+a6);
-  a6=(a2*a0);
-  a3=(a3-a6);
-  a6=arg[0]? arg[0][0] : 0;
-  a7=(a6*a5);
-  a3=(a3-a7);
-  a7=arg[2]? arg[2][0] : 0;
-  a3=(a3/a7);
-  if (res[0]!=0) res[0][2]=a3;
-  a0=(a2*a0);
-  a3=arg[1]? arg[1][0] : 0;
-  a7=arg[2]? arg[2][3] : 0;
-  a3=(a3*a7);
-  a0=(a0+a3);
-  a6=(a6*a5);
-  a0=(a0+a6);
-  a2=(a2*a1);
-  a0=(a0-a2);
-  a5=(a4*a5);
-  a0=(a0-a5);
-  a4=(a4*a7);
-  a0=(a0-a4);
-  a4=arg[2]? arg[2][1] : 0;
-  a0=(a0/a4);
-  if (res[0]!=0) res[0][3]=a0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f12(arg, res, iw, w, mem);
-}
-
-CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper_checkout(void) {
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_damper_release(int mem) {
-}
-
-CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_damper_incref(void) {
-}
-
-CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_damper_decref(void) {
-}
-
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_damper_n_in(void) { return 4;}
-
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_damper_n_out(void) { return 1;}
-
-CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_rhs_damper_default_in(casadi_int i) {
-  switch (i) {
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_damper_name_in(casadi_int i) {
-  switch (i) {
-    case 0: return "x";
-    case 1: return "u";
-    case 2: return "p";
-    case 3: return "c";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_damper_name_out(casadi_int i) {
-  switch (i) {
-    case 0: return "xdot";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_damper_sparsity_in(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    case 1: return casadi_s1;
-    case 2: return casadi_s4;
-    case 3: return casadi_s1;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_damper_sparsity_out(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 4;
   if (sz_res) *sz_res = 1;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 1*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;
 }
 
-/* skyhook_onoff_outputs_damper:(x[4],u,p[6],c)->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a0, a1, a2, a3, a4, a5, a6;
-  a0=arg[3]? arg[3][0] : 0;
-  a1=arg[0]? arg[0][3] : 0;
-  a2=(a0*a1);
-  a3=arg[0]? arg[0][1] : 0;
-  a4=arg[2]? arg[2][2] : 0;
-  a5=(a3*a4);
-  a2=(a2+a5);
-  a5=arg[0]? arg[0][2] : 0;
-  a6=(a0*a5);
-  a2=(a2-a6);
-  a6=arg[0]? arg[0][0] : 0;
-  a4=(a6*a4);
-  a2=(a2-a4);
-  a4=arg[2]? arg[2][0] : 0;
-  a2=(a2/a4);
-  if (res[0]!=0) res[0][0]=a2;
-  a6=(a6-a3);
-  if (res[1]!=0) res[1][0]=a6;
-  a6=arg[1]? arg[1][0] : 0;
-  a2=(a3-a6);
-  if (res[2]!=0) res[2][0]=a2;
-  a5=(a5-a1);
-  a0=(a0*a5);
-  a0=(-a0);
-  if (res[3]!=0) res[3][0]=a0;
-  a0=arg[2]? arg[2][3] : 0;
-  a3=(a3-a6);
-  a0=(a0*a3);
-  a0=(-a0);
-  if (res[4]!=0) res[4][0]=a0;
+/* skyhook_onoff_rates:(x[4],u,p[6],b)->(rate_clear,rate_set) */
+static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12;
+  a00=arg[0]? arg[0][2] : 0;
+  a01=(2.*a00);
+  a02=arg[0]? arg[0][3] : 0;
+  a01=(a01-a02);
+  a03=arg[2]? arg[2][4] : 0;
+  a04=arg[2]? arg[2][0] : 0;
+  a05=(a03/a04);
+  a06=(a02-a00);
+  a05=(a05*a06);
+  a06=arg[0]? arg[0][1] : 0;
+  a07=arg[2]? arg[2][2] : 0;
+  a08=(a06*a07);
+  a08=(a08/a04);
+  a05=(a05+a08);
+  a08=arg[0]? arg[0][0] : 0;
+  a09=(a08*a07);
+  a09=(a09/a04);
+  a05=(a05-a09);
+  a01=(a01*a05);
+  a05=arg[2]? arg[2][1] : 0;
+  a03=(a03/a05);
+  a09=(a00-a02);
+  a03=(a03*a09);
+  a09=arg[1]? arg[1][0] : 0;
+  a10=arg[2]? arg[2][3] : 0;
+  a11=(a09*a10);
+  a11=(a11/a05);
+  a03=(a03+a11);
+  a11=(a08*a07);
+  a11=(a11/a05);
+  a03=(a03+a11);
+  a11=(a06*a07);
+  a11=(a11/a05);
+  a03=(a03-a11);
+  a11=(a06*a10);
+  a11=(a11/a05);
+  a03=(a03-a11);
+  a03=(a00*a03);
+  a01=(a01-a03);
+  if (res[0]!=0) res[0][0]=a01;
+  a01=(2.*a00);
+  a01=(a01-a02);
+  a03=arg[2]? arg[2][5] : 0;
+  a11=(a03/a04);
+  a12=(a02-a00);
+  a11=(a11*a12);
+  a12=(a06*a07);
+  a12=(a12/a04);
+  a11=(a11+a12);
+  a12=(a08*a07);
+  a12=(a12/a04);
+  a11=(a11-a12);
+  a01=(a01*a11);
+  a03=(a03/a05);
+  a02=(a00-a02);
+  a03=(a03*a02);
+  a09=(a09*a10);
+  a09=(a09/a05);
+  a03=(a03+a09);
+  a08=(a08*a07);
+  a08=(a08/a05);
+  a03=(a03+a08);
+  a07=(a06*a07);
+  a07=(a07/a05);
+  a03=(a03-a07);
+  a06=(a06*a10);
+  a06=(a06/a05);
+  a03=(a03-a06);
+  a00=(a00*a03);
+  a01=(a01-a00);
+  if (res[1]!=0) res[1][0]=a01;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f13(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rates(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f12(arg, res, iw, w, mem);
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper_checkout(void) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rates_checkout(void) {
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_damper_release(int mem) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rates_release(int mem) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_damper_incref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rates_incref(void) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_damper_decref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rates_decref(void) {
 }
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_damper_n_in(void) { return 4;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rates_n_in(void) { return 4;}
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_damper_n_out(void) { return 5;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rates_n_out(void) { return 2;}
 
-CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_outputs_damper_default_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_rates_default_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_damper_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rates_name_in(casadi_int i) {
   switch (i) {
     case 0: return "x";
     case 1: return "u";
     case 2: return "p";
-    case 3: return "c";
+    case 3: return "b";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_damper_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rates_name_out(casadi_int i) {
   switch (i) {
-    case 0: return "body_acc";
-    case 1: return "deflection";
-    case 2: return "tire_deflection";
-    case 3: return "damper_force";
-    case 4: return "tire_force";
+    case 0: return "rate_clear";
+    case 1: return "rate_set";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_damper_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rates_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s1;
@@ -2719,391 +2549,254 @@ CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_damper_sparsity_in(
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_damper_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rates_sparsity_out(casadi_int i) {
   switch (i) {
     case 0: return casadi_s1;
     case 1: return casadi_s1;
-    case 2: return casadi_s1;
-    case 3: return casadi_s1;
-    case 4: return casadi_s1;
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rates_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 4;
-  if (sz_res) *sz_res = 5;
+  if (sz_res) *sz_res = 2;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rates_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 5*sizeof(casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;
 }
 
-/* skyhook_onoff_rhs_sliding:(x[4],u,p[6])->(xdot[4]) */
-static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* skyhook_onoff_rhs_mode:(x[4],u,p[6],b)->(xdot[4]) */
+static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
-  casadi_real a12, a13, a14, a15, a16, a17, a18, a19;
+  casadi_real a12;
   a00=arg[0]? arg[0][2] : 0;
   if (res[0]!=0) res[0][0]=a00;
   a01=arg[0]? arg[0][3] : 0;
   if (res[0]!=0) res[0][1]=a01;
-  a02=arg[2]? arg[2][5] : 0;
-  a03=arg[2]? arg[2][4] : 0;
-  a04=arg[2]? arg[2][0] : 0;
-  a05=(a00*a04);
-  a06=arg[0]? arg[0][1] : 0;
-  a07=arg[2]? arg[2][2] : 0;
-  a08=(a06*a07);
-  a09=arg[2]? arg[2][3] : 0;
-  a10=(a06*a09);
-  a10=(a08+a10);
-  a11=arg[1]? arg[1][0] : 0;
-  a12=(a11*a09);
-  a10=(a10-a12);
-  a12=arg[0]? arg[0][0] : 0;
-  a13=(a12*a07);
-  a10=(a10-a13);
-  a05=(a05*a10);
-  a10=arg[2]? arg[2][1] : 0;
-  a14=(a07*a10);
-  a15=(a01*a12);
-  a16=(a01*a06);
-  a15=(a15-a16);
-  a16=-2.;
-  a17=(a16*a00);
-  a17=(a17*a12);
-  a15=(a15+a17);
-  a17=(2.*a00);
-  a17=(a17*a06);
-  a15=(a15+a17);
-  a14=(a14*a15);
-  a05=(a05+a14);
-  a14=1000.;
-  a15=(a14*a00);
-  a15=(a15*a04);
-  a15=(a15*a10);
-  a17=(a00-a01);
-  a15=(a15*a17);
-  a05=(a05+a15);
-  a15=casadi_sq(a01);
-  a18=casadi_sq(a00);
-  a18=(2.*a18);
-  a15=(a15+a18);
-  a18=-3.;
-  a19=(a18*a00);
-  a19=(a19*a01);
-  a15=(a15+a19);
-  a15=(a10*a15);
-  a19=(a00*a04);
-  a19=(a19*a17);
-  a15=(a15+a19);
-  a05=(a05/a15);
-  a05=casadi_fmax(a03,a05);
-  a05=casadi_fmin(a02,a05);
-  a15=(a01*a05);
-  a15=(a15+a08);
-  a05=(a00*a05);
-  a15=(a15-a05);
-  a15=(a15-a13);
-  a15=(a15/a04);
-  if (res[0]!=0) res[0][2]=a15;
-  a15=(a00*a04);
-  a13=(a06*a07);
-  a05=(a06*a09);
-  a13=(a13+a05);
-  a05=(a11*a09);
-  a13=(a13-a05);
-  a05=(a12*a07);
-  a13=(a13-a05);
-  a15=(a15*a13);
-  a13=(a07*a10);
-  a05=(a01*a12);
-  a08=(a01*a06);
-  a05=(a05-a08);
-  a16=(a16*a00);
-  a16=(a16*a12);
-  a05=(a05+a16);
-  a16=(2.*a00);
-  a16=(a16*a06);
-  a05=(a05+a16);
-  a13=(a13*a05);
-  a15=(a15+a13);
-  a14=(a14*a00);
-  a14=(a14*a04);
-  a14=(a14*a10);
-  a13=(a00-a01);
-  a14=(a14*a13);
-  a15=(a15+a14);
-  a14=casadi_sq(a01);
-  a05=casadi_sq(a00);
-  a05=(2.*a05);
-  a14=(a14+a05);
-  a18=(a18*a00);
-  a18=(a18*a01);
-  a14=(a14+a18);
-  a14=(a10*a14);
-  a04=(a00*a04);
-  a04=(a04*a13);
-  a14=(a14+a04);
-  a15=(a15/a14);
-  a03=casadi_fmax(a03,a15);
-  a02=casadi_fmin(a02,a03);
-  a00=(a00*a02);
-  a11=(a11*a09);
-  a00=(a00+a11);
-  a12=(a12*a07);
-  a00=(a00+a12);
-  a01=(a01*a02);
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[2]? arg[2][2] : 0;
+  a04=(a02*a03);
+  a05=arg[2]? arg[2][0] : 0;
+  a04=(a04/a05);
+  a06=(a01-a00);
+  a06=(a06/a05);
+  a07=0.;
+  a08=arg[3]? arg[3][0] : 0;
+  a09=(a07<a08);
+  a10=arg[2]? arg[2][5] : 0;
+  a11=(a09?a10:0);
+  a09=(!a09);
+  a12=arg[2]? arg[2][4] : 0;
+  a09=(a09?a12:0);
+  a11=(a11+a09);
+  a06=(a06*a11);
+  a04=(a04+a06);
+  a06=arg[0]? arg[0][0] : 0;
+  a11=(a06*a03);
+  a11=(a11/a05);
+  a04=(a04-a11);
+  if (res[0]!=0) res[0][2]=a04;
+  a04=arg[1]? arg[1][0] : 0;
+  a11=arg[2]? arg[2][3] : 0;
+  a04=(a04*a11);
+  a05=arg[2]? arg[2][1] : 0;
+  a04=(a04/a05);
+  a06=(a06*a03);
+  a06=(a06/a05);
+  a04=(a04+a06);
   a00=(a00-a01);
-  a07=(a06*a07);
-  a00=(a00-a07);
-  a06=(a06*a09);
-  a00=(a00-a06);
-  a00=(a00/a10);
-  if (res[0]!=0) res[0][3]=a00;
+  a00=(a00/a05);
+  a07=(a07<a08);
+  a10=(a07?a10:0);
+  a07=(!a07);
+  a07=(a07?a12:0);
+  a10=(a10+a07);
+  a00=(a00*a10);
+  a04=(a04+a00);
+  a03=(a02*a03);
+  a03=(a03/a05);
+  a04=(a04-a03);
+  a02=(a02*a11);
+  a02=(a02/a05);
+  a04=(a04-a02);
+  if (res[0]!=0) res[0][3]=a04;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f14(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f13(arg, res, iw, w, mem);
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_checkout(void) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_mode_checkout(void) {
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_sliding_release(int mem) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_mode_release(int mem) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_sliding_incref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_mode_incref(void) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_sliding_decref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_mode_decref(void) {
 }
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_sliding_n_in(void) { return 3;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_mode_n_in(void) { return 4;}
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_sliding_n_out(void) { return 1;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_mode_n_out(void) { return 1;}
 
-CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_rhs_sliding_default_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_rhs_mode_default_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_sliding_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_mode_name_in(casadi_int i) {
   switch (i) {
     case 0: return "x";
     case 1: return "u";
     case 2: return "p";
+    case 3: return "b";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_sliding_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_mode_name_out(casadi_int i) {
   switch (i) {
     case 0: return "xdot";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_sliding_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_mode_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s1;
     case 2: return casadi_s4;
+    case 3: return casadi_s1;
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_sliding_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_mode_sparsity_out(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 3;
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
   if (sz_res) *sz_res = 1;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 1*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;
 }
 
-/* skyhook_onoff_outputs_sliding:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* skyhook_onoff_outputs_mode:(x[4],u,p[6],b)->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
+static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
-  casadi_real a12, a13, a14, a15, a16, a17, a18, a19;
-  a00=arg[0]? arg[0][3] : 0;
-  a01=arg[2]? arg[2][5] : 0;
-  a02=arg[2]? arg[2][4] : 0;
-  a03=arg[0]? arg[0][2] : 0;
-  a04=arg[2]? arg[2][0] : 0;
-  a05=(a03*a04);
-  a06=arg[0]? arg[0][1] : 0;
-  a07=arg[2]? arg[2][2] : 0;
-  a08=(a06*a07);
-  a09=arg[2]? arg[2][3] : 0;
-  a10=(a06*a09);
-  a10=(a08+a10);
-  a11=arg[1]? arg[1][0] : 0;
-  a12=(a11*a09);
-  a10=(a10-a12);
-  a12=arg[0]? arg[0][0] : 0;
-  a13=(a12*a07);
-  a10=(a10-a13);
+  casadi_real a12;
+  a00=arg[0]? arg[0][1] : 0;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[0]? arg[0][3] : 0;
+  a05=arg[0]? arg[0][2] : 0;
+  a06=(a04-a05);
+  a06=(a06/a03);
+  a07=0.;
+  a08=arg[3]? arg[3][0] : 0;
+  a09=(a07<a08);
+  a10=arg[2]? arg[2][5] : 0;
+  a11=(a09?a10:0);
+  a09=(!a09);
+  a12=arg[2]? arg[2][4] : 0;
+  a09=(a09?a12:0);
+  a11=(a11+a09);
+  a06=(a06*a11);
+  a02=(a02+a06);
+  a06=arg[0]? arg[0][0] : 0;
+  a01=(a06*a01);
+  a01=(a01/a03);
+  a02=(a02-a01);
+  if (res[0]!=0) res[0][0]=a02;
+  a06=(a06-a00);
+  if (res[1]!=0) res[1][0]=a06;
+  a06=arg[1]? arg[1][0] : 0;
+  a02=(a00-a06);
+  if (res[2]!=0) res[2][0]=a02;
+  a05=(a05-a04);
+  a07=(a07<a08);
+  a10=(a07?a10:0);
+  a07=(!a07);
+  a07=(a07?a12:0);
+  a10=(a10+a07);
   a05=(a05*a10);
-  a10=arg[2]? arg[2][1] : 0;
-  a14=(a07*a10);
-  a15=(a00*a12);
-  a16=(a00*a06);
-  a15=(a15-a16);
-  a16=-2.;
-  a17=(a16*a03);
-  a17=(a17*a12);
-  a15=(a15+a17);
-  a17=(2.*a03);
-  a17=(a17*a06);
-  a15=(a15+a17);
-  a14=(a14*a15);
-  a05=(a05+a14);
-  a14=1000.;
-  a15=(a14*a03);
-  a15=(a15*a04);
-  a15=(a15*a10);
-  a17=(a03-a00);
-  a15=(a15*a17);
-  a05=(a05+a15);
-  a15=casadi_sq(a00);
-  a18=casadi_sq(a03);
-  a18=(2.*a18);
-  a15=(a15+a18);
-  a18=-3.;
-  a19=(a18*a03);
-  a19=(a19*a00);
-  a15=(a15+a19);
-  a15=(a10*a15);
-  a19=(a03*a04);
-  a19=(a19*a17);
-  a15=(a15+a19);
-  a05=(a05/a15);
-  a05=casadi_fmax(a02,a05);
-  a05=casadi_fmin(a01,a05);
-  a15=(a00*a05);
-  a15=(a15+a08);
-  a05=(a03*a05);
-  a15=(a15-a05);
-  a15=(a15-a13);
-  a15=(a15/a04);
-  if (res[0]!=0) res[0][0]=a15;
-  a15=(a12-a06);
-  if (res[1]!=0) res[1][0]=a15;
-  a15=(a06-a11);
-  if (res[2]!=0) res[2][0]=a15;
-  a15=(a03-a00);
-  a13=(a03*a04);
-  a05=(a06*a07);
-  a08=(a06*a09);
-  a05=(a05+a08);
-  a08=(a11*a09);
-  a05=(a05-a08);
-  a08=(a12*a07);
-  a05=(a05-a08);
-  a13=(a13*a05);
-  a07=(a07*a10);
-  a05=(a00*a12);
-  a08=(a00*a06);
-  a05=(a05-a08);
-  a16=(a16*a03);
-  a16=(a16*a12);
-  a05=(a05+a16);
-  a16=(2.*a03);
-  a16=(a16*a06);
-  a05=(a05+a16);
-  a07=(a07*a05);
-  a13=(a13+a07);
-  a14=(a14*a03);
-  a14=(a14*a04);
-  a14=(a14*a10);
-  a14=(a14*a15);
-  a13=(a13+a14);
-  a14=casadi_sq(a00);
-  a07=casadi_sq(a03);
-  a07=(2.*a07);
-  a14=(a14+a07);
-  a18=(a18*a03);
-  a18=(a18*a00);
-  a14=(a14+a18);
-  a10=(a10*a14);
-  a03=(a03*a04);
-  a03=(a03*a15);
-  a10=(a10+a03);
-  a13=(a13/a10);
-  a02=casadi_fmax(a02,a13);
-  a01=casadi_fmin(a01,a02);
-  a15=(a15*a01);
-  a15=(-a15);
-  if (res[3]!=0) res[3][0]=a15;
-  a06=(a06-a11);
-  a09=(a09*a06);
-  a09=(-a09);
-  if (res[4]!=0) res[4][0]=a09;
+  a05=(-a05);
+  if (res[3]!=0) res[3][0]=a05;
+  a05=arg[2]? arg[2][3] : 0;
+  a00=(a00-a06);
+  a05=(a05*a00);
+  a05=(-a05);
+  if (res[4]!=0) res[4][0]=a05;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f15(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f14(arg, res, iw, w, mem);
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding_checkout(void) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_mode_checkout(void) {
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_sliding_release(int mem) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_mode_release(int mem) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_sliding_incref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_mode_incref(void) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_sliding_decref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_mode_decref(void) {
 }
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_sliding_n_in(void) { return 3;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_mode_n_in(void) { return 4;}
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_sliding_n_out(void) { return 5;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_mode_n_out(void) { return 5;}
 
-CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_outputs_sliding_default_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_outputs_mode_default_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_sliding_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_mode_name_in(casadi_int i) {
   switch (i) {
     case 0: return "x";
     case 1: return "u";
     case 2: return "p";
+    case 3: return "b";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_sliding_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_mode_name_out(casadi_int i) {
   switch (i) {
     case 0: return "body_acc";
     case 1: return "deflection";
@@ -3114,16 +2807,17 @@ CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_sliding_name_out(casadi_i
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_sliding_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_mode_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s1;
     case 2: return casadi_s4;
+    case 3: return casadi_s1;
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_sliding_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_mode_sparsity_out(casadi_int i) {
   switch (i) {
     case 0: return casadi_s1;
     case 1: return casadi_s1;
@@ -3134,24 +2828,855 @@ CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_sliding_sparsity_ou
   }
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 3;
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
   if (sz_res) *sz_res = 5;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 5*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_rhs_slide0:(x[4],u,p[6],b)->(xdot[4]) */
+static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=1.;
+  a03=0.;
+  a04=-1000.;
+  a05=casadi_sq(a00);
+  a05=(a04*a05);
+  a06=arg[2]? arg[2][4] : 0;
+  a07=arg[2]? arg[2][1] : 0;
+  a08=(a06/a07);
+  a09=(a00-a01);
+  a08=(a08*a09);
+  a10=arg[1]? arg[1][0] : 0;
+  a11=arg[2]? arg[2][3] : 0;
+  a12=(a10*a11);
+  a12=(a12/a07);
+  a08=(a08+a12);
+  a13=arg[0]? arg[0][0] : 0;
+  a14=arg[2]? arg[2][2] : 0;
+  a15=(a13*a14);
+  a15=(a15/a07);
+  a08=(a08+a15);
+  a16=arg[0]? arg[0][1] : 0;
+  a17=(a16*a14);
+  a17=(a17/a07);
+  a08=(a08-a17);
+  a18=(a16*a11);
+  a18=(a18/a07);
+  a08=(a08-a18);
+  a08=(a00*a08);
+  a05=(a05+a08);
+  a19=(2.*a00);
+  a19=(a19-a01);
+  a20=arg[2]? arg[2][0] : 0;
+  a21=(a06/a20);
+  a22=(a01-a00);
+  a21=(a21*a22);
+  a23=(a16*a14);
+  a23=(a23/a20);
+  a21=(a21+a23);
+  a24=(a13*a14);
+  a24=(a24/a20);
+  a21=(a21-a24);
+  a25=(a19*a21);
+  a05=(a05-a25);
+  a26=1000.;
+  a27=(a26*a00);
+  a27=(a27*a01);
+  a05=(a05+a27);
+  a27=arg[2]? arg[2][5] : 0;
+  a28=(a27/a20);
+  a28=(a28*a22);
+  a28=(a28+a23);
+  a28=(a28-a24);
+  a19=(a19*a28);
+  a08=(a08+a19);
+  a19=(a27/a07);
+  a19=(a19*a09);
+  a19=(a19+a12);
+  a19=(a19+a15);
+  a19=(a19-a17);
+  a19=(a19-a18);
+  a19=(a00*a19);
+  a08=(a08-a19);
+  a08=(a08-a25);
+  a05=(a05/a08);
+  a05=casadi_fmax(a03,a05);
+  a05=casadi_fmin(a02,a05);
+  a08=(a02-a05);
+  a08=(a08*a21);
+  a28=(a28*a05);
+  a08=(a08+a28);
+  if (res[0]!=0) res[0][2]=a08;
+  a08=casadi_sq(a00);
+  a04=(a04*a08);
+  a08=(a06/a07);
+  a28=(a00-a01);
+  a08=(a08*a28);
+  a10=(a10*a11);
+  a10=(a10/a07);
+  a08=(a08+a10);
+  a05=(a13*a14);
+  a05=(a05/a07);
+  a08=(a08+a05);
+  a21=(a16*a14);
+  a21=(a21/a07);
+  a08=(a08-a21);
+  a11=(a16*a11);
+  a11=(a11/a07);
+  a08=(a08-a11);
+  a25=(a00*a08);
+  a04=(a04+a25);
+  a19=(2.*a00);
+  a19=(a19-a01);
+  a06=(a06/a20);
+  a18=(a01-a00);
+  a06=(a06*a18);
+  a16=(a16*a14);
+  a16=(a16/a20);
+  a06=(a06+a16);
+  a13=(a13*a14);
+  a13=(a13/a20);
+  a06=(a06-a13);
+  a06=(a19*a06);
+  a04=(a04-a06);
+  a26=(a26*a00);
+  a26=(a26*a01);
+  a04=(a04+a26);
+  a20=(a27/a20);
+  a20=(a20*a18);
+  a20=(a20+a16);
+  a20=(a20-a13);
+  a19=(a19*a20);
+  a25=(a25+a19);
+  a27=(a27/a07);
+  a27=(a27*a28);
+  a27=(a27+a10);
+  a27=(a27+a05);
+  a27=(a27-a21);
+  a27=(a27-a11);
+  a00=(a00*a27);
+  a25=(a25-a00);
+  a25=(a25-a06);
+  a04=(a04/a25);
+  a03=casadi_fmax(a03,a04);
+  a03=casadi_fmin(a02,a03);
+  a02=(a02-a03);
+  a02=(a02*a08);
+  a27=(a27*a03);
+  a02=(a02+a27);
+  if (res[0]!=0) res[0][3]=a02;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_slide0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f15(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_slide0_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_slide0_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_slide0_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_rhs_slide0_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_slide0_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_rhs_slide0_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_rhs_slide0_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_slide0_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_rhs_slide0_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_slide0_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    case 3: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_rhs_slide0_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_slide0_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_slide0_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_outputs_slide0:(x[4],u,p[6],b)->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
+static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28;
+  a00=1.;
+  a01=0.;
+  a02=-1000.;
+  a03=arg[0]? arg[0][2] : 0;
+  a04=casadi_sq(a03);
+  a04=(a02*a04);
+  a05=arg[2]? arg[2][4] : 0;
+  a06=arg[2]? arg[2][1] : 0;
+  a07=(a05/a06);
+  a08=arg[0]? arg[0][3] : 0;
+  a09=(a03-a08);
+  a07=(a07*a09);
+  a10=arg[1]? arg[1][0] : 0;
+  a11=arg[2]? arg[2][3] : 0;
+  a12=(a10*a11);
+  a12=(a12/a06);
+  a07=(a07+a12);
+  a13=arg[0]? arg[0][0] : 0;
+  a14=arg[2]? arg[2][2] : 0;
+  a15=(a13*a14);
+  a15=(a15/a06);
+  a07=(a07+a15);
+  a16=arg[0]? arg[0][1] : 0;
+  a17=(a16*a14);
+  a17=(a17/a06);
+  a07=(a07-a17);
+  a18=(a16*a11);
+  a18=(a18/a06);
+  a07=(a07-a18);
+  a07=(a03*a07);
+  a04=(a04+a07);
+  a19=(2.*a03);
+  a19=(a19-a08);
+  a20=arg[2]? arg[2][0] : 0;
+  a21=(a05/a20);
+  a22=(a08-a03);
+  a21=(a21*a22);
+  a23=(a16*a14);
+  a23=(a23/a20);
+  a21=(a21+a23);
+  a24=(a13*a14);
+  a24=(a24/a20);
+  a21=(a21-a24);
+  a25=(a19*a21);
+  a04=(a04-a25);
+  a26=1000.;
+  a27=(a26*a03);
+  a27=(a27*a08);
+  a04=(a04+a27);
+  a27=arg[2]? arg[2][5] : 0;
+  a28=(a27/a20);
+  a28=(a28*a22);
+  a28=(a28+a23);
+  a28=(a28-a24);
+  a19=(a19*a28);
+  a07=(a07+a19);
+  a19=(a27/a06);
+  a19=(a19*a09);
+  a19=(a19+a12);
+  a19=(a19+a15);
+  a19=(a19-a17);
+  a19=(a19-a18);
+  a19=(a03*a19);
+  a07=(a07-a19);
+  a07=(a07-a25);
+  a04=(a04/a07);
+  a04=casadi_fmax(a01,a04);
+  a04=casadi_fmin(a00,a04);
+  a07=(a00-a04);
+  a07=(a07*a21);
+  a28=(a28*a04);
+  a07=(a07+a28);
+  if (res[0]!=0) res[0][0]=a07;
+  a07=casadi_sq(a03);
+  a07=(a02*a07);
+  a28=(a05/a06);
+  a04=(a03-a08);
+  a28=(a28*a04);
+  a21=(a10*a11);
+  a21=(a21/a06);
+  a28=(a28+a21);
+  a25=(a13*a14);
+  a25=(a25/a06);
+  a28=(a28+a25);
+  a19=(a16*a14);
+  a19=(a19/a06);
+  a28=(a28-a19);
+  a18=(a16*a11);
+  a18=(a18/a06);
+  a28=(a28-a18);
+  a28=(a03*a28);
+  a07=(a07+a28);
+  a17=(2.*a03);
+  a17=(a17-a08);
+  a15=(a05/a20);
+  a12=(a08-a03);
+  a15=(a15*a12);
+  a09=(a16*a14);
+  a09=(a09/a20);
+  a15=(a15+a09);
+  a24=(a13*a14);
+  a24=(a24/a20);
+  a15=(a15-a24);
+  a15=(a17*a15);
+  a07=(a07-a15);
+  a23=(a26*a03);
+  a23=(a23*a08);
+  a07=(a07+a23);
+  a23=(a27/a20);
+  a23=(a23*a12);
+  a23=(a23+a09);
+  a23=(a23-a24);
+  a17=(a17*a23);
+  a28=(a28+a17);
+  a17=(a27/a06);
+  a17=(a17*a04);
+  a17=(a17+a21);
+  a17=(a17+a25);
+  a17=(a17-a19);
+  a17=(a17-a18);
+  a17=(a03*a17);
+  a28=(a28-a17);
+  a28=(a28-a15);
+  a07=(a07/a28);
+  a07=casadi_fmax(a01,a07);
+  a07=casadi_fmin(a00,a07);
+  a28=(a00-a07);
+  a15=(a13-a16);
+  a28=(a28*a15);
+  a15=(a15*a07);
+  a28=(a28+a15);
+  if (res[1]!=0) res[1][0]=a28;
+  a28=casadi_sq(a03);
+  a28=(a02*a28);
+  a15=(a05/a06);
+  a07=(a03-a08);
+  a15=(a15*a07);
+  a17=(a10*a11);
+  a17=(a17/a06);
+  a15=(a15+a17);
+  a18=(a13*a14);
+  a18=(a18/a06);
+  a15=(a15+a18);
+  a19=(a16*a14);
+  a19=(a19/a06);
+  a15=(a15-a19);
+  a25=(a16*a11);
+  a25=(a25/a06);
+  a15=(a15-a25);
+  a15=(a03*a15);
+  a28=(a28+a15);
+  a21=(2.*a03);
+  a21=(a21-a08);
+  a04=(a05/a20);
+  a23=(a08-a03);
+  a04=(a04*a23);
+  a24=(a16*a14);
+  a24=(a24/a20);
+  a04=(a04+a24);
+  a09=(a13*a14);
+  a09=(a09/a20);
+  a04=(a04-a09);
+  a04=(a21*a04);
+  a28=(a28-a04);
+  a12=(a26*a03);
+  a12=(a12*a08);
+  a28=(a28+a12);
+  a12=(a27/a20);
+  a12=(a12*a23);
+  a12=(a12+a24);
+  a12=(a12-a09);
+  a21=(a21*a12);
+  a15=(a15+a21);
+  a21=(a27/a06);
+  a21=(a21*a07);
+  a21=(a21+a17);
+  a21=(a21+a18);
+  a21=(a21-a19);
+  a21=(a21-a25);
+  a21=(a03*a21);
+  a15=(a15-a21);
+  a15=(a15-a04);
+  a28=(a28/a15);
+  a28=casadi_fmax(a01,a28);
+  a28=casadi_fmin(a00,a28);
+  a15=(a00-a28);
+  a04=(a16-a10);
+  a15=(a15*a04);
+  a04=(a04*a28);
+  a15=(a15+a04);
+  if (res[2]!=0) res[2][0]=a15;
+  a15=(a03-a08);
+  a04=(a27*a15);
+  a28=casadi_sq(a03);
+  a28=(a02*a28);
+  a21=(a05/a06);
+  a21=(a21*a15);
+  a25=(a10*a11);
+  a25=(a25/a06);
+  a21=(a21+a25);
+  a19=(a13*a14);
+  a19=(a19/a06);
+  a21=(a21+a19);
+  a18=(a16*a14);
+  a18=(a18/a06);
+  a21=(a21-a18);
+  a17=(a16*a11);
+  a17=(a17/a06);
+  a21=(a21-a17);
+  a21=(a03*a21);
+  a28=(a28+a21);
+  a07=(2.*a03);
+  a07=(a07-a08);
+  a12=(a05/a20);
+  a09=(a08-a03);
+  a12=(a12*a09);
+  a24=(a16*a14);
+  a24=(a24/a20);
+  a12=(a12+a24);
+  a23=(a13*a14);
+  a23=(a23/a20);
+  a12=(a12-a23);
+  a12=(a07*a12);
+  a28=(a28-a12);
+  a22=(a26*a03);
+  a22=(a22*a08);
+  a28=(a28+a22);
+  a22=(a27/a20);
+  a22=(a22*a09);
+  a22=(a22+a24);
+  a22=(a22-a23);
+  a07=(a07*a22);
+  a21=(a21+a07);
+  a07=(a27/a06);
+  a07=(a07*a15);
+  a07=(a07+a25);
+  a07=(a07+a19);
+  a07=(a07-a18);
+  a07=(a07-a17);
+  a07=(a03*a07);
+  a21=(a21-a07);
+  a21=(a21-a12);
+  a28=(a28/a21);
+  a28=casadi_fmax(a01,a28);
+  a28=casadi_fmin(a00,a28);
+  a04=(a04*a28);
+  a28=(a00-a28);
+  a28=(a05*a28);
+  a28=(a28*a15);
+  a04=(a04+a28);
+  a04=(-a04);
+  if (res[3]!=0) res[3][0]=a04;
+  a04=casadi_sq(a03);
+  a02=(a02*a04);
+  a04=(a05/a06);
+  a28=(a03-a08);
+  a04=(a04*a28);
+  a15=(a10*a11);
+  a15=(a15/a06);
+  a04=(a04+a15);
+  a21=(a13*a14);
+  a21=(a21/a06);
+  a04=(a04+a21);
+  a12=(a16*a14);
+  a12=(a12/a06);
+  a04=(a04-a12);
+  a07=(a16*a11);
+  a07=(a07/a06);
+  a04=(a04-a07);
+  a04=(a03*a04);
+  a02=(a02+a04);
+  a17=(2.*a03);
+  a17=(a17-a08);
+  a05=(a05/a20);
+  a18=(a08-a03);
+  a05=(a05*a18);
+  a19=(a16*a14);
+  a19=(a19/a20);
+  a05=(a05+a19);
+  a13=(a13*a14);
+  a13=(a13/a20);
+  a05=(a05-a13);
+  a05=(a17*a05);
+  a02=(a02-a05);
+  a26=(a26*a03);
+  a26=(a26*a08);
+  a02=(a02+a26);
+  a20=(a27/a20);
+  a20=(a20*a18);
+  a20=(a20+a19);
+  a20=(a20-a13);
+  a17=(a17*a20);
+  a04=(a04+a17);
+  a27=(a27/a06);
+  a27=(a27*a28);
+  a27=(a27+a15);
+  a27=(a27+a21);
+  a27=(a27-a12);
+  a27=(a27-a07);
+  a03=(a03*a27);
+  a04=(a04-a03);
+  a04=(a04-a05);
+  a02=(a02/a04);
+  a01=casadi_fmax(a01,a02);
+  a01=casadi_fmin(a00,a01);
+  a00=(a00-a01);
+  a00=(a11*a00);
+  a16=(a16-a10);
+  a00=(a00*a16);
+  a11=(a11*a16);
+  a11=(a11*a01);
+  a00=(a00+a11);
+  a00=(-a00);
+  if (res[4]!=0) res[4][0]=a00;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_slide0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f16(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_slide0_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_slide0_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_slide0_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_outputs_slide0_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_slide0_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_outputs_slide0_n_out(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_outputs_slide0_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_slide0_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_outputs_slide0_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_slide0_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    case 3: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_outputs_slide0_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_slide0_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 5;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_slide0_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 5*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_margins0:(x[4],u,p[6],b)->(to_clear,to_set) */
+static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25;
+  a00=-1000.;
+  a01=arg[0]? arg[0][2] : 0;
+  a02=casadi_sq(a01);
+  a02=(a00*a02);
+  a03=arg[2]? arg[2][4] : 0;
+  a04=arg[2]? arg[2][1] : 0;
+  a05=(a03/a04);
+  a06=arg[0]? arg[0][3] : 0;
+  a07=(a01-a06);
+  a05=(a05*a07);
+  a08=arg[1]? arg[1][0] : 0;
+  a09=arg[2]? arg[2][3] : 0;
+  a10=(a08*a09);
+  a10=(a10/a04);
+  a05=(a05+a10);
+  a11=arg[0]? arg[0][0] : 0;
+  a12=arg[2]? arg[2][2] : 0;
+  a13=(a11*a12);
+  a13=(a13/a04);
+  a05=(a05+a13);
+  a14=arg[0]? arg[0][1] : 0;
+  a15=(a14*a12);
+  a15=(a15/a04);
+  a05=(a05-a15);
+  a16=(a14*a09);
+  a16=(a16/a04);
+  a05=(a05-a16);
+  a05=(a01*a05);
+  a02=(a02+a05);
+  a17=(2.*a01);
+  a17=(a17-a06);
+  a18=arg[2]? arg[2][0] : 0;
+  a19=(a03/a18);
+  a20=(a06-a01);
+  a19=(a19*a20);
+  a21=(a14*a12);
+  a21=(a21/a18);
+  a19=(a19+a21);
+  a22=(a11*a12);
+  a22=(a22/a18);
+  a19=(a19-a22);
+  a19=(a17*a19);
+  a02=(a02-a19);
+  a23=1000.;
+  a24=(a23*a01);
+  a24=(a24*a06);
+  a02=(a02+a24);
+  a24=arg[2]? arg[2][5] : 0;
+  a25=(a24/a18);
+  a25=(a25*a20);
+  a25=(a25+a21);
+  a25=(a25-a22);
+  a17=(a17*a25);
+  a05=(a05+a17);
+  a17=(a24/a04);
+  a17=(a17*a07);
+  a17=(a17+a10);
+  a17=(a17+a13);
+  a17=(a17-a15);
+  a17=(a17-a16);
+  a17=(a01*a17);
+  a05=(a05-a17);
+  a05=(a05-a19);
+  a05=casadi_sign(a05);
+  a02=(a02*a05);
+  if (res[0]!=0) res[0][0]=a02;
+  a02=casadi_sq(a01);
+  a23=(a23*a02);
+  a02=(2.*a01);
+  a02=(a02-a06);
+  a05=(a24/a18);
+  a19=(a06-a01);
+  a05=(a05*a19);
+  a17=(a14*a12);
+  a17=(a17/a18);
+  a05=(a05+a17);
+  a16=(a11*a12);
+  a16=(a16/a18);
+  a05=(a05-a16);
+  a05=(a02*a05);
+  a23=(a23+a05);
+  a24=(a24/a04);
+  a15=(a01-a06);
+  a24=(a24*a15);
+  a08=(a08*a09);
+  a08=(a08/a04);
+  a24=(a24+a08);
+  a11=(a11*a12);
+  a11=(a11/a04);
+  a24=(a24+a11);
+  a12=(a14*a12);
+  a12=(a12/a04);
+  a24=(a24-a12);
+  a14=(a14*a09);
+  a14=(a14/a04);
+  a24=(a24-a14);
+  a24=(a01*a24);
+  a23=(a23-a24);
+  a00=(a00*a01);
+  a00=(a00*a06);
+  a23=(a23+a00);
+  a04=(a03/a04);
+  a04=(a04*a15);
+  a04=(a04+a08);
+  a04=(a04+a11);
+  a04=(a04-a12);
+  a04=(a04-a14);
+  a01=(a01*a04);
+  a01=(a01+a05);
+  a01=(a01-a24);
+  a03=(a03/a18);
+  a03=(a03*a19);
+  a03=(a03+a17);
+  a03=(a03-a16);
+  a02=(a02*a03);
+  a01=(a01-a02);
+  a01=casadi_sign(a01);
+  a23=(a23*a01);
+  if (res[1]!=0) res[1][0]=a23;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_margins0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f17(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_margins0_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_margins0_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_margins0_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_margins0_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_margins0_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_margins0_n_out(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_margins0_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_margins0_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_margins0_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "to_clear";
+    case 1: return "to_set";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_margins0_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s4;
+    case 3: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_margins0_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_margins0_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_margins0_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;
 }
 
 /* skyhook_onoff_rhs:(x[4],u,p[6])->(xdot[4]) */
-static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0]? arg[0][2] : 0;
   if (res[0]!=0) res[0][0]=a00;
@@ -3213,7 +3738,7 @@ static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f16(arg, res, iw, w, mem);
+  return casadi_f18(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_checkout(void) {
@@ -3288,7 +3813,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_rhs_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* skyhook_onoff_outputs:(x[4],u,p[6])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0]? arg[0][1] : 0;
   a01=arg[2]? arg[2][2] : 0;
@@ -3341,7 +3866,7 @@ static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f17(arg, res, iw, w, mem);
+  return casadi_f19(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_checkout(void) {
@@ -3424,7 +3949,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_outputs_work_bytes(casadi_int *sz_arg, ca
 }
 
 /* skyhook_onoff_jac:(x[4],u,p[6])->(jac[4x4]) */
-static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
   a0=0.;
   if (res[0]!=0) res[0][0]=a0;
@@ -3502,7 +4027,7 @@ static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f18(arg, res, iw, w, mem);
+  return casadi_f20(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_checkout(void) {
@@ -3576,12 +4101,13 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_jac_work_bytes(casadi_int *sz_arg, casadi
   return 0;
 }
 
-/* skyhook_onoff_dp5_stages_damper:(y[4],k1[4],h,u[6],p[6],q[2],c)->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* skyhook_onoff_dp5_stages_mode:(y[4],k1[4],h,u[6],p[6],q[2],b)->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
   casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48;
   a00=arg[0]? arg[0][0] : 0;
   a01=arg[2]? arg[2][0] : 0;
   a02=9.1145833333333329e-02;
@@ -3593,514 +4119,551 @@ static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw
   a08=arg[1]? arg[1][2] : 0;
   a09=(a07*a08);
   a10=2.2500000000000001e-01;
-  a11=arg[5]? arg[5][0] : 0;
-  a12=arg[6]? arg[6][0] : 0;
-  a13=arg[0]? arg[0][3] : 0;
-  a14=2.0000000000000001e-01;
-  a15=arg[1]? arg[1][3] : 0;
+  a11=arg[0]? arg[0][1] : 0;
+  a12=2.0000000000000001e-01;
+  a13=arg[1]? arg[1][1] : 0;
+  a14=(a12*a13);
+  a14=(a01*a14);
+  a14=(a11+a14);
+  a15=arg[4]? arg[4][2] : 0;
   a16=(a14*a15);
-  a16=(a01*a16);
-  a16=(a13+a16);
-  a17=(a12*a16);
-  a18=arg[0]? arg[0][1] : 0;
-  a19=arg[1]? arg[1][1] : 0;
-  a20=(a14*a19);
+  a17=arg[5]? arg[5][0] : 0;
+  a16=(a16*a17);
+  a18=arg[0]? arg[0][3] : 0;
+  a19=arg[1]? arg[1][3] : 0;
+  a20=(a12*a19);
   a20=(a01*a20);
   a20=(a18+a20);
-  a21=arg[4]? arg[4][2] : 0;
-  a22=(a20*a21);
-  a17=(a17+a22);
-  a22=(a14*a08);
-  a22=(a01*a22);
-  a22=(a06+a22);
-  a23=(a12*a22);
-  a17=(a17-a23);
-  a14=(a14*a03);
-  a14=(a01*a14);
-  a14=(a00+a14);
-  a23=(a14*a21);
-  a17=(a17-a23);
-  a17=(a11*a17);
-  a23=(a10*a17);
-  a09=(a09+a23);
+  a21=(a12*a08);
+  a21=(a01*a21);
+  a21=(a06+a21);
+  a22=(a20-a21);
+  a22=(a17*a22);
+  a23=0.;
+  a24=arg[6]? arg[6][0] : 0;
+  a25=(a23<a24);
+  a26=arg[4]? arg[4][5] : 0;
+  a27=(a25?a26:0);
+  a25=(!a25);
+  a28=arg[4]? arg[4][4] : 0;
+  a25=(a25?a28:0);
+  a27=(a27+a25);
+  a22=(a22*a27);
+  a16=(a16+a22);
+  a12=(a12*a03);
+  a12=(a01*a12);
+  a12=(a00+a12);
+  a22=(a12*a15);
+  a22=(a22*a17);
+  a16=(a16-a22);
+  a22=(a10*a16);
+  a09=(a09+a22);
   a09=(a01*a09);
   a09=(a06+a09);
-  a23=(a05*a09);
-  a04=(a04+a23);
-  a23=6.5104166666666663e-01;
-  a24=9.7777777777777775e-01;
-  a25=(a24*a08);
-  a26=-3.7333333333333334e+00;
-  a27=(a26*a17);
-  a25=(a25+a27);
-  a27=3.5555555555555554e+00;
-  a28=(a07*a15);
-  a29=arg[5]? arg[5][1] : 0;
-  a30=(a12*a22);
-  a31=arg[3]? arg[3][0] : 0;
-  a32=arg[4]? arg[4][3] : 0;
-  a31=(a31*a32);
-  a30=(a30+a31);
-  a14=(a14*a21);
-  a30=(a30+a14);
-  a14=(a12*a16);
-  a30=(a30-a14);
-  a14=(a20*a21);
-  a30=(a30-a14);
-  a20=(a20*a32);
-  a30=(a30-a20);
-  a30=(a29*a30);
-  a20=(a10*a30);
-  a28=(a28+a20);
-  a28=(a01*a28);
-  a28=(a13+a28);
-  a20=(a12*a28);
-  a14=(a07*a19);
-  a31=(a10*a16);
-  a14=(a14+a31);
-  a14=(a01*a14);
-  a14=(a18+a14);
-  a31=(a14*a21);
-  a20=(a20+a31);
-  a31=(a12*a09);
-  a20=(a20-a31);
+  a22=(a05*a09);
+  a04=(a04+a22);
+  a22=6.5104166666666663e-01;
+  a25=9.7777777777777775e-01;
+  a29=(a25*a08);
+  a30=-3.7333333333333334e+00;
+  a31=(a30*a16);
+  a29=(a29+a31);
+  a31=3.5555555555555554e+00;
+  a32=(a07*a13);
+  a33=(a10*a20);
+  a32=(a32+a33);
+  a32=(a01*a32);
+  a32=(a11+a32);
+  a33=(a32*a15);
+  a33=(a33*a17);
+  a34=(a07*a19);
+  a35=arg[3]? arg[3][0] : 0;
+  a36=arg[4]? arg[4][3] : 0;
+  a35=(a35*a36);
+  a37=arg[5]? arg[5][1] : 0;
+  a35=(a35*a37);
+  a12=(a12*a15);
+  a12=(a12*a37);
+  a35=(a35+a12);
+  a12=(a21-a20);
+  a12=(a37*a12);
+  a23=(a23<a24);
+  a26=(a23?a26:0);
+  a23=(!a23);
+  a23=(a23?a28:0);
+  a26=(a26+a23);
+  a12=(a12*a26);
+  a35=(a35+a12);
+  a12=(a14*a15);
+  a12=(a12*a37);
+  a35=(a35-a12);
+  a14=(a14*a36);
+  a14=(a14*a37);
+  a35=(a35-a14);
+  a14=(a10*a35);
+  a34=(a34+a14);
+  a34=(a01*a34);
+  a34=(a18+a34);
+  a14=(a34-a09);
+  a14=(a17*a14);
+  a14=(a14*a27);
+  a33=(a33+a14);
   a07=(a07*a03);
-  a10=(a10*a22);
+  a10=(a10*a21);
   a07=(a07+a10);
   a07=(a01*a07);
   a07=(a00+a07);
-  a10=(a07*a21);
-  a20=(a20-a10);
-  a20=(a11*a20);
-  a10=(a27*a20);
-  a25=(a25+a10);
-  a25=(a01*a25);
-  a25=(a06+a25);
-  a10=(a23*a25);
+  a10=(a07*a15);
+  a10=(a10*a17);
+  a33=(a33-a10);
+  a10=(a31*a33);
+  a29=(a29+a10);
+  a29=(a01*a29);
+  a29=(a06+a29);
+  a10=(a22*a29);
   a04=(a04+a10);
   a10=-3.2237617924528300e-01;
-  a31=2.9525986892242035e+00;
-  a33=(a31*a08);
-  a34=-1.1595793324188385e+01;
-  a35=(a34*a17);
-  a33=(a33+a35);
-  a35=9.8228928516994358e+00;
-  a36=(a35*a20);
-  a33=(a33+a36);
-  a36=-2.9080932784636487e-01;
-  a37=(a24*a15);
-  a38=(a26*a30);
-  a37=(a37+a38);
-  a38=(a12*a09);
-  a39=arg[3]? arg[3][1] : 0;
-  a39=(a39*a32);
+  a14=2.9525986892242035e+00;
+  a12=(a14*a08);
+  a23=-1.1595793324188385e+01;
+  a28=(a23*a16);
+  a12=(a12+a28);
+  a28=9.8228928516994358e+00;
+  a24=(a28*a33);
+  a12=(a12+a24);
+  a24=-2.9080932784636487e-01;
+  a38=(a25*a13);
+  a39=(a30*a20);
   a38=(a38+a39);
-  a07=(a07*a21);
-  a38=(a38+a07);
-  a07=(a12*a28);
-  a38=(a38-a07);
-  a07=(a14*a21);
-  a38=(a38-a07);
-  a14=(a14*a32);
-  a38=(a38-a14);
-  a38=(a29*a38);
-  a14=(a27*a38);
-  a37=(a37+a14);
-  a37=(a01*a37);
-  a37=(a13+a37);
-  a14=(a12*a37);
-  a07=(a24*a19);
-  a39=(a26*a16);
-  a07=(a07+a39);
-  a39=(a27*a28);
-  a07=(a07+a39);
-  a07=(a01*a07);
-  a07=(a18+a07);
-  a39=(a07*a21);
-  a14=(a14+a39);
-  a39=(a12*a25);
-  a14=(a14-a39);
-  a24=(a24*a03);
-  a26=(a26*a22);
-  a24=(a24+a26);
-  a27=(a27*a09);
-  a24=(a24+a27);
-  a24=(a01*a24);
-  a24=(a00+a24);
-  a27=(a24*a21);
-  a14=(a14-a27);
-  a14=(a11*a14);
-  a27=(a36*a14);
-  a33=(a33+a27);
-  a33=(a01*a33);
-  a33=(a06+a33);
-  a27=(a10*a33);
-  a04=(a04+a27);
-  a27=1.3095238095238096e-01;
-  a26=2.8462752525252526e+00;
-  a39=(a26*a08);
-  a40=-1.0757575757575758e+01;
-  a41=(a40*a17);
-  a39=(a39+a41);
-  a41=8.9064227177434727e+00;
-  a42=(a41*a20);
-  a39=(a39+a42);
-  a42=2.7840909090909088e-01;
-  a43=(a42*a14);
-  a39=(a39+a43);
-  a43=-2.7353130360205830e-01;
-  a44=(a31*a15);
-  a45=(a34*a30);
-  a44=(a44+a45);
-  a45=(a35*a38);
-  a44=(a44+a45);
-  a45=(a12*a25);
-  a46=arg[3]? arg[3][2] : 0;
-  a46=(a46*a32);
+  a39=(a31*a34);
+  a38=(a38+a39);
+  a38=(a01*a38);
+  a38=(a11+a38);
+  a39=(a38*a15);
+  a39=(a39*a17);
+  a40=(a25*a19);
+  a41=(a30*a35);
+  a40=(a40+a41);
+  a41=arg[3]? arg[3][1] : 0;
+  a41=(a41*a36);
+  a41=(a41*a37);
+  a07=(a07*a15);
+  a07=(a07*a37);
+  a41=(a41+a07);
+  a07=(a09-a34);
+  a07=(a37*a07);
+  a07=(a07*a26);
+  a41=(a41+a07);
+  a07=(a32*a15);
+  a07=(a07*a37);
+  a41=(a41-a07);
+  a32=(a32*a36);
+  a32=(a32*a37);
+  a41=(a41-a32);
+  a32=(a31*a41);
+  a40=(a40+a32);
+  a40=(a01*a40);
+  a40=(a18+a40);
+  a32=(a40-a29);
+  a32=(a17*a32);
+  a32=(a32*a27);
+  a39=(a39+a32);
+  a25=(a25*a03);
+  a30=(a30*a21);
+  a25=(a25+a30);
+  a31=(a31*a09);
+  a25=(a25+a31);
+  a25=(a01*a25);
+  a25=(a00+a25);
+  a31=(a25*a15);
+  a31=(a31*a17);
+  a39=(a39-a31);
+  a31=(a24*a39);
+  a12=(a12+a31);
+  a12=(a01*a12);
+  a12=(a06+a12);
+  a31=(a10*a12);
+  a04=(a04+a31);
+  a31=1.3095238095238096e-01;
+  a30=2.8462752525252526e+00;
+  a32=(a30*a08);
+  a07=-1.0757575757575758e+01;
+  a42=(a07*a16);
+  a32=(a32+a42);
+  a42=8.9064227177434727e+00;
+  a43=(a42*a33);
+  a32=(a32+a43);
+  a43=2.7840909090909088e-01;
+  a44=(a43*a39);
+  a32=(a32+a44);
+  a44=-2.7353130360205830e-01;
+  a45=(a14*a13);
+  a46=(a23*a20);
   a45=(a45+a46);
-  a24=(a24*a21);
-  a45=(a45+a24);
-  a24=(a12*a37);
-  a45=(a45-a24);
-  a24=(a07*a21);
-  a45=(a45-a24);
-  a07=(a07*a32);
-  a45=(a45-a07);
-  a45=(a29*a45);
-  a07=(a36*a45);
-  a44=(a44+a07);
-  a44=(a01*a44);
-  a44=(a13+a44);
-  a07=(a12*a44);
-  a24=(a31*a19);
-  a46=(a34*a16);
-  a24=(a24+a46);
-  a46=(a35*a28);
-  a24=(a24+a46);
-  a46=(a36*a37);
-  a24=(a24+a46);
-  a24=(a01*a24);
-  a24=(a18+a24);
-  a46=(a24*a21);
-  a07=(a07+a46);
-  a46=(a12*a33);
-  a07=(a07-a46);
-  a31=(a31*a03);
-  a34=(a34*a22);
-  a31=(a31+a34);
-  a35=(a35*a09);
-  a31=(a31+a35);
-  a36=(a36*a25);
-  a31=(a31+a36);
-  a31=(a01*a31);
-  a31=(a00+a31);
-  a36=(a31*a21);
-  a07=(a07-a36);
-  a07=(a11*a07);
-  a36=(a43*a07);
-  a39=(a39+a36);
-  a39=(a01*a39);
-  a39=(a06+a39);
-  a36=(a27*a39);
-  a04=(a04+a36);
+  a46=(a28*a34);
+  a45=(a45+a46);
+  a46=(a24*a40);
+  a45=(a45+a46);
+  a45=(a01*a45);
+  a45=(a11+a45);
+  a46=(a45*a15);
+  a46=(a46*a17);
+  a47=(a14*a19);
+  a48=(a23*a35);
+  a47=(a47+a48);
+  a48=(a28*a41);
+  a47=(a47+a48);
+  a48=arg[3]? arg[3][2] : 0;
+  a48=(a48*a36);
+  a48=(a48*a37);
+  a25=(a25*a15);
+  a25=(a25*a37);
+  a48=(a48+a25);
+  a25=(a29-a40);
+  a25=(a37*a25);
+  a25=(a25*a26);
+  a48=(a48+a25);
+  a25=(a38*a15);
+  a25=(a25*a37);
+  a48=(a48-a25);
+  a38=(a38*a36);
+  a38=(a38*a37);
+  a48=(a48-a38);
+  a38=(a24*a48);
+  a47=(a47+a38);
+  a47=(a01*a47);
+  a47=(a18+a47);
+  a38=(a47-a12);
+  a38=(a17*a38);
+  a38=(a38*a27);
+  a46=(a46+a38);
+  a14=(a14*a03);
+  a23=(a23*a21);
+  a14=(a14+a23);
+  a28=(a28*a09);
+  a14=(a14+a28);
+  a24=(a24*a29);
+  a14=(a14+a24);
+  a14=(a01*a14);
+  a14=(a00+a14);
+  a24=(a14*a15);
+  a24=(a24*a17);
+  a46=(a46-a24);
+  a24=(a44*a46);
+  a32=(a32+a24);
+  a32=(a01*a32);
+  a32=(a06+a32);
+  a24=(a31*a32);
+  a04=(a04+a24);
   a04=(a01*a04);
   a04=(a00+a04);
   if (res[0]!=0) res[0][0]=a04;
-  a36=(a02*a19);
-  a35=(a05*a28);
-  a36=(a36+a35);
-  a35=(a23*a37);
-  a36=(a36+a35);
-  a35=(a10*a44);
-  a36=(a36+a35);
-  a35=(a26*a15);
-  a34=(a40*a30);
-  a35=(a35+a34);
-  a34=(a41*a38);
-  a35=(a35+a34);
-  a34=(a42*a45);
-  a35=(a35+a34);
-  a34=(a12*a33);
-  a46=arg[3]? arg[3][3] : 0;
-  a46=(a46*a32);
-  a34=(a34+a46);
-  a31=(a31*a21);
-  a34=(a34+a31);
-  a31=(a12*a44);
-  a34=(a34-a31);
-  a31=(a24*a21);
-  a34=(a34-a31);
-  a24=(a24*a32);
-  a34=(a34-a24);
-  a34=(a29*a34);
-  a24=(a43*a34);
-  a35=(a35+a24);
-  a35=(a01*a35);
-  a35=(a13+a35);
-  a24=(a27*a35);
-  a36=(a36+a24);
-  a36=(a01*a36);
-  a36=(a18+a36);
-  if (res[0]!=0) res[0][1]=a36;
-  a24=(a02*a08);
-  a31=(a05*a20);
-  a24=(a24+a31);
-  a31=(a23*a14);
-  a24=(a24+a31);
-  a31=(a10*a07);
-  a24=(a24+a31);
-  a31=(a12*a35);
-  a46=(a26*a19);
-  a47=(a40*a16);
-  a46=(a46+a47);
-  a47=(a41*a28);
-  a46=(a46+a47);
-  a47=(a42*a37);
-  a46=(a46+a47);
-  a47=(a43*a44);
-  a46=(a46+a47);
-  a46=(a01*a46);
-  a18=(a18+a46);
-  a46=(a18*a21);
-  a31=(a31+a46);
-  a46=(a12*a39);
-  a31=(a31-a46);
-  a26=(a26*a03);
-  a40=(a40*a22);
-  a26=(a26+a40);
-  a41=(a41*a09);
-  a26=(a26+a41);
-  a42=(a42*a25);
-  a26=(a26+a42);
-  a43=(a43*a33);
-  a26=(a26+a43);
-  a26=(a01*a26);
-  a00=(a00+a26);
-  a26=(a00*a21);
-  a31=(a31-a26);
-  a31=(a11*a31);
-  a26=(a27*a31);
-  a24=(a24+a26);
+  a24=(a02*a13);
+  a28=(a05*a34);
+  a24=(a24+a28);
+  a28=(a22*a40);
+  a24=(a24+a28);
+  a28=(a10*a47);
+  a24=(a24+a28);
+  a28=(a30*a19);
+  a23=(a07*a35);
+  a28=(a28+a23);
+  a23=(a42*a41);
+  a28=(a28+a23);
+  a23=(a43*a48);
+  a28=(a28+a23);
+  a23=arg[3]? arg[3][3] : 0;
+  a23=(a23*a36);
+  a23=(a23*a37);
+  a14=(a14*a15);
+  a14=(a14*a37);
+  a23=(a23+a14);
+  a14=(a12-a47);
+  a14=(a37*a14);
+  a14=(a14*a26);
+  a23=(a23+a14);
+  a14=(a45*a15);
+  a14=(a14*a37);
+  a23=(a23-a14);
+  a45=(a45*a36);
+  a45=(a45*a37);
+  a23=(a23-a45);
+  a45=(a44*a23);
+  a28=(a28+a45);
+  a28=(a01*a28);
+  a28=(a18+a28);
+  a45=(a31*a28);
+  a24=(a24+a45);
   a24=(a01*a24);
-  a06=(a06+a24);
+  a24=(a11+a24);
+  if (res[0]!=0) res[0][1]=a24;
+  a45=(a02*a08);
+  a14=(a05*a33);
+  a45=(a45+a14);
+  a14=(a22*a39);
+  a45=(a45+a14);
+  a14=(a10*a46);
+  a45=(a45+a14);
+  a14=(a30*a13);
+  a38=(a07*a20);
+  a14=(a14+a38);
+  a38=(a42*a34);
+  a14=(a14+a38);
+  a38=(a43*a40);
+  a14=(a14+a38);
+  a38=(a44*a47);
+  a14=(a14+a38);
+  a14=(a01*a14);
+  a11=(a11+a14);
+  a14=(a11*a15);
+  a14=(a14*a17);
+  a38=(a28-a32);
+  a38=(a17*a38);
+  a38=(a38*a27);
+  a14=(a14+a38);
+  a30=(a30*a03);
+  a07=(a07*a21);
+  a30=(a30+a07);
+  a42=(a42*a09);
+  a30=(a30+a42);
+  a43=(a43*a29);
+  a30=(a30+a43);
+  a44=(a44*a12);
+  a30=(a30+a44);
+  a30=(a01*a30);
+  a00=(a00+a30);
+  a30=(a00*a15);
+  a30=(a30*a17);
+  a14=(a14-a30);
+  a30=(a31*a14);
+  a45=(a45+a30);
+  a45=(a01*a45);
+  a06=(a06+a45);
   if (res[0]!=0) res[0][2]=a06;
-  a02=(a02*a15);
-  a05=(a05*a38);
+  a02=(a02*a19);
+  a05=(a05*a41);
   a02=(a02+a05);
-  a23=(a23*a45);
-  a02=(a02+a23);
-  a10=(a10*a34);
+  a22=(a22*a48);
+  a02=(a02+a22);
+  a10=(a10*a23);
   a02=(a02+a10);
-  a10=(a12*a39);
-  a23=arg[3]? arg[3][4] : 0;
-  a23=(a23*a32);
-  a10=(a10+a23);
-  a00=(a00*a21);
+  a10=arg[3]? arg[3][4] : 0;
+  a10=(a10*a36);
+  a10=(a10*a37);
+  a00=(a00*a15);
+  a00=(a00*a37);
   a10=(a10+a00);
-  a00=(a12*a35);
+  a00=(a32-a28);
+  a00=(a37*a00);
+  a00=(a00*a26);
+  a10=(a10+a00);
+  a00=(a11*a15);
+  a00=(a00*a37);
   a10=(a10-a00);
-  a00=(a18*a21);
-  a10=(a10-a00);
-  a18=(a18*a32);
-  a10=(a10-a18);
-  a10=(a29*a10);
-  a27=(a27*a10);
-  a02=(a02+a27);
+  a11=(a11*a36);
+  a11=(a11*a37);
+  a10=(a10-a11);
+  a31=(a31*a10);
+  a02=(a02+a31);
   a02=(a01*a02);
-  a13=(a13+a02);
-  if (res[0]!=0) res[0][3]=a13;
-  if (res[1]!=0) res[1][0]=a22;
-  if (res[1]!=0) res[1][1]=a16;
-  if (res[1]!=0) res[1][2]=a17;
-  if (res[1]!=0) res[1][3]=a30;
+  a18=(a18+a02);
+  if (res[0]!=0) res[0][3]=a18;
+  if (res[1]!=0) res[1][0]=a21;
+  if (res[1]!=0) res[1][1]=a20;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a35;
   if (res[1]!=0) res[1][4]=a09;
-  if (res[1]!=0) res[1][5]=a28;
-  if (res[1]!=0) res[1][6]=a20;
-  if (res[1]!=0) res[1][7]=a38;
-  if (res[1]!=0) res[1][8]=a25;
-  if (res[1]!=0) res[1][9]=a37;
-  if (res[1]!=0) res[1][10]=a14;
-  if (res[1]!=0) res[1][11]=a45;
-  if (res[1]!=0) res[1][12]=a33;
-  if (res[1]!=0) res[1][13]=a44;
-  if (res[1]!=0) res[1][14]=a07;
-  if (res[1]!=0) res[1][15]=a34;
-  if (res[1]!=0) res[1][16]=a39;
-  if (res[1]!=0) res[1][17]=a35;
-  if (res[1]!=0) res[1][18]=a31;
+  if (res[1]!=0) res[1][5]=a34;
+  if (res[1]!=0) res[1][6]=a33;
+  if (res[1]!=0) res[1][7]=a41;
+  if (res[1]!=0) res[1][8]=a29;
+  if (res[1]!=0) res[1][9]=a40;
+  if (res[1]!=0) res[1][10]=a39;
+  if (res[1]!=0) res[1][11]=a48;
+  if (res[1]!=0) res[1][12]=a12;
+  if (res[1]!=0) res[1][13]=a47;
+  if (res[1]!=0) res[1][14]=a46;
+  if (res[1]!=0) res[1][15]=a23;
+  if (res[1]!=0) res[1][16]=a32;
+  if (res[1]!=0) res[1][17]=a28;
+  if (res[1]!=0) res[1][18]=a14;
   if (res[1]!=0) res[1][19]=a10;
   if (res[1]!=0) res[1][20]=a06;
-  if (res[1]!=0) res[1][21]=a13;
-  a30=(a12*a13);
-  a17=(a36*a21);
-  a30=(a30+a17);
-  a17=(a12*a06);
-  a30=(a30-a17);
-  a17=(a04*a21);
-  a30=(a30-a17);
-  a11=(a11*a30);
-  if (res[1]!=0) res[1][22]=a11;
-  a30=(a12*a06);
-  a17=arg[3]? arg[3][5] : 0;
-  a17=(a17*a32);
-  a30=(a30+a17);
-  a04=(a04*a21);
-  a30=(a30+a04);
-  a12=(a12*a13);
-  a30=(a30-a12);
-  a21=(a36*a21);
-  a30=(a30-a21);
-  a36=(a36*a32);
-  a30=(a30-a36);
-  a29=(a29*a30);
-  if (res[1]!=0) res[1][23]=a29;
-  a30=1.2326388888888888e-03;
-  a36=(a30*a03);
-  a32=-4.2527702905061394e-03;
-  a21=(a32*a09);
-  a36=(a36+a21);
-  a21=3.6979166666666667e-02;
-  a12=(a21*a25);
-  a36=(a36+a12);
-  a12=-5.0863797169811320e-02;
-  a04=(a12*a33);
-  a36=(a36+a04);
-  a04=4.1904761904761903e-02;
-  a17=(a04*a39);
-  a36=(a36+a17);
+  if (res[1]!=0) res[1][21]=a18;
+  a35=(a24*a15);
+  a35=(a35*a17);
+  a16=(a18-a06);
+  a16=(a17*a16);
+  a16=(a16*a27);
+  a35=(a35+a16);
+  a16=(a04*a15);
+  a16=(a16*a17);
+  a35=(a35-a16);
+  if (res[1]!=0) res[1][22]=a35;
+  a16=arg[3]? arg[3][5] : 0;
+  a16=(a16*a36);
+  a16=(a16*a37);
+  a04=(a04*a15);
+  a04=(a04*a37);
+  a16=(a16+a04);
+  a04=(a06-a18);
+  a04=(a37*a04);
+  a04=(a04*a26);
+  a16=(a16+a04);
+  a15=(a24*a15);
+  a15=(a15*a37);
+  a16=(a16-a15);
+  a24=(a24*a36);
+  a24=(a24*a37);
+  a16=(a16-a24);
+  if (res[1]!=0) res[1][23]=a16;
+  a24=1.2326388888888888e-03;
+  a37=(a24*a03);
+  a36=-4.2527702905061394e-03;
+  a15=(a36*a09);
+  a37=(a37+a15);
+  a15=3.6979166666666667e-02;
+  a04=(a15*a29);
+  a37=(a37+a04);
+  a04=-5.0863797169811320e-02;
+  a26=(a04*a12);
+  a37=(a37+a26);
+  a26=4.1904761904761903e-02;
+  a17=(a26*a32);
+  a37=(a37+a17);
   a17=-2.5000000000000001e-02;
-  a16=(a17*a06);
-  a36=(a36+a16);
-  a36=(a01*a36);
-  if (res[2]!=0) res[2][0]=a36;
-  a36=(a30*a19);
-  a16=(a32*a28);
-  a36=(a36+a16);
-  a16=(a21*a37);
-  a36=(a36+a16);
-  a16=(a12*a44);
-  a36=(a36+a16);
-  a16=(a04*a35);
-  a36=(a36+a16);
-  a16=(a17*a13);
-  a36=(a36+a16);
-  a36=(a01*a36);
-  if (res[2]!=0) res[2][1]=a36;
-  a36=(a30*a08);
-  a16=(a32*a20);
-  a36=(a36+a16);
-  a16=(a21*a14);
-  a36=(a36+a16);
-  a16=(a12*a07);
-  a36=(a36+a16);
-  a16=(a04*a31);
-  a36=(a36+a16);
-  a16=(a17*a11);
-  a36=(a36+a16);
-  a36=(a01*a36);
-  if (res[2]!=0) res[2][2]=a36;
-  a30=(a30*a15);
-  a32=(a32*a38);
-  a30=(a30+a32);
-  a21=(a21*a45);
-  a30=(a30+a21);
-  a12=(a12*a34);
-  a30=(a30+a12);
-  a04=(a04*a10);
-  a30=(a30+a04);
-  a17=(a17*a29);
-  a30=(a30+a17);
-  a30=(a01*a30);
-  if (res[2]!=0) res[2][3]=a30;
-  a30=-1.1270175653862835e+00;
-  a03=(a30*a03);
+  a27=(a17*a06);
+  a37=(a37+a27);
+  a37=(a01*a37);
+  if (res[2]!=0) res[2][0]=a37;
+  a37=(a24*a13);
+  a27=(a36*a34);
+  a37=(a37+a27);
+  a27=(a15*a40);
+  a37=(a37+a27);
+  a27=(a04*a47);
+  a37=(a37+a27);
+  a27=(a26*a28);
+  a37=(a37+a27);
+  a27=(a17*a18);
+  a37=(a37+a27);
+  a37=(a01*a37);
+  if (res[2]!=0) res[2][1]=a37;
+  a37=(a24*a08);
+  a27=(a36*a33);
+  a37=(a37+a27);
+  a27=(a15*a39);
+  a37=(a37+a27);
+  a27=(a04*a46);
+  a37=(a37+a27);
+  a27=(a26*a14);
+  a37=(a37+a27);
+  a27=(a17*a35);
+  a37=(a37+a27);
+  a37=(a01*a37);
+  if (res[2]!=0) res[2][2]=a37;
+  a24=(a24*a19);
+  a36=(a36*a41);
+  a24=(a24+a36);
+  a15=(a15*a48);
+  a24=(a24+a15);
+  a04=(a04*a23);
+  a24=(a24+a04);
+  a26=(a26*a10);
+  a24=(a24+a26);
+  a17=(a17*a16);
+  a24=(a24+a17);
+  a24=(a01*a24);
+  if (res[2]!=0) res[2][3]=a24;
+  a24=-1.1270175653862835e+00;
+  a03=(a24*a03);
   a17=2.6754244843515980e+00;
   a09=(a17*a09);
   a03=(a03+a09);
   a09=-5.6855269615885042e+00;
-  a25=(a09*a25);
-  a03=(a03+a25);
-  a25=3.5219323679207912e+00;
-  a33=(a25*a33);
-  a03=(a03+a33);
-  a33=-1.7672812570757455e+00;
-  a39=(a33*a39);
-  a03=(a03+a39);
-  a39=2.3824689317781438e+00;
-  a06=(a39*a06);
+  a29=(a09*a29);
+  a03=(a03+a29);
+  a29=3.5219323679207912e+00;
+  a12=(a29*a12);
+  a03=(a03+a12);
+  a12=-1.7672812570757455e+00;
+  a32=(a12*a32);
+  a03=(a03+a32);
+  a32=2.3824689317781438e+00;
+  a06=(a32*a06);
   a03=(a03+a06);
   a03=(a01*a03);
   if (res[3]!=0) res[3][0]=a03;
-  a19=(a30*a19);
-  a28=(a17*a28);
-  a19=(a19+a28);
-  a37=(a09*a37);
-  a19=(a19+a37);
-  a44=(a25*a44);
-  a19=(a19+a44);
-  a35=(a33*a35);
-  a19=(a19+a35);
-  a13=(a39*a13);
-  a19=(a19+a13);
-  a19=(a01*a19);
-  if (res[3]!=0) res[3][1]=a19;
-  a08=(a30*a08);
-  a20=(a17*a20);
-  a08=(a08+a20);
-  a14=(a09*a14);
+  a13=(a24*a13);
+  a34=(a17*a34);
+  a13=(a13+a34);
+  a40=(a09*a40);
+  a13=(a13+a40);
+  a47=(a29*a47);
+  a13=(a13+a47);
+  a28=(a12*a28);
+  a13=(a13+a28);
+  a18=(a32*a18);
+  a13=(a13+a18);
+  a13=(a01*a13);
+  if (res[3]!=0) res[3][1]=a13;
+  a08=(a24*a08);
+  a33=(a17*a33);
+  a08=(a08+a33);
+  a39=(a09*a39);
+  a08=(a08+a39);
+  a46=(a29*a46);
+  a08=(a08+a46);
+  a14=(a12*a14);
   a08=(a08+a14);
-  a07=(a25*a07);
-  a08=(a08+a07);
-  a31=(a33*a31);
-  a08=(a08+a31);
-  a11=(a39*a11);
-  a08=(a08+a11);
+  a35=(a32*a35);
+  a08=(a08+a35);
   a08=(a01*a08);
   if (res[3]!=0) res[3][2]=a08;
-  a30=(a30*a15);
-  a17=(a17*a38);
-  a30=(a30+a17);
-  a09=(a09*a45);
-  a30=(a30+a09);
-  a25=(a25*a34);
-  a30=(a30+a25);
-  a33=(a33*a10);
-  a30=(a30+a33);
-  a39=(a39*a29);
-  a30=(a30+a39);
-  a01=(a01*a30);
+  a24=(a24*a19);
+  a17=(a17*a41);
+  a24=(a24+a17);
+  a09=(a09*a48);
+  a24=(a24+a09);
+  a29=(a29*a23);
+  a24=(a24+a29);
+  a12=(a12*a10);
+  a24=(a24+a12);
+  a32=(a32*a16);
+  a24=(a24+a32);
+  a01=(a01*a24);
   if (res[3]!=0) res[3][3]=a01;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f19(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f21(arg, res, iw, w, mem);
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper_checkout(void) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_mode_checkout(void) {
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_damper_release(int mem) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_mode_release(int mem) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_damper_incref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_mode_incref(void) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_damper_decref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_mode_decref(void) {
 }
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_damper_n_in(void) { return 7;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_mode_n_in(void) { return 7;}
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_damper_n_out(void) { return 4;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_mode_n_out(void) { return 4;}
 
-CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_dp5_stages_damper_default_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_dp5_stages_mode_default_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_damper_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_mode_name_in(casadi_int i) {
   switch (i) {
     case 0: return "y";
     case 1: return "k1";
@@ -4108,12 +4671,12 @@ CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_damper_name_in(casadi_
     case 3: return "u";
     case 4: return "p";
     case 5: return "q";
-    case 6: return "c";
+    case 6: return "b";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_damper_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_mode_name_out(casadi_int i) {
   switch (i) {
     case 0: return "y_new";
     case 1: return "k";
@@ -4123,7 +4686,7 @@ CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_damper_name_out(casadi
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_mode_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s0;
@@ -4136,7 +4699,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_mode_sparsity_out(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s6;
@@ -4146,7 +4709,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_
   }
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 7;
   if (sz_res) *sz_res = 4;
   if (sz_iw) *sz_iw = 0;
@@ -4154,7 +4717,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper_work(casadi_int *sz_arg
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 7*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 4*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
@@ -4162,13 +4725,14 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_damper_work_bytes(casadi_int *
   return 0;
 }
 
-/* skyhook_onoff_dp5_stages_sliding:(y[4],k1[4],h,u[6],p[6],q[2])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* skyhook_onoff_dp5_stages_slide0:(y[4],k1[4],h,u[6],p[6],q[2],b)->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
   casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
-  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57;
+  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57, a58, a59;
+  casadi_real a60, a61, a62, a63, a64, a65, a66, a67, a68;
   a00=arg[0]? arg[0][0] : 0;
   a01=arg[2]? arg[2][0] : 0;
   a02=9.1145833333333329e-02;
@@ -4180,990 +4744,1043 @@ static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw
   a08=arg[1]? arg[1][2] : 0;
   a09=(a07*a08);
   a10=2.2500000000000001e-01;
-  a11=arg[5]? arg[5][0] : 0;
-  a12=arg[0]? arg[0][3] : 0;
-  a13=2.0000000000000001e-01;
-  a14=arg[1]? arg[1][3] : 0;
-  a15=(a13*a14);
+  a11=1.;
+  a12=0.;
+  a13=-1000.;
+  a14=2.0000000000000001e-01;
+  a15=(a14*a08);
   a15=(a01*a15);
-  a15=(a12+a15);
-  a16=arg[4]? arg[4][5] : 0;
+  a15=(a06+a15);
+  a16=casadi_sq(a15);
+  a16=(a13*a16);
   a17=arg[4]? arg[4][4] : 0;
-  a18=(a13*a08);
-  a18=(a01*a18);
-  a18=(a06+a18);
-  a19=arg[4]? arg[4][0] : 0;
-  a20=(a18*a19);
-  a21=arg[0]? arg[0][1] : 0;
-  a22=arg[1]? arg[1][1] : 0;
-  a23=(a13*a22);
-  a23=(a01*a23);
-  a23=(a21+a23);
-  a24=arg[4]? arg[4][2] : 0;
-  a25=(a23*a24);
+  a18=arg[5]? arg[5][1] : 0;
+  a19=(a17*a18);
+  a20=arg[0]? arg[0][3] : 0;
+  a21=arg[1]? arg[1][3] : 0;
+  a22=(a14*a21);
+  a22=(a01*a22);
+  a22=(a20+a22);
+  a23=(a15-a22);
+  a24=(a19*a23);
+  a25=arg[3]? arg[3][0] : 0;
   a26=arg[4]? arg[4][3] : 0;
-  a27=(a23*a26);
-  a27=(a25+a27);
-  a28=arg[3]? arg[3][0] : 0;
-  a29=(a28*a26);
-  a27=(a27-a29);
-  a13=(a13*a03);
-  a13=(a01*a13);
-  a13=(a00+a13);
-  a29=(a13*a24);
-  a27=(a27-a29);
-  a20=(a20*a27);
-  a27=arg[4]? arg[4][1] : 0;
-  a30=(a24*a27);
-  a31=(a15*a13);
-  a32=(a15*a23);
-  a31=(a31-a32);
-  a32=-2.;
-  a33=(a32*a18);
-  a33=(a33*a13);
-  a31=(a31+a33);
-  a33=(2.*a18);
-  a33=(a33*a23);
-  a31=(a31+a33);
-  a31=(a30*a31);
-  a20=(a20+a31);
-  a31=1000.;
-  a33=(a31*a18);
-  a33=(a33*a19);
-  a33=(a33*a27);
-  a34=(a18-a15);
-  a33=(a33*a34);
-  a20=(a20+a33);
-  a33=casadi_sq(a15);
-  a35=casadi_sq(a18);
-  a35=(2.*a35);
-  a33=(a33+a35);
-  a35=-3.;
-  a36=(a35*a18);
-  a36=(a36*a15);
-  a33=(a33+a36);
-  a33=(a27*a33);
-  a36=(a18*a19);
-  a36=(a36*a34);
-  a33=(a33+a36);
-  a20=(a20/a33);
-  a20=casadi_fmax(a17,a20);
-  a20=casadi_fmin(a16,a20);
-  a33=(a15*a20);
-  a33=(a33+a25);
-  a20=(a18*a20);
-  a33=(a33-a20);
-  a33=(a33-a29);
-  a33=(a11*a33);
-  a29=(a10*a33);
-  a09=(a09+a29);
+  a27=(a25*a26);
+  a27=(a27*a18);
+  a24=(a24+a27);
+  a28=(a14*a03);
+  a28=(a01*a28);
+  a28=(a00+a28);
+  a29=arg[4]? arg[4][2] : 0;
+  a30=(a28*a29);
+  a30=(a30*a18);
+  a24=(a24+a30);
+  a31=arg[0]? arg[0][1] : 0;
+  a32=arg[1]? arg[1][1] : 0;
+  a14=(a14*a32);
+  a14=(a01*a14);
+  a14=(a31+a14);
+  a33=(a14*a29);
+  a33=(a33*a18);
+  a24=(a24-a33);
+  a34=(a14*a26);
+  a34=(a34*a18);
+  a24=(a24-a34);
+  a24=(a15*a24);
+  a16=(a16+a24);
+  a35=(2.*a15);
+  a35=(a35-a22);
+  a36=arg[5]? arg[5][0] : 0;
+  a37=(a17*a36);
+  a38=(a22-a15);
+  a39=(a37*a38);
+  a40=(a14*a29);
+  a40=(a40*a36);
+  a39=(a39+a40);
+  a41=(a28*a29);
+  a41=(a41*a36);
+  a39=(a39-a41);
+  a42=(a35*a39);
+  a16=(a16-a42);
+  a43=1000.;
+  a44=(a43*a15);
+  a44=(a44*a22);
+  a16=(a16+a44);
+  a44=arg[4]? arg[4][5] : 0;
+  a45=(a44*a36);
+  a38=(a45*a38);
+  a38=(a38+a40);
+  a38=(a38-a41);
+  a35=(a35*a38);
+  a24=(a24+a35);
+  a35=(a44*a18);
+  a23=(a35*a23);
+  a23=(a23+a27);
+  a23=(a23+a30);
+  a23=(a23-a33);
+  a23=(a23-a34);
+  a23=(a15*a23);
+  a24=(a24-a23);
+  a24=(a24-a42);
+  a16=(a16/a24);
+  a16=casadi_fmax(a12,a16);
+  a16=casadi_fmin(a11,a16);
+  a24=(a11-a16);
+  a24=(a24*a39);
+  a38=(a38*a16);
+  a24=(a24+a38);
+  a38=(a10*a24);
+  a09=(a09+a38);
   a09=(a01*a09);
   a09=(a06+a09);
-  a29=(a05*a09);
-  a04=(a04+a29);
-  a29=6.5104166666666663e-01;
-  a20=9.7777777777777775e-01;
-  a25=(a20*a08);
-  a36=-3.7333333333333334e+00;
-  a34=(a36*a33);
-  a25=(a25+a34);
-  a34=3.5555555555555554e+00;
-  a37=(a07*a14);
-  a38=arg[5]? arg[5][1] : 0;
-  a39=(a18*a19);
-  a40=(a23*a24);
-  a41=(a23*a26);
-  a40=(a40+a41);
-  a41=(a28*a26);
-  a40=(a40-a41);
-  a41=(a13*a24);
-  a40=(a40-a41);
-  a39=(a39*a40);
-  a40=(a24*a27);
-  a41=(a15*a13);
-  a42=(a15*a23);
-  a41=(a41-a42);
-  a42=(a32*a18);
-  a42=(a42*a13);
-  a41=(a41+a42);
-  a42=(2.*a18);
-  a42=(a42*a23);
-  a41=(a41+a42);
-  a41=(a40*a41);
-  a39=(a39+a41);
-  a41=(a31*a18);
-  a41=(a41*a19);
-  a41=(a41*a27);
-  a42=(a18-a15);
-  a41=(a41*a42);
-  a39=(a39+a41);
-  a41=casadi_sq(a15);
-  a43=casadi_sq(a18);
-  a43=(2.*a43);
-  a41=(a41+a43);
-  a43=(a35*a18);
-  a43=(a43*a15);
-  a41=(a41+a43);
-  a41=(a27*a41);
-  a43=(a18*a19);
-  a43=(a43*a42);
-  a41=(a41+a43);
-  a39=(a39/a41);
-  a39=casadi_fmax(a17,a39);
-  a39=casadi_fmin(a16,a39);
-  a41=(a18*a39);
-  a28=(a28*a26);
-  a41=(a41+a28);
-  a13=(a13*a24);
-  a41=(a41+a13);
-  a39=(a15*a39);
-  a41=(a41-a39);
-  a39=(a23*a24);
-  a41=(a41-a39);
-  a23=(a23*a26);
-  a41=(a41-a23);
-  a41=(a38*a41);
-  a23=(a10*a41);
-  a37=(a37+a23);
-  a37=(a01*a37);
-  a37=(a12+a37);
-  a23=(a09*a19);
-  a39=(a07*a22);
-  a13=(a10*a15);
-  a39=(a39+a13);
-  a39=(a01*a39);
-  a39=(a21+a39);
-  a13=(a39*a24);
-  a28=(a39*a26);
-  a28=(a13+a28);
-  a43=arg[3]? arg[3][1] : 0;
-  a42=(a43*a26);
-  a28=(a28-a42);
-  a07=(a07*a03);
-  a10=(a10*a18);
+  a38=(a05*a09);
+  a04=(a04+a38);
+  a38=6.5104166666666663e-01;
+  a16=9.7777777777777775e-01;
+  a39=(a16*a08);
+  a42=-3.7333333333333334e+00;
+  a23=(a42*a24);
+  a39=(a39+a23);
+  a23=3.5555555555555554e+00;
+  a34=casadi_sq(a09);
+  a34=(a13*a34);
+  a33=(a07*a21);
+  a30=casadi_sq(a15);
+  a30=(a13*a30);
+  a27=(a17*a18);
+  a41=(a15-a22);
+  a40=(a27*a41);
+  a25=(a25*a26);
+  a25=(a25*a18);
+  a40=(a40+a25);
+  a46=(a28*a29);
+  a46=(a46*a18);
+  a40=(a40+a46);
+  a47=(a14*a29);
+  a47=(a47*a18);
+  a40=(a40-a47);
+  a48=(a14*a26);
+  a48=(a48*a18);
+  a40=(a40-a48);
+  a49=(a15*a40);
+  a30=(a30+a49);
+  a50=(2.*a15);
+  a50=(a50-a22);
+  a17=(a17*a36);
+  a51=(a22-a15);
+  a52=(a17*a51);
+  a14=(a14*a29);
+  a14=(a14*a36);
+  a52=(a52+a14);
+  a28=(a28*a29);
+  a28=(a28*a36);
+  a52=(a52-a28);
+  a52=(a50*a52);
+  a30=(a30-a52);
+  a53=(a43*a15);
+  a53=(a53*a22);
+  a30=(a30+a53);
+  a53=(a44*a36);
+  a51=(a53*a51);
+  a51=(a51+a14);
+  a51=(a51-a28);
+  a50=(a50*a51);
+  a49=(a49+a50);
+  a44=(a44*a18);
+  a41=(a44*a41);
+  a41=(a41+a25);
+  a41=(a41+a46);
+  a41=(a41-a47);
+  a41=(a41-a48);
+  a48=(a15*a41);
+  a49=(a49-a48);
+  a49=(a49-a52);
+  a30=(a30/a49);
+  a30=casadi_fmax(a12,a30);
+  a30=casadi_fmin(a11,a30);
+  a49=(a11-a30);
+  a49=(a49*a40);
+  a41=(a41*a30);
+  a49=(a49+a41);
+  a41=(a10*a49);
+  a33=(a33+a41);
+  a33=(a01*a33);
+  a33=(a20+a33);
+  a41=(a09-a33);
+  a30=(a19*a41);
+  a40=arg[3]? arg[3][1] : 0;
+  a52=(a40*a26);
+  a52=(a52*a18);
+  a30=(a30+a52);
+  a48=(a07*a03);
+  a47=(a10*a15);
+  a48=(a48+a47);
+  a48=(a01*a48);
+  a48=(a00+a48);
+  a47=(a48*a29);
+  a47=(a47*a18);
+  a30=(a30+a47);
+  a07=(a07*a32);
+  a10=(a10*a22);
   a07=(a07+a10);
   a07=(a01*a07);
-  a07=(a00+a07);
-  a10=(a07*a24);
-  a28=(a28-a10);
-  a23=(a23*a28);
-  a28=(a37*a07);
-  a42=(a37*a39);
-  a28=(a28-a42);
-  a42=(a32*a09);
-  a42=(a42*a07);
-  a28=(a28+a42);
-  a42=(2.*a09);
-  a42=(a42*a39);
-  a28=(a28+a42);
-  a28=(a30*a28);
-  a23=(a23+a28);
-  a28=(a31*a09);
-  a28=(a28*a19);
-  a28=(a28*a27);
-  a42=(a09-a37);
-  a28=(a28*a42);
-  a23=(a23+a28);
-  a28=casadi_sq(a37);
-  a44=casadi_sq(a09);
-  a44=(2.*a44);
-  a28=(a28+a44);
-  a44=(a35*a09);
-  a44=(a44*a37);
-  a28=(a28+a44);
-  a28=(a27*a28);
-  a44=(a09*a19);
-  a44=(a44*a42);
-  a28=(a28+a44);
-  a23=(a23/a28);
-  a23=casadi_fmax(a17,a23);
-  a23=casadi_fmin(a16,a23);
-  a28=(a37*a23);
-  a28=(a28+a13);
-  a23=(a09*a23);
-  a28=(a28-a23);
-  a28=(a28-a10);
-  a28=(a11*a28);
-  a10=(a34*a28);
-  a25=(a25+a10);
-  a25=(a01*a25);
-  a25=(a06+a25);
-  a10=(a29*a25);
-  a04=(a04+a10);
-  a10=-3.2237617924528300e-01;
-  a23=2.9525986892242035e+00;
-  a13=(a23*a08);
-  a44=-1.1595793324188385e+01;
-  a42=(a44*a33);
-  a13=(a13+a42);
-  a42=9.8228928516994358e+00;
-  a45=(a42*a28);
-  a13=(a13+a45);
-  a45=-2.9080932784636487e-01;
-  a46=(a20*a14);
-  a47=(a36*a41);
-  a46=(a46+a47);
-  a47=(a09*a19);
-  a48=(a39*a24);
-  a49=(a39*a26);
-  a48=(a48+a49);
-  a49=(a43*a26);
-  a48=(a48-a49);
-  a49=(a07*a24);
-  a48=(a48-a49);
-  a47=(a47*a48);
-  a48=(a37*a07);
-  a49=(a37*a39);
-  a48=(a48-a49);
-  a49=(a32*a09);
-  a49=(a49*a07);
-  a48=(a48+a49);
-  a49=(2.*a09);
-  a49=(a49*a39);
-  a48=(a48+a49);
-  a48=(a40*a48);
-  a47=(a47+a48);
-  a48=(a31*a09);
-  a48=(a48*a19);
-  a48=(a48*a27);
-  a49=(a09-a37);
-  a48=(a48*a49);
-  a47=(a47+a48);
-  a48=casadi_sq(a37);
-  a50=casadi_sq(a09);
-  a50=(2.*a50);
-  a48=(a48+a50);
-  a50=(a35*a09);
-  a50=(a50*a37);
-  a48=(a48+a50);
-  a48=(a27*a48);
-  a50=(a09*a19);
-  a50=(a50*a49);
-  a48=(a48+a50);
-  a47=(a47/a48);
-  a47=casadi_fmax(a17,a47);
-  a47=casadi_fmin(a16,a47);
-  a48=(a09*a47);
-  a43=(a43*a26);
-  a48=(a48+a43);
-  a07=(a07*a24);
-  a48=(a48+a07);
-  a47=(a37*a47);
-  a48=(a48-a47);
-  a47=(a39*a24);
-  a48=(a48-a47);
-  a39=(a39*a26);
-  a48=(a48-a39);
-  a48=(a38*a48);
-  a39=(a34*a48);
-  a46=(a46+a39);
-  a46=(a01*a46);
-  a46=(a12+a46);
-  a39=(a25*a19);
-  a47=(a20*a22);
-  a07=(a36*a15);
-  a47=(a47+a07);
-  a07=(a34*a37);
-  a47=(a47+a07);
+  a07=(a31+a07);
+  a10=(a07*a29);
+  a10=(a10*a18);
+  a30=(a30-a10);
+  a46=(a07*a26);
+  a46=(a46*a18);
+  a30=(a30-a46);
+  a30=(a09*a30);
+  a34=(a34+a30);
+  a25=(2.*a09);
+  a25=(a25-a33);
+  a50=(a33-a09);
+  a51=(a37*a50);
+  a28=(a07*a29);
+  a28=(a28*a36);
+  a51=(a51+a28);
+  a14=(a48*a29);
+  a14=(a14*a36);
+  a51=(a51-a14);
+  a54=(a25*a51);
+  a34=(a34-a54);
+  a55=(a43*a09);
+  a55=(a55*a33);
+  a34=(a34+a55);
+  a50=(a45*a50);
+  a50=(a50+a28);
+  a50=(a50-a14);
+  a25=(a25*a50);
+  a30=(a30+a25);
+  a41=(a35*a41);
+  a41=(a41+a52);
+  a41=(a41+a47);
+  a41=(a41-a10);
+  a41=(a41-a46);
+  a41=(a09*a41);
+  a30=(a30-a41);
+  a30=(a30-a54);
+  a34=(a34/a30);
+  a34=casadi_fmax(a12,a34);
+  a34=casadi_fmin(a11,a34);
+  a30=(a11-a34);
+  a30=(a30*a51);
+  a50=(a50*a34);
+  a30=(a30+a50);
+  a50=(a23*a30);
+  a39=(a39+a50);
+  a39=(a01*a39);
+  a39=(a06+a39);
+  a50=(a38*a39);
+  a04=(a04+a50);
+  a50=-3.2237617924528300e-01;
+  a34=2.9525986892242035e+00;
+  a51=(a34*a08);
+  a54=-1.1595793324188385e+01;
+  a41=(a54*a24);
+  a51=(a51+a41);
+  a41=9.8228928516994358e+00;
+  a46=(a41*a30);
+  a51=(a51+a46);
+  a46=-2.9080932784636487e-01;
+  a10=casadi_sq(a39);
+  a10=(a13*a10);
+  a47=(a16*a21);
+  a52=(a42*a49);
+  a47=(a47+a52);
+  a52=casadi_sq(a09);
+  a52=(a13*a52);
+  a25=(a09-a33);
+  a14=(a27*a25);
+  a40=(a40*a26);
+  a40=(a40*a18);
+  a14=(a14+a40);
+  a28=(a48*a29);
+  a28=(a28*a18);
+  a14=(a14+a28);
+  a55=(a07*a29);
+  a55=(a55*a18);
+  a14=(a14-a55);
+  a56=(a07*a26);
+  a56=(a56*a18);
+  a14=(a14-a56);
+  a57=(a09*a14);
+  a52=(a52+a57);
+  a58=(2.*a09);
+  a58=(a58-a33);
+  a59=(a33-a09);
+  a60=(a17*a59);
+  a07=(a07*a29);
+  a07=(a07*a36);
+  a60=(a60+a07);
+  a48=(a48*a29);
+  a48=(a48*a36);
+  a60=(a60-a48);
+  a60=(a58*a60);
+  a52=(a52-a60);
+  a61=(a43*a09);
+  a61=(a61*a33);
+  a52=(a52+a61);
+  a59=(a53*a59);
+  a59=(a59+a07);
+  a59=(a59-a48);
+  a58=(a58*a59);
+  a57=(a57+a58);
+  a25=(a44*a25);
+  a25=(a25+a40);
+  a25=(a25+a28);
+  a25=(a25-a55);
+  a25=(a25-a56);
+  a56=(a09*a25);
+  a57=(a57-a56);
+  a57=(a57-a60);
+  a52=(a52/a57);
+  a52=casadi_fmax(a12,a52);
+  a52=casadi_fmin(a11,a52);
+  a57=(a11-a52);
+  a57=(a57*a14);
+  a25=(a25*a52);
+  a57=(a57+a25);
+  a25=(a23*a57);
+  a47=(a47+a25);
   a47=(a01*a47);
-  a47=(a21+a47);
-  a07=(a47*a24);
-  a43=(a47*a26);
-  a43=(a07+a43);
-  a50=arg[3]? arg[3][2] : 0;
-  a49=(a50*a26);
-  a43=(a43-a49);
-  a20=(a20*a03);
-  a36=(a36*a18);
-  a20=(a20+a36);
-  a34=(a34*a09);
-  a20=(a20+a34);
-  a20=(a01*a20);
-  a20=(a00+a20);
-  a34=(a20*a24);
-  a43=(a43-a34);
-  a39=(a39*a43);
-  a43=(a46*a20);
-  a36=(a46*a47);
-  a43=(a43-a36);
-  a36=(a32*a25);
-  a36=(a36*a20);
-  a43=(a43+a36);
-  a36=(2.*a25);
-  a36=(a36*a47);
-  a43=(a43+a36);
-  a43=(a30*a43);
-  a39=(a39+a43);
-  a43=(a31*a25);
-  a43=(a43*a19);
-  a43=(a43*a27);
-  a36=(a25-a46);
-  a43=(a43*a36);
-  a39=(a39+a43);
-  a43=casadi_sq(a46);
-  a49=casadi_sq(a25);
-  a49=(2.*a49);
-  a43=(a43+a49);
-  a49=(a35*a25);
-  a49=(a49*a46);
-  a43=(a43+a49);
-  a43=(a27*a43);
-  a49=(a25*a19);
-  a49=(a49*a36);
-  a43=(a43+a49);
-  a39=(a39/a43);
-  a39=casadi_fmax(a17,a39);
-  a39=casadi_fmin(a16,a39);
-  a43=(a46*a39);
-  a43=(a43+a07);
-  a39=(a25*a39);
-  a43=(a43-a39);
-  a43=(a43-a34);
-  a43=(a11*a43);
-  a34=(a45*a43);
-  a13=(a13+a34);
-  a13=(a01*a13);
-  a13=(a06+a13);
-  a34=(a10*a13);
-  a04=(a04+a34);
-  a34=1.3095238095238096e-01;
-  a39=2.8462752525252526e+00;
-  a07=(a39*a08);
-  a49=-1.0757575757575758e+01;
-  a36=(a49*a33);
-  a07=(a07+a36);
-  a36=8.9064227177434727e+00;
-  a51=(a36*a28);
-  a07=(a07+a51);
-  a51=2.7840909090909088e-01;
-  a52=(a51*a43);
-  a07=(a07+a52);
-  a52=-2.7353130360205830e-01;
-  a53=(a23*a14);
-  a54=(a44*a41);
-  a53=(a53+a54);
-  a54=(a42*a48);
-  a53=(a53+a54);
-  a54=(a25*a19);
-  a55=(a47*a24);
-  a56=(a47*a26);
-  a55=(a55+a56);
-  a56=(a50*a26);
+  a47=(a20+a47);
+  a25=(a39-a47);
+  a52=(a19*a25);
+  a14=arg[3]? arg[3][2] : 0;
+  a60=(a14*a26);
+  a60=(a60*a18);
+  a52=(a52+a60);
+  a56=(a16*a03);
+  a55=(a42*a15);
+  a56=(a56+a55);
+  a55=(a23*a09);
+  a56=(a56+a55);
+  a56=(a01*a56);
+  a56=(a00+a56);
+  a55=(a56*a29);
+  a55=(a55*a18);
+  a52=(a52+a55);
+  a16=(a16*a32);
+  a42=(a42*a22);
+  a16=(a16+a42);
+  a23=(a23*a33);
+  a16=(a16+a23);
+  a16=(a01*a16);
+  a16=(a31+a16);
+  a23=(a16*a29);
+  a23=(a23*a18);
+  a52=(a52-a23);
+  a42=(a16*a26);
+  a42=(a42*a18);
+  a52=(a52-a42);
+  a52=(a39*a52);
+  a10=(a10+a52);
+  a28=(2.*a39);
+  a28=(a28-a47);
+  a40=(a47-a39);
+  a58=(a37*a40);
+  a59=(a16*a29);
+  a59=(a59*a36);
+  a58=(a58+a59);
+  a48=(a56*a29);
+  a48=(a48*a36);
+  a58=(a58-a48);
+  a07=(a28*a58);
+  a10=(a10-a07);
+  a61=(a43*a39);
+  a61=(a61*a47);
+  a10=(a10+a61);
+  a40=(a45*a40);
+  a40=(a40+a59);
+  a40=(a40-a48);
+  a28=(a28*a40);
+  a52=(a52+a28);
+  a25=(a35*a25);
+  a25=(a25+a60);
+  a25=(a25+a55);
+  a25=(a25-a23);
+  a25=(a25-a42);
+  a25=(a39*a25);
+  a52=(a52-a25);
+  a52=(a52-a07);
+  a10=(a10/a52);
+  a10=casadi_fmax(a12,a10);
+  a10=casadi_fmin(a11,a10);
+  a52=(a11-a10);
+  a52=(a52*a58);
+  a40=(a40*a10);
+  a52=(a52+a40);
+  a40=(a46*a52);
+  a51=(a51+a40);
+  a51=(a01*a51);
+  a51=(a06+a51);
+  a40=(a50*a51);
+  a04=(a04+a40);
+  a40=1.3095238095238096e-01;
+  a10=2.8462752525252526e+00;
+  a58=(a10*a08);
+  a07=-1.0757575757575758e+01;
+  a25=(a07*a24);
+  a58=(a58+a25);
+  a25=8.9064227177434727e+00;
+  a42=(a25*a30);
+  a58=(a58+a42);
+  a42=2.7840909090909088e-01;
+  a23=(a42*a52);
+  a58=(a58+a23);
+  a23=-2.7353130360205830e-01;
+  a55=casadi_sq(a51);
+  a55=(a13*a55);
+  a60=(a34*a21);
+  a28=(a54*a49);
+  a60=(a60+a28);
+  a28=(a41*a57);
+  a60=(a60+a28);
+  a28=casadi_sq(a39);
+  a28=(a13*a28);
+  a48=(a39-a47);
+  a59=(a27*a48);
+  a14=(a14*a26);
+  a14=(a14*a18);
+  a59=(a59+a14);
+  a61=(a56*a29);
+  a61=(a61*a18);
+  a59=(a59+a61);
+  a62=(a16*a29);
+  a62=(a62*a18);
+  a59=(a59-a62);
+  a63=(a16*a26);
+  a63=(a63*a18);
+  a59=(a59-a63);
+  a64=(a39*a59);
+  a28=(a28+a64);
+  a65=(2.*a39);
+  a65=(a65-a47);
+  a66=(a47-a39);
+  a67=(a17*a66);
+  a16=(a16*a29);
+  a16=(a16*a36);
+  a67=(a67+a16);
+  a56=(a56*a29);
+  a56=(a56*a36);
+  a67=(a67-a56);
+  a67=(a65*a67);
+  a28=(a28-a67);
+  a68=(a43*a39);
+  a68=(a68*a47);
+  a28=(a28+a68);
+  a66=(a53*a66);
+  a66=(a66+a16);
+  a66=(a66-a56);
+  a65=(a65*a66);
+  a64=(a64+a65);
+  a48=(a44*a48);
+  a48=(a48+a14);
+  a48=(a48+a61);
+  a48=(a48-a62);
+  a48=(a48-a63);
+  a63=(a39*a48);
+  a64=(a64-a63);
+  a64=(a64-a67);
+  a28=(a28/a64);
+  a28=casadi_fmax(a12,a28);
+  a28=casadi_fmin(a11,a28);
+  a64=(a11-a28);
+  a64=(a64*a59);
+  a48=(a48*a28);
+  a64=(a64+a48);
+  a48=(a46*a64);
+  a60=(a60+a48);
+  a60=(a01*a60);
+  a60=(a20+a60);
+  a48=(a51-a60);
+  a28=(a19*a48);
+  a59=arg[3]? arg[3][3] : 0;
+  a67=(a59*a26);
+  a67=(a67*a18);
+  a28=(a28+a67);
+  a63=(a34*a03);
+  a62=(a54*a15);
+  a63=(a63+a62);
+  a62=(a41*a09);
+  a63=(a63+a62);
+  a62=(a46*a39);
+  a63=(a63+a62);
+  a63=(a01*a63);
+  a63=(a00+a63);
+  a62=(a63*a29);
+  a62=(a62*a18);
+  a28=(a28+a62);
+  a34=(a34*a32);
+  a54=(a54*a22);
+  a34=(a34+a54);
+  a41=(a41*a33);
+  a34=(a34+a41);
+  a46=(a46*a47);
+  a34=(a34+a46);
+  a34=(a01*a34);
+  a34=(a31+a34);
+  a46=(a34*a29);
+  a46=(a46*a18);
+  a28=(a28-a46);
+  a41=(a34*a26);
+  a41=(a41*a18);
+  a28=(a28-a41);
+  a28=(a51*a28);
+  a55=(a55+a28);
+  a54=(2.*a51);
+  a54=(a54-a60);
+  a61=(a60-a51);
+  a14=(a37*a61);
+  a65=(a34*a29);
+  a65=(a65*a36);
+  a14=(a14+a65);
+  a66=(a63*a29);
+  a66=(a66*a36);
+  a14=(a14-a66);
+  a56=(a54*a14);
   a55=(a55-a56);
-  a56=(a20*a24);
-  a55=(a55-a56);
-  a54=(a54*a55);
-  a55=(a46*a20);
-  a56=(a46*a47);
-  a55=(a55-a56);
-  a56=(a32*a25);
-  a56=(a56*a20);
-  a55=(a55+a56);
-  a56=(2.*a25);
-  a56=(a56*a47);
-  a55=(a55+a56);
-  a55=(a40*a55);
-  a54=(a54+a55);
-  a55=(a31*a25);
-  a55=(a55*a19);
-  a55=(a55*a27);
-  a56=(a25-a46);
-  a55=(a55*a56);
-  a54=(a54+a55);
-  a55=casadi_sq(a46);
-  a57=casadi_sq(a25);
-  a57=(2.*a57);
-  a55=(a55+a57);
-  a57=(a35*a25);
-  a57=(a57*a46);
-  a55=(a55+a57);
-  a55=(a27*a55);
-  a57=(a25*a19);
-  a57=(a57*a56);
-  a55=(a55+a57);
-  a54=(a54/a55);
-  a54=casadi_fmax(a17,a54);
-  a54=casadi_fmin(a16,a54);
-  a55=(a25*a54);
-  a50=(a50*a26);
-  a55=(a55+a50);
-  a20=(a20*a24);
-  a55=(a55+a20);
-  a54=(a46*a54);
-  a55=(a55-a54);
-  a54=(a47*a24);
-  a55=(a55-a54);
-  a47=(a47*a26);
-  a55=(a55-a47);
-  a55=(a38*a55);
-  a47=(a45*a55);
-  a53=(a53+a47);
-  a53=(a01*a53);
-  a53=(a12+a53);
-  a47=(a13*a19);
-  a54=(a23*a22);
-  a20=(a44*a15);
-  a54=(a54+a20);
-  a20=(a42*a37);
-  a54=(a54+a20);
-  a20=(a45*a46);
-  a54=(a54+a20);
-  a54=(a01*a54);
-  a54=(a21+a54);
-  a20=(a54*a24);
-  a50=(a54*a26);
-  a50=(a20+a50);
-  a57=arg[3]? arg[3][3] : 0;
-  a56=(a57*a26);
-  a50=(a50-a56);
-  a23=(a23*a03);
-  a44=(a44*a18);
-  a23=(a23+a44);
-  a42=(a42*a09);
-  a23=(a23+a42);
-  a45=(a45*a25);
-  a23=(a23+a45);
-  a23=(a01*a23);
-  a23=(a00+a23);
-  a45=(a23*a24);
-  a50=(a50-a45);
-  a47=(a47*a50);
-  a50=(a53*a23);
-  a42=(a53*a54);
-  a50=(a50-a42);
-  a42=(a32*a13);
-  a42=(a42*a23);
-  a50=(a50+a42);
-  a42=(2.*a13);
-  a42=(a42*a54);
-  a50=(a50+a42);
-  a50=(a30*a50);
-  a47=(a47+a50);
-  a50=(a31*a13);
-  a50=(a50*a19);
-  a50=(a50*a27);
-  a42=(a13-a53);
-  a50=(a50*a42);
-  a47=(a47+a50);
-  a50=casadi_sq(a53);
-  a44=casadi_sq(a13);
-  a44=(2.*a44);
-  a50=(a50+a44);
-  a44=(a35*a13);
-  a44=(a44*a53);
-  a50=(a50+a44);
-  a50=(a27*a50);
-  a44=(a13*a19);
-  a44=(a44*a42);
-  a50=(a50+a44);
-  a47=(a47/a50);
-  a47=casadi_fmax(a17,a47);
-  a47=casadi_fmin(a16,a47);
-  a50=(a53*a47);
-  a50=(a50+a20);
-  a47=(a13*a47);
-  a50=(a50-a47);
-  a50=(a50-a45);
-  a50=(a11*a50);
-  a45=(a52*a50);
-  a07=(a07+a45);
-  a07=(a01*a07);
-  a07=(a06+a07);
-  a45=(a34*a07);
-  a04=(a04+a45);
+  a16=(a43*a51);
+  a16=(a16*a60);
+  a55=(a55+a16);
+  a61=(a45*a61);
+  a61=(a61+a65);
+  a61=(a61-a66);
+  a54=(a54*a61);
+  a28=(a28+a54);
+  a48=(a35*a48);
+  a48=(a48+a67);
+  a48=(a48+a62);
+  a48=(a48-a46);
+  a48=(a48-a41);
+  a48=(a51*a48);
+  a28=(a28-a48);
+  a28=(a28-a56);
+  a55=(a55/a28);
+  a55=casadi_fmax(a12,a55);
+  a55=casadi_fmin(a11,a55);
+  a28=(a11-a55);
+  a28=(a28*a14);
+  a61=(a61*a55);
+  a28=(a28+a61);
+  a61=(a23*a28);
+  a58=(a58+a61);
+  a58=(a01*a58);
+  a58=(a06+a58);
+  a61=(a40*a58);
+  a04=(a04+a61);
   a04=(a01*a04);
   a04=(a00+a04);
   if (res[0]!=0) res[0][0]=a04;
-  a45=(a02*a22);
-  a47=(a05*a37);
-  a45=(a45+a47);
-  a47=(a29*a46);
-  a45=(a45+a47);
-  a47=(a10*a53);
-  a45=(a45+a47);
-  a47=(a39*a14);
-  a20=(a49*a41);
-  a47=(a47+a20);
-  a20=(a36*a48);
-  a47=(a47+a20);
-  a20=(a51*a55);
-  a47=(a47+a20);
-  a20=(a13*a19);
-  a44=(a54*a24);
-  a42=(a54*a26);
-  a44=(a44+a42);
-  a42=(a57*a26);
-  a44=(a44-a42);
-  a42=(a23*a24);
-  a44=(a44-a42);
-  a20=(a20*a44);
-  a44=(a53*a23);
-  a42=(a53*a54);
-  a44=(a44-a42);
-  a42=(a32*a13);
-  a42=(a42*a23);
-  a44=(a44+a42);
-  a42=(2.*a13);
-  a42=(a42*a54);
-  a44=(a44+a42);
-  a44=(a40*a44);
-  a20=(a20+a44);
-  a44=(a31*a13);
-  a44=(a44*a19);
-  a44=(a44*a27);
-  a42=(a13-a53);
-  a44=(a44*a42);
-  a20=(a20+a44);
-  a44=casadi_sq(a53);
-  a56=casadi_sq(a13);
-  a56=(2.*a56);
-  a44=(a44+a56);
-  a56=(a35*a13);
-  a56=(a56*a53);
-  a44=(a44+a56);
-  a44=(a27*a44);
-  a56=(a13*a19);
-  a56=(a56*a42);
-  a44=(a44+a56);
-  a20=(a20/a44);
-  a20=casadi_fmax(a17,a20);
-  a20=casadi_fmin(a16,a20);
-  a44=(a13*a20);
-  a57=(a57*a26);
-  a44=(a44+a57);
-  a23=(a23*a24);
-  a44=(a44+a23);
-  a20=(a53*a20);
-  a44=(a44-a20);
-  a20=(a54*a24);
-  a44=(a44-a20);
-  a54=(a54*a26);
-  a44=(a44-a54);
-  a44=(a38*a44);
-  a54=(a52*a44);
-  a47=(a47+a54);
-  a47=(a01*a47);
-  a47=(a12+a47);
-  a54=(a34*a47);
-  a45=(a45+a54);
-  a45=(a01*a45);
-  a45=(a21+a45);
-  if (res[0]!=0) res[0][1]=a45;
-  a54=(a02*a08);
-  a20=(a05*a28);
-  a54=(a54+a20);
-  a20=(a29*a43);
-  a54=(a54+a20);
-  a20=(a10*a50);
-  a54=(a54+a20);
-  a20=(a07*a19);
-  a23=(a39*a22);
-  a57=(a49*a15);
-  a23=(a23+a57);
-  a57=(a36*a37);
-  a23=(a23+a57);
-  a57=(a51*a46);
-  a23=(a23+a57);
-  a57=(a52*a53);
-  a23=(a23+a57);
-  a23=(a01*a23);
-  a21=(a21+a23);
-  a23=(a21*a24);
-  a57=(a21*a26);
-  a57=(a23+a57);
-  a56=arg[3]? arg[3][4] : 0;
-  a42=(a56*a26);
-  a57=(a57-a42);
-  a39=(a39*a03);
-  a49=(a49*a18);
-  a39=(a39+a49);
-  a36=(a36*a09);
-  a39=(a39+a36);
-  a51=(a51*a25);
-  a39=(a39+a51);
-  a52=(a52*a13);
-  a39=(a39+a52);
-  a39=(a01*a39);
-  a00=(a00+a39);
-  a39=(a00*a24);
-  a57=(a57-a39);
-  a20=(a20*a57);
-  a57=(a47*a00);
-  a52=(a47*a21);
-  a57=(a57-a52);
-  a52=(a32*a07);
-  a52=(a52*a00);
-  a57=(a57+a52);
-  a52=(2.*a07);
-  a52=(a52*a21);
-  a57=(a57+a52);
-  a57=(a30*a57);
-  a20=(a20+a57);
-  a57=(a31*a07);
-  a57=(a57*a19);
-  a57=(a57*a27);
-  a52=(a07-a47);
-  a57=(a57*a52);
-  a20=(a20+a57);
-  a57=casadi_sq(a47);
-  a51=casadi_sq(a07);
-  a51=(2.*a51);
-  a57=(a57+a51);
-  a51=(a35*a07);
-  a51=(a51*a47);
-  a57=(a57+a51);
-  a57=(a27*a57);
-  a51=(a07*a19);
-  a51=(a51*a52);
-  a57=(a57+a51);
-  a20=(a20/a57);
-  a20=casadi_fmax(a17,a20);
-  a20=casadi_fmin(a16,a20);
-  a57=(a47*a20);
-  a57=(a57+a23);
-  a20=(a07*a20);
-  a57=(a57-a20);
-  a57=(a57-a39);
-  a57=(a11*a57);
-  a39=(a34*a57);
-  a54=(a54+a39);
-  a54=(a01*a54);
-  a06=(a06+a54);
-  if (res[0]!=0) res[0][2]=a06;
-  a02=(a02*a14);
-  a05=(a05*a48);
-  a02=(a02+a05);
-  a29=(a29*a55);
-  a02=(a02+a29);
-  a10=(a10*a44);
-  a02=(a02+a10);
-  a10=(a07*a19);
-  a29=(a21*a24);
-  a05=(a21*a26);
-  a29=(a29+a05);
-  a05=(a56*a26);
-  a29=(a29-a05);
-  a05=(a00*a24);
-  a29=(a29-a05);
-  a10=(a10*a29);
-  a29=(a47*a00);
-  a05=(a47*a21);
-  a29=(a29-a05);
-  a05=(a32*a07);
-  a05=(a05*a00);
-  a29=(a29+a05);
-  a05=(2.*a07);
-  a05=(a05*a21);
-  a29=(a29+a05);
-  a29=(a40*a29);
-  a10=(a10+a29);
-  a29=(a31*a07);
-  a29=(a29*a19);
-  a29=(a29*a27);
-  a05=(a07-a47);
-  a29=(a29*a05);
-  a10=(a10+a29);
-  a29=casadi_sq(a47);
-  a54=casadi_sq(a07);
-  a54=(2.*a54);
-  a29=(a29+a54);
-  a54=(a35*a07);
-  a54=(a54*a47);
-  a29=(a29+a54);
-  a29=(a27*a29);
-  a54=(a07*a19);
-  a54=(a54*a05);
-  a29=(a29+a54);
-  a10=(a10/a29);
-  a10=casadi_fmax(a17,a10);
-  a10=casadi_fmin(a16,a10);
-  a29=(a07*a10);
-  a56=(a56*a26);
-  a29=(a29+a56);
-  a00=(a00*a24);
-  a29=(a29+a00);
-  a10=(a47*a10);
-  a29=(a29-a10);
-  a10=(a21*a24);
-  a29=(a29-a10);
-  a21=(a21*a26);
-  a29=(a29-a21);
-  a29=(a38*a29);
+  a61=(a02*a32);
+  a55=(a05*a33);
+  a61=(a61+a55);
+  a55=(a38*a47);
+  a61=(a61+a55);
+  a55=(a50*a60);
+  a61=(a61+a55);
+  a55=(a10*a21);
+  a14=(a07*a49);
+  a55=(a55+a14);
+  a14=(a25*a57);
+  a55=(a55+a14);
+  a14=(a42*a64);
+  a55=(a55+a14);
+  a14=casadi_sq(a51);
+  a14=(a13*a14);
+  a56=(a51-a60);
+  a48=(a27*a56);
+  a59=(a59*a26);
+  a59=(a59*a18);
+  a48=(a48+a59);
+  a41=(a63*a29);
+  a41=(a41*a18);
+  a48=(a48+a41);
+  a46=(a34*a29);
+  a46=(a46*a18);
+  a48=(a48-a46);
+  a62=(a34*a26);
+  a62=(a62*a18);
+  a48=(a48-a62);
+  a67=(a51*a48);
+  a14=(a14+a67);
+  a54=(2.*a51);
+  a54=(a54-a60);
+  a66=(a60-a51);
+  a65=(a17*a66);
   a34=(a34*a29);
-  a02=(a02+a34);
+  a34=(a34*a36);
+  a65=(a65+a34);
+  a63=(a63*a29);
+  a63=(a63*a36);
+  a65=(a65-a63);
+  a65=(a54*a65);
+  a14=(a14-a65);
+  a16=(a43*a51);
+  a16=(a16*a60);
+  a14=(a14+a16);
+  a66=(a53*a66);
+  a66=(a66+a34);
+  a66=(a66-a63);
+  a54=(a54*a66);
+  a67=(a67+a54);
+  a56=(a44*a56);
+  a56=(a56+a59);
+  a56=(a56+a41);
+  a56=(a56-a46);
+  a56=(a56-a62);
+  a62=(a51*a56);
+  a67=(a67-a62);
+  a67=(a67-a65);
+  a14=(a14/a67);
+  a14=casadi_fmax(a12,a14);
+  a14=casadi_fmin(a11,a14);
+  a67=(a11-a14);
+  a67=(a67*a48);
+  a56=(a56*a14);
+  a67=(a67+a56);
+  a56=(a23*a67);
+  a55=(a55+a56);
+  a55=(a01*a55);
+  a55=(a20+a55);
+  a56=(a40*a55);
+  a61=(a61+a56);
+  a61=(a01*a61);
+  a61=(a31+a61);
+  if (res[0]!=0) res[0][1]=a61;
+  a56=(a02*a08);
+  a14=(a05*a30);
+  a56=(a56+a14);
+  a14=(a38*a52);
+  a56=(a56+a14);
+  a14=(a50*a28);
+  a56=(a56+a14);
+  a14=casadi_sq(a58);
+  a14=(a13*a14);
+  a48=(a58-a55);
+  a65=(a19*a48);
+  a62=arg[3]? arg[3][4] : 0;
+  a46=(a62*a26);
+  a46=(a46*a18);
+  a65=(a65+a46);
+  a41=(a10*a03);
+  a59=(a07*a15);
+  a41=(a41+a59);
+  a59=(a25*a09);
+  a41=(a41+a59);
+  a59=(a42*a39);
+  a41=(a41+a59);
+  a59=(a23*a51);
+  a41=(a41+a59);
+  a41=(a01*a41);
+  a00=(a00+a41);
+  a41=(a00*a29);
+  a41=(a41*a18);
+  a65=(a65+a41);
+  a10=(a10*a32);
+  a07=(a07*a22);
+  a10=(a10+a07);
+  a25=(a25*a33);
+  a10=(a10+a25);
+  a42=(a42*a47);
+  a10=(a10+a42);
+  a23=(a23*a60);
+  a10=(a10+a23);
+  a10=(a01*a10);
+  a31=(a31+a10);
+  a10=(a31*a29);
+  a10=(a10*a18);
+  a65=(a65-a10);
+  a23=(a31*a26);
+  a23=(a23*a18);
+  a65=(a65-a23);
+  a65=(a58*a65);
+  a14=(a14+a65);
+  a42=(2.*a58);
+  a42=(a42-a55);
+  a25=(a55-a58);
+  a07=(a37*a25);
+  a59=(a31*a29);
+  a59=(a59*a36);
+  a07=(a07+a59);
+  a54=(a00*a29);
+  a54=(a54*a36);
+  a07=(a07-a54);
+  a66=(a42*a07);
+  a14=(a14-a66);
+  a63=(a43*a58);
+  a63=(a63*a55);
+  a14=(a14+a63);
+  a25=(a45*a25);
+  a25=(a25+a59);
+  a25=(a25-a54);
+  a42=(a42*a25);
+  a65=(a65+a42);
+  a48=(a35*a48);
+  a48=(a48+a46);
+  a48=(a48+a41);
+  a48=(a48-a10);
+  a48=(a48-a23);
+  a48=(a58*a48);
+  a65=(a65-a48);
+  a65=(a65-a66);
+  a14=(a14/a65);
+  a14=casadi_fmax(a12,a14);
+  a14=casadi_fmin(a11,a14);
+  a65=(a11-a14);
+  a65=(a65*a07);
+  a25=(a25*a14);
+  a65=(a65+a25);
+  a25=(a40*a65);
+  a56=(a56+a25);
+  a56=(a01*a56);
+  a06=(a06+a56);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a21);
+  a05=(a05*a57);
+  a02=(a02+a05);
+  a38=(a38*a64);
+  a02=(a02+a38);
+  a50=(a50*a67);
+  a02=(a02+a50);
+  a50=casadi_sq(a58);
+  a50=(a13*a50);
+  a38=(a58-a55);
+  a05=(a27*a38);
+  a62=(a62*a26);
+  a62=(a62*a18);
+  a05=(a05+a62);
+  a56=(a00*a29);
+  a56=(a56*a18);
+  a05=(a05+a56);
+  a25=(a31*a29);
+  a25=(a25*a18);
+  a05=(a05-a25);
+  a14=(a31*a26);
+  a14=(a14*a18);
+  a05=(a05-a14);
+  a07=(a58*a05);
+  a50=(a50+a07);
+  a66=(2.*a58);
+  a66=(a66-a55);
+  a48=(a55-a58);
+  a23=(a17*a48);
+  a31=(a31*a29);
+  a31=(a31*a36);
+  a23=(a23+a31);
+  a00=(a00*a29);
+  a00=(a00*a36);
+  a23=(a23-a00);
+  a23=(a66*a23);
+  a50=(a50-a23);
+  a10=(a43*a58);
+  a10=(a10*a55);
+  a50=(a50+a10);
+  a48=(a53*a48);
+  a48=(a48+a31);
+  a48=(a48-a00);
+  a66=(a66*a48);
+  a07=(a07+a66);
+  a38=(a44*a38);
+  a38=(a38+a62);
+  a38=(a38+a56);
+  a38=(a38-a25);
+  a38=(a38-a14);
+  a14=(a58*a38);
+  a07=(a07-a14);
+  a07=(a07-a23);
+  a50=(a50/a07);
+  a50=casadi_fmax(a12,a50);
+  a50=casadi_fmin(a11,a50);
+  a07=(a11-a50);
+  a07=(a07*a05);
+  a38=(a38*a50);
+  a07=(a07+a38);
+  a40=(a40*a07);
+  a02=(a02+a40);
   a02=(a01*a02);
-  a12=(a12+a02);
-  if (res[0]!=0) res[0][3]=a12;
-  if (res[1]!=0) res[1][0]=a18;
-  if (res[1]!=0) res[1][1]=a15;
-  if (res[1]!=0) res[1][2]=a33;
-  if (res[1]!=0) res[1][3]=a41;
+  a20=(a20+a02);
+  if (res[0]!=0) res[0][3]=a20;
+  if (res[1]!=0) res[1][0]=a15;
+  if (res[1]!=0) res[1][1]=a22;
+  if (res[1]!=0) res[1][2]=a24;
+  if (res[1]!=0) res[1][3]=a49;
   if (res[1]!=0) res[1][4]=a09;
-  if (res[1]!=0) res[1][5]=a37;
-  if (res[1]!=0) res[1][6]=a28;
-  if (res[1]!=0) res[1][7]=a48;
-  if (res[1]!=0) res[1][8]=a25;
-  if (res[1]!=0) res[1][9]=a46;
-  if (res[1]!=0) res[1][10]=a43;
-  if (res[1]!=0) res[1][11]=a55;
-  if (res[1]!=0) res[1][12]=a13;
-  if (res[1]!=0) res[1][13]=a53;
-  if (res[1]!=0) res[1][14]=a50;
-  if (res[1]!=0) res[1][15]=a44;
-  if (res[1]!=0) res[1][16]=a07;
-  if (res[1]!=0) res[1][17]=a47;
-  if (res[1]!=0) res[1][18]=a57;
-  if (res[1]!=0) res[1][19]=a29;
+  if (res[1]!=0) res[1][5]=a33;
+  if (res[1]!=0) res[1][6]=a30;
+  if (res[1]!=0) res[1][7]=a57;
+  if (res[1]!=0) res[1][8]=a39;
+  if (res[1]!=0) res[1][9]=a47;
+  if (res[1]!=0) res[1][10]=a52;
+  if (res[1]!=0) res[1][11]=a64;
+  if (res[1]!=0) res[1][12]=a51;
+  if (res[1]!=0) res[1][13]=a60;
+  if (res[1]!=0) res[1][14]=a28;
+  if (res[1]!=0) res[1][15]=a67;
+  if (res[1]!=0) res[1][16]=a58;
+  if (res[1]!=0) res[1][17]=a55;
+  if (res[1]!=0) res[1][18]=a65;
+  if (res[1]!=0) res[1][19]=a07;
   if (res[1]!=0) res[1][20]=a06;
-  if (res[1]!=0) res[1][21]=a12;
-  a41=(a06*a19);
-  a33=(a45*a24);
-  a15=(a45*a26);
-  a15=(a33+a15);
-  a18=arg[3]? arg[3][5] : 0;
-  a02=(a18*a26);
-  a15=(a15-a02);
-  a02=(a04*a24);
-  a15=(a15-a02);
-  a41=(a41*a15);
-  a15=(a12*a04);
-  a34=(a12*a45);
-  a15=(a15-a34);
-  a34=(a32*a06);
-  a34=(a34*a04);
-  a15=(a15+a34);
-  a34=(2.*a06);
-  a34=(a34*a45);
-  a15=(a15+a34);
-  a30=(a30*a15);
-  a41=(a41+a30);
-  a30=(a31*a06);
-  a30=(a30*a19);
-  a30=(a30*a27);
-  a15=(a06-a12);
-  a30=(a30*a15);
-  a41=(a41+a30);
-  a30=casadi_sq(a12);
-  a34=casadi_sq(a06);
-  a34=(2.*a34);
-  a30=(a30+a34);
-  a34=(a35*a06);
-  a34=(a34*a12);
-  a30=(a30+a34);
-  a30=(a27*a30);
-  a34=(a06*a19);
-  a34=(a34*a15);
-  a30=(a30+a34);
-  a41=(a41/a30);
-  a41=casadi_fmax(a17,a41);
-  a41=casadi_fmin(a16,a41);
-  a30=(a12*a41);
-  a30=(a30+a33);
-  a41=(a06*a41);
-  a30=(a30-a41);
-  a30=(a30-a02);
-  a11=(a11*a30);
-  if (res[1]!=0) res[1][22]=a11;
-  a30=(a06*a19);
-  a02=(a45*a24);
-  a41=(a45*a26);
-  a02=(a02+a41);
-  a41=(a18*a26);
-  a02=(a02-a41);
-  a41=(a04*a24);
-  a02=(a02-a41);
-  a30=(a30*a02);
-  a02=(a12*a04);
-  a41=(a12*a45);
-  a02=(a02-a41);
-  a32=(a32*a06);
-  a32=(a32*a04);
-  a02=(a02+a32);
-  a32=(2.*a06);
-  a32=(a32*a45);
-  a02=(a02+a32);
-  a40=(a40*a02);
-  a30=(a30+a40);
-  a31=(a31*a06);
-  a31=(a31*a19);
-  a31=(a31*a27);
-  a40=(a06-a12);
-  a31=(a31*a40);
-  a30=(a30+a31);
-  a31=casadi_sq(a12);
-  a02=casadi_sq(a06);
-  a02=(2.*a02);
-  a31=(a31+a02);
-  a35=(a35*a06);
-  a35=(a35*a12);
-  a31=(a31+a35);
-  a27=(a27*a31);
+  if (res[1]!=0) res[1][21]=a20;
+  a49=casadi_sq(a06);
+  a49=(a13*a49);
+  a24=(a06-a20);
+  a19=(a19*a24);
+  a22=arg[3]? arg[3][5] : 0;
+  a15=(a22*a26);
+  a15=(a15*a18);
+  a19=(a19+a15);
+  a02=(a04*a29);
+  a02=(a02*a18);
+  a19=(a19+a02);
+  a40=(a61*a29);
+  a40=(a40*a18);
+  a19=(a19-a40);
+  a38=(a61*a26);
+  a38=(a38*a18);
+  a19=(a19-a38);
   a19=(a06*a19);
-  a19=(a19*a40);
-  a27=(a27+a19);
-  a30=(a30/a27);
-  a17=casadi_fmax(a17,a30);
-  a16=casadi_fmin(a16,a17);
-  a17=(a06*a16);
-  a18=(a18*a26);
-  a17=(a17+a18);
-  a04=(a04*a24);
-  a17=(a17+a04);
-  a16=(a12*a16);
-  a17=(a17-a16);
-  a24=(a45*a24);
-  a17=(a17-a24);
-  a45=(a45*a26);
-  a17=(a17-a45);
-  a38=(a38*a17);
-  if (res[1]!=0) res[1][23]=a38;
-  a17=1.2326388888888888e-03;
-  a45=(a17*a03);
-  a26=-4.2527702905061394e-03;
-  a24=(a26*a09);
-  a45=(a45+a24);
-  a24=3.6979166666666667e-02;
-  a16=(a24*a25);
-  a45=(a45+a16);
-  a16=-5.0863797169811320e-02;
-  a04=(a16*a13);
-  a45=(a45+a04);
-  a04=4.1904761904761903e-02;
-  a18=(a04*a07);
-  a45=(a45+a18);
-  a18=-2.5000000000000001e-02;
-  a30=(a18*a06);
-  a45=(a45+a30);
-  a45=(a01*a45);
-  if (res[2]!=0) res[2][0]=a45;
-  a45=(a17*a22);
-  a30=(a26*a37);
-  a45=(a45+a30);
-  a30=(a24*a46);
-  a45=(a45+a30);
-  a30=(a16*a53);
-  a45=(a45+a30);
-  a30=(a04*a47);
-  a45=(a45+a30);
-  a30=(a18*a12);
-  a45=(a45+a30);
-  a45=(a01*a45);
-  if (res[2]!=0) res[2][1]=a45;
-  a45=(a17*a08);
-  a30=(a26*a28);
-  a45=(a45+a30);
-  a30=(a24*a43);
-  a45=(a45+a30);
-  a30=(a16*a50);
-  a45=(a45+a30);
-  a30=(a04*a57);
-  a45=(a45+a30);
-  a30=(a18*a11);
-  a45=(a45+a30);
-  a45=(a01*a45);
-  if (res[2]!=0) res[2][2]=a45;
-  a17=(a17*a14);
-  a26=(a26*a48);
-  a17=(a17+a26);
-  a24=(a24*a55);
-  a17=(a17+a24);
-  a16=(a16*a44);
-  a17=(a17+a16);
+  a49=(a49+a19);
+  a50=(2.*a06);
+  a50=(a50-a20);
+  a05=(a20-a06);
+  a37=(a37*a05);
+  a23=(a61*a29);
+  a23=(a23*a36);
+  a37=(a37+a23);
+  a14=(a04*a29);
+  a14=(a14*a36);
+  a37=(a37-a14);
+  a25=(a50*a37);
+  a49=(a49-a25);
+  a56=(a43*a06);
+  a56=(a56*a20);
+  a49=(a49+a56);
+  a45=(a45*a05);
+  a45=(a45+a23);
+  a45=(a45-a14);
+  a50=(a50*a45);
+  a19=(a19+a50);
+  a35=(a35*a24);
+  a35=(a35+a15);
+  a35=(a35+a02);
+  a35=(a35-a40);
+  a35=(a35-a38);
+  a35=(a06*a35);
+  a19=(a19-a35);
+  a19=(a19-a25);
+  a49=(a49/a19);
+  a49=casadi_fmax(a12,a49);
+  a49=casadi_fmin(a11,a49);
+  a19=(a11-a49);
+  a19=(a19*a37);
+  a45=(a45*a49);
+  a19=(a19+a45);
+  if (res[1]!=0) res[1][22]=a19;
+  a45=casadi_sq(a06);
+  a13=(a13*a45);
+  a45=(a06-a20);
+  a27=(a27*a45);
+  a22=(a22*a26);
+  a22=(a22*a18);
+  a27=(a27+a22);
+  a49=(a04*a29);
+  a49=(a49*a18);
+  a27=(a27+a49);
+  a37=(a61*a29);
+  a37=(a37*a18);
+  a27=(a27-a37);
+  a26=(a61*a26);
+  a26=(a26*a18);
+  a27=(a27-a26);
+  a18=(a06*a27);
+  a13=(a13+a18);
+  a25=(2.*a06);
+  a25=(a25-a20);
+  a35=(a20-a06);
+  a17=(a17*a35);
+  a61=(a61*a29);
+  a61=(a61*a36);
+  a17=(a17+a61);
   a04=(a04*a29);
-  a17=(a17+a04);
-  a18=(a18*a38);
-  a17=(a17+a18);
-  a17=(a01*a17);
-  if (res[2]!=0) res[2][3]=a17;
-  a17=-1.1270175653862835e+00;
-  a03=(a17*a03);
-  a18=2.6754244843515980e+00;
-  a09=(a18*a09);
+  a04=(a04*a36);
+  a17=(a17-a04);
+  a17=(a25*a17);
+  a13=(a13-a17);
+  a43=(a43*a06);
+  a43=(a43*a20);
+  a13=(a13+a43);
+  a53=(a53*a35);
+  a53=(a53+a61);
+  a53=(a53-a04);
+  a25=(a25*a53);
+  a18=(a18+a25);
+  a44=(a44*a45);
+  a44=(a44+a22);
+  a44=(a44+a49);
+  a44=(a44-a37);
+  a44=(a44-a26);
+  a26=(a06*a44);
+  a18=(a18-a26);
+  a18=(a18-a17);
+  a13=(a13/a18);
+  a12=casadi_fmax(a12,a13);
+  a12=casadi_fmin(a11,a12);
+  a11=(a11-a12);
+  a11=(a11*a27);
+  a44=(a44*a12);
+  a11=(a11+a44);
+  if (res[1]!=0) res[1][23]=a11;
+  a44=1.2326388888888888e-03;
+  a12=(a44*a03);
+  a27=-4.2527702905061394e-03;
+  a13=(a27*a09);
+  a12=(a12+a13);
+  a13=3.6979166666666667e-02;
+  a18=(a13*a39);
+  a12=(a12+a18);
+  a18=-5.0863797169811320e-02;
+  a17=(a18*a51);
+  a12=(a12+a17);
+  a17=4.1904761904761903e-02;
+  a26=(a17*a58);
+  a12=(a12+a26);
+  a26=-2.5000000000000001e-02;
+  a37=(a26*a06);
+  a12=(a12+a37);
+  a12=(a01*a12);
+  if (res[2]!=0) res[2][0]=a12;
+  a12=(a44*a32);
+  a37=(a27*a33);
+  a12=(a12+a37);
+  a37=(a13*a47);
+  a12=(a12+a37);
+  a37=(a18*a60);
+  a12=(a12+a37);
+  a37=(a17*a55);
+  a12=(a12+a37);
+  a37=(a26*a20);
+  a12=(a12+a37);
+  a12=(a01*a12);
+  if (res[2]!=0) res[2][1]=a12;
+  a12=(a44*a08);
+  a37=(a27*a30);
+  a12=(a12+a37);
+  a37=(a13*a52);
+  a12=(a12+a37);
+  a37=(a18*a28);
+  a12=(a12+a37);
+  a37=(a17*a65);
+  a12=(a12+a37);
+  a37=(a26*a19);
+  a12=(a12+a37);
+  a12=(a01*a12);
+  if (res[2]!=0) res[2][2]=a12;
+  a44=(a44*a21);
+  a27=(a27*a57);
+  a44=(a44+a27);
+  a13=(a13*a64);
+  a44=(a44+a13);
+  a18=(a18*a67);
+  a44=(a44+a18);
+  a17=(a17*a07);
+  a44=(a44+a17);
+  a26=(a26*a11);
+  a44=(a44+a26);
+  a44=(a01*a44);
+  if (res[2]!=0) res[2][3]=a44;
+  a44=-1.1270175653862835e+00;
+  a03=(a44*a03);
+  a26=2.6754244843515980e+00;
+  a09=(a26*a09);
   a03=(a03+a09);
   a09=-5.6855269615885042e+00;
-  a25=(a09*a25);
-  a03=(a03+a25);
-  a25=3.5219323679207912e+00;
-  a13=(a25*a13);
-  a03=(a03+a13);
-  a13=-1.7672812570757455e+00;
-  a07=(a13*a07);
-  a03=(a03+a07);
-  a07=2.3824689317781438e+00;
-  a06=(a07*a06);
+  a39=(a09*a39);
+  a03=(a03+a39);
+  a39=3.5219323679207912e+00;
+  a51=(a39*a51);
+  a03=(a03+a51);
+  a51=-1.7672812570757455e+00;
+  a58=(a51*a58);
+  a03=(a03+a58);
+  a58=2.3824689317781438e+00;
+  a06=(a58*a06);
   a03=(a03+a06);
   a03=(a01*a03);
   if (res[3]!=0) res[3][0]=a03;
-  a22=(a17*a22);
-  a37=(a18*a37);
-  a22=(a22+a37);
-  a46=(a09*a46);
-  a22=(a22+a46);
-  a53=(a25*a53);
-  a22=(a22+a53);
-  a47=(a13*a47);
-  a22=(a22+a47);
-  a12=(a07*a12);
-  a22=(a22+a12);
-  a22=(a01*a22);
-  if (res[3]!=0) res[3][1]=a22;
-  a08=(a17*a08);
-  a28=(a18*a28);
+  a32=(a44*a32);
+  a33=(a26*a33);
+  a32=(a32+a33);
+  a47=(a09*a47);
+  a32=(a32+a47);
+  a60=(a39*a60);
+  a32=(a32+a60);
+  a55=(a51*a55);
+  a32=(a32+a55);
+  a20=(a58*a20);
+  a32=(a32+a20);
+  a32=(a01*a32);
+  if (res[3]!=0) res[3][1]=a32;
+  a08=(a44*a08);
+  a30=(a26*a30);
+  a08=(a08+a30);
+  a52=(a09*a52);
+  a08=(a08+a52);
+  a28=(a39*a28);
   a08=(a08+a28);
-  a43=(a09*a43);
-  a08=(a08+a43);
-  a50=(a25*a50);
-  a08=(a08+a50);
-  a57=(a13*a57);
-  a08=(a08+a57);
-  a11=(a07*a11);
-  a08=(a08+a11);
+  a65=(a51*a65);
+  a08=(a08+a65);
+  a19=(a58*a19);
+  a08=(a08+a19);
   a08=(a01*a08);
   if (res[3]!=0) res[3][2]=a08;
-  a17=(a17*a14);
-  a18=(a18*a48);
-  a17=(a17+a18);
-  a09=(a09*a55);
-  a17=(a17+a09);
-  a25=(a25*a44);
-  a17=(a17+a25);
-  a13=(a13*a29);
-  a17=(a17+a13);
-  a07=(a07*a38);
-  a17=(a17+a07);
-  a01=(a01*a17);
+  a44=(a44*a21);
+  a26=(a26*a57);
+  a44=(a44+a26);
+  a09=(a09*a64);
+  a44=(a44+a09);
+  a39=(a39*a67);
+  a44=(a44+a39);
+  a51=(a51*a07);
+  a44=(a44+a51);
+  a58=(a58*a11);
+  a44=(a44+a58);
+  a01=(a01*a44);
   if (res[3]!=0) res[3][3]=a01;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f20(arg, res, iw, w, mem);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_slide0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f22(arg, res, iw, w, mem);
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_checkout(void) {
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_slide0_checkout(void) {
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_sliding_release(int mem) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_slide0_release(int mem) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_sliding_incref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_slide0_incref(void) {
 }
 
-CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_sliding_decref(void) {
+CASADI_SYMBOL_EXPORT void skyhook_onoff_dp5_stages_slide0_decref(void) {
 }
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_sliding_n_in(void) { return 6;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_slide0_n_in(void) { return 7;}
 
-CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_sliding_n_out(void) { return 4;}
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_dp5_stages_slide0_n_out(void) { return 4;}
 
-CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_dp5_stages_sliding_default_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_dp5_stages_slide0_default_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_sliding_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_slide0_name_in(casadi_int i) {
   switch (i) {
     case 0: return "y";
     case 1: return "k1";
@@ -5171,11 +5788,12 @@ CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_sliding_name_in(casadi
     case 3: return "u";
     case 4: return "p";
     case 5: return "q";
+    case 6: return "b";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_sliding_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_slide0_name_out(casadi_int i) {
   switch (i) {
     case 0: return "y_new";
     case 1: return "k";
@@ -5185,7 +5803,7 @@ CASADI_SYMBOL_EXPORT const char* skyhook_onoff_dp5_stages_sliding_name_out(casad
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sliding_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_slide0_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s0;
@@ -5193,11 +5811,12 @@ CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sliding_sparsity
     case 3: return casadi_s4;
     case 4: return casadi_s4;
     case 5: return casadi_s5;
+    case 6: return casadi_s1;
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sliding_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_slide0_sparsity_out(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s6;
@@ -5207,16 +5826,16 @@ CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_dp5_stages_sliding_sparsity
   }
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 6;
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_slide0_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7;
   if (sz_res) *sz_res = 4;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 6*sizeof(const casadi_real*);
+CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_slide0_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 4*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
@@ -5224,7 +5843,7 @@ CASADI_SYMBOL_EXPORT int skyhook_onoff_dp5_stages_sliding_work_bytes(casadi_int 
 }
 
 /* skyhook_clipped_static:(x[4],u,p[7])->(loads) */
-static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2;
   a0=9.8100000000000005e+00;
   a1=arg[2]? arg[2][0] : 0;
@@ -5237,7 +5856,7 @@ static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f21(arg, res, iw, w, mem);
+  return casadi_f23(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_static_checkout(void) {
@@ -5312,7 +5931,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_static_work_bytes(casadi_int *sz_arg, c
 }
 
 /* skyhook_clipped_rhs:(x[4],u,p[7])->(xdot[4]) */
-static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -5385,7 +6004,7 @@ static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f22(arg, res, iw, w, mem);
+  return casadi_f24(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_checkout(void) {
@@ -5460,7 +6079,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_rhs_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_clipped_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][1] : 0;
@@ -5524,7 +6143,7 @@ static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f23(arg, res, iw, w, mem);
+  return casadi_f25(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_checkout(void) {
@@ -5607,7 +6226,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_outputs_work_bytes(casadi_int *sz_arg, 
 }
 
 /* skyhook_clipped_jac:(x[4],u,p[7])->(jac[4x4]) */
-static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=0.;
@@ -5820,7 +6439,7 @@ static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f24(arg, res, iw, w, mem);
+  return casadi_f26(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_checkout(void) {
@@ -5895,7 +6514,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_jac_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* skyhook_clipped_dp5_stages:(y[4],k1[4],h,u[6],p[7],q[2])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -6570,7 +7189,7 @@ static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f25(arg, res, iw, w, mem);
+  return casadi_f27(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_checkout(void) {
@@ -6657,7 +7276,7 @@ CASADI_SYMBOL_EXPORT int skyhook_clipped_dp5_stages_work_bytes(casadi_int *sz_ar
 }
 
 /* groundhook_static:(x[4],u,p[7])->(loads) */
-static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f28(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2;
   a0=9.8100000000000005e+00;
   a1=arg[2]? arg[2][0] : 0;
@@ -6670,7 +7289,7 @@ static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f26(arg, res, iw, w, mem);
+  return casadi_f28(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_static_checkout(void) {
@@ -6745,7 +7364,7 @@ CASADI_SYMBOL_EXPORT int groundhook_static_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* groundhook_rhs:(x[4],u,p[7])->(xdot[4]) */
-static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f29(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][2] : 0;
@@ -6820,7 +7439,7 @@ static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f27(arg, res, iw, w, mem);
+  return casadi_f29(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_rhs_checkout(void) {
@@ -6895,7 +7514,7 @@ CASADI_SYMBOL_EXPORT int groundhook_rhs_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* groundhook_outputs:(x[4],u,p[7])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f28(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f30(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
   a00=arg[0]? arg[0][1] : 0;
@@ -6961,7 +7580,7 @@ static int casadi_f28(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f28(arg, res, iw, w, mem);
+  return casadi_f30(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_outputs_checkout(void) {
@@ -7044,7 +7663,7 @@ CASADI_SYMBOL_EXPORT int groundhook_outputs_work_bytes(casadi_int *sz_arg, casad
 }
 
 /* groundhook_jac:(x[4],u,p[7])->(jac[4x4]) */
-static int casadi_f29(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f31(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=0.;
@@ -7267,7 +7886,7 @@ static int casadi_f29(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f29(arg, res, iw, w, mem);
+  return casadi_f31(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_jac_checkout(void) {
@@ -7342,7 +7961,7 @@ CASADI_SYMBOL_EXPORT int groundhook_jac_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* groundhook_dp5_stages:(y[4],k1[4],h,u[6],p[7],q[2])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f30(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f32(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -8029,7 +8648,7 @@ static int casadi_f30(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f30(arg, res, iw, w, mem);
+  return casadi_f32(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_checkout(void) {
@@ -8116,7 +8735,7 @@ CASADI_SYMBOL_EXPORT int groundhook_dp5_stages_work_bytes(casadi_int *sz_arg, ca
 }
 
 /* hybrid_static:(x[4],u,p[9])->(loads) */
-static int casadi_f31(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f33(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2;
   a0=9.8100000000000005e+00;
   a1=arg[2]? arg[2][0] : 0;
@@ -8129,7 +8748,7 @@ static int casadi_f31(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f31(arg, res, iw, w, mem);
+  return casadi_f33(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_static_checkout(void) {
@@ -8204,7 +8823,7 @@ CASADI_SYMBOL_EXPORT int hybrid_static_work_bytes(casadi_int *sz_arg, casadi_int
 }
 
 /* hybrid_rhs:(x[4],u,p[9])->(xdot[4]) */
-static int casadi_f32(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f34(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][2] : 0;
@@ -8309,7 +8928,7 @@ static int casadi_f32(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f32(arg, res, iw, w, mem);
+  return casadi_f34(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_rhs_checkout(void) {
@@ -8384,7 +9003,7 @@ CASADI_SYMBOL_EXPORT int hybrid_rhs_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* hybrid_outputs:(x[4],u,p[9])->(body_acc,deflection,tire_deflection,damper_force,tire_force) */
-static int casadi_f33(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f35(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][1] : 0;
@@ -8477,7 +9096,7 @@ static int casadi_f33(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f33(arg, res, iw, w, mem);
+  return casadi_f35(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_outputs_checkout(void) {
@@ -8560,7 +9179,7 @@ CASADI_SYMBOL_EXPORT int hybrid_outputs_work_bytes(casadi_int *sz_arg, casadi_in
 }
 
 /* hybrid_jac:(x[4],u,p[9])->(jac[4x4]) */
-static int casadi_f34(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f36(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20;
   a00=0.;
@@ -8845,7 +9464,7 @@ static int casadi_f34(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f34(arg, res, iw, w, mem);
+  return casadi_f36(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_jac_checkout(void) {
@@ -8920,7 +9539,7 @@ CASADI_SYMBOL_EXPORT int hybrid_jac_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* hybrid_dp5_stages:(y[4],k1[4],h,u[6],p[9],q[2])->(y_new[4],k[24],err[4],d5[4]) */
-static int casadi_f35(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f37(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -9747,7 +10366,7 @@ static int casadi_f35(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f35(arg, res, iw, w, mem);
+  return casadi_f37(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_checkout(void) {
@@ -9834,7 +10453,7 @@ CASADI_SYMBOL_EXPORT int hybrid_dp5_stages_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* quarter_seat_static:(x[6],u,p[8])->(loads) */
-static int casadi_f36(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f38(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2;
   a0=9.8100000000000005e+00;
   a1=arg[2]? arg[2][2] : 0;
@@ -9850,7 +10469,7 @@ static int casadi_f36(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int quarter_seat_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f36(arg, res, iw, w, mem);
+  return casadi_f38(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int quarter_seat_static_checkout(void) {
@@ -9925,7 +10544,7 @@ CASADI_SYMBOL_EXPORT int quarter_seat_static_work_bytes(casadi_int *sz_arg, casa
 }
 
 /* quarter_seat_rhs:(x[6],u,p[8])->(xdot[6]) */
-static int casadi_f37(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f39(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12;
   a00=arg[0]? arg[0][3] : 0;
@@ -9989,7 +10608,7 @@ static int casadi_f37(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int quarter_seat_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f37(arg, res, iw, w, mem);
+  return casadi_f39(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int quarter_seat_rhs_checkout(void) {
@@ -10064,7 +10683,7 @@ CASADI_SYMBOL_EXPORT int quarter_seat_rhs_work_bytes(casadi_int *sz_arg, casadi_
 }
 
 /* quarter_seat_outputs:(x[6],u,p[8])->(seat_acc,body_acc,deflection,tire_deflection,damper_force,tire_force,seat_deflection) */
-static int casadi_f38(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f40(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10;
   a00=arg[2]? arg[2][7] : 0;
   a01=arg[0]? arg[0][3] : 0;
@@ -10124,7 +10743,7 @@ static int casadi_f38(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int quarter_seat_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f38(arg, res, iw, w, mem);
+  return casadi_f40(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int quarter_seat_outputs_checkout(void) {
@@ -10211,7 +10830,7 @@ CASADI_SYMBOL_EXPORT int quarter_seat_outputs_work_bytes(casadi_int *sz_arg, cas
 }
 
 /* quarter_seat_jac:(x[6],u,p[8])->(jac[6x6]) */
-static int casadi_f39(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f41(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7;
   a0=0.;
   if (res[0]!=0) res[0][0]=a0;
@@ -10286,7 +10905,7 @@ static int casadi_f39(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int quarter_seat_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f39(arg, res, iw, w, mem);
+  return casadi_f41(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int quarter_seat_jac_checkout(void) {
@@ -10361,7 +10980,7 @@ CASADI_SYMBOL_EXPORT int quarter_seat_jac_work_bytes(casadi_int *sz_arg, casadi_
 }
 
 /* quarter_seat_dp5_stages:(y[6],k1[6],h,u[6],p[8],q[3])->(y_new[6],k[36],err[6],d5[6]) */
-static int casadi_f40(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f42(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -11121,7 +11740,7 @@ static int casadi_f40(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int quarter_seat_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f40(arg, res, iw, w, mem);
+  return casadi_f42(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int quarter_seat_dp5_stages_checkout(void) {
@@ -11208,7 +11827,7 @@ CASADI_SYMBOL_EXPORT int quarter_seat_dp5_stages_work_bytes(casadi_int *sz_arg, 
 }
 
 /* half_car_static:(x[8],u[2],p[12])->(loads[2]) */
-static int casadi_f41(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f43(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7;
   a0=9.8100000000000005e+00;
   a1=arg[2]? arg[2][2] : 0;
@@ -11238,7 +11857,7 @@ static int casadi_f41(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int half_car_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f41(arg, res, iw, w, mem);
+  return casadi_f43(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int half_car_static_checkout(void) {
@@ -11313,7 +11932,7 @@ CASADI_SYMBOL_EXPORT int half_car_static_work_bytes(casadi_int *sz_arg, casadi_i
 }
 
 /* half_car_rhs:(x[8],u[2],p[12])->(xdot[8]) */
-static int casadi_f42(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f44(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17;
   a00=arg[0]? arg[0][4] : 0;
@@ -11452,7 +12071,7 @@ static int casadi_f42(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int half_car_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f42(arg, res, iw, w, mem);
+  return casadi_f44(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int half_car_rhs_checkout(void) {
@@ -11527,7 +12146,7 @@ CASADI_SYMBOL_EXPORT int half_car_rhs_work_bytes(casadi_int *sz_arg, casadi_int*
 }
 
 /* half_car_outputs:(x[8],u[2],p[12])->(body_acc,pitch_acc,deflection_front,deflection_rear,tire_deflection_front,tire_deflection_rear,tire_force_front,tire_force_rear) */
-static int casadi_f43(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f45(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15;
   a00=arg[2]? arg[2][8] : 0;
@@ -11642,7 +12261,7 @@ static int casadi_f43(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int half_car_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f43(arg, res, iw, w, mem);
+  return casadi_f45(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int half_car_outputs_checkout(void) {
@@ -11731,7 +12350,7 @@ CASADI_SYMBOL_EXPORT int half_car_outputs_work_bytes(casadi_int *sz_arg, casadi_
 }
 
 /* half_car_jac:(x[8],u[2],p[12])->(jac[8x8]) */
-static int casadi_f44(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f46(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=0.;
   if (res[0]!=0) res[0][0]=a00;
@@ -11889,7 +12508,7 @@ static int casadi_f44(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int half_car_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f44(arg, res, iw, w, mem);
+  return casadi_f46(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int half_car_jac_checkout(void) {
@@ -11964,7 +12583,7 @@ CASADI_SYMBOL_EXPORT int half_car_jac_work_bytes(casadi_int *sz_arg, casadi_int*
 }
 
 /* half_car_dp5_stages:(y[8],k1[8],h,u[12],p[12],q[4])->(y_new[8],k[48],err[8],d5[8]) */
-static int casadi_f45(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f47(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -13284,7 +13903,7 @@ static int casadi_f45(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int half_car_dp5_stages(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f45(arg, res, iw, w, mem);
+  return casadi_f47(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int half_car_dp5_stages_checkout(void) {
@@ -13364,6 +13983,4060 @@ CASADI_SYMBOL_EXPORT int half_car_dp5_stages_work(casadi_int *sz_arg, casadi_int
 
 CASADI_SYMBOL_EXPORT int half_car_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 6*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* passive_limits_static:(x[4],u,p[8])->(loads) */
+static int casadi_f48(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2;
+  a0=arg[2]? arg[2][7] : 0;
+  a1=arg[2]? arg[2][0] : 0;
+  a2=arg[2]? arg[2][1] : 0;
+  a1=(a1+a2);
+  a0=(a0*a1);
+  if (res[0]!=0) res[0][0]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f48(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_limits_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* passive_limits_switch:(x[4],u,p[8])->(g[3]) */
+static int casadi_f49(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3;
+  a0=arg[0]? arg[0][0] : 0;
+  a1=arg[0]? arg[0][1] : 0;
+  a2=(a0-a1);
+  a3=arg[2]? arg[2][5] : 0;
+  a2=(a2-a3);
+  if (res[0]!=0) res[0][0]=a2;
+  a0=(a1-a0);
+  a0=(a0-a3);
+  if (res[0]!=0) res[0][1]=a0;
+  a0=arg[2]? arg[2][4] : 0;
+  a1=(a1*a0);
+  a3=arg[1]? arg[1][0] : 0;
+  a3=(a3*a0);
+  a1=(a1-a3);
+  a3=arg[2]? arg[2][0] : 0;
+  a0=arg[2]? arg[2][7] : 0;
+  a3=(a3*a0);
+  a1=(a1-a3);
+  a3=arg[2]? arg[2][1] : 0;
+  a3=(a3*a0);
+  a1=(a1-a3);
+  if (res[0]!=0) res[0][2]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f49(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_switch_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_switch_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_switch_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_switch_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_switch_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_switch_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_limits_switch_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_switch_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_switch_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "g";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_switch_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_switch_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* passive_limits_rates:(x[4],u,p[8],b[3])->(rate_clear[3],rate_set[3]) */
+static int casadi_f50(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3;
+  a0=arg[0]? arg[0][2] : 0;
+  a1=arg[0]? arg[0][3] : 0;
+  a2=(a0-a1);
+  if (res[0]!=0) res[0][0]=a2;
+  a2=(a1-a0);
+  if (res[0]!=0) res[0][1]=a2;
+  a2=arg[2]? arg[2][4] : 0;
+  a3=(a1*a2);
+  if (res[0]!=0) res[0][2]=a3;
+  a3=(a0-a1);
+  if (res[1]!=0) res[1][0]=a3;
+  a0=(a1-a0);
+  if (res[1]!=0) res[1][1]=a0;
+  a1=(a1*a2);
+  if (res[1]!=0) res[1][2]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rates(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f50(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rates_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_rates_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_rates_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_rates_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_rates_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_rates_n_out(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_limits_rates_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_rates_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_rates_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "rate_clear";
+    case 1: return "rate_set";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_rates_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    case 3: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_rates_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s11;
+    case 1: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rates_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rates_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* passive_limits_rhs_mode:(x[4],u,p[8],b[3])->(xdot[4]) */
+static int casadi_f51(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[2]? arg[2][3] : 0;
+  a03=(a02*a01);
+  a04=arg[2]? arg[2][0] : 0;
+  a03=(a03/a04);
+  a05=arg[0]? arg[0][1] : 0;
+  a06=arg[2]? arg[2][2] : 0;
+  a07=(a05*a06);
+  a07=(a07/a04);
+  a03=(a03+a07);
+  a07=(a02*a00);
+  a07=(a07/a04);
+  a03=(a03-a07);
+  a07=arg[3]? arg[3][0] : 0;
+  a08=0.;
+  a09=(a07<=a08);
+  a09=(!a09);
+  a10=arg[2]? arg[2][6] : 0;
+  a11=(a10/a04);
+  a12=arg[0]? arg[0][0] : 0;
+  a13=(a12-a05);
+  a14=arg[2]? arg[2][5] : 0;
+  a13=(a13-a14);
+  a11=(a11*a13);
+  a11=(-a11);
+  a09=(a09?a11:0);
+  a03=(a03+a09);
+  a09=arg[3]? arg[3][1] : 0;
+  a11=(a09<=a08);
+  a11=(!a11);
+  a13=(a10/a04);
+  a15=(a12+a14);
+  a15=(a15-a05);
+  a13=(a13*a15);
+  a13=(-a13);
+  a11=(a11?a13:0);
+  a03=(a03+a11);
+  a11=(a12*a06);
+  a11=(a11/a04);
+  a03=(a03-a11);
+  if (res[0]!=0) res[0][2]=a03;
+  a03=arg[3]? arg[3][2] : 0;
+  a03=(a03<=a08);
+  a11=arg[1]? arg[1][0] : 0;
+  a13=arg[2]? arg[2][4] : 0;
+  a11=(a11*a13);
+  a13=(a05*a13);
+  a11=(a11-a13);
+  a11=(a03?a11:0);
+  a03=(!a03);
+  a13=arg[2]? arg[2][7] : 0;
+  a04=(a04*a13);
+  a15=arg[2]? arg[2][1] : 0;
+  a13=(a15*a13);
+  a04=(a04+a13);
+  a04=(-a04);
+  a03=(a03?a04:0);
+  a11=(a11+a03);
+  a11=(a11/a15);
+  a00=(a02*a00);
+  a00=(a00/a15);
+  a11=(a11+a00);
+  a07=(a07<=a08);
+  a07=(!a07);
+  a00=(a10/a15);
+  a03=(a12-a05);
+  a03=(a03-a14);
+  a00=(a00*a03);
+  a07=(a07?a00:0);
+  a11=(a11+a07);
+  a09=(a09<=a08);
+  a09=(!a09);
+  a10=(a10/a15);
+  a14=(a12+a14);
+  a14=(a14-a05);
+  a10=(a10*a14);
+  a09=(a09?a10:0);
+  a11=(a11+a09);
+  a12=(a12*a06);
+  a12=(a12/a15);
+  a11=(a11+a12);
+  a02=(a02*a01);
+  a02=(a02/a15);
+  a11=(a11-a02);
+  a05=(a05*a06);
+  a05=(a05/a15);
+  a11=(a11-a05);
+  if (res[0]!=0) res[0][3]=a11;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rhs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f51(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rhs_mode_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_rhs_mode_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_rhs_mode_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_rhs_mode_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_rhs_mode_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_rhs_mode_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_limits_rhs_mode_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_rhs_mode_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_rhs_mode_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_rhs_mode_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    case 3: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_rhs_mode_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rhs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rhs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* passive_limits_outputs_mode:(x[4],u,p[8],b[3])->(body_acc,deflection,tire_deflection,damper_force,tire_force,tire_contact,bump_stop_force) */
+static int casadi_f52(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15;
+  a00=arg[2]? arg[2][3] : 0;
+  a01=arg[0]? arg[0][3] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[0]? arg[0][1] : 0;
+  a05=arg[2]? arg[2][2] : 0;
+  a06=(a04*a05);
+  a06=(a06/a03);
+  a02=(a02+a06);
+  a06=arg[0]? arg[0][2] : 0;
+  a07=(a00*a06);
+  a07=(a07/a03);
+  a02=(a02-a07);
+  a07=arg[3]? arg[3][0] : 0;
+  a08=0.;
+  a09=(a07<=a08);
+  a09=(!a09);
+  a10=arg[2]? arg[2][6] : 0;
+  a11=(a10/a03);
+  a12=arg[0]? arg[0][0] : 0;
+  a13=(a12-a04);
+  a14=arg[2]? arg[2][5] : 0;
+  a13=(a13-a14);
+  a11=(a11*a13);
+  a11=(-a11);
+  a09=(a09?a11:0);
+  a02=(a02+a09);
+  a09=arg[3]? arg[3][1] : 0;
+  a11=(a09<=a08);
+  a11=(!a11);
+  a13=(a10/a03);
+  a15=(a12+a14);
+  a15=(a15-a04);
+  a13=(a13*a15);
+  a13=(-a13);
+  a11=(a11?a13:0);
+  a02=(a02+a11);
+  a05=(a12*a05);
+  a05=(a05/a03);
+  a02=(a02-a05);
+  if (res[0]!=0) res[0][0]=a02;
+  a02=(a12-a04);
+  if (res[1]!=0) res[1][0]=a02;
+  a02=arg[1]? arg[1][0] : 0;
+  a05=(a04-a02);
+  if (res[2]!=0) res[2][0]=a05;
+  a06=(a06-a01);
+  a00=(a00*a06);
+  a00=(-a00);
+  if (res[3]!=0) res[3][0]=a00;
+  a00=arg[3]? arg[3][2] : 0;
+  a06=(a08<a00);
+  a01=arg[2]? arg[2][7] : 0;
+  a05=arg[2]? arg[2][1] : 0;
+  a03=(a03+a05);
+  a01=(a01*a03);
+  a01=(-a01);
+  a01=(a06?a01:0);
+  a06=(!a06);
+  a03=arg[2]? arg[2][4] : 0;
+  a02=(a04-a02);
+  a03=(a03*a02);
+  a03=(-a03);
+  a06=(a06?a03:0);
+  a01=(a01+a06);
+  if (res[4]!=0) res[4][0]=a01;
+  a00=(a00<=a08);
+  a01=1.;
+  a00=(a00?a01:0);
+  if (res[5]!=0) res[5][0]=a00;
+  a07=(a07<=a08);
+  a07=(!a07);
+  a00=(a12-a04);
+  a00=(a00-a14);
+  a07=(a07?a00:0);
+  a09=(a09<=a08);
+  a09=(!a09);
+  a12=(a12+a14);
+  a12=(a12-a04);
+  a09=(a09?a12:0);
+  a07=(a07+a09);
+  a10=(a10*a07);
+  a10=(-a10);
+  if (res[6]!=0) res[6][0]=a10;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_outputs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f52(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_outputs_mode_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_outputs_mode_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_outputs_mode_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_outputs_mode_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_outputs_mode_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_outputs_mode_n_out(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_limits_outputs_mode_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_outputs_mode_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_outputs_mode_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    case 5: return "tire_contact";
+    case 6: return "bump_stop_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_outputs_mode_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    case 3: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_outputs_mode_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
+    case 6: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_outputs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 7;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_outputs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 7*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* passive_limits_rhs:(x[4],u,p[8])->(xdot[4]) */
+static int casadi_f53(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[2]? arg[2][3] : 0;
+  a03=(a02*a01);
+  a04=arg[2]? arg[2][0] : 0;
+  a03=(a03/a04);
+  a05=arg[0]? arg[0][1] : 0;
+  a06=arg[2]? arg[2][2] : 0;
+  a07=(a05*a06);
+  a07=(a07/a04);
+  a03=(a03+a07);
+  a07=(a02*a00);
+  a07=(a07/a04);
+  a03=(a03-a07);
+  a07=arg[2]? arg[2][6] : 0;
+  a08=(a07/a04);
+  a09=0.;
+  a10=arg[0]? arg[0][0] : 0;
+  a11=(a10-a05);
+  a12=arg[2]? arg[2][5] : 0;
+  a11=(a11-a12);
+  a11=casadi_fmax(a09,a11);
+  a08=(a08*a11);
+  a03=(a03-a08);
+  a08=(a07/a04);
+  a11=(a10+a12);
+  a11=(a11-a05);
+  a11=casadi_fmin(a09,a11);
+  a08=(a08*a11);
+  a03=(a03-a08);
+  a08=(a10*a06);
+  a08=(a08/a04);
+  a03=(a03-a08);
+  if (res[0]!=0) res[0][2]=a03;
+  a03=arg[1]? arg[1][0] : 0;
+  a08=arg[2]? arg[2][4] : 0;
+  a03=(a03*a08);
+  a08=(a05*a08);
+  a03=(a03-a08);
+  a08=arg[2]? arg[2][7] : 0;
+  a04=(a04*a08);
+  a11=arg[2]? arg[2][1] : 0;
+  a08=(a11*a08);
+  a04=(a04+a08);
+  a04=(-a04);
+  a03=casadi_fmax(a03,a04);
+  a03=(a03/a11);
+  a00=(a02*a00);
+  a00=(a00/a11);
+  a03=(a03+a00);
+  a00=(a07/a11);
+  a04=(a10-a05);
+  a04=(a04-a12);
+  a04=casadi_fmax(a09,a04);
+  a00=(a00*a04);
+  a03=(a03+a00);
+  a07=(a07/a11);
+  a12=(a10+a12);
+  a12=(a12-a05);
+  a09=casadi_fmin(a09,a12);
+  a07=(a07*a09);
+  a03=(a03+a07);
+  a10=(a10*a06);
+  a10=(a10/a11);
+  a03=(a03+a10);
+  a02=(a02*a01);
+  a02=(a02/a11);
+  a03=(a03-a02);
+  a05=(a05*a06);
+  a05=(a05/a11);
+  a03=(a03-a05);
+  if (res[0]!=0) res[0][3]=a03;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f53(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rhs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_rhs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_rhs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_rhs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_rhs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_rhs_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_limits_rhs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_rhs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_rhs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_rhs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_rhs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* passive_limits_outputs:(x[4],u,p[8])->(body_acc,deflection,tire_deflection,damper_force,tire_force,tire_contact,bump_stop_force) */
+static int casadi_f54(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12;
+  a00=arg[2]? arg[2][3] : 0;
+  a01=arg[0]? arg[0][3] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[0]? arg[0][1] : 0;
+  a05=arg[2]? arg[2][2] : 0;
+  a06=(a04*a05);
+  a06=(a06/a03);
+  a02=(a02+a06);
+  a06=arg[0]? arg[0][2] : 0;
+  a07=(a00*a06);
+  a07=(a07/a03);
+  a02=(a02-a07);
+  a07=arg[2]? arg[2][6] : 0;
+  a08=(a07/a03);
+  a09=0.;
+  a10=arg[0]? arg[0][0] : 0;
+  a11=(a10-a04);
+  a12=arg[2]? arg[2][5] : 0;
+  a11=(a11-a12);
+  a11=casadi_fmax(a09,a11);
+  a08=(a08*a11);
+  a02=(a02-a08);
+  a08=(a07/a03);
+  a11=(a10+a12);
+  a11=(a11-a04);
+  a11=casadi_fmin(a09,a11);
+  a08=(a08*a11);
+  a02=(a02-a08);
+  a05=(a10*a05);
+  a05=(a05/a03);
+  a02=(a02-a05);
+  if (res[0]!=0) res[0][0]=a02;
+  a02=(a10-a04);
+  if (res[1]!=0) res[1][0]=a02;
+  a02=arg[1]? arg[1][0] : 0;
+  a05=(a04-a02);
+  if (res[2]!=0) res[2][0]=a05;
+  a06=(a06-a01);
+  a00=(a00*a06);
+  a00=(-a00);
+  if (res[3]!=0) res[3][0]=a00;
+  a00=arg[2]? arg[2][7] : 0;
+  a06=arg[2]? arg[2][1] : 0;
+  a01=(a03+a06);
+  a01=(a00*a01);
+  a01=(-a01);
+  a05=arg[2]? arg[2][4] : 0;
+  a08=(a04-a02);
+  a08=(a05*a08);
+  a08=(-a08);
+  a01=casadi_fmax(a01,a08);
+  if (res[4]!=0) res[4][0]=a01;
+  a02=(a02-a04);
+  a05=(a05*a02);
+  a03=(a03+a06);
+  a00=(a00*a03);
+  a05=(a05+a00);
+  a05=(a09<a05);
+  a00=1.;
+  a05=(a05?a00:0);
+  if (res[5]!=0) res[5][0]=a05;
+  a05=(a10-a04);
+  a05=(a05-a12);
+  a05=casadi_fmax(a09,a05);
+  a10=(a10+a12);
+  a10=(a10-a04);
+  a09=casadi_fmin(a09,a10);
+  a05=(a05+a09);
+  a07=(a07*a05);
+  a07=(-a07);
+  if (res[6]!=0) res[6][0]=a07;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f54(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_outputs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_outputs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_outputs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_outputs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_outputs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_outputs_n_out(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_limits_outputs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_outputs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_outputs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    case 5: return "tire_contact";
+    case 6: return "bump_stop_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_outputs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_outputs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
+    case 6: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 7;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 7*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* passive_limits_jac:(x[4],u,p[8])->(jac[4x4]) */
+static int casadi_f55(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  if (res[0]!=0) res[0][1]=a00;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=arg[2]? arg[2][0] : 0;
+  a03=(a01/a02);
+  a04=arg[2]? arg[2][6] : 0;
+  a05=(a04/a02);
+  a06=arg[0]? arg[0][0] : 0;
+  a07=arg[0]? arg[0][1] : 0;
+  a08=(a06-a07);
+  a09=arg[2]? arg[2][5] : 0;
+  a08=(a08-a09);
+  a10=(a00<a08);
+  a11=1.;
+  a12=(a10?a11:0);
+  a10=(!a10);
+  a08=(a08<a00);
+  a08=(!a08);
+  a13=5.0000000000000000e-01;
+  a08=(a08?a13:0);
+  a10=(a10?a08:0);
+  a12=(a12+a10);
+  a05=(a05*a12);
+  a03=(a03+a05);
+  a05=(a04/a02);
+  a12=(a07-a06);
+  a12=(a12-a09);
+  a10=(a00<a12);
+  a08=(a10?a11:0);
+  a10=(!a10);
+  a12=(a12<a00);
+  a12=(!a12);
+  a12=(a12?a13:0);
+  a10=(a10?a12:0);
+  a08=(a08+a10);
+  a05=(a05*a08);
+  a03=(a03+a05);
+  a03=(-a03);
+  if (res[0]!=0) res[0][2]=a03;
+  a03=arg[2]? arg[2][1] : 0;
+  a05=(a01/a03);
+  a08=(a04/a03);
+  a10=(a06-a07);
+  a10=(a10-a09);
+  a12=(a00<a10);
+  a14=(a12?a11:0);
+  a12=(!a12);
+  a10=(a10<a00);
+  a10=(!a10);
+  a10=(a10?a13:0);
+  a12=(a12?a10:0);
+  a14=(a14+a12);
+  a08=(a08*a14);
+  a05=(a05+a08);
+  a08=(a04/a03);
+  a14=(a07-a06);
+  a14=(a14-a09);
+  a12=(a00<a14);
+  a10=(a12?a11:0);
+  a12=(!a12);
+  a14=(a14<a00);
+  a14=(!a14);
+  a14=(a14?a13:0);
+  a12=(a12?a14:0);
+  a10=(a10+a12);
+  a08=(a08*a10);
+  a05=(a05+a08);
+  if (res[0]!=0) res[0][3]=a05;
+  if (res[0]!=0) res[0][4]=a00;
+  if (res[0]!=0) res[0][5]=a00;
+  a05=(a01/a02);
+  a08=(a04/a02);
+  a10=(a06-a07);
+  a10=(a10-a09);
+  a12=(a00<a10);
+  a14=(a12?a11:0);
+  a12=(!a12);
+  a10=(a10<a00);
+  a10=(!a10);
+  a10=(a10?a13:0);
+  a12=(a12?a10:0);
+  a14=(a14+a12);
+  a08=(a08*a14);
+  a05=(a05+a08);
+  a08=(a04/a02);
+  a14=(a07-a06);
+  a14=(a14-a09);
+  a12=(a00<a14);
+  a10=(a12?a11:0);
+  a12=(!a12);
+  a14=(a14<a00);
+  a14=(!a14);
+  a14=(a14?a13:0);
+  a12=(a12?a14:0);
+  a10=(a10+a12);
+  a08=(a08*a10);
+  a05=(a05+a08);
+  if (res[0]!=0) res[0][6]=a05;
+  a01=(a01/a03);
+  a05=(a04/a03);
+  a08=(a06-a07);
+  a08=(a08-a09);
+  a10=(a00<a08);
+  a12=(a10?a11:0);
+  a10=(!a10);
+  a08=(a08<a00);
+  a08=(!a08);
+  a08=(a08?a13:0);
+  a10=(a10?a08:0);
+  a12=(a12+a10);
+  a05=(a05*a12);
+  a01=(a01+a05);
+  a04=(a04/a03);
+  a06=(a07-a06);
+  a06=(a06-a09);
+  a09=(a00<a06);
+  a05=(a09?a11:0);
+  a09=(!a09);
+  a06=(a06<a00);
+  a06=(!a06);
+  a06=(a06?a13:0);
+  a09=(a09?a06:0);
+  a05=(a05+a09);
+  a04=(a04*a05);
+  a01=(a01+a04);
+  a04=arg[2]? arg[2][4] : 0;
+  a05=(a04/a03);
+  a09=arg[1]? arg[1][0] : 0;
+  a09=(a09*a04);
+  a06=arg[2]? arg[2][7] : 0;
+  a12=(a02*a06);
+  a09=(a09+a12);
+  a06=(a03*a06);
+  a09=(a09+a06);
+  a07=(a07*a04);
+  a09=(a09-a07);
+  a07=(a00<a09);
+  a04=(a07?a11:0);
+  a07=(!a07);
+  a09=(a09<a00);
+  a09=(!a09);
+  a09=(a09?a13:0);
+  a07=(a07?a09:0);
+  a04=(a04+a07);
+  a05=(a05*a04);
+  a01=(a01+a05);
+  a01=(-a01);
+  if (res[0]!=0) res[0][7]=a01;
+  if (res[0]!=0) res[0][8]=a11;
+  if (res[0]!=0) res[0][9]=a00;
+  a01=arg[2]? arg[2][3] : 0;
+  a05=(a01/a02);
+  a05=(-a05);
+  if (res[0]!=0) res[0][10]=a05;
+  a05=(a01/a03);
+  if (res[0]!=0) res[0][11]=a05;
+  if (res[0]!=0) res[0][12]=a00;
+  if (res[0]!=0) res[0][13]=a11;
+  a02=(a01/a02);
+  if (res[0]!=0) res[0][14]=a02;
+  a01=(a01/a03);
+  a01=(-a01);
+  if (res[0]!=0) res[0][15]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f55(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_jac_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_jac_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_jac_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_jac_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_jac_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_jac_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_limits_jac_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_jac_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_jac_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_jac_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s9;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_jac_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* passive_limits_dp5_stages_mode:(y[4],k1[4],h,u[6],p[8],q[2],b[3])->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f56(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57, a58;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[4]? arg[4][3] : 0;
+  a12=arg[0]? arg[0][3] : 0;
+  a13=2.0000000000000001e-01;
+  a14=arg[1]? arg[1][3] : 0;
+  a15=(a13*a14);
+  a15=(a01*a15);
+  a15=(a12+a15);
+  a16=(a11*a15);
+  a17=arg[5]? arg[5][0] : 0;
+  a16=(a16*a17);
+  a18=arg[0]? arg[0][1] : 0;
+  a19=arg[1]? arg[1][1] : 0;
+  a20=(a13*a19);
+  a20=(a01*a20);
+  a20=(a18+a20);
+  a21=arg[4]? arg[4][2] : 0;
+  a22=(a20*a21);
+  a22=(a22*a17);
+  a16=(a16+a22);
+  a22=(a13*a08);
+  a22=(a01*a22);
+  a22=(a06+a22);
+  a23=(a11*a22);
+  a23=(a23*a17);
+  a16=(a16-a23);
+  a23=arg[6]? arg[6][0] : 0;
+  a24=0.;
+  a25=(a23<=a24);
+  a25=(!a25);
+  a26=arg[4]? arg[4][6] : 0;
+  a27=(a26*a17);
+  a13=(a13*a03);
+  a13=(a01*a13);
+  a13=(a00+a13);
+  a28=(a13-a20);
+  a29=arg[4]? arg[4][5] : 0;
+  a28=(a28-a29);
+  a28=(a27*a28);
+  a28=(-a28);
+  a28=(a25?a28:0);
+  a16=(a16+a28);
+  a28=arg[6]? arg[6][1] : 0;
+  a30=(a28<=a24);
+  a30=(!a30);
+  a31=(a26*a17);
+  a32=(a13+a29);
+  a32=(a32-a20);
+  a32=(a31*a32);
+  a32=(-a32);
+  a32=(a30?a32:0);
+  a16=(a16+a32);
+  a32=(a13*a21);
+  a32=(a32*a17);
+  a16=(a16-a32);
+  a32=(a10*a16);
+  a09=(a09+a32);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a32=(a05*a09);
+  a04=(a04+a32);
+  a32=6.5104166666666663e-01;
+  a33=9.7777777777777775e-01;
+  a34=(a33*a08);
+  a35=-3.7333333333333334e+00;
+  a36=(a35*a16);
+  a34=(a34+a36);
+  a36=3.5555555555555554e+00;
+  a37=(a07*a14);
+  a38=arg[5]? arg[5][1] : 0;
+  a39=arg[6]? arg[6][2] : 0;
+  a39=(a39<=a24);
+  a40=arg[3]? arg[3][0] : 0;
+  a41=arg[4]? arg[4][4] : 0;
+  a40=(a40*a41);
+  a42=(a20*a41);
+  a40=(a40-a42);
+  a40=(a39?a40:0);
+  a42=(!a39);
+  a43=arg[4]? arg[4][0] : 0;
+  a44=arg[4]? arg[4][7] : 0;
+  a43=(a43*a44);
+  a45=arg[4]? arg[4][1] : 0;
+  a45=(a45*a44);
+  a43=(a43+a45);
+  a43=(-a43);
+  a42=(a42?a43:0);
+  a40=(a40+a42);
+  a40=(a38*a40);
+  a43=(a11*a22);
+  a43=(a43*a38);
+  a40=(a40+a43);
+  a23=(a23<=a24);
+  a23=(!a23);
+  a43=(a26*a38);
+  a45=(a13-a20);
+  a45=(a45-a29);
+  a45=(a43*a45);
+  a45=(a23?a45:0);
+  a40=(a40+a45);
+  a28=(a28<=a24);
+  a28=(!a28);
+  a26=(a26*a38);
+  a24=(a13+a29);
+  a24=(a24-a20);
+  a24=(a26*a24);
+  a24=(a28?a24:0);
+  a40=(a40+a24);
+  a13=(a13*a21);
+  a13=(a13*a38);
+  a40=(a40+a13);
+  a13=(a11*a15);
+  a13=(a13*a38);
+  a40=(a40-a13);
+  a20=(a20*a21);
+  a20=(a20*a38);
+  a40=(a40-a20);
+  a20=(a10*a40);
+  a37=(a37+a20);
+  a37=(a01*a37);
+  a37=(a12+a37);
+  a20=(a11*a37);
+  a20=(a20*a17);
+  a13=(a07*a19);
+  a24=(a10*a15);
+  a13=(a13+a24);
+  a13=(a01*a13);
+  a13=(a18+a13);
+  a24=(a13*a21);
+  a24=(a24*a17);
+  a20=(a20+a24);
+  a24=(a11*a09);
+  a24=(a24*a17);
+  a20=(a20-a24);
+  a07=(a07*a03);
+  a10=(a10*a22);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a00+a07);
+  a10=(a07-a13);
+  a10=(a10-a29);
+  a10=(a27*a10);
+  a10=(-a10);
+  a10=(a25?a10:0);
+  a20=(a20+a10);
+  a10=(a07+a29);
+  a10=(a10-a13);
+  a10=(a31*a10);
+  a10=(-a10);
+  a10=(a30?a10:0);
+  a20=(a20+a10);
+  a10=(a07*a21);
+  a10=(a10*a17);
+  a20=(a20-a10);
+  a10=(a36*a20);
+  a34=(a34+a10);
+  a34=(a01*a34);
+  a34=(a06+a34);
+  a10=(a32*a34);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a24=2.9525986892242035e+00;
+  a45=(a24*a08);
+  a44=-1.1595793324188385e+01;
+  a46=(a44*a16);
+  a45=(a45+a46);
+  a46=9.8228928516994358e+00;
+  a47=(a46*a20);
+  a45=(a45+a47);
+  a47=-2.9080932784636487e-01;
+  a48=(a33*a14);
+  a49=(a35*a40);
+  a48=(a48+a49);
+  a49=arg[3]? arg[3][1] : 0;
+  a49=(a49*a41);
+  a50=(a13*a41);
+  a49=(a49-a50);
+  a49=(a39?a49:0);
+  a49=(a49+a42);
+  a49=(a38*a49);
+  a50=(a11*a09);
+  a50=(a50*a38);
+  a49=(a49+a50);
+  a50=(a07-a13);
+  a50=(a50-a29);
+  a50=(a43*a50);
+  a50=(a23?a50:0);
+  a49=(a49+a50);
+  a50=(a07+a29);
+  a50=(a50-a13);
+  a50=(a26*a50);
+  a50=(a28?a50:0);
+  a49=(a49+a50);
+  a07=(a07*a21);
+  a07=(a07*a38);
+  a49=(a49+a07);
+  a07=(a11*a37);
+  a07=(a07*a38);
+  a49=(a49-a07);
+  a13=(a13*a21);
+  a13=(a13*a38);
+  a49=(a49-a13);
+  a13=(a36*a49);
+  a48=(a48+a13);
+  a48=(a01*a48);
+  a48=(a12+a48);
+  a13=(a11*a48);
+  a13=(a13*a17);
+  a07=(a33*a19);
+  a50=(a35*a15);
+  a07=(a07+a50);
+  a50=(a36*a37);
+  a07=(a07+a50);
+  a07=(a01*a07);
+  a07=(a18+a07);
+  a50=(a07*a21);
+  a50=(a50*a17);
+  a13=(a13+a50);
+  a50=(a11*a34);
+  a50=(a50*a17);
+  a13=(a13-a50);
+  a33=(a33*a03);
+  a35=(a35*a22);
+  a33=(a33+a35);
+  a36=(a36*a09);
+  a33=(a33+a36);
+  a33=(a01*a33);
+  a33=(a00+a33);
+  a36=(a33-a07);
+  a36=(a36-a29);
+  a36=(a27*a36);
+  a36=(-a36);
+  a36=(a25?a36:0);
+  a13=(a13+a36);
+  a36=(a33+a29);
+  a36=(a36-a07);
+  a36=(a31*a36);
+  a36=(-a36);
+  a36=(a30?a36:0);
+  a13=(a13+a36);
+  a36=(a33*a21);
+  a36=(a36*a17);
+  a13=(a13-a36);
+  a36=(a47*a13);
+  a45=(a45+a36);
+  a45=(a01*a45);
+  a45=(a06+a45);
+  a36=(a10*a45);
+  a04=(a04+a36);
+  a36=1.3095238095238096e-01;
+  a35=2.8462752525252526e+00;
+  a50=(a35*a08);
+  a51=-1.0757575757575758e+01;
+  a52=(a51*a16);
+  a50=(a50+a52);
+  a52=8.9064227177434727e+00;
+  a53=(a52*a20);
+  a50=(a50+a53);
+  a53=2.7840909090909088e-01;
+  a54=(a53*a13);
+  a50=(a50+a54);
+  a54=-2.7353130360205830e-01;
+  a55=(a24*a14);
+  a56=(a44*a40);
+  a55=(a55+a56);
+  a56=(a46*a49);
+  a55=(a55+a56);
+  a56=arg[3]? arg[3][2] : 0;
+  a56=(a56*a41);
+  a57=(a07*a41);
+  a56=(a56-a57);
+  a56=(a39?a56:0);
+  a56=(a56+a42);
+  a56=(a38*a56);
+  a57=(a11*a34);
+  a57=(a57*a38);
+  a56=(a56+a57);
+  a57=(a33-a07);
+  a57=(a57-a29);
+  a57=(a43*a57);
+  a57=(a23?a57:0);
+  a56=(a56+a57);
+  a57=(a33+a29);
+  a57=(a57-a07);
+  a57=(a26*a57);
+  a57=(a28?a57:0);
+  a56=(a56+a57);
+  a33=(a33*a21);
+  a33=(a33*a38);
+  a56=(a56+a33);
+  a33=(a11*a48);
+  a33=(a33*a38);
+  a56=(a56-a33);
+  a07=(a07*a21);
+  a07=(a07*a38);
+  a56=(a56-a07);
+  a07=(a47*a56);
+  a55=(a55+a07);
+  a55=(a01*a55);
+  a55=(a12+a55);
+  a07=(a11*a55);
+  a07=(a07*a17);
+  a33=(a24*a19);
+  a57=(a44*a15);
+  a33=(a33+a57);
+  a57=(a46*a37);
+  a33=(a33+a57);
+  a57=(a47*a48);
+  a33=(a33+a57);
+  a33=(a01*a33);
+  a33=(a18+a33);
+  a57=(a33*a21);
+  a57=(a57*a17);
+  a07=(a07+a57);
+  a57=(a11*a45);
+  a57=(a57*a17);
+  a07=(a07-a57);
+  a24=(a24*a03);
+  a44=(a44*a22);
+  a24=(a24+a44);
+  a46=(a46*a09);
+  a24=(a24+a46);
+  a47=(a47*a34);
+  a24=(a24+a47);
+  a24=(a01*a24);
+  a24=(a00+a24);
+  a47=(a24-a33);
+  a47=(a47-a29);
+  a47=(a27*a47);
+  a47=(-a47);
+  a47=(a25?a47:0);
+  a07=(a07+a47);
+  a47=(a24+a29);
+  a47=(a47-a33);
+  a47=(a31*a47);
+  a47=(-a47);
+  a47=(a30?a47:0);
+  a07=(a07+a47);
+  a47=(a24*a21);
+  a47=(a47*a17);
+  a07=(a07-a47);
+  a47=(a54*a07);
+  a50=(a50+a47);
+  a50=(a01*a50);
+  a50=(a06+a50);
+  a47=(a36*a50);
+  a04=(a04+a47);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a47=(a02*a19);
+  a46=(a05*a37);
+  a47=(a47+a46);
+  a46=(a32*a48);
+  a47=(a47+a46);
+  a46=(a10*a55);
+  a47=(a47+a46);
+  a46=(a35*a14);
+  a44=(a51*a40);
+  a46=(a46+a44);
+  a44=(a52*a49);
+  a46=(a46+a44);
+  a44=(a53*a56);
+  a46=(a46+a44);
+  a44=arg[3]? arg[3][3] : 0;
+  a44=(a44*a41);
+  a57=(a33*a41);
+  a44=(a44-a57);
+  a44=(a39?a44:0);
+  a44=(a44+a42);
+  a44=(a38*a44);
+  a57=(a11*a45);
+  a57=(a57*a38);
+  a44=(a44+a57);
+  a57=(a24-a33);
+  a57=(a57-a29);
+  a57=(a43*a57);
+  a57=(a23?a57:0);
+  a44=(a44+a57);
+  a57=(a24+a29);
+  a57=(a57-a33);
+  a57=(a26*a57);
+  a57=(a28?a57:0);
+  a44=(a44+a57);
+  a24=(a24*a21);
+  a24=(a24*a38);
+  a44=(a44+a24);
+  a24=(a11*a55);
+  a24=(a24*a38);
+  a44=(a44-a24);
+  a33=(a33*a21);
+  a33=(a33*a38);
+  a44=(a44-a33);
+  a33=(a54*a44);
+  a46=(a46+a33);
+  a46=(a01*a46);
+  a46=(a12+a46);
+  a33=(a36*a46);
+  a47=(a47+a33);
+  a47=(a01*a47);
+  a47=(a18+a47);
+  if (res[0]!=0) res[0][1]=a47;
+  a33=(a02*a08);
+  a24=(a05*a20);
+  a33=(a33+a24);
+  a24=(a32*a13);
+  a33=(a33+a24);
+  a24=(a10*a07);
+  a33=(a33+a24);
+  a24=(a11*a46);
+  a24=(a24*a17);
+  a57=(a35*a19);
+  a58=(a51*a15);
+  a57=(a57+a58);
+  a58=(a52*a37);
+  a57=(a57+a58);
+  a58=(a53*a48);
+  a57=(a57+a58);
+  a58=(a54*a55);
+  a57=(a57+a58);
+  a57=(a01*a57);
+  a18=(a18+a57);
+  a57=(a18*a21);
+  a57=(a57*a17);
+  a24=(a24+a57);
+  a57=(a11*a50);
+  a57=(a57*a17);
+  a24=(a24-a57);
+  a35=(a35*a03);
+  a51=(a51*a22);
+  a35=(a35+a51);
+  a52=(a52*a09);
+  a35=(a35+a52);
+  a53=(a53*a34);
+  a35=(a35+a53);
+  a54=(a54*a45);
+  a35=(a35+a54);
+  a35=(a01*a35);
+  a00=(a00+a35);
+  a35=(a00-a18);
+  a35=(a35-a29);
+  a35=(a27*a35);
+  a35=(-a35);
+  a35=(a25?a35:0);
+  a24=(a24+a35);
+  a35=(a00+a29);
+  a35=(a35-a18);
+  a35=(a31*a35);
+  a35=(-a35);
+  a35=(a30?a35:0);
+  a24=(a24+a35);
+  a35=(a00*a21);
+  a35=(a35*a17);
+  a24=(a24-a35);
+  a35=(a36*a24);
+  a33=(a33+a35);
+  a33=(a01*a33);
+  a06=(a06+a33);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a14);
+  a05=(a05*a49);
+  a02=(a02+a05);
+  a32=(a32*a56);
+  a02=(a02+a32);
+  a10=(a10*a44);
+  a02=(a02+a10);
+  a10=arg[3]? arg[3][4] : 0;
+  a10=(a10*a41);
+  a32=(a18*a41);
+  a10=(a10-a32);
+  a10=(a39?a10:0);
+  a10=(a10+a42);
+  a10=(a38*a10);
+  a32=(a11*a50);
+  a32=(a32*a38);
+  a10=(a10+a32);
+  a32=(a00-a18);
+  a32=(a32-a29);
+  a32=(a43*a32);
+  a32=(a23?a32:0);
+  a10=(a10+a32);
+  a32=(a00+a29);
+  a32=(a32-a18);
+  a32=(a26*a32);
+  a32=(a28?a32:0);
+  a10=(a10+a32);
+  a00=(a00*a21);
+  a00=(a00*a38);
+  a10=(a10+a00);
+  a00=(a11*a46);
+  a00=(a00*a38);
+  a10=(a10-a00);
+  a18=(a18*a21);
+  a18=(a18*a38);
+  a10=(a10-a18);
+  a36=(a36*a10);
+  a02=(a02+a36);
+  a02=(a01*a02);
+  a12=(a12+a02);
+  if (res[0]!=0) res[0][3]=a12;
+  if (res[1]!=0) res[1][0]=a22;
+  if (res[1]!=0) res[1][1]=a15;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a40;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a37;
+  if (res[1]!=0) res[1][6]=a20;
+  if (res[1]!=0) res[1][7]=a49;
+  if (res[1]!=0) res[1][8]=a34;
+  if (res[1]!=0) res[1][9]=a48;
+  if (res[1]!=0) res[1][10]=a13;
+  if (res[1]!=0) res[1][11]=a56;
+  if (res[1]!=0) res[1][12]=a45;
+  if (res[1]!=0) res[1][13]=a55;
+  if (res[1]!=0) res[1][14]=a07;
+  if (res[1]!=0) res[1][15]=a44;
+  if (res[1]!=0) res[1][16]=a50;
+  if (res[1]!=0) res[1][17]=a46;
+  if (res[1]!=0) res[1][18]=a24;
+  if (res[1]!=0) res[1][19]=a10;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a12;
+  a40=(a11*a12);
+  a40=(a40*a17);
+  a16=(a47*a21);
+  a16=(a16*a17);
+  a40=(a40+a16);
+  a16=(a11*a06);
+  a16=(a16*a17);
+  a40=(a40-a16);
+  a16=(a04-a47);
+  a16=(a16-a29);
+  a27=(a27*a16);
+  a27=(-a27);
+  a25=(a25?a27:0);
+  a40=(a40+a25);
+  a25=(a04+a29);
+  a25=(a25-a47);
+  a31=(a31*a25);
+  a31=(-a31);
+  a30=(a30?a31:0);
+  a40=(a40+a30);
+  a30=(a04*a21);
+  a30=(a30*a17);
+  a40=(a40-a30);
+  if (res[1]!=0) res[1][22]=a40;
+  a30=arg[3]? arg[3][5] : 0;
+  a30=(a30*a41);
+  a41=(a47*a41);
+  a30=(a30-a41);
+  a39=(a39?a30:0);
+  a39=(a39+a42);
+  a39=(a38*a39);
+  a42=(a11*a06);
+  a42=(a42*a38);
+  a39=(a39+a42);
+  a42=(a04-a47);
+  a42=(a42-a29);
+  a43=(a43*a42);
+  a23=(a23?a43:0);
+  a39=(a39+a23);
+  a29=(a04+a29);
+  a29=(a29-a47);
+  a26=(a26*a29);
+  a28=(a28?a26:0);
+  a39=(a39+a28);
+  a04=(a04*a21);
+  a04=(a04*a38);
+  a39=(a39+a04);
+  a11=(a11*a12);
+  a11=(a11*a38);
+  a39=(a39-a11);
+  a47=(a47*a21);
+  a47=(a47*a38);
+  a39=(a39-a47);
+  if (res[1]!=0) res[1][23]=a39;
+  a47=1.2326388888888888e-03;
+  a38=(a47*a03);
+  a21=-4.2527702905061394e-03;
+  a11=(a21*a09);
+  a38=(a38+a11);
+  a11=3.6979166666666667e-02;
+  a04=(a11*a34);
+  a38=(a38+a04);
+  a04=-5.0863797169811320e-02;
+  a28=(a04*a45);
+  a38=(a38+a28);
+  a28=4.1904761904761903e-02;
+  a26=(a28*a50);
+  a38=(a38+a26);
+  a26=-2.5000000000000001e-02;
+  a29=(a26*a06);
+  a38=(a38+a29);
+  a38=(a01*a38);
+  if (res[2]!=0) res[2][0]=a38;
+  a38=(a47*a19);
+  a29=(a21*a37);
+  a38=(a38+a29);
+  a29=(a11*a48);
+  a38=(a38+a29);
+  a29=(a04*a55);
+  a38=(a38+a29);
+  a29=(a28*a46);
+  a38=(a38+a29);
+  a29=(a26*a12);
+  a38=(a38+a29);
+  a38=(a01*a38);
+  if (res[2]!=0) res[2][1]=a38;
+  a38=(a47*a08);
+  a29=(a21*a20);
+  a38=(a38+a29);
+  a29=(a11*a13);
+  a38=(a38+a29);
+  a29=(a04*a07);
+  a38=(a38+a29);
+  a29=(a28*a24);
+  a38=(a38+a29);
+  a29=(a26*a40);
+  a38=(a38+a29);
+  a38=(a01*a38);
+  if (res[2]!=0) res[2][2]=a38;
+  a47=(a47*a14);
+  a21=(a21*a49);
+  a47=(a47+a21);
+  a11=(a11*a56);
+  a47=(a47+a11);
+  a04=(a04*a44);
+  a47=(a47+a04);
+  a28=(a28*a10);
+  a47=(a47+a28);
+  a26=(a26*a39);
+  a47=(a47+a26);
+  a47=(a01*a47);
+  if (res[2]!=0) res[2][3]=a47;
+  a47=-1.1270175653862835e+00;
+  a03=(a47*a03);
+  a26=2.6754244843515980e+00;
+  a09=(a26*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a34=(a09*a34);
+  a03=(a03+a34);
+  a34=3.5219323679207912e+00;
+  a45=(a34*a45);
+  a03=(a03+a45);
+  a45=-1.7672812570757455e+00;
+  a50=(a45*a50);
+  a03=(a03+a50);
+  a50=2.3824689317781438e+00;
+  a06=(a50*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a19=(a47*a19);
+  a37=(a26*a37);
+  a19=(a19+a37);
+  a48=(a09*a48);
+  a19=(a19+a48);
+  a55=(a34*a55);
+  a19=(a19+a55);
+  a46=(a45*a46);
+  a19=(a19+a46);
+  a12=(a50*a12);
+  a19=(a19+a12);
+  a19=(a01*a19);
+  if (res[3]!=0) res[3][1]=a19;
+  a08=(a47*a08);
+  a20=(a26*a20);
+  a08=(a08+a20);
+  a13=(a09*a13);
+  a08=(a08+a13);
+  a07=(a34*a07);
+  a08=(a08+a07);
+  a24=(a45*a24);
+  a08=(a08+a24);
+  a40=(a50*a40);
+  a08=(a08+a40);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a47=(a47*a14);
+  a26=(a26*a49);
+  a47=(a47+a26);
+  a09=(a09*a56);
+  a47=(a47+a09);
+  a34=(a34*a44);
+  a47=(a47+a34);
+  a45=(a45*a10);
+  a47=(a47+a45);
+  a50=(a50*a39);
+  a47=(a47+a50);
+  a01=(a01*a47);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_dp5_stages_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f56(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_dp5_stages_mode_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_dp5_stages_mode_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_dp5_stages_mode_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void passive_limits_dp5_stages_mode_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_dp5_stages_mode_n_in(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_int passive_limits_dp5_stages_mode_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real passive_limits_dp5_stages_mode_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_dp5_stages_mode_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    case 5: return "q";
+    case 6: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* passive_limits_dp5_stages_mode_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_dp5_stages_mode_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s9;
+    case 5: return casadi_s5;
+    case 6: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* passive_limits_dp5_stages_mode_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s6;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_dp5_stages_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int passive_limits_dp5_stages_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_limits_static:(x[4],u,p[9])->(loads) */
+static int casadi_f57(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2;
+  a0=arg[2]? arg[2][8] : 0;
+  a1=arg[2]? arg[2][0] : 0;
+  a2=arg[2]? arg[2][1] : 0;
+  a1=(a1+a2);
+  a0=(a0*a1);
+  if (res[0]!=0) res[0][0]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f57(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_limits_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_limits_switch:(x[4],u,p[9])->(g[3]) */
+static int casadi_f58(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3;
+  a0=arg[0]? arg[0][0] : 0;
+  a1=arg[0]? arg[0][1] : 0;
+  a2=(a0-a1);
+  a3=arg[2]? arg[2][6] : 0;
+  a2=(a2-a3);
+  if (res[0]!=0) res[0][0]=a2;
+  a0=(a1-a0);
+  a0=(a0-a3);
+  if (res[0]!=0) res[0][1]=a0;
+  a0=arg[2]? arg[2][3] : 0;
+  a1=(a1*a0);
+  a3=arg[1]? arg[1][0] : 0;
+  a3=(a3*a0);
+  a1=(a1-a3);
+  a3=arg[2]? arg[2][0] : 0;
+  a0=arg[2]? arg[2][8] : 0;
+  a3=(a3*a0);
+  a1=(a1-a3);
+  a3=arg[2]? arg[2][1] : 0;
+  a3=(a3*a0);
+  a1=(a1-a3);
+  if (res[0]!=0) res[0][2]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f58(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_switch_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_switch_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_switch_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_switch_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_switch_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_switch_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_limits_switch_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_switch_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_switch_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "g";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_switch_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_switch_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_limits_rates:(x[4],u,p[9],b[3])->(rate_clear[3],rate_set[3]) */
+static int casadi_f59(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3;
+  a0=arg[0]? arg[0][2] : 0;
+  a1=arg[0]? arg[0][3] : 0;
+  a2=(a0-a1);
+  if (res[0]!=0) res[0][0]=a2;
+  a2=(a1-a0);
+  if (res[0]!=0) res[0][1]=a2;
+  a2=arg[2]? arg[2][3] : 0;
+  a3=(a1*a2);
+  if (res[0]!=0) res[0][2]=a3;
+  a3=(a0-a1);
+  if (res[1]!=0) res[1][0]=a3;
+  a0=(a1-a0);
+  if (res[1]!=0) res[1][1]=a0;
+  a1=(a1*a2);
+  if (res[1]!=0) res[1][2]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rates(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f59(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rates_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_rates_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_rates_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_rates_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_rates_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_rates_n_out(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_limits_rates_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_rates_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_rates_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "rate_clear";
+    case 1: return "rate_set";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_rates_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    case 3: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_rates_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s11;
+    case 1: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rates_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rates_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_limits_rhs_mode:(x[4],u,p[9],b[3])->(xdot[4]) */
+static int casadi_f60(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[2]? arg[2][2] : 0;
+  a04=(a02*a03);
+  a05=arg[2]? arg[2][0] : 0;
+  a04=(a04/a05);
+  a06=arg[2]? arg[2][4] : 0;
+  a07=(a06*a00);
+  a07=(a07/a05);
+  a04=(a04-a07);
+  a07=arg[3]? arg[3][0] : 0;
+  a08=0.;
+  a09=(a07<=a08);
+  a09=(!a09);
+  a10=arg[2]? arg[2][7] : 0;
+  a11=(a10/a05);
+  a12=arg[0]? arg[0][0] : 0;
+  a13=(a12-a02);
+  a14=arg[2]? arg[2][6] : 0;
+  a13=(a13-a14);
+  a11=(a11*a13);
+  a11=(-a11);
+  a09=(a09?a11:0);
+  a04=(a04+a09);
+  a09=arg[3]? arg[3][1] : 0;
+  a11=(a09<=a08);
+  a11=(!a11);
+  a13=(a10/a05);
+  a15=(a12+a14);
+  a15=(a15-a02);
+  a13=(a13*a15);
+  a13=(-a13);
+  a11=(a11?a13:0);
+  a04=(a04+a11);
+  a11=(a12*a03);
+  a11=(a11/a05);
+  a04=(a04-a11);
+  a11=arg[2]? arg[2][5] : 0;
+  a13=(a06*a11);
+  a13=(a13*a01);
+  a13=(a13/a05);
+  a04=(a04+a13);
+  if (res[0]!=0) res[0][2]=a04;
+  a04=arg[3]? arg[3][2] : 0;
+  a04=(a04<=a08);
+  a13=arg[1]? arg[1][0] : 0;
+  a15=arg[2]? arg[2][3] : 0;
+  a13=(a13*a15);
+  a15=(a02*a15);
+  a13=(a13-a15);
+  a13=(a04?a13:0);
+  a04=(!a04);
+  a15=arg[2]? arg[2][8] : 0;
+  a05=(a05*a15);
+  a16=arg[2]? arg[2][1] : 0;
+  a15=(a16*a15);
+  a05=(a05+a15);
+  a05=(-a05);
+  a04=(a04?a05:0);
+  a13=(a13+a04);
+  a13=(a13/a16);
+  a07=(a07<=a08);
+  a07=(!a07);
+  a04=(a10/a16);
+  a05=(a12-a02);
+  a05=(a05-a14);
+  a04=(a04*a05);
+  a07=(a07?a04:0);
+  a13=(a13+a07);
+  a09=(a09<=a08);
+  a09=(!a09);
+  a10=(a10/a16);
+  a14=(a12+a14);
+  a14=(a14-a02);
+  a10=(a10*a14);
+  a09=(a09?a10:0);
+  a13=(a13+a09);
+  a12=(a12*a03);
+  a12=(a12/a16);
+  a13=(a13+a12);
+  a02=(a02*a03);
+  a02=(a02/a16);
+  a13=(a13-a02);
+  a02=(a06*a11);
+  a02=(a02*a00);
+  a02=(a02/a16);
+  a13=(a13+a02);
+  a06=(a06*a11);
+  a06=(a06*a01);
+  a06=(a06/a16);
+  a13=(a13-a06);
+  if (res[0]!=0) res[0][3]=a13;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rhs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f60(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rhs_mode_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_rhs_mode_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_rhs_mode_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_rhs_mode_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_rhs_mode_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_rhs_mode_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_limits_rhs_mode_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_rhs_mode_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_rhs_mode_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_rhs_mode_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    case 3: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_rhs_mode_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rhs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rhs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_limits_outputs_mode:(x[4],u,p[9],b[3])->(body_acc,deflection,tire_deflection,damper_force,tire_force,tire_contact,bump_stop_force) */
+static int casadi_f61(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14;
+  a00=arg[0]? arg[0][1] : 0;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[2]? arg[2][4] : 0;
+  a05=arg[0]? arg[0][2] : 0;
+  a06=(a04*a05);
+  a06=(a06/a03);
+  a02=(a02-a06);
+  a06=arg[3]? arg[3][0] : 0;
+  a07=0.;
+  a08=(a06<=a07);
+  a08=(!a08);
+  a09=arg[2]? arg[2][7] : 0;
+  a10=(a09/a03);
+  a11=arg[0]? arg[0][0] : 0;
+  a12=(a11-a00);
+  a13=arg[2]? arg[2][6] : 0;
+  a12=(a12-a13);
+  a10=(a10*a12);
+  a10=(-a10);
+  a08=(a08?a10:0);
+  a02=(a02+a08);
+  a08=arg[3]? arg[3][1] : 0;
+  a10=(a08<=a07);
+  a10=(!a10);
+  a12=(a09/a03);
+  a14=(a11+a13);
+  a14=(a14-a00);
+  a12=(a12*a14);
+  a12=(-a12);
+  a10=(a10?a12:0);
+  a02=(a02+a10);
+  a01=(a11*a01);
+  a01=(a01/a03);
+  a02=(a02-a01);
+  a01=arg[2]? arg[2][5] : 0;
+  a10=(a04*a01);
+  a12=arg[0]? arg[0][3] : 0;
+  a10=(a10*a12);
+  a10=(a10/a03);
+  a02=(a02+a10);
+  if (res[0]!=0) res[0][0]=a02;
+  a02=(a11-a00);
+  if (res[1]!=0) res[1][0]=a02;
+  a02=arg[1]? arg[1][0] : 0;
+  a10=(a00-a02);
+  if (res[2]!=0) res[2][0]=a10;
+  a04=(a04*a01);
+  a05=(a05-a12);
+  a04=(a04*a05);
+  a04=(-a04);
+  if (res[3]!=0) res[3][0]=a04;
+  a04=arg[3]? arg[3][2] : 0;
+  a05=(a07<a04);
+  a12=arg[2]? arg[2][8] : 0;
+  a01=arg[2]? arg[2][1] : 0;
+  a03=(a03+a01);
+  a12=(a12*a03);
+  a12=(-a12);
+  a12=(a05?a12:0);
+  a05=(!a05);
+  a03=arg[2]? arg[2][3] : 0;
+  a02=(a00-a02);
+  a03=(a03*a02);
+  a03=(-a03);
+  a05=(a05?a03:0);
+  a12=(a12+a05);
+  if (res[4]!=0) res[4][0]=a12;
+  a04=(a04<=a07);
+  a12=1.;
+  a04=(a04?a12:0);
+  if (res[5]!=0) res[5][0]=a04;
+  a06=(a06<=a07);
+  a06=(!a06);
+  a04=(a11-a00);
+  a04=(a04-a13);
+  a06=(a06?a04:0);
+  a08=(a08<=a07);
+  a08=(!a08);
+  a11=(a11+a13);
+  a11=(a11-a00);
+  a08=(a08?a11:0);
+  a06=(a06+a08);
+  a09=(a09*a06);
+  a09=(-a09);
+  if (res[6]!=0) res[6][0]=a09;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_outputs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f61(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_outputs_mode_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_outputs_mode_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_outputs_mode_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_outputs_mode_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_outputs_mode_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_outputs_mode_n_out(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_limits_outputs_mode_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_outputs_mode_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_outputs_mode_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    case 5: return "tire_contact";
+    case 6: return "bump_stop_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_outputs_mode_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    case 3: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_outputs_mode_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
+    case 6: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_outputs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 7;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_outputs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 7*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_limits_rhs:(x[4],u,p[9])->(xdot[4]) */
+static int casadi_f62(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[2]? arg[2][2] : 0;
+  a04=(a02*a03);
+  a05=arg[2]? arg[2][0] : 0;
+  a04=(a04/a05);
+  a06=arg[2]? arg[2][4] : 0;
+  a07=(a06*a00);
+  a07=(a07/a05);
+  a04=(a04-a07);
+  a07=arg[2]? arg[2][7] : 0;
+  a08=(a07/a05);
+  a09=0.;
+  a10=arg[0]? arg[0][0] : 0;
+  a11=(a10-a02);
+  a12=arg[2]? arg[2][6] : 0;
+  a11=(a11-a12);
+  a11=casadi_fmax(a09,a11);
+  a08=(a08*a11);
+  a04=(a04-a08);
+  a08=(a07/a05);
+  a11=(a10+a12);
+  a11=(a11-a02);
+  a11=casadi_fmin(a09,a11);
+  a08=(a08*a11);
+  a04=(a04-a08);
+  a08=(a10*a03);
+  a08=(a08/a05);
+  a04=(a04-a08);
+  a08=arg[2]? arg[2][5] : 0;
+  a11=(a06*a08);
+  a11=(a11*a01);
+  a11=(a11/a05);
+  a04=(a04+a11);
+  if (res[0]!=0) res[0][2]=a04;
+  a04=arg[1]? arg[1][0] : 0;
+  a11=arg[2]? arg[2][3] : 0;
+  a04=(a04*a11);
+  a11=(a02*a11);
+  a04=(a04-a11);
+  a11=arg[2]? arg[2][8] : 0;
+  a05=(a05*a11);
+  a13=arg[2]? arg[2][1] : 0;
+  a11=(a13*a11);
+  a05=(a05+a11);
+  a05=(-a05);
+  a04=casadi_fmax(a04,a05);
+  a04=(a04/a13);
+  a05=(a07/a13);
+  a11=(a10-a02);
+  a11=(a11-a12);
+  a11=casadi_fmax(a09,a11);
+  a05=(a05*a11);
+  a04=(a04+a05);
+  a07=(a07/a13);
+  a12=(a10+a12);
+  a12=(a12-a02);
+  a09=casadi_fmin(a09,a12);
+  a07=(a07*a09);
+  a04=(a04+a07);
+  a10=(a10*a03);
+  a10=(a10/a13);
+  a04=(a04+a10);
+  a02=(a02*a03);
+  a02=(a02/a13);
+  a04=(a04-a02);
+  a02=(a06*a08);
+  a02=(a02*a00);
+  a02=(a02/a13);
+  a04=(a04+a02);
+  a06=(a06*a08);
+  a06=(a06*a01);
+  a06=(a06/a13);
+  a04=(a04-a06);
+  if (res[0]!=0) res[0][3]=a04;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f62(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rhs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_rhs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_rhs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_rhs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_rhs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_rhs_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_limits_rhs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_rhs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_rhs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_rhs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_rhs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_limits_outputs:(x[4],u,p[9])->(body_acc,deflection,tire_deflection,damper_force,tire_force,tire_contact,bump_stop_force) */
+static int casadi_f63(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  a00=arg[0]? arg[0][1] : 0;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[2]? arg[2][4] : 0;
+  a05=arg[0]? arg[0][2] : 0;
+  a06=(a04*a05);
+  a06=(a06/a03);
+  a02=(a02-a06);
+  a06=arg[2]? arg[2][7] : 0;
+  a07=(a06/a03);
+  a08=0.;
+  a09=arg[0]? arg[0][0] : 0;
+  a10=(a09-a00);
+  a11=arg[2]? arg[2][6] : 0;
+  a10=(a10-a11);
+  a10=casadi_fmax(a08,a10);
+  a07=(a07*a10);
+  a02=(a02-a07);
+  a07=(a06/a03);
+  a10=(a09+a11);
+  a10=(a10-a00);
+  a10=casadi_fmin(a08,a10);
+  a07=(a07*a10);
+  a02=(a02-a07);
+  a01=(a09*a01);
+  a01=(a01/a03);
+  a02=(a02-a01);
+  a01=arg[2]? arg[2][5] : 0;
+  a07=(a04*a01);
+  a10=arg[0]? arg[0][3] : 0;
+  a07=(a07*a10);
+  a07=(a07/a03);
+  a02=(a02+a07);
+  if (res[0]!=0) res[0][0]=a02;
+  a02=(a09-a00);
+  if (res[1]!=0) res[1][0]=a02;
+  a02=arg[1]? arg[1][0] : 0;
+  a07=(a00-a02);
+  if (res[2]!=0) res[2][0]=a07;
+  a04=(a04*a01);
+  a05=(a05-a10);
+  a04=(a04*a05);
+  a04=(-a04);
+  if (res[3]!=0) res[3][0]=a04;
+  a04=arg[2]? arg[2][8] : 0;
+  a05=arg[2]? arg[2][1] : 0;
+  a10=(a03+a05);
+  a10=(a04*a10);
+  a10=(-a10);
+  a01=arg[2]? arg[2][3] : 0;
+  a07=(a00-a02);
+  a07=(a01*a07);
+  a07=(-a07);
+  a10=casadi_fmax(a10,a07);
+  if (res[4]!=0) res[4][0]=a10;
+  a02=(a02-a00);
+  a01=(a01*a02);
+  a03=(a03+a05);
+  a04=(a04*a03);
+  a01=(a01+a04);
+  a01=(a08<a01);
+  a04=1.;
+  a01=(a01?a04:0);
+  if (res[5]!=0) res[5][0]=a01;
+  a01=(a09-a00);
+  a01=(a01-a11);
+  a01=casadi_fmax(a08,a01);
+  a09=(a09+a11);
+  a09=(a09-a00);
+  a08=casadi_fmin(a08,a09);
+  a01=(a01+a08);
+  a06=(a06*a01);
+  a06=(-a06);
+  if (res[6]!=0) res[6][0]=a06;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f63(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_outputs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_outputs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_outputs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_outputs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_outputs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_outputs_n_out(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_limits_outputs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_outputs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_outputs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    case 5: return "tire_contact";
+    case 6: return "bump_stop_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_outputs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_outputs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
+    case 6: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 7;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 7*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_limits_jac:(x[4],u,p[9])->(jac[4x4]) */
+static int casadi_f64(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  if (res[0]!=0) res[0][1]=a00;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=arg[2]? arg[2][0] : 0;
+  a03=(a01/a02);
+  a04=arg[2]? arg[2][7] : 0;
+  a05=(a04/a02);
+  a06=arg[0]? arg[0][0] : 0;
+  a07=arg[0]? arg[0][1] : 0;
+  a08=(a06-a07);
+  a09=arg[2]? arg[2][6] : 0;
+  a08=(a08-a09);
+  a10=(a00<a08);
+  a11=1.;
+  a12=(a10?a11:0);
+  a10=(!a10);
+  a08=(a08<a00);
+  a08=(!a08);
+  a13=5.0000000000000000e-01;
+  a08=(a08?a13:0);
+  a10=(a10?a08:0);
+  a12=(a12+a10);
+  a05=(a05*a12);
+  a03=(a03+a05);
+  a05=(a04/a02);
+  a12=(a07-a06);
+  a12=(a12-a09);
+  a10=(a00<a12);
+  a08=(a10?a11:0);
+  a10=(!a10);
+  a12=(a12<a00);
+  a12=(!a12);
+  a12=(a12?a13:0);
+  a10=(a10?a12:0);
+  a08=(a08+a10);
+  a05=(a05*a08);
+  a03=(a03+a05);
+  a03=(-a03);
+  if (res[0]!=0) res[0][2]=a03;
+  a03=arg[2]? arg[2][1] : 0;
+  a05=(a01/a03);
+  a08=(a04/a03);
+  a10=(a06-a07);
+  a10=(a10-a09);
+  a12=(a00<a10);
+  a14=(a12?a11:0);
+  a12=(!a12);
+  a10=(a10<a00);
+  a10=(!a10);
+  a10=(a10?a13:0);
+  a12=(a12?a10:0);
+  a14=(a14+a12);
+  a08=(a08*a14);
+  a05=(a05+a08);
+  a08=(a04/a03);
+  a14=(a07-a06);
+  a14=(a14-a09);
+  a12=(a00<a14);
+  a10=(a12?a11:0);
+  a12=(!a12);
+  a14=(a14<a00);
+  a14=(!a14);
+  a14=(a14?a13:0);
+  a12=(a12?a14:0);
+  a10=(a10+a12);
+  a08=(a08*a10);
+  a05=(a05+a08);
+  if (res[0]!=0) res[0][3]=a05;
+  if (res[0]!=0) res[0][4]=a00;
+  if (res[0]!=0) res[0][5]=a00;
+  a05=(a01/a02);
+  a08=(a04/a02);
+  a10=(a06-a07);
+  a10=(a10-a09);
+  a12=(a00<a10);
+  a14=(a12?a11:0);
+  a12=(!a12);
+  a10=(a10<a00);
+  a10=(!a10);
+  a10=(a10?a13:0);
+  a12=(a12?a10:0);
+  a14=(a14+a12);
+  a08=(a08*a14);
+  a05=(a05+a08);
+  a08=(a04/a02);
+  a14=(a07-a06);
+  a14=(a14-a09);
+  a12=(a00<a14);
+  a10=(a12?a11:0);
+  a12=(!a12);
+  a14=(a14<a00);
+  a14=(!a14);
+  a14=(a14?a13:0);
+  a12=(a12?a14:0);
+  a10=(a10+a12);
+  a08=(a08*a10);
+  a05=(a05+a08);
+  if (res[0]!=0) res[0][6]=a05;
+  a01=(a01/a03);
+  a05=(a04/a03);
+  a08=(a06-a07);
+  a08=(a08-a09);
+  a10=(a00<a08);
+  a12=(a10?a11:0);
+  a10=(!a10);
+  a08=(a08<a00);
+  a08=(!a08);
+  a08=(a08?a13:0);
+  a10=(a10?a08:0);
+  a12=(a12+a10);
+  a05=(a05*a12);
+  a01=(a01+a05);
+  a04=(a04/a03);
+  a06=(a07-a06);
+  a06=(a06-a09);
+  a09=(a00<a06);
+  a05=(a09?a11:0);
+  a09=(!a09);
+  a06=(a06<a00);
+  a06=(!a06);
+  a06=(a06?a13:0);
+  a09=(a09?a06:0);
+  a05=(a05+a09);
+  a04=(a04*a05);
+  a01=(a01+a04);
+  a04=arg[2]? arg[2][3] : 0;
+  a05=(a04/a03);
+  a09=arg[1]? arg[1][0] : 0;
+  a09=(a09*a04);
+  a06=arg[2]? arg[2][8] : 0;
+  a12=(a02*a06);
+  a09=(a09+a12);
+  a06=(a03*a06);
+  a09=(a09+a06);
+  a07=(a07*a04);
+  a09=(a09-a07);
+  a07=(a00<a09);
+  a04=(a07?a11:0);
+  a07=(!a07);
+  a09=(a09<a00);
+  a09=(!a09);
+  a09=(a09?a13:0);
+  a07=(a07?a09:0);
+  a04=(a04+a07);
+  a05=(a05*a04);
+  a01=(a01+a05);
+  a01=(-a01);
+  if (res[0]!=0) res[0][7]=a01;
+  if (res[0]!=0) res[0][8]=a11;
+  if (res[0]!=0) res[0][9]=a00;
+  a01=arg[2]? arg[2][4] : 0;
+  a05=(a01/a02);
+  a05=(-a05);
+  if (res[0]!=0) res[0][10]=a05;
+  a05=arg[2]? arg[2][5] : 0;
+  a04=(a01*a05);
+  a04=(a04/a03);
+  if (res[0]!=0) res[0][11]=a04;
+  if (res[0]!=0) res[0][12]=a00;
+  if (res[0]!=0) res[0][13]=a11;
+  a11=(a01*a05);
+  a11=(a11/a02);
+  if (res[0]!=0) res[0][14]=a11;
+  a01=(a01*a05);
+  a01=(a01/a03);
+  a01=(-a01);
+  if (res[0]!=0) res[0][15]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f64(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_jac_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_jac_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_jac_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_jac_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_jac_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_jac_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_limits_jac_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_jac_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_jac_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_jac_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_jac_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_limits_dp5_stages_mode:(y[4],k1[4],h,u[6],p[9],q[2],b[3])->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f65(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57, a58, a59;
+  casadi_real a60, a61;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[0]? arg[0][1] : 0;
+  a12=2.0000000000000001e-01;
+  a13=arg[1]? arg[1][1] : 0;
+  a14=(a12*a13);
+  a14=(a01*a14);
+  a14=(a11+a14);
+  a15=arg[4]? arg[4][2] : 0;
+  a16=(a14*a15);
+  a17=arg[5]? arg[5][0] : 0;
+  a16=(a16*a17);
+  a18=arg[4]? arg[4][4] : 0;
+  a19=(a12*a08);
+  a19=(a01*a19);
+  a19=(a06+a19);
+  a20=(a18*a19);
+  a20=(a20*a17);
+  a16=(a16-a20);
+  a20=arg[6]? arg[6][0] : 0;
+  a21=0.;
+  a22=(a20<=a21);
+  a22=(!a22);
+  a23=arg[4]? arg[4][7] : 0;
+  a24=(a23*a17);
+  a25=(a12*a03);
+  a25=(a01*a25);
+  a25=(a00+a25);
+  a26=(a25-a14);
+  a27=arg[4]? arg[4][6] : 0;
+  a26=(a26-a27);
+  a26=(a24*a26);
+  a26=(-a26);
+  a26=(a22?a26:0);
+  a16=(a16+a26);
+  a26=arg[6]? arg[6][1] : 0;
+  a28=(a26<=a21);
+  a28=(!a28);
+  a29=(a23*a17);
+  a30=(a25+a27);
+  a30=(a30-a14);
+  a30=(a29*a30);
+  a30=(-a30);
+  a30=(a28?a30:0);
+  a16=(a16+a30);
+  a30=(a25*a15);
+  a30=(a30*a17);
+  a16=(a16-a30);
+  a30=arg[4]? arg[4][5] : 0;
+  a31=(a18*a30);
+  a32=arg[0]? arg[0][3] : 0;
+  a33=arg[1]? arg[1][3] : 0;
+  a12=(a12*a33);
+  a12=(a01*a12);
+  a12=(a32+a12);
+  a34=(a31*a12);
+  a34=(a34*a17);
+  a16=(a16+a34);
+  a34=(a10*a16);
+  a09=(a09+a34);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a34=(a05*a09);
+  a04=(a04+a34);
+  a34=6.5104166666666663e-01;
+  a35=9.7777777777777775e-01;
+  a36=(a35*a08);
+  a37=-3.7333333333333334e+00;
+  a38=(a37*a16);
+  a36=(a36+a38);
+  a38=3.5555555555555554e+00;
+  a39=(a07*a13);
+  a40=(a10*a12);
+  a39=(a39+a40);
+  a39=(a01*a39);
+  a39=(a11+a39);
+  a40=(a39*a15);
+  a40=(a40*a17);
+  a41=(a18*a09);
+  a41=(a41*a17);
+  a40=(a40-a41);
+  a41=(a07*a03);
+  a42=(a10*a19);
+  a41=(a41+a42);
+  a41=(a01*a41);
+  a41=(a00+a41);
+  a42=(a41-a39);
+  a42=(a42-a27);
+  a42=(a24*a42);
+  a42=(-a42);
+  a42=(a22?a42:0);
+  a40=(a40+a42);
+  a42=(a41+a27);
+  a42=(a42-a39);
+  a42=(a29*a42);
+  a42=(-a42);
+  a42=(a28?a42:0);
+  a40=(a40+a42);
+  a42=(a41*a15);
+  a42=(a42*a17);
+  a40=(a40-a42);
+  a07=(a07*a33);
+  a42=arg[5]? arg[5][1] : 0;
+  a43=arg[6]? arg[6][2] : 0;
+  a43=(a43<=a21);
+  a44=arg[3]? arg[3][0] : 0;
+  a45=arg[4]? arg[4][3] : 0;
+  a44=(a44*a45);
+  a46=(a14*a45);
+  a44=(a44-a46);
+  a44=(a43?a44:0);
+  a46=(!a43);
+  a47=arg[4]? arg[4][0] : 0;
+  a48=arg[4]? arg[4][8] : 0;
+  a47=(a47*a48);
+  a49=arg[4]? arg[4][1] : 0;
+  a49=(a49*a48);
+  a47=(a47+a49);
+  a47=(-a47);
+  a46=(a46?a47:0);
+  a44=(a44+a46);
+  a44=(a42*a44);
+  a20=(a20<=a21);
+  a20=(!a20);
+  a47=(a23*a42);
+  a49=(a25-a14);
+  a49=(a49-a27);
+  a49=(a47*a49);
+  a49=(a20?a49:0);
+  a44=(a44+a49);
+  a26=(a26<=a21);
+  a26=(!a26);
+  a23=(a23*a42);
+  a21=(a25+a27);
+  a21=(a21-a14);
+  a21=(a23*a21);
+  a21=(a26?a21:0);
+  a44=(a44+a21);
+  a25=(a25*a15);
+  a25=(a25*a42);
+  a44=(a44+a25);
+  a14=(a14*a15);
+  a14=(a14*a42);
+  a44=(a44-a14);
+  a14=(a18*a30);
+  a25=(a14*a19);
+  a25=(a25*a42);
+  a44=(a44+a25);
+  a30=(a18*a30);
+  a25=(a30*a12);
+  a25=(a25*a42);
+  a44=(a44-a25);
+  a10=(a10*a44);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a32+a07);
+  a10=(a31*a07);
+  a10=(a10*a17);
+  a40=(a40+a10);
+  a10=(a38*a40);
+  a36=(a36+a10);
+  a36=(a01*a36);
+  a36=(a06+a36);
+  a10=(a34*a36);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a25=2.9525986892242035e+00;
+  a21=(a25*a08);
+  a49=-1.1595793324188385e+01;
+  a48=(a49*a16);
+  a21=(a21+a48);
+  a48=9.8228928516994358e+00;
+  a50=(a48*a40);
+  a21=(a21+a50);
+  a50=-2.9080932784636487e-01;
+  a51=(a35*a13);
+  a52=(a37*a12);
+  a51=(a51+a52);
+  a52=(a38*a07);
+  a51=(a51+a52);
+  a51=(a01*a51);
+  a51=(a11+a51);
+  a52=(a51*a15);
+  a52=(a52*a17);
+  a53=(a18*a36);
+  a53=(a53*a17);
+  a52=(a52-a53);
+  a53=(a35*a03);
+  a54=(a37*a19);
+  a53=(a53+a54);
+  a54=(a38*a09);
+  a53=(a53+a54);
+  a53=(a01*a53);
+  a53=(a00+a53);
+  a54=(a53-a51);
+  a54=(a54-a27);
+  a54=(a24*a54);
+  a54=(-a54);
+  a54=(a22?a54:0);
+  a52=(a52+a54);
+  a54=(a53+a27);
+  a54=(a54-a51);
+  a54=(a29*a54);
+  a54=(-a54);
+  a54=(a28?a54:0);
+  a52=(a52+a54);
+  a54=(a53*a15);
+  a54=(a54*a17);
+  a52=(a52-a54);
+  a35=(a35*a33);
+  a37=(a37*a44);
+  a35=(a35+a37);
+  a37=arg[3]? arg[3][1] : 0;
+  a37=(a37*a45);
+  a54=(a39*a45);
+  a37=(a37-a54);
+  a37=(a43?a37:0);
+  a37=(a37+a46);
+  a37=(a42*a37);
+  a54=(a41-a39);
+  a54=(a54-a27);
+  a54=(a47*a54);
+  a54=(a20?a54:0);
+  a37=(a37+a54);
+  a54=(a41+a27);
+  a54=(a54-a39);
+  a54=(a23*a54);
+  a54=(a26?a54:0);
+  a37=(a37+a54);
+  a41=(a41*a15);
+  a41=(a41*a42);
+  a37=(a37+a41);
+  a39=(a39*a15);
+  a39=(a39*a42);
+  a37=(a37-a39);
+  a39=(a14*a09);
+  a39=(a39*a42);
+  a37=(a37+a39);
+  a39=(a30*a07);
+  a39=(a39*a42);
+  a37=(a37-a39);
+  a38=(a38*a37);
+  a35=(a35+a38);
+  a35=(a01*a35);
+  a35=(a32+a35);
+  a38=(a31*a35);
+  a38=(a38*a17);
+  a52=(a52+a38);
+  a38=(a50*a52);
+  a21=(a21+a38);
+  a21=(a01*a21);
+  a21=(a06+a21);
+  a38=(a10*a21);
+  a04=(a04+a38);
+  a38=1.3095238095238096e-01;
+  a39=2.8462752525252526e+00;
+  a41=(a39*a08);
+  a54=-1.0757575757575758e+01;
+  a55=(a54*a16);
+  a41=(a41+a55);
+  a55=8.9064227177434727e+00;
+  a56=(a55*a40);
+  a41=(a41+a56);
+  a56=2.7840909090909088e-01;
+  a57=(a56*a52);
+  a41=(a41+a57);
+  a57=-2.7353130360205830e-01;
+  a58=(a25*a13);
+  a59=(a49*a12);
+  a58=(a58+a59);
+  a59=(a48*a07);
+  a58=(a58+a59);
+  a59=(a50*a35);
+  a58=(a58+a59);
+  a58=(a01*a58);
+  a58=(a11+a58);
+  a59=(a58*a15);
+  a59=(a59*a17);
+  a60=(a18*a21);
+  a60=(a60*a17);
+  a59=(a59-a60);
+  a60=(a25*a03);
+  a61=(a49*a19);
+  a60=(a60+a61);
+  a61=(a48*a09);
+  a60=(a60+a61);
+  a61=(a50*a36);
+  a60=(a60+a61);
+  a60=(a01*a60);
+  a60=(a00+a60);
+  a61=(a60-a58);
+  a61=(a61-a27);
+  a61=(a24*a61);
+  a61=(-a61);
+  a61=(a22?a61:0);
+  a59=(a59+a61);
+  a61=(a60+a27);
+  a61=(a61-a58);
+  a61=(a29*a61);
+  a61=(-a61);
+  a61=(a28?a61:0);
+  a59=(a59+a61);
+  a61=(a60*a15);
+  a61=(a61*a17);
+  a59=(a59-a61);
+  a25=(a25*a33);
+  a49=(a49*a44);
+  a25=(a25+a49);
+  a48=(a48*a37);
+  a25=(a25+a48);
+  a48=arg[3]? arg[3][2] : 0;
+  a48=(a48*a45);
+  a49=(a51*a45);
+  a48=(a48-a49);
+  a48=(a43?a48:0);
+  a48=(a48+a46);
+  a48=(a42*a48);
+  a49=(a53-a51);
+  a49=(a49-a27);
+  a49=(a47*a49);
+  a49=(a20?a49:0);
+  a48=(a48+a49);
+  a49=(a53+a27);
+  a49=(a49-a51);
+  a49=(a23*a49);
+  a49=(a26?a49:0);
+  a48=(a48+a49);
+  a53=(a53*a15);
+  a53=(a53*a42);
+  a48=(a48+a53);
+  a51=(a51*a15);
+  a51=(a51*a42);
+  a48=(a48-a51);
+  a51=(a14*a36);
+  a51=(a51*a42);
+  a48=(a48+a51);
+  a51=(a30*a35);
+  a51=(a51*a42);
+  a48=(a48-a51);
+  a50=(a50*a48);
+  a25=(a25+a50);
+  a25=(a01*a25);
+  a25=(a32+a25);
+  a50=(a31*a25);
+  a50=(a50*a17);
+  a59=(a59+a50);
+  a50=(a57*a59);
+  a41=(a41+a50);
+  a41=(a01*a41);
+  a41=(a06+a41);
+  a50=(a38*a41);
+  a04=(a04+a50);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a50=(a02*a13);
+  a51=(a05*a07);
+  a50=(a50+a51);
+  a51=(a34*a35);
+  a50=(a50+a51);
+  a51=(a10*a25);
+  a50=(a50+a51);
+  a51=(a39*a33);
+  a53=(a54*a44);
+  a51=(a51+a53);
+  a53=(a55*a37);
+  a51=(a51+a53);
+  a53=(a56*a48);
+  a51=(a51+a53);
+  a53=arg[3]? arg[3][3] : 0;
+  a53=(a53*a45);
+  a49=(a58*a45);
+  a53=(a53-a49);
+  a53=(a43?a53:0);
+  a53=(a53+a46);
+  a53=(a42*a53);
+  a49=(a60-a58);
+  a49=(a49-a27);
+  a49=(a47*a49);
+  a49=(a20?a49:0);
+  a53=(a53+a49);
+  a49=(a60+a27);
+  a49=(a49-a58);
+  a49=(a23*a49);
+  a49=(a26?a49:0);
+  a53=(a53+a49);
+  a60=(a60*a15);
+  a60=(a60*a42);
+  a53=(a53+a60);
+  a58=(a58*a15);
+  a58=(a58*a42);
+  a53=(a53-a58);
+  a58=(a14*a21);
+  a58=(a58*a42);
+  a53=(a53+a58);
+  a58=(a30*a25);
+  a58=(a58*a42);
+  a53=(a53-a58);
+  a58=(a57*a53);
+  a51=(a51+a58);
+  a51=(a01*a51);
+  a51=(a32+a51);
+  a58=(a38*a51);
+  a50=(a50+a58);
+  a50=(a01*a50);
+  a50=(a11+a50);
+  if (res[0]!=0) res[0][1]=a50;
+  a58=(a02*a08);
+  a60=(a05*a40);
+  a58=(a58+a60);
+  a60=(a34*a52);
+  a58=(a58+a60);
+  a60=(a10*a59);
+  a58=(a58+a60);
+  a60=(a39*a13);
+  a49=(a54*a12);
+  a60=(a60+a49);
+  a49=(a55*a07);
+  a60=(a60+a49);
+  a49=(a56*a35);
+  a60=(a60+a49);
+  a49=(a57*a25);
+  a60=(a60+a49);
+  a60=(a01*a60);
+  a11=(a11+a60);
+  a60=(a11*a15);
+  a60=(a60*a17);
+  a49=(a18*a41);
+  a49=(a49*a17);
+  a60=(a60-a49);
+  a39=(a39*a03);
+  a54=(a54*a19);
+  a39=(a39+a54);
+  a55=(a55*a09);
+  a39=(a39+a55);
+  a56=(a56*a36);
+  a39=(a39+a56);
+  a57=(a57*a21);
+  a39=(a39+a57);
+  a39=(a01*a39);
+  a00=(a00+a39);
+  a39=(a00-a11);
+  a39=(a39-a27);
+  a39=(a24*a39);
+  a39=(-a39);
+  a39=(a22?a39:0);
+  a60=(a60+a39);
+  a39=(a00+a27);
+  a39=(a39-a11);
+  a39=(a29*a39);
+  a39=(-a39);
+  a39=(a28?a39:0);
+  a60=(a60+a39);
+  a39=(a00*a15);
+  a39=(a39*a17);
+  a60=(a60-a39);
+  a39=(a31*a51);
+  a39=(a39*a17);
+  a60=(a60+a39);
+  a39=(a38*a60);
+  a58=(a58+a39);
+  a58=(a01*a58);
+  a06=(a06+a58);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a33);
+  a05=(a05*a37);
+  a02=(a02+a05);
+  a34=(a34*a48);
+  a02=(a02+a34);
+  a10=(a10*a53);
+  a02=(a02+a10);
+  a10=arg[3]? arg[3][4] : 0;
+  a10=(a10*a45);
+  a34=(a11*a45);
+  a10=(a10-a34);
+  a10=(a43?a10:0);
+  a10=(a10+a46);
+  a10=(a42*a10);
+  a34=(a00-a11);
+  a34=(a34-a27);
+  a34=(a47*a34);
+  a34=(a20?a34:0);
+  a10=(a10+a34);
+  a34=(a00+a27);
+  a34=(a34-a11);
+  a34=(a23*a34);
+  a34=(a26?a34:0);
+  a10=(a10+a34);
+  a00=(a00*a15);
+  a00=(a00*a42);
+  a10=(a10+a00);
+  a11=(a11*a15);
+  a11=(a11*a42);
+  a10=(a10-a11);
+  a11=(a14*a41);
+  a11=(a11*a42);
+  a10=(a10+a11);
+  a11=(a30*a51);
+  a11=(a11*a42);
+  a10=(a10-a11);
+  a38=(a38*a10);
+  a02=(a02+a38);
+  a02=(a01*a02);
+  a32=(a32+a02);
+  if (res[0]!=0) res[0][3]=a32;
+  if (res[1]!=0) res[1][0]=a19;
+  if (res[1]!=0) res[1][1]=a12;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a44;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a07;
+  if (res[1]!=0) res[1][6]=a40;
+  if (res[1]!=0) res[1][7]=a37;
+  if (res[1]!=0) res[1][8]=a36;
+  if (res[1]!=0) res[1][9]=a35;
+  if (res[1]!=0) res[1][10]=a52;
+  if (res[1]!=0) res[1][11]=a48;
+  if (res[1]!=0) res[1][12]=a21;
+  if (res[1]!=0) res[1][13]=a25;
+  if (res[1]!=0) res[1][14]=a59;
+  if (res[1]!=0) res[1][15]=a53;
+  if (res[1]!=0) res[1][16]=a41;
+  if (res[1]!=0) res[1][17]=a51;
+  if (res[1]!=0) res[1][18]=a60;
+  if (res[1]!=0) res[1][19]=a10;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a32;
+  a44=(a50*a15);
+  a44=(a44*a17);
+  a18=(a18*a06);
+  a18=(a18*a17);
+  a44=(a44-a18);
+  a18=(a04-a50);
+  a18=(a18-a27);
+  a24=(a24*a18);
+  a24=(-a24);
+  a22=(a22?a24:0);
+  a44=(a44+a22);
+  a22=(a04+a27);
+  a22=(a22-a50);
+  a29=(a29*a22);
+  a29=(-a29);
+  a28=(a28?a29:0);
+  a44=(a44+a28);
+  a28=(a04*a15);
+  a28=(a28*a17);
+  a44=(a44-a28);
+  a31=(a31*a32);
+  a31=(a31*a17);
+  a44=(a44+a31);
+  if (res[1]!=0) res[1][22]=a44;
+  a31=arg[3]? arg[3][5] : 0;
+  a31=(a31*a45);
+  a45=(a50*a45);
+  a31=(a31-a45);
+  a43=(a43?a31:0);
+  a43=(a43+a46);
+  a43=(a42*a43);
+  a46=(a04-a50);
+  a46=(a46-a27);
+  a47=(a47*a46);
+  a20=(a20?a47:0);
+  a43=(a43+a20);
+  a27=(a04+a27);
+  a27=(a27-a50);
+  a23=(a23*a27);
+  a26=(a26?a23:0);
+  a43=(a43+a26);
+  a04=(a04*a15);
+  a04=(a04*a42);
+  a43=(a43+a04);
+  a50=(a50*a15);
+  a50=(a50*a42);
+  a43=(a43-a50);
+  a14=(a14*a06);
+  a14=(a14*a42);
+  a43=(a43+a14);
+  a30=(a30*a32);
+  a30=(a30*a42);
+  a43=(a43-a30);
+  if (res[1]!=0) res[1][23]=a43;
+  a30=1.2326388888888888e-03;
+  a42=(a30*a03);
+  a14=-4.2527702905061394e-03;
+  a50=(a14*a09);
+  a42=(a42+a50);
+  a50=3.6979166666666667e-02;
+  a15=(a50*a36);
+  a42=(a42+a15);
+  a15=-5.0863797169811320e-02;
+  a04=(a15*a21);
+  a42=(a42+a04);
+  a04=4.1904761904761903e-02;
+  a26=(a04*a41);
+  a42=(a42+a26);
+  a26=-2.5000000000000001e-02;
+  a23=(a26*a06);
+  a42=(a42+a23);
+  a42=(a01*a42);
+  if (res[2]!=0) res[2][0]=a42;
+  a42=(a30*a13);
+  a23=(a14*a07);
+  a42=(a42+a23);
+  a23=(a50*a35);
+  a42=(a42+a23);
+  a23=(a15*a25);
+  a42=(a42+a23);
+  a23=(a04*a51);
+  a42=(a42+a23);
+  a23=(a26*a32);
+  a42=(a42+a23);
+  a42=(a01*a42);
+  if (res[2]!=0) res[2][1]=a42;
+  a42=(a30*a08);
+  a23=(a14*a40);
+  a42=(a42+a23);
+  a23=(a50*a52);
+  a42=(a42+a23);
+  a23=(a15*a59);
+  a42=(a42+a23);
+  a23=(a04*a60);
+  a42=(a42+a23);
+  a23=(a26*a44);
+  a42=(a42+a23);
+  a42=(a01*a42);
+  if (res[2]!=0) res[2][2]=a42;
+  a30=(a30*a33);
+  a14=(a14*a37);
+  a30=(a30+a14);
+  a50=(a50*a48);
+  a30=(a30+a50);
+  a15=(a15*a53);
+  a30=(a30+a15);
+  a04=(a04*a10);
+  a30=(a30+a04);
+  a26=(a26*a43);
+  a30=(a30+a26);
+  a30=(a01*a30);
+  if (res[2]!=0) res[2][3]=a30;
+  a30=-1.1270175653862835e+00;
+  a03=(a30*a03);
+  a26=2.6754244843515980e+00;
+  a09=(a26*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a36=(a09*a36);
+  a03=(a03+a36);
+  a36=3.5219323679207912e+00;
+  a21=(a36*a21);
+  a03=(a03+a21);
+  a21=-1.7672812570757455e+00;
+  a41=(a21*a41);
+  a03=(a03+a41);
+  a41=2.3824689317781438e+00;
+  a06=(a41*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a13=(a30*a13);
+  a07=(a26*a07);
+  a13=(a13+a07);
+  a35=(a09*a35);
+  a13=(a13+a35);
+  a25=(a36*a25);
+  a13=(a13+a25);
+  a51=(a21*a51);
+  a13=(a13+a51);
+  a32=(a41*a32);
+  a13=(a13+a32);
+  a13=(a01*a13);
+  if (res[3]!=0) res[3][1]=a13;
+  a08=(a30*a08);
+  a40=(a26*a40);
+  a08=(a08+a40);
+  a52=(a09*a52);
+  a08=(a08+a52);
+  a59=(a36*a59);
+  a08=(a08+a59);
+  a60=(a21*a60);
+  a08=(a08+a60);
+  a44=(a41*a44);
+  a08=(a08+a44);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a30=(a30*a33);
+  a26=(a26*a37);
+  a30=(a30+a26);
+  a09=(a09*a48);
+  a30=(a30+a09);
+  a36=(a36*a53);
+  a30=(a30+a36);
+  a21=(a21*a10);
+  a30=(a30+a21);
+  a41=(a41*a43);
+  a30=(a30+a41);
+  a01=(a01*a30);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_dp5_stages_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f65(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_dp5_stages_mode_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_dp5_stages_mode_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_dp5_stages_mode_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_limits_dp5_stages_mode_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_dp5_stages_mode_n_in(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_limits_dp5_stages_mode_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_limits_dp5_stages_mode_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_dp5_stages_mode_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    case 5: return "q";
+    case 6: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_limits_dp5_stages_mode_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_dp5_stages_mode_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s8;
+    case 5: return casadi_s5;
+    case 6: return casadi_s11;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_limits_dp5_stages_mode_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s6;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_dp5_stages_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_limits_dp5_stages_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 4*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);

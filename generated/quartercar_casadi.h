@@ -215,96 +215,132 @@ int skyhook_onoff_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casa
 #define skyhook_onoff_static_SZ_RES 1
 #define skyhook_onoff_static_SZ_IW 0
 #define skyhook_onoff_static_SZ_W 0
-int skyhook_onoff_slide(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int skyhook_onoff_slide_checkout(void);
-void skyhook_onoff_slide_release(int mem);
-void skyhook_onoff_slide_incref(void);
-void skyhook_onoff_slide_decref(void);
-casadi_int skyhook_onoff_slide_n_in(void);
-casadi_int skyhook_onoff_slide_n_out(void);
-casadi_real skyhook_onoff_slide_default_in(casadi_int i);
-const char* skyhook_onoff_slide_name_in(casadi_int i);
-const char* skyhook_onoff_slide_name_out(casadi_int i);
-const casadi_int* skyhook_onoff_slide_sparsity_in(casadi_int i);
-const casadi_int* skyhook_onoff_slide_sparsity_out(casadi_int i);
-int skyhook_onoff_slide_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int skyhook_onoff_slide_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_onoff_slide_SZ_ARG 3
-#define skyhook_onoff_slide_SZ_RES 6
-#define skyhook_onoff_slide_SZ_IW 0
-#define skyhook_onoff_slide_SZ_W 0
-int skyhook_onoff_rhs_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int skyhook_onoff_rhs_damper_checkout(void);
-void skyhook_onoff_rhs_damper_release(int mem);
-void skyhook_onoff_rhs_damper_incref(void);
-void skyhook_onoff_rhs_damper_decref(void);
-casadi_int skyhook_onoff_rhs_damper_n_in(void);
-casadi_int skyhook_onoff_rhs_damper_n_out(void);
-casadi_real skyhook_onoff_rhs_damper_default_in(casadi_int i);
-const char* skyhook_onoff_rhs_damper_name_in(casadi_int i);
-const char* skyhook_onoff_rhs_damper_name_out(casadi_int i);
-const casadi_int* skyhook_onoff_rhs_damper_sparsity_in(casadi_int i);
-const casadi_int* skyhook_onoff_rhs_damper_sparsity_out(casadi_int i);
-int skyhook_onoff_rhs_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int skyhook_onoff_rhs_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_onoff_rhs_damper_SZ_ARG 4
-#define skyhook_onoff_rhs_damper_SZ_RES 1
-#define skyhook_onoff_rhs_damper_SZ_IW 0
-#define skyhook_onoff_rhs_damper_SZ_W 0
-int skyhook_onoff_outputs_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int skyhook_onoff_outputs_damper_checkout(void);
-void skyhook_onoff_outputs_damper_release(int mem);
-void skyhook_onoff_outputs_damper_incref(void);
-void skyhook_onoff_outputs_damper_decref(void);
-casadi_int skyhook_onoff_outputs_damper_n_in(void);
-casadi_int skyhook_onoff_outputs_damper_n_out(void);
-casadi_real skyhook_onoff_outputs_damper_default_in(casadi_int i);
-const char* skyhook_onoff_outputs_damper_name_in(casadi_int i);
-const char* skyhook_onoff_outputs_damper_name_out(casadi_int i);
-const casadi_int* skyhook_onoff_outputs_damper_sparsity_in(casadi_int i);
-const casadi_int* skyhook_onoff_outputs_damper_sparsity_out(casadi_int i);
-int skyhook_onoff_outputs_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int skyhook_onoff_outputs_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_onoff_outputs_damper_SZ_ARG 4
-#define skyhook_onoff_outputs_damper_SZ_RES 5
-#define skyhook_onoff_outputs_damper_SZ_IW 0
-#define skyhook_onoff_outputs_damper_SZ_W 0
-int skyhook_onoff_rhs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int skyhook_onoff_rhs_sliding_checkout(void);
-void skyhook_onoff_rhs_sliding_release(int mem);
-void skyhook_onoff_rhs_sliding_incref(void);
-void skyhook_onoff_rhs_sliding_decref(void);
-casadi_int skyhook_onoff_rhs_sliding_n_in(void);
-casadi_int skyhook_onoff_rhs_sliding_n_out(void);
-casadi_real skyhook_onoff_rhs_sliding_default_in(casadi_int i);
-const char* skyhook_onoff_rhs_sliding_name_in(casadi_int i);
-const char* skyhook_onoff_rhs_sliding_name_out(casadi_int i);
-const casadi_int* skyhook_onoff_rhs_sliding_sparsity_in(casadi_int i);
-const casadi_int* skyhook_onoff_rhs_sliding_sparsity_out(casadi_int i);
-int skyhook_onoff_rhs_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int skyhook_onoff_rhs_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_onoff_rhs_sliding_SZ_ARG 3
-#define skyhook_onoff_rhs_sliding_SZ_RES 1
-#define skyhook_onoff_rhs_sliding_SZ_IW 0
-#define skyhook_onoff_rhs_sliding_SZ_W 0
-int skyhook_onoff_outputs_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int skyhook_onoff_outputs_sliding_checkout(void);
-void skyhook_onoff_outputs_sliding_release(int mem);
-void skyhook_onoff_outputs_sliding_incref(void);
-void skyhook_onoff_outputs_sliding_decref(void);
-casadi_int skyhook_onoff_outputs_sliding_n_in(void);
-casadi_int skyhook_onoff_outputs_sliding_n_out(void);
-casadi_real skyhook_onoff_outputs_sliding_default_in(casadi_int i);
-const char* skyhook_onoff_outputs_sliding_name_in(casadi_int i);
-const char* skyhook_onoff_outputs_sliding_name_out(casadi_int i);
-const casadi_int* skyhook_onoff_outputs_sliding_sparsity_in(casadi_int i);
-const casadi_int* skyhook_onoff_outputs_sliding_sparsity_out(casadi_int i);
-int skyhook_onoff_outputs_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int skyhook_onoff_outputs_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_onoff_outputs_sliding_SZ_ARG 3
-#define skyhook_onoff_outputs_sliding_SZ_RES 5
-#define skyhook_onoff_outputs_sliding_SZ_IW 0
-#define skyhook_onoff_outputs_sliding_SZ_W 0
+int skyhook_onoff_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_switch_checkout(void);
+void skyhook_onoff_switch_release(int mem);
+void skyhook_onoff_switch_incref(void);
+void skyhook_onoff_switch_decref(void);
+casadi_int skyhook_onoff_switch_n_in(void);
+casadi_int skyhook_onoff_switch_n_out(void);
+casadi_real skyhook_onoff_switch_default_in(casadi_int i);
+const char* skyhook_onoff_switch_name_in(casadi_int i);
+const char* skyhook_onoff_switch_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_switch_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_switch_sparsity_out(casadi_int i);
+int skyhook_onoff_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_switch_SZ_ARG 3
+#define skyhook_onoff_switch_SZ_RES 1
+#define skyhook_onoff_switch_SZ_IW 0
+#define skyhook_onoff_switch_SZ_W 0
+int skyhook_onoff_rates(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_rates_checkout(void);
+void skyhook_onoff_rates_release(int mem);
+void skyhook_onoff_rates_incref(void);
+void skyhook_onoff_rates_decref(void);
+casadi_int skyhook_onoff_rates_n_in(void);
+casadi_int skyhook_onoff_rates_n_out(void);
+casadi_real skyhook_onoff_rates_default_in(casadi_int i);
+const char* skyhook_onoff_rates_name_in(casadi_int i);
+const char* skyhook_onoff_rates_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_rates_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_rates_sparsity_out(casadi_int i);
+int skyhook_onoff_rates_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_rates_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_rates_SZ_ARG 4
+#define skyhook_onoff_rates_SZ_RES 2
+#define skyhook_onoff_rates_SZ_IW 0
+#define skyhook_onoff_rates_SZ_W 0
+int skyhook_onoff_rhs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_rhs_mode_checkout(void);
+void skyhook_onoff_rhs_mode_release(int mem);
+void skyhook_onoff_rhs_mode_incref(void);
+void skyhook_onoff_rhs_mode_decref(void);
+casadi_int skyhook_onoff_rhs_mode_n_in(void);
+casadi_int skyhook_onoff_rhs_mode_n_out(void);
+casadi_real skyhook_onoff_rhs_mode_default_in(casadi_int i);
+const char* skyhook_onoff_rhs_mode_name_in(casadi_int i);
+const char* skyhook_onoff_rhs_mode_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_rhs_mode_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_rhs_mode_sparsity_out(casadi_int i);
+int skyhook_onoff_rhs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_rhs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_rhs_mode_SZ_ARG 4
+#define skyhook_onoff_rhs_mode_SZ_RES 1
+#define skyhook_onoff_rhs_mode_SZ_IW 0
+#define skyhook_onoff_rhs_mode_SZ_W 0
+int skyhook_onoff_outputs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_outputs_mode_checkout(void);
+void skyhook_onoff_outputs_mode_release(int mem);
+void skyhook_onoff_outputs_mode_incref(void);
+void skyhook_onoff_outputs_mode_decref(void);
+casadi_int skyhook_onoff_outputs_mode_n_in(void);
+casadi_int skyhook_onoff_outputs_mode_n_out(void);
+casadi_real skyhook_onoff_outputs_mode_default_in(casadi_int i);
+const char* skyhook_onoff_outputs_mode_name_in(casadi_int i);
+const char* skyhook_onoff_outputs_mode_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_outputs_mode_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_outputs_mode_sparsity_out(casadi_int i);
+int skyhook_onoff_outputs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_outputs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_outputs_mode_SZ_ARG 4
+#define skyhook_onoff_outputs_mode_SZ_RES 5
+#define skyhook_onoff_outputs_mode_SZ_IW 0
+#define skyhook_onoff_outputs_mode_SZ_W 0
+int skyhook_onoff_rhs_slide0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_rhs_slide0_checkout(void);
+void skyhook_onoff_rhs_slide0_release(int mem);
+void skyhook_onoff_rhs_slide0_incref(void);
+void skyhook_onoff_rhs_slide0_decref(void);
+casadi_int skyhook_onoff_rhs_slide0_n_in(void);
+casadi_int skyhook_onoff_rhs_slide0_n_out(void);
+casadi_real skyhook_onoff_rhs_slide0_default_in(casadi_int i);
+const char* skyhook_onoff_rhs_slide0_name_in(casadi_int i);
+const char* skyhook_onoff_rhs_slide0_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_rhs_slide0_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_rhs_slide0_sparsity_out(casadi_int i);
+int skyhook_onoff_rhs_slide0_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_rhs_slide0_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_rhs_slide0_SZ_ARG 4
+#define skyhook_onoff_rhs_slide0_SZ_RES 1
+#define skyhook_onoff_rhs_slide0_SZ_IW 0
+#define skyhook_onoff_rhs_slide0_SZ_W 0
+int skyhook_onoff_outputs_slide0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_outputs_slide0_checkout(void);
+void skyhook_onoff_outputs_slide0_release(int mem);
+void skyhook_onoff_outputs_slide0_incref(void);
+void skyhook_onoff_outputs_slide0_decref(void);
+casadi_int skyhook_onoff_outputs_slide0_n_in(void);
+casadi_int skyhook_onoff_outputs_slide0_n_out(void);
+casadi_real skyhook_onoff_outputs_slide0_default_in(casadi_int i);
+const char* skyhook_onoff_outputs_slide0_name_in(casadi_int i);
+const char* skyhook_onoff_outputs_slide0_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_outputs_slide0_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_outputs_slide0_sparsity_out(casadi_int i);
+int skyhook_onoff_outputs_slide0_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_outputs_slide0_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_outputs_slide0_SZ_ARG 4
+#define skyhook_onoff_outputs_slide0_SZ_RES 5
+#define skyhook_onoff_outputs_slide0_SZ_IW 0
+#define skyhook_onoff_outputs_slide0_SZ_W 0
+int skyhook_onoff_margins0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_margins0_checkout(void);
+void skyhook_onoff_margins0_release(int mem);
+void skyhook_onoff_margins0_incref(void);
+void skyhook_onoff_margins0_decref(void);
+casadi_int skyhook_onoff_margins0_n_in(void);
+casadi_int skyhook_onoff_margins0_n_out(void);
+casadi_real skyhook_onoff_margins0_default_in(casadi_int i);
+const char* skyhook_onoff_margins0_name_in(casadi_int i);
+const char* skyhook_onoff_margins0_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_margins0_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_margins0_sparsity_out(casadi_int i);
+int skyhook_onoff_margins0_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_margins0_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_margins0_SZ_ARG 4
+#define skyhook_onoff_margins0_SZ_RES 2
+#define skyhook_onoff_margins0_SZ_IW 0
+#define skyhook_onoff_margins0_SZ_W 0
 int skyhook_onoff_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int skyhook_onoff_rhs_checkout(void);
 void skyhook_onoff_rhs_release(int mem);
@@ -359,42 +395,42 @@ int skyhook_onoff_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_
 #define skyhook_onoff_jac_SZ_RES 1
 #define skyhook_onoff_jac_SZ_IW 0
 #define skyhook_onoff_jac_SZ_W 0
-int skyhook_onoff_dp5_stages_damper(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int skyhook_onoff_dp5_stages_damper_checkout(void);
-void skyhook_onoff_dp5_stages_damper_release(int mem);
-void skyhook_onoff_dp5_stages_damper_incref(void);
-void skyhook_onoff_dp5_stages_damper_decref(void);
-casadi_int skyhook_onoff_dp5_stages_damper_n_in(void);
-casadi_int skyhook_onoff_dp5_stages_damper_n_out(void);
-casadi_real skyhook_onoff_dp5_stages_damper_default_in(casadi_int i);
-const char* skyhook_onoff_dp5_stages_damper_name_in(casadi_int i);
-const char* skyhook_onoff_dp5_stages_damper_name_out(casadi_int i);
-const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_in(casadi_int i);
-const casadi_int* skyhook_onoff_dp5_stages_damper_sparsity_out(casadi_int i);
-int skyhook_onoff_dp5_stages_damper_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int skyhook_onoff_dp5_stages_damper_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_onoff_dp5_stages_damper_SZ_ARG 7
-#define skyhook_onoff_dp5_stages_damper_SZ_RES 4
-#define skyhook_onoff_dp5_stages_damper_SZ_IW 0
-#define skyhook_onoff_dp5_stages_damper_SZ_W 0
-int skyhook_onoff_dp5_stages_sliding(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int skyhook_onoff_dp5_stages_sliding_checkout(void);
-void skyhook_onoff_dp5_stages_sliding_release(int mem);
-void skyhook_onoff_dp5_stages_sliding_incref(void);
-void skyhook_onoff_dp5_stages_sliding_decref(void);
-casadi_int skyhook_onoff_dp5_stages_sliding_n_in(void);
-casadi_int skyhook_onoff_dp5_stages_sliding_n_out(void);
-casadi_real skyhook_onoff_dp5_stages_sliding_default_in(casadi_int i);
-const char* skyhook_onoff_dp5_stages_sliding_name_in(casadi_int i);
-const char* skyhook_onoff_dp5_stages_sliding_name_out(casadi_int i);
-const casadi_int* skyhook_onoff_dp5_stages_sliding_sparsity_in(casadi_int i);
-const casadi_int* skyhook_onoff_dp5_stages_sliding_sparsity_out(casadi_int i);
-int skyhook_onoff_dp5_stages_sliding_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int skyhook_onoff_dp5_stages_sliding_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define skyhook_onoff_dp5_stages_sliding_SZ_ARG 6
-#define skyhook_onoff_dp5_stages_sliding_SZ_RES 4
-#define skyhook_onoff_dp5_stages_sliding_SZ_IW 0
-#define skyhook_onoff_dp5_stages_sliding_SZ_W 0
+int skyhook_onoff_dp5_stages_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_dp5_stages_mode_checkout(void);
+void skyhook_onoff_dp5_stages_mode_release(int mem);
+void skyhook_onoff_dp5_stages_mode_incref(void);
+void skyhook_onoff_dp5_stages_mode_decref(void);
+casadi_int skyhook_onoff_dp5_stages_mode_n_in(void);
+casadi_int skyhook_onoff_dp5_stages_mode_n_out(void);
+casadi_real skyhook_onoff_dp5_stages_mode_default_in(casadi_int i);
+const char* skyhook_onoff_dp5_stages_mode_name_in(casadi_int i);
+const char* skyhook_onoff_dp5_stages_mode_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_dp5_stages_mode_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_dp5_stages_mode_sparsity_out(casadi_int i);
+int skyhook_onoff_dp5_stages_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_dp5_stages_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_dp5_stages_mode_SZ_ARG 7
+#define skyhook_onoff_dp5_stages_mode_SZ_RES 4
+#define skyhook_onoff_dp5_stages_mode_SZ_IW 0
+#define skyhook_onoff_dp5_stages_mode_SZ_W 0
+int skyhook_onoff_dp5_stages_slide0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_dp5_stages_slide0_checkout(void);
+void skyhook_onoff_dp5_stages_slide0_release(int mem);
+void skyhook_onoff_dp5_stages_slide0_incref(void);
+void skyhook_onoff_dp5_stages_slide0_decref(void);
+casadi_int skyhook_onoff_dp5_stages_slide0_n_in(void);
+casadi_int skyhook_onoff_dp5_stages_slide0_n_out(void);
+casadi_real skyhook_onoff_dp5_stages_slide0_default_in(casadi_int i);
+const char* skyhook_onoff_dp5_stages_slide0_name_in(casadi_int i);
+const char* skyhook_onoff_dp5_stages_slide0_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_dp5_stages_slide0_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_dp5_stages_slide0_sparsity_out(casadi_int i);
+int skyhook_onoff_dp5_stages_slide0_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_dp5_stages_slide0_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_dp5_stages_slide0_SZ_ARG 7
+#define skyhook_onoff_dp5_stages_slide0_SZ_RES 4
+#define skyhook_onoff_dp5_stages_slide0_SZ_IW 0
+#define skyhook_onoff_dp5_stages_slide0_SZ_W 0
 int skyhook_clipped_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int skyhook_clipped_static_checkout(void);
 void skyhook_clipped_static_release(int mem);
@@ -845,6 +881,330 @@ int half_car_dp5_stages_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casad
 #define half_car_dp5_stages_SZ_RES 4
 #define half_car_dp5_stages_SZ_IW 0
 #define half_car_dp5_stages_SZ_W 0
+int passive_limits_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_limits_static_checkout(void);
+void passive_limits_static_release(int mem);
+void passive_limits_static_incref(void);
+void passive_limits_static_decref(void);
+casadi_int passive_limits_static_n_in(void);
+casadi_int passive_limits_static_n_out(void);
+casadi_real passive_limits_static_default_in(casadi_int i);
+const char* passive_limits_static_name_in(casadi_int i);
+const char* passive_limits_static_name_out(casadi_int i);
+const casadi_int* passive_limits_static_sparsity_in(casadi_int i);
+const casadi_int* passive_limits_static_sparsity_out(casadi_int i);
+int passive_limits_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_limits_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_limits_static_SZ_ARG 3
+#define passive_limits_static_SZ_RES 1
+#define passive_limits_static_SZ_IW 0
+#define passive_limits_static_SZ_W 0
+int passive_limits_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_limits_switch_checkout(void);
+void passive_limits_switch_release(int mem);
+void passive_limits_switch_incref(void);
+void passive_limits_switch_decref(void);
+casadi_int passive_limits_switch_n_in(void);
+casadi_int passive_limits_switch_n_out(void);
+casadi_real passive_limits_switch_default_in(casadi_int i);
+const char* passive_limits_switch_name_in(casadi_int i);
+const char* passive_limits_switch_name_out(casadi_int i);
+const casadi_int* passive_limits_switch_sparsity_in(casadi_int i);
+const casadi_int* passive_limits_switch_sparsity_out(casadi_int i);
+int passive_limits_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_limits_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_limits_switch_SZ_ARG 3
+#define passive_limits_switch_SZ_RES 1
+#define passive_limits_switch_SZ_IW 0
+#define passive_limits_switch_SZ_W 0
+int passive_limits_rates(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_limits_rates_checkout(void);
+void passive_limits_rates_release(int mem);
+void passive_limits_rates_incref(void);
+void passive_limits_rates_decref(void);
+casadi_int passive_limits_rates_n_in(void);
+casadi_int passive_limits_rates_n_out(void);
+casadi_real passive_limits_rates_default_in(casadi_int i);
+const char* passive_limits_rates_name_in(casadi_int i);
+const char* passive_limits_rates_name_out(casadi_int i);
+const casadi_int* passive_limits_rates_sparsity_in(casadi_int i);
+const casadi_int* passive_limits_rates_sparsity_out(casadi_int i);
+int passive_limits_rates_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_limits_rates_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_limits_rates_SZ_ARG 4
+#define passive_limits_rates_SZ_RES 2
+#define passive_limits_rates_SZ_IW 0
+#define passive_limits_rates_SZ_W 0
+int passive_limits_rhs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_limits_rhs_mode_checkout(void);
+void passive_limits_rhs_mode_release(int mem);
+void passive_limits_rhs_mode_incref(void);
+void passive_limits_rhs_mode_decref(void);
+casadi_int passive_limits_rhs_mode_n_in(void);
+casadi_int passive_limits_rhs_mode_n_out(void);
+casadi_real passive_limits_rhs_mode_default_in(casadi_int i);
+const char* passive_limits_rhs_mode_name_in(casadi_int i);
+const char* passive_limits_rhs_mode_name_out(casadi_int i);
+const casadi_int* passive_limits_rhs_mode_sparsity_in(casadi_int i);
+const casadi_int* passive_limits_rhs_mode_sparsity_out(casadi_int i);
+int passive_limits_rhs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_limits_rhs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_limits_rhs_mode_SZ_ARG 4
+#define passive_limits_rhs_mode_SZ_RES 1
+#define passive_limits_rhs_mode_SZ_IW 0
+#define passive_limits_rhs_mode_SZ_W 0
+int passive_limits_outputs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_limits_outputs_mode_checkout(void);
+void passive_limits_outputs_mode_release(int mem);
+void passive_limits_outputs_mode_incref(void);
+void passive_limits_outputs_mode_decref(void);
+casadi_int passive_limits_outputs_mode_n_in(void);
+casadi_int passive_limits_outputs_mode_n_out(void);
+casadi_real passive_limits_outputs_mode_default_in(casadi_int i);
+const char* passive_limits_outputs_mode_name_in(casadi_int i);
+const char* passive_limits_outputs_mode_name_out(casadi_int i);
+const casadi_int* passive_limits_outputs_mode_sparsity_in(casadi_int i);
+const casadi_int* passive_limits_outputs_mode_sparsity_out(casadi_int i);
+int passive_limits_outputs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_limits_outputs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_limits_outputs_mode_SZ_ARG 4
+#define passive_limits_outputs_mode_SZ_RES 7
+#define passive_limits_outputs_mode_SZ_IW 0
+#define passive_limits_outputs_mode_SZ_W 0
+int passive_limits_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_limits_rhs_checkout(void);
+void passive_limits_rhs_release(int mem);
+void passive_limits_rhs_incref(void);
+void passive_limits_rhs_decref(void);
+casadi_int passive_limits_rhs_n_in(void);
+casadi_int passive_limits_rhs_n_out(void);
+casadi_real passive_limits_rhs_default_in(casadi_int i);
+const char* passive_limits_rhs_name_in(casadi_int i);
+const char* passive_limits_rhs_name_out(casadi_int i);
+const casadi_int* passive_limits_rhs_sparsity_in(casadi_int i);
+const casadi_int* passive_limits_rhs_sparsity_out(casadi_int i);
+int passive_limits_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_limits_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_limits_rhs_SZ_ARG 3
+#define passive_limits_rhs_SZ_RES 1
+#define passive_limits_rhs_SZ_IW 0
+#define passive_limits_rhs_SZ_W 0
+int passive_limits_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_limits_outputs_checkout(void);
+void passive_limits_outputs_release(int mem);
+void passive_limits_outputs_incref(void);
+void passive_limits_outputs_decref(void);
+casadi_int passive_limits_outputs_n_in(void);
+casadi_int passive_limits_outputs_n_out(void);
+casadi_real passive_limits_outputs_default_in(casadi_int i);
+const char* passive_limits_outputs_name_in(casadi_int i);
+const char* passive_limits_outputs_name_out(casadi_int i);
+const casadi_int* passive_limits_outputs_sparsity_in(casadi_int i);
+const casadi_int* passive_limits_outputs_sparsity_out(casadi_int i);
+int passive_limits_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_limits_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_limits_outputs_SZ_ARG 3
+#define passive_limits_outputs_SZ_RES 7
+#define passive_limits_outputs_SZ_IW 0
+#define passive_limits_outputs_SZ_W 0
+int passive_limits_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_limits_jac_checkout(void);
+void passive_limits_jac_release(int mem);
+void passive_limits_jac_incref(void);
+void passive_limits_jac_decref(void);
+casadi_int passive_limits_jac_n_in(void);
+casadi_int passive_limits_jac_n_out(void);
+casadi_real passive_limits_jac_default_in(casadi_int i);
+const char* passive_limits_jac_name_in(casadi_int i);
+const char* passive_limits_jac_name_out(casadi_int i);
+const casadi_int* passive_limits_jac_sparsity_in(casadi_int i);
+const casadi_int* passive_limits_jac_sparsity_out(casadi_int i);
+int passive_limits_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_limits_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_limits_jac_SZ_ARG 3
+#define passive_limits_jac_SZ_RES 1
+#define passive_limits_jac_SZ_IW 0
+#define passive_limits_jac_SZ_W 0
+int passive_limits_dp5_stages_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int passive_limits_dp5_stages_mode_checkout(void);
+void passive_limits_dp5_stages_mode_release(int mem);
+void passive_limits_dp5_stages_mode_incref(void);
+void passive_limits_dp5_stages_mode_decref(void);
+casadi_int passive_limits_dp5_stages_mode_n_in(void);
+casadi_int passive_limits_dp5_stages_mode_n_out(void);
+casadi_real passive_limits_dp5_stages_mode_default_in(casadi_int i);
+const char* passive_limits_dp5_stages_mode_name_in(casadi_int i);
+const char* passive_limits_dp5_stages_mode_name_out(casadi_int i);
+const casadi_int* passive_limits_dp5_stages_mode_sparsity_in(casadi_int i);
+const casadi_int* passive_limits_dp5_stages_mode_sparsity_out(casadi_int i);
+int passive_limits_dp5_stages_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int passive_limits_dp5_stages_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define passive_limits_dp5_stages_mode_SZ_ARG 7
+#define passive_limits_dp5_stages_mode_SZ_RES 4
+#define passive_limits_dp5_stages_mode_SZ_IW 0
+#define passive_limits_dp5_stages_mode_SZ_W 0
+int skyhook_limits_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_limits_static_checkout(void);
+void skyhook_limits_static_release(int mem);
+void skyhook_limits_static_incref(void);
+void skyhook_limits_static_decref(void);
+casadi_int skyhook_limits_static_n_in(void);
+casadi_int skyhook_limits_static_n_out(void);
+casadi_real skyhook_limits_static_default_in(casadi_int i);
+const char* skyhook_limits_static_name_in(casadi_int i);
+const char* skyhook_limits_static_name_out(casadi_int i);
+const casadi_int* skyhook_limits_static_sparsity_in(casadi_int i);
+const casadi_int* skyhook_limits_static_sparsity_out(casadi_int i);
+int skyhook_limits_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_limits_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_limits_static_SZ_ARG 3
+#define skyhook_limits_static_SZ_RES 1
+#define skyhook_limits_static_SZ_IW 0
+#define skyhook_limits_static_SZ_W 0
+int skyhook_limits_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_limits_switch_checkout(void);
+void skyhook_limits_switch_release(int mem);
+void skyhook_limits_switch_incref(void);
+void skyhook_limits_switch_decref(void);
+casadi_int skyhook_limits_switch_n_in(void);
+casadi_int skyhook_limits_switch_n_out(void);
+casadi_real skyhook_limits_switch_default_in(casadi_int i);
+const char* skyhook_limits_switch_name_in(casadi_int i);
+const char* skyhook_limits_switch_name_out(casadi_int i);
+const casadi_int* skyhook_limits_switch_sparsity_in(casadi_int i);
+const casadi_int* skyhook_limits_switch_sparsity_out(casadi_int i);
+int skyhook_limits_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_limits_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_limits_switch_SZ_ARG 3
+#define skyhook_limits_switch_SZ_RES 1
+#define skyhook_limits_switch_SZ_IW 0
+#define skyhook_limits_switch_SZ_W 0
+int skyhook_limits_rates(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_limits_rates_checkout(void);
+void skyhook_limits_rates_release(int mem);
+void skyhook_limits_rates_incref(void);
+void skyhook_limits_rates_decref(void);
+casadi_int skyhook_limits_rates_n_in(void);
+casadi_int skyhook_limits_rates_n_out(void);
+casadi_real skyhook_limits_rates_default_in(casadi_int i);
+const char* skyhook_limits_rates_name_in(casadi_int i);
+const char* skyhook_limits_rates_name_out(casadi_int i);
+const casadi_int* skyhook_limits_rates_sparsity_in(casadi_int i);
+const casadi_int* skyhook_limits_rates_sparsity_out(casadi_int i);
+int skyhook_limits_rates_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_limits_rates_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_limits_rates_SZ_ARG 4
+#define skyhook_limits_rates_SZ_RES 2
+#define skyhook_limits_rates_SZ_IW 0
+#define skyhook_limits_rates_SZ_W 0
+int skyhook_limits_rhs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_limits_rhs_mode_checkout(void);
+void skyhook_limits_rhs_mode_release(int mem);
+void skyhook_limits_rhs_mode_incref(void);
+void skyhook_limits_rhs_mode_decref(void);
+casadi_int skyhook_limits_rhs_mode_n_in(void);
+casadi_int skyhook_limits_rhs_mode_n_out(void);
+casadi_real skyhook_limits_rhs_mode_default_in(casadi_int i);
+const char* skyhook_limits_rhs_mode_name_in(casadi_int i);
+const char* skyhook_limits_rhs_mode_name_out(casadi_int i);
+const casadi_int* skyhook_limits_rhs_mode_sparsity_in(casadi_int i);
+const casadi_int* skyhook_limits_rhs_mode_sparsity_out(casadi_int i);
+int skyhook_limits_rhs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_limits_rhs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_limits_rhs_mode_SZ_ARG 4
+#define skyhook_limits_rhs_mode_SZ_RES 1
+#define skyhook_limits_rhs_mode_SZ_IW 0
+#define skyhook_limits_rhs_mode_SZ_W 0
+int skyhook_limits_outputs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_limits_outputs_mode_checkout(void);
+void skyhook_limits_outputs_mode_release(int mem);
+void skyhook_limits_outputs_mode_incref(void);
+void skyhook_limits_outputs_mode_decref(void);
+casadi_int skyhook_limits_outputs_mode_n_in(void);
+casadi_int skyhook_limits_outputs_mode_n_out(void);
+casadi_real skyhook_limits_outputs_mode_default_in(casadi_int i);
+const char* skyhook_limits_outputs_mode_name_in(casadi_int i);
+const char* skyhook_limits_outputs_mode_name_out(casadi_int i);
+const casadi_int* skyhook_limits_outputs_mode_sparsity_in(casadi_int i);
+const casadi_int* skyhook_limits_outputs_mode_sparsity_out(casadi_int i);
+int skyhook_limits_outputs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_limits_outputs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_limits_outputs_mode_SZ_ARG 4
+#define skyhook_limits_outputs_mode_SZ_RES 7
+#define skyhook_limits_outputs_mode_SZ_IW 0
+#define skyhook_limits_outputs_mode_SZ_W 0
+int skyhook_limits_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_limits_rhs_checkout(void);
+void skyhook_limits_rhs_release(int mem);
+void skyhook_limits_rhs_incref(void);
+void skyhook_limits_rhs_decref(void);
+casadi_int skyhook_limits_rhs_n_in(void);
+casadi_int skyhook_limits_rhs_n_out(void);
+casadi_real skyhook_limits_rhs_default_in(casadi_int i);
+const char* skyhook_limits_rhs_name_in(casadi_int i);
+const char* skyhook_limits_rhs_name_out(casadi_int i);
+const casadi_int* skyhook_limits_rhs_sparsity_in(casadi_int i);
+const casadi_int* skyhook_limits_rhs_sparsity_out(casadi_int i);
+int skyhook_limits_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_limits_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_limits_rhs_SZ_ARG 3
+#define skyhook_limits_rhs_SZ_RES 1
+#define skyhook_limits_rhs_SZ_IW 0
+#define skyhook_limits_rhs_SZ_W 0
+int skyhook_limits_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_limits_outputs_checkout(void);
+void skyhook_limits_outputs_release(int mem);
+void skyhook_limits_outputs_incref(void);
+void skyhook_limits_outputs_decref(void);
+casadi_int skyhook_limits_outputs_n_in(void);
+casadi_int skyhook_limits_outputs_n_out(void);
+casadi_real skyhook_limits_outputs_default_in(casadi_int i);
+const char* skyhook_limits_outputs_name_in(casadi_int i);
+const char* skyhook_limits_outputs_name_out(casadi_int i);
+const casadi_int* skyhook_limits_outputs_sparsity_in(casadi_int i);
+const casadi_int* skyhook_limits_outputs_sparsity_out(casadi_int i);
+int skyhook_limits_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_limits_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_limits_outputs_SZ_ARG 3
+#define skyhook_limits_outputs_SZ_RES 7
+#define skyhook_limits_outputs_SZ_IW 0
+#define skyhook_limits_outputs_SZ_W 0
+int skyhook_limits_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_limits_jac_checkout(void);
+void skyhook_limits_jac_release(int mem);
+void skyhook_limits_jac_incref(void);
+void skyhook_limits_jac_decref(void);
+casadi_int skyhook_limits_jac_n_in(void);
+casadi_int skyhook_limits_jac_n_out(void);
+casadi_real skyhook_limits_jac_default_in(casadi_int i);
+const char* skyhook_limits_jac_name_in(casadi_int i);
+const char* skyhook_limits_jac_name_out(casadi_int i);
+const casadi_int* skyhook_limits_jac_sparsity_in(casadi_int i);
+const casadi_int* skyhook_limits_jac_sparsity_out(casadi_int i);
+int skyhook_limits_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_limits_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_limits_jac_SZ_ARG 3
+#define skyhook_limits_jac_SZ_RES 1
+#define skyhook_limits_jac_SZ_IW 0
+#define skyhook_limits_jac_SZ_W 0
+int skyhook_limits_dp5_stages_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_limits_dp5_stages_mode_checkout(void);
+void skyhook_limits_dp5_stages_mode_release(int mem);
+void skyhook_limits_dp5_stages_mode_incref(void);
+void skyhook_limits_dp5_stages_mode_decref(void);
+casadi_int skyhook_limits_dp5_stages_mode_n_in(void);
+casadi_int skyhook_limits_dp5_stages_mode_n_out(void);
+casadi_real skyhook_limits_dp5_stages_mode_default_in(casadi_int i);
+const char* skyhook_limits_dp5_stages_mode_name_in(casadi_int i);
+const char* skyhook_limits_dp5_stages_mode_name_out(casadi_int i);
+const casadi_int* skyhook_limits_dp5_stages_mode_sparsity_in(casadi_int i);
+const casadi_int* skyhook_limits_dp5_stages_mode_sparsity_out(casadi_int i);
+int skyhook_limits_dp5_stages_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_limits_dp5_stages_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_limits_dp5_stages_mode_SZ_ARG 7
+#define skyhook_limits_dp5_stages_mode_SZ_RES 4
+#define skyhook_limits_dp5_stages_mode_SZ_IW 0
+#define skyhook_limits_dp5_stages_mode_SZ_W 0
 void quartercar_casadi_casadi_version(int* major, int* minor, int* patch);
 int quartercar_casadi_casadi_int_size(void);
 int quartercar_casadi_casadi_real_size(void);

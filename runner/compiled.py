@@ -158,16 +158,11 @@ def output_names(model: str) -> tuple[str, ...]:
     return tuple(o["name"] for o in check_model(model)["outputs"])
 
 
-def outputs(model: str, sliding: bool = False) -> CompiledFunction:
-    """The compiled outputs of ``model``: (L, n_outputs), columns in :func:`output_names` order.
-
-    With ``sliding``, the outputs while sliding on the switching surface (the
-    models whose law's force jumps, ``skyhook_onoff``).
-    """
-    if sliding and "outputs_sliding" not in check_model(model)["c_batch"]:
-        raise ValueError(f"model: {model!r} has no sliding motion")
-    return CompiledFunction(model, "outputs_sliding" if sliding else "outputs",
-                            (len(output_names(model)),))
+def outputs(model: str) -> CompiledFunction:
+    """The compiled outputs of ``model``: (L, n_outputs), columns in :func:`output_names` order
+    (each condition of a hybrid model evaluated at the point; :func:`outputs_by_mode` in a
+    given mode)."""
+    return CompiledFunction(model, "outputs", (len(output_names(model)),))
 
 
 def static_loads(model: str) -> CompiledFunction | None:
@@ -183,10 +178,9 @@ def outputs_by_mode(model: str, x: np.ndarray, u: np.ndarray, p: np.ndarray,
                     mode: np.ndarray | None) -> np.ndarray:
     """Outputs at lanes x (L, n_states), u (L, n_inputs), p (L, n_p), each in its mode (L,).
 
-    The mode is that of :attr:`runner.Solution.mode`: for the hybrid form of a
-    switching model (``skyhook_onoff``) 0 below the switching surface, 1
-    sliding on it, 2 above it; ignored for the other models. Without a mode,
-    the outputs of the law itself. As :meth:`CompiledFunction.lanes`, the
+    The mode is that of :attr:`runner.Solution.mode` (a hybrid model's, see
+    :mod:`derive.switches`); ignored for the other models. Without a mode, the
+    outputs with each condition evaluated at the point. As :meth:`CompiledFunction.lanes`, the
     outputs of a run as they are: NaN where a state is not finite, inf where
     they overflow.
     """

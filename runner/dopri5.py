@@ -151,14 +151,17 @@ class Solution:
         Hairer's counters (``nfev`` adds the restarts of the derivative where a
         switching model changes mode).
     nslide : int
-        Times the trajectory started sliding on a switching surface (on-off law).
+        Times the trajectory started sliding on a switching surface (where the
+        right-hand side jumps: the on-off law).
     status : int
         0 success, -1 step too small, -2 ``max_steps`` reached, -3 non-finite derivative.
     message : str
     mode : ndarray of int, shape (nt,)
-        The mode of a switching model integrated in its hybrid form (on-off law,
-        ``derive.kernels.MODES``): 0 below its switching surface, 1 sliding on
-        it, 2 above it. 0 for the other models.
+        The mode of a hybrid model (:mod:`derive.switches`, the manifest's
+        ``switches``): bit k set while switch k is (its indicator g_k > 0),
+        plus ``(j + 1) << 8`` while sliding on switch j's surface. For
+        ``skyhook_onoff``: 0 below its switching surface (cmin), 1 above (cmax),
+        256 sliding. 0 for the other models.
     """
 
     t: np.ndarray

@@ -9,7 +9,7 @@ import runner
 
 def paper_vector(model, params=None):
     """The p argument of ``model`` at the paper values (with overrides)."""
-    values = {**runner.PAPER_PARAMS, **(params or {})}
+    values = {**runner.default_params(model), **runner.PAPER_PARAMS, **(params or {})}
     return np.array([values[n] for n in runner.rhs(model).parameter_names])
 
 

@@ -10,12 +10,15 @@ import numpy as np
 import pytest
 
 import runner
-from derive.kernels import MODES
 from runner.fmu import build_all, guid
 from runner.roads import Step
 
 fmpy = pytest.importorskip("fmpy")
 from fmpy.validation import validate_fmu  # noqa: E402
+
+#: the on-off law's modes (derive.switches): its switch s = vs (vs - vu) clear
+#: (cmin), set (cmax)
+BELOW, ABOVE = 0, 1
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = [pytest.mark.slow,
@@ -74,13 +77,17 @@ def test_fmpy_simulates_each_fmu_as_runner_simulate(fmus, model):
     for name in ("xs", "xu"):  # measured: within 3e-9 m
         assert np.max(np.abs(res[name] - sol[name])) < 1e-6, name
     assert np.max(np.abs(res["tire_force"] - sol.outputs["tire_force"])) < 1e-6 * 210000
-    # FMPy reports an event time twice (before and after it): the on-off FMU's mode
+    # FMPy reports an event time twice (before and after it): a hybrid FMU's mode
     # changes where the runner's does, and its outputs follow the mode in between
     t = res["time"]
+    # (where the motion leaves a sliding motion across the surface, the new mode's
+    # indicator starts at -5e-13 and crosses at once: CVode may see a second event at
+    # the same instant, 1e-13 s later: instants closer than 1e-9 s are one switch)
     events = t[1:][np.diff(t) == 0]
+    events = events[np.r_[True, np.diff(events) > 1e-9]] if len(events) else events
     runner_switches = runner.simulate(model, Step(0.1), 3.0, rtol=1e-10, atol=1e-13).sol
     changes = runner_switches.t_old[1:][np.diff(runner_switches.modes) != 0]
-    if model == "skyhook_onoff":
+    if runner.MANIFEST["models"][runner.MODELS.index(model)]["hybrid"]:
         assert len(events) >= 1 and len(events) == len(changes)
         np.testing.assert_allclose(events, changes, rtol=0, atol=1e-8)
     else:
@@ -129,7 +136,7 @@ def test_on_off_fmu_changes_mode_at_its_event_indicators_and_restores_it(fmus, t
             fmu.setReal([vr[name]], [value])
         fmu.exitInitializationMode()
         fmu.enterContinuousTimeMode()
-        assert fmu.getInteger([vr["mode"]]) == [MODES["ABOVE"]]
+        assert fmu.getInteger([vr["mode"]]) == [ABOVE]
         z, dx = (np.empty(3), np.empty(4))
         fmu.getEventIndicators(z.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 3)
         assert z[0] == pytest.approx(0.5 * 0.3) and z[0] > 0
@@ -147,14 +154,14 @@ def test_on_off_fmu_changes_mode_at_its_event_indicators_and_restores_it(fmus, t
         fmu.enterEventMode()
         fmu.newDiscreteStates()
         fmu.enterContinuousTimeMode()
-        assert fmu.getInteger([vr["mode"]]) == [MODES["BELOW"]]
+        assert fmu.getInteger([vr["mode"]]) == [BELOW]
         fmu.getDerivatives(dx.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 4)
         np.testing.assert_allclose(dx, f(below, [0.0], list(p.values())), rtol=1e-14)  # cmin
         fmu.getEventIndicators(z.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 3)
         assert z[0] > 0
         # the serialized state brings back the states and the mode above the surface
         fmu.setFMUState(fmu.deSerializeFMUstate(state))
-        assert fmu.getInteger([vr["mode"]]) == [MODES["ABOVE"]]
+        assert fmu.getInteger([vr["mode"]]) == [ABOVE]
         fmu.getDerivatives(dx.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 4)
         np.testing.assert_allclose(dx, derivative, rtol=1e-14)
     finally:

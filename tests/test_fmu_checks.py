@@ -15,7 +15,6 @@ import numpy as np
 import pytest
 
 import runner
-from derive.kernels import MODES
 from runner.fmu import build_fmu
 
 fmpy = pytest.importorskip("fmpy")
@@ -29,6 +28,10 @@ from fmpy.fmi2 import (  # noqa: E402
     fmi2CallbackLoggerTYPE,
 )
 from fmpy.logging import addLoggerProxy  # noqa: E402
+
+#: the on-off law's modes (derive.switches): its switch s = vs (vs - vu) clear
+#: (cmin), set (cmax)
+BELOW, ABOVE = 0, 1
 
 ROOT = Path(__file__).resolve().parents[1]
 COMPILER = shutil.which("cc") or shutil.which("gcc")
@@ -285,7 +288,7 @@ def test_getters_run_in_initialization_mode_and_after_termination(instance):
     inst.fmu.newDiscreteStates()
     inst.fmu.enterContinuousTimeMode()
     inst.fmu.terminate()
-    assert inst.fmu.getInteger([inst.vr["mode"]]) == [MODES["ABOVE"]]
+    assert inst.fmu.getInteger([inst.vr["mode"]]) == [ABOVE]
     assert len(inst.derivatives()) == 4
     assert "fmi2Terminate: not allowed" in inst.refused(inst.fmu.terminate)
 
@@ -316,7 +319,7 @@ def _serialized_index(inst: Instance, entry: str) -> int:
 
 
 @pytest.mark.parametrize(("entry", "value", "expected"), [
-    ("mode", math.nan, "mode nan: expected -1 (not decided), 0 (below), 1 (sliding) or 2"),
+    ("mode", math.nan, "mode nan: expected -1 (not decided) or a mode of the model"),
     ("mode", 17.0, "mode 17: expected -1"),
     ("mode", 1.5, "mode 1.5: expected -1"),
     ("mode", 1e300, "mode 1e+300: expected -1"),
@@ -364,14 +367,14 @@ def test_valid_serialized_state_round_trips_with_its_mode_and_state(instance):
     inst.fmu.freeFMUState(taken)
     values = struct.unpack(f"{len(data) // 8}d", data)
     assert values[0] == 0.25 and values[1:5] == (0.01, 0.0, 0.5, 0.2)
-    assert values[_serialized_index(inst, "mode")] == MODES["ABOVE"]
+    assert values[_serialized_index(inst, "mode")] == ABOVE
     assert values[_serialized_index(inst, "state")] == 3  # continuous-time mode
     assert len(values) == _serialized_index(inst, "state") + 1
     inst.fmu.terminate()
     inst.fmu.reset()
     restored = inst.fmu.deSerializeFMUstate(data)
     inst.fmu.setFMUState(restored)
-    assert inst.fmu.getInteger([inst.vr["mode"]]) == [MODES["ABOVE"]]
+    assert inst.fmu.getInteger([inst.vr["mode"]]) == [ABOVE]
     np.testing.assert_array_equal(inst.derivatives(), before)
     inst.fmu.completedIntegratorStep()  # continuous-time mode again, as when it was taken
     inst.fmu.fmi2GetFMUstate(inst.fmu.component, ctypes.byref(restored))  # reused

@@ -34,7 +34,7 @@ def _random_points(name, n, seed):
               "Ch": (0, 3000), "Mb": (300, 1000), "Iy": (400, 2000), "lf": (0.8, 1.6),
               "lr": (0.8, 1.6), "Muf": (20, 80), "Mur": (20, 80), "Ksf": (1e4, 1e5),
               "Ksr": (1e4, 1e5), "Csf": (0, 1e4), "Csr": (0, 1e4), "Ktf": (1e5, 4e5),
-              "Ktr": (1e5, 4e5)}
+              "Ktr": (1e5, 4e5), "x_def_max": (0.02, 0.15), "Kbs": (0, 1e6), "g": (1, 20)}
     names = runner.rhs(name).parameter_names
     p = np.column_stack([rng.uniform(*ranges[k], n) for k in names])
     return x, u, p
@@ -130,7 +130,8 @@ def test_compiled_library_is_built_from_the_committed_generated_folder():
 
 def test_interface_names_orders_and_paper_values():
     assert runner.MODELS == ("passive", "skyhook", "skyhook_onoff", "skyhook_clipped",
-                             "groundhook", "hybrid", "quarter_seat", "half_car")
+                             "groundhook", "hybrid", "quarter_seat", "half_car",
+                             "passive_limits", "skyhook_limits")
     assert runner.STATE_NAMES == ("xs", "xu", "vs", "vu")
     assert runner.rhs("passive").parameter_names == ("Ms", "Mu", "Ks", "Cs", "Kt")
     assert runner.rhs("skyhook").parameter_names == ("Ms", "Mu", "Ks", "Kt", "Csky", "alpha")
@@ -148,11 +149,17 @@ def test_interface_names_orders_and_paper_values():
     assert list(runner.stationary_metrics("passive", runner.roads.ISO8608("C", 20, 1000))) == [
         "rms_body_acc", "rms_body_acc_wk", "rms_deflection", "rms_tire_deflection",
         "rms_dynamic_tire_load"]
-    info = runner.MANIFEST["models"]
-    assert [s["name"] for s in info[-1]["states"]] == ["zb", "theta", "xuf", "xur", "vb",
+    info = {m["name"]: m for m in runner.MANIFEST["models"]}
+    assert [s["name"] for s in info["half_car"]["states"]] == ["zb", "theta", "xuf", "xur", "vb",
                                                        "omega", "vuf", "vur"]
-    assert [i["name"] for i in info[-1]["inputs"]] == ["xrf", "xrr"]
-    assert [s["name"] for s in info[-2]["states"]] == ["xs", "xu", "xh", "vs", "vu", "vh"]
+    assert [i["name"] for i in info["half_car"]["inputs"]] == ["xrf", "xrr"]
+    assert [s["name"] for s in info["quarter_seat"]["states"]] == ["xs", "xu", "xh", "vs", "vu",
+                                                                   "vh"]
+    for limits in ("passive_limits", "skyhook_limits"):
+        base = limits.removesuffix("_limits")
+        assert info[limits]["states"] == info[base]["states"]
+        assert runner.default_params(limits) == runner.default_params(base) | {
+            "x_def_max": 0.1, "Kbs": 3.0e5, "g": 9.81}
     assert runner.default_params("skyhook") == {k: runner.PAPER_PARAMS[k] for k in
                                                 ("Ms", "Mu", "Ks", "Kt", "Csky", "alpha",
                                                  "x_def_max")}
@@ -200,7 +207,8 @@ def test_plain_c99_program_uses_generated_folder_alone(tmp_path):
 
 def test_unknown_model_lists_the_models():
     with pytest.raises(ValueError, match=r"model: expected one of passive, skyhook, .*hybrid, "
-                                         r"quarter_seat, half_car, got 'nosuch'"):
+                                         r"quarter_seat, half_car, passive_limits, "
+                                         r"skyhook_limits, got 'nosuch'"):
         runner.rhs("nosuch")
 
 

@@ -213,8 +213,14 @@ def test_the_old_models_give_the_same_numbers_as_before(model):
         np.testing.assert_array_equal(compiled(x, u, p), before[f"{model}_{kind}"])
     res = runner.sweep(model, roads.Bump(0.1, 2.0, 10.0), 2.0, {"height": [0.05, 0.1, 0.2]},
                        metrics=True, threads=1)
+    # the on-off law's sliding motion is now the general switches' Filippov combination
+    # (1 - lam) f(cmin) + lam f(cmax), the same motion as f(c_eq) in other arithmetic:
+    # its peaks agree to rounding (measured 3e-15), its step counts exactly, and the
+    # sampled Wk RMS to 3e-10 (the acceleration at a sample on a switch instant)
     for k in ("peak_xs", "peak_xu", "max_deflection", "rms_body_acc_wk", "naccept", "nreject"):
-        np.testing.assert_array_equal(res[k], before[f"{model}_sweep_{k}"], err_msg=k)
+        rtol = 0.0 if model != "skyhook_onoff" else 1e-9 if k == "rms_body_acc_wk" else 1e-13
+        np.testing.assert_allclose(res[k], before[f"{model}_sweep_{k}"], rtol=rtol, atol=0,
+                                   err_msg=k)
 
 
 def test_the_command_line_runs_every_model_with_its_own_columns(tmp_path, capsys):

@@ -16,6 +16,7 @@ PARAMS = st.fixed_dictionaries({
     "Iy": st.floats(100, 5000), "lf": st.floats(0.5, 2.0), "lr": st.floats(0.5, 2.0),
     "Muf": st.floats(5, 200), "Mur": st.floats(5, 200), "Ksf": positive, "Ksr": positive,
     "Csf": damping, "Csr": damping, "Ktf": positive, "Ktr": positive,
+    "x_def_max": st.floats(0.01, 0.3), "Kbs": st.floats(0, 1e7), "g": st.floats(0.1, 100),
 })
 #: the models with the quarter car's states and its suspension damper
 QUARTER_CARS = [m for m in runner.MODELS

@@ -6,10 +6,12 @@ import sympy as sp
 
 import runner
 from derive import models
-from derive.kernels import MODES
 from runner.roads import ISO8608, Bump, Step
 
 LAWS = ("skyhook_onoff", "skyhook_clipped", "groundhook", "hybrid")
+#: the on-off law's modes (derive.switches): its one switch s = vs (vs - vu) clear
+#: (cmin), set (cmax), and the sliding motion on s = 0
+BELOW, ABOVE, SLIDING = 0, 1, 1 << 8
 
 
 @pytest.mark.parametrize("name", LAWS)
@@ -98,7 +100,7 @@ def test_on_off_modes_agree_with_the_side_of_the_switching_surface():
     sol = runner.simulate("skyhook_onoff", road, 5.0, t_eval=np.linspace(0, 5, 5001))
     s = sol["vs"] * (sol["vs"] - sol["vu"])
     scale = np.max(np.abs(s))
-    below, sliding, above = (sol.mode == MODES[k] for k in ("BELOW", "SLIDING", "ABOVE"))
+    below, sliding, above = (sol.mode == m for m in (BELOW, SLIDING, ABOVE))
     assert below.any() and sliding.any() and above.any()
     assert np.all(below | sliding | above)
     # on the wrong side by no more than the residue a sliding motion leaves (its
@@ -136,7 +138,7 @@ def test_outputs_follow_the_sliding_motion():
     # reported body acceleration is the derivative of the sprung velocity everywhere
     road = ISO8608("C", 20.0, 100.0, seed=1)
     sol = runner.simulate("skyhook_onoff", road, 5.0, t_eval=np.linspace(0, 5, 5001))
-    assert np.sum(sol.mode == MODES["SLIDING"]) > 100  # a good part of the run slides
+    assert np.sum(sol.mode == SLIDING) > 100  # a good part of the run slides
     dense = runner.simulate("skyhook_onoff", road, 5.0)
     h = 1e-6
     t = sol.t[1:-1]
@@ -160,35 +162,49 @@ def test_outputs_follow_the_sliding_motion():
 
 def test_on_off_hybrid_agrees_with_an_event_driven_scipy_reference():
     """scipy's DOP853 with terminal events, the modes decided here from the Filippov
-    condition and the right-hand sides lambdified from the derivation: the runner's
-    hybrid integration (C mode logic, events on the dense output) against it."""
+    condition and the equations written here: the runner's hybrid integration (the
+    general switch machinery, events on the dense output) against it."""
     from scipy.integrate import solve_ivp
 
-    sl = models.sliding("skyhook_onoff")
-    m = models.BY_NAME["skyhook_onoff"]
-    args = (list(m.states), models.xr, list(m.parameter_symbols))
-    damped = sp.lambdify((*args, models.C_DAMPER), list(sl.rhs_damper))
-    sliding = sp.lambdify(args, list(sl.rhs))
-    surface, coefficient = (sp.lambdify(args, e) for e in (sl.surface, sl.coefficient))
-    rate = sp.lambdify((*args, models.C_DAMPER), sl.rate[0] + sl.rate[1] * models.C_DAMPER)
-    p = [runner.PAPER_PARAMS[s.name] for s in m.parameter_symbols]
-    cmin, cmax, xr = runner.PAPER_PARAMS["cmin"], runner.PAPER_PARAMS["cmax"], 0.1
+    p = runner.PAPER_PARAMS
+    Ms, Mu, Ks, Kt = p["Ms"], p["Mu"], p["Ks"], p["Kt"]
+    cmin, cmax, xr, tau = p["cmin"], p["cmax"], 0.1, 1e-3
+
+    def damped(x, c):  # the quarter car's equations, written here, damper coefficient c
+        xs, xu, vs, vu = x
+        force = -Ks * (xs - xu) - c * (vs - vu)
+        return [vs, vu, force / Ms, (-force - Kt * (xu - xr)) / Mu]
+
+    def surface(x):
+        return x[2] * (x[2] - x[3])
+
+    def rate(x, c):  # d s / dt with coefficient c
+        _, _, vs, vu = x
+        _, _, a_s, a_u = damped(x, c)
+        return a_s * (vs - vu) + vs * (a_s - a_u)
+
+    def coefficient(x):  # the Filippov coefficient: d s / dt = -s / tau (rate is affine in c)
+        r0, r1 = rate(x, cmin), rate(x, cmax)
+        return cmin + (-surface(x) / tau - r0) * (cmax - cmin) / (r1 - r0)
+
+    def sliding(x):
+        return damped(x, min(max(coefficient(x), cmin), cmax))
 
     def f(mode):
         if mode == "sliding":
-            return lambda t, x: sliding(x, xr, p)
+            return lambda t, x: sliding(x)
         c = cmax if mode == "above" else cmin
-        return lambda t, x: damped(x, xr, p, c)
+        return lambda t, x: damped(x, c)
 
     def events(mode):
         # each leaves its mode's region: s rises through 0 below the surface, falls
         # through it above; the sliding coefficient leaves (cmin, cmax)
         sign = {"below": 1.0, "above": -1.0, "sliding": -1.0}[mode]
         if mode == "sliding":
-            crossings = [lambda t, x: coefficient(x, xr, p) - cmin,
-                         lambda t, x: cmax - coefficient(x, xr, p)]
+            crossings = [lambda t, x: coefficient(x) - cmin,
+                         lambda t, x: cmax - coefficient(x)]
         else:
-            crossings = [lambda t, x: surface(x, xr, p)]
+            crossings = [lambda t, x: surface(x)]
         for e in crossings:
             e.terminal, e.direction = True, sign
         return crossings
@@ -196,7 +212,7 @@ def test_on_off_hybrid_agrees_with_an_event_driven_scipy_reference():
     def next_mode(mode, x, crossed):
         if mode == "sliding":  # the coefficient leaves through cmin (index 0) or cmax
             return "below" if crossed == 0 else "above"
-        if rate(x, xr, p, cmin) > 0 > rate(x, xr, p, cmax):
+        if rate(x, cmin) > 0 > rate(x, cmax):
             return "sliding"  # both sides head into the surface
         return "above" if mode == "below" else "below"  # straight across
 

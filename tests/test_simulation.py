@@ -58,9 +58,11 @@ def test_compiled_kernels_take_the_steps_of_the_numpy_path(model):
 
 
 @pytest.mark.parametrize("name, rhs", [(m, "rhs") for m in ("passive", "skyhook", "hybrid")]
-                         + [("skyhook_onoff", "rhs_sliding"), ("skyhook_onoff", "rhs_damper")])
+                         + [("skyhook_onoff", "rhs_slide0"), ("skyhook_onoff", "rhs_mode"),
+                            ("passive_limits", "rhs_mode")])
 def test_stage_functions_are_one_dormand_prince_step_of_the_model(name, rhs):
     """M_dp5_stages against the tableau applied in numpy to the model's rhs."""
+    rng_bits = np.random.default_rng(5)
     from derive.tableau import DOPRI5
     from derive.to_casadi import casadi_functions, dp5_stages_function, reciprocal_parameters
 
@@ -69,7 +71,9 @@ def test_stage_functions_are_one_dormand_prince_step_of_the_model(name, rhs):
     names = runner.rhs(name).parameter_names
     p = paper_vector(name)
     q = [1 / p[names.index(s.name)] for s in reciprocal_parameters(name)]
-    extra = [4321.0] if rhs == "rhs_damper" else []
+    # a hybrid model's stages take the mode's bits: every combination
+    extra = [rng_bits.integers(0, 2, len(runner.MANIFEST["models"][runner.MODELS.index(name)]
+                                         ["switches"])).astype(float)] if rhs != "rhs" else []
     rng = np.random.default_rng(3)
     a, h = DOPRI5.a_, 2e-3
     for _ in range(20):

@@ -481,18 +481,17 @@ static inline double lowest_indicator(qc_dp5_lanes *s, int64_t i, qc_indicators_
     return lowest == lowest ? lowest : -1.0;
 }
 
-/* Where on lane i's accepted step (theta in (0, 1]) an indicator first
- * crosses zero, given that one is negative at the end (g_end): Illinois
- * regula falsi on the dense output, to 1e-12 of the step. Returns the theta
- * just past the crossing, with the state there in x. */
+/* Where on lane i's accepted step an indicator first crosses zero, given
+ * that one is >= 0 at theta = lo (g_lo) and negative at theta = hi (g_hi):
+ * Illinois regula falsi on the dense output, to 1e-12 of the step. Returns
+ * the theta just past the crossing, with the state there in x. */
 static inline double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
-                                  int n_indicators, double g_end, double *x) {
+                                  int n_indicators, double lo, double g_lo, double hi,
+                                  double g_hi, double *x) {
     const int64_t n = s->n_states;
     const double t = s->t[i], h = s->h[i], *dense = s->dense + i * QC_DP5_DENSE_ROWS * n;
-    double lo = 0.0, hi = 1.0, g_hi = g_end, g_lo, mid, g;
-    double x_mid[QC_DP5_MAX_STATES];
+    double mid, g, x_mid[QC_DP5_MAX_STATES];
     int side = 0, it;
-    g_lo = lowest_indicator(s, i, indicators, n_indicators, s->y + i * n, t);
     for (it = 0; it < 100 && hi - lo > 1e-12; ++it) {
         mid = g_lo > 0.0 ? (lo * g_hi - hi * g_lo) / (g_hi - g_lo) : 0.5 * (lo + hi);
         if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
@@ -512,6 +511,39 @@ static inline double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators_fn i
         }
     }
     return hi;
+}
+
+/* Where lane i's accepted step (stages done, y_new its end) ends: 1, or theta
+ * just past the first zero crossing of the indicators of its mode, with
+ * y_new the state there. The indicators are checked at QC_DP5_CHECKS evenly
+ * spaced points of the step (its end the last): a double crossing (out and
+ * back inside one step) is found when a check point falls between the two;
+ * one narrower than that goes unseen. */
+#define QC_DP5_CHECKS 4
+static inline double first_crossing(qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
+                                    int n_indicators) {
+    const int64_t n = s->n_states;
+    const double t = s->t[i], h = s->h[i], *dense = s->dense + i * QC_DP5_DENSE_ROWS * n;
+    const double t_end = s->flags[i] & QC_DP5_FLAG_LAST ? s->t_stop[i] : t + h;
+    double *y_new = s->y_new + i * n, x[QC_DP5_MAX_STATES], theta, lo = 0.0, g_lo = 1.0, g;
+    int c;
+    for (c = 1; c <= QC_DP5_CHECKS; ++c) {
+        theta = (double)c / QC_DP5_CHECKS;
+        if (c < QC_DP5_CHECKS) {
+            contd5(dense, n, theta, x, 1);
+            g = lowest_indicator(s, i, indicators, n_indicators, x, t + theta * h);
+        } else {
+            g = lowest_indicator(s, i, indicators, n_indicators, y_new, t_end);
+        }
+        if (g < 0.0) {
+            if (c < QC_DP5_CHECKS) memcpy(y_new, x, (size_t)n * sizeof *x);
+            if (c == 1) g_lo = lowest_indicator(s, i, indicators, n_indicators, s->y + i * n, t);
+            return locate_event(s, i, indicators, n_indicators, lo, g_lo, theta, g, y_new);
+        }
+        lo = theta;
+        g_lo = g;
+    }
+    return 1.0;
 }
 
 #endif /* QC_DP5_CORE_H */

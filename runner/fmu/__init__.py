@@ -29,7 +29,6 @@ import jinja2
 import sympy as sp
 
 from derive import spec
-from derive.kernels import N_INDICATORS
 
 from .._library import MANIFEST, MODEL_INFO
 from ..compiled import check_model
@@ -128,8 +127,10 @@ def _description(model: str) -> dict:
         v["vr"], v["type"] = vr, "Real"
     if info["hybrid"]:  # the discrete mode of the hybrid form, Integer value reference 0
         variables.append({"name": "mode", "type": "Integer", "vr": 0,
-                          "description": "damper mode: 0 below the switching surface "
-                                         "(cmin), 1 sliding on it, 2 above it (cmax)",
+                          "description": "mode: bit k set while switch k is ("
+                                         + "; ".join(f"g{k} = {w['indicator']} > 0"
+                                                     for k, w in enumerate(info["switches"]))
+                                         + "); (j + 1) * 256 while sliding on switch j",
                           "causality": "local", "variability": "discrete",
                           "initial": "calculated", "unit": None, "start": None,
                           "derivative": None})
@@ -161,7 +162,7 @@ def _description(model: str) -> dict:
         "outputs": [{"name": n, "column": output_names.index(n)} for n in fmu_outputs],
         "refs": [f"{v['vr']} {v['name']}" for v in variables],
         "hybrid": info["hybrid"],
-        "n_indicators": N_INDICATORS if info["hybrid"] else 0,
+        "n_indicators": info["n_indicators"] if info["hybrid"] else 0,
         "real_names": [v["name"] for v in variables if v["type"] == "Real"],
         "checks": _checks(model, info["parameters"]),
         # cmin <= cmax, as runner.params.merged requires, where the model has both
