@@ -6,7 +6,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from derive.spec import GRAVITY
+from derive.spec import GRAVITY, KIND_PREFIX
 
 from .checks import positive_number
 from .comfort import weighted_rms
@@ -109,11 +109,17 @@ def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float
         ``rms_dynamic_tire_load`` [N] (Kt times the tyre deflection);
         ``travel_exceeded`` [m] (how far the deflection goes beyond
         ``x_def_max``, 0 if it stays within); ``lift_off`` (1.0 when the dynamic
-        tyre force falls below minus the static load (Ms + Mu) g, else 0.0);
+        tyre force falls below minus the static load (Ms + Mu) g, or the wheel
+        of a ``*_limits`` model flies, else 0.0);
         ``min_tire_force`` and ``static_load`` [N]; ``settling_time`` [s]
         (when xs stays within ``settle_band`` of its largest excursion around
-        the final road displacement; inf if it has not by the end). Other
-        models have the same per output of each kind (``rms_seat_acc_wk`` at
+        the final road displacement; inf if it has not by the end). The
+        ``*_limits`` models add ``airborne_time`` [s] (while the tyre does not
+        touch the road), ``bump_stop_impacts`` (the separate contacts of the bump
+        stops, one engaged at the window's start included) and
+        ``peak_bump_stop_force`` [N], from the same samples (a contact shorter than
+        a sample interval can go unseen). Other models have the same per output
+        of each kind (``rms_seat_acc_wk`` at
         the seat, ``max_deflection_front``, ``min_tire_force_rear``, ...).
     """
     if not isinstance(solution, Solution) or solution.road is None:
@@ -139,8 +145,12 @@ def _kinds(model: str) -> dict[str, list[str]]:
     return out
 
 
-def _suffix(tire_force: str) -> str:
-    return tire_force.removeprefix("tire_force")
+def _suffix(output: str) -> str:
+    """What follows an output's kind prefix (``tire_force_rear`` -> ``_rear``)."""
+    for prefix in KIND_PREFIX.values():
+        if output.startswith(prefix):
+            return output.removeprefix(prefix)
+    return output
 
 
 def peak_metrics(model: str) -> tuple[str, ...]:
@@ -154,8 +164,10 @@ def peak_metrics(model: str) -> tuple[str, ...]:
 def sampled_metrics(model: str) -> tuple[str, ...]:
     """The metrics of ``model`` computed from samples (as ``sweep(metrics=True)`` adds):
     RMS of each acceleration (and ISO 2631-1 Wk weighted where people sit), deflection and
-    tyre deflection; RMS and minimum of each dynamic tyre load; ``travel_exceeded``,
-    ``lift_off`` and ``settling_time``."""
+    tyre deflection; RMS and minimum of each dynamic tyre load; for a model whose tyres
+    can leave the road and whose suspension has bump stops (``contact`` and
+    ``stop_force`` outputs) the airborne time, the number of bump-stop impacts and the
+    peak bump-stop force; ``travel_exceeded``, ``lift_off`` and ``settling_time``."""
     kinds = _kinds(model)
     names = []
     for o in kinds.get("comfort", []):
@@ -164,6 +176,9 @@ def sampled_metrics(model: str) -> tuple[str, ...]:
     names += [f"rms_{o}" for o in kinds.get("deflection", []) + kinds.get("tire_deflection", [])]
     for o in kinds.get("tire_force", []):
         names += [f"rms_dynamic_tire_load{_suffix(o)}", f"min_tire_force{_suffix(o)}"]
+    names += [f"airborne_time{_suffix(o)}" for o in kinds.get("contact", [])]
+    for o in kinds.get("stop_force", []):
+        names += [f"bump_stop_impacts{_suffix(o)}", f"peak_bump_stop_force{_suffix(o)}"]
     return (*names, "travel_exceeded", "lift_off", "settling_time")
 
 
@@ -284,6 +299,16 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: InputRoads, t:
             values[f"min_tire_force{sfx}"] = np.min(o[name], axis=1)
             values[f"static_load{sfx}"] = static[rows, k]
             lift |= values[f"min_tire_force{sfx}"] < -static[rows, k]
+        for name in kinds.get("contact", []):  # 1 in contact, 0 airborne: a step function
+            airborne = 1.0 - o[name]
+            values[f"airborne_time{_suffix(name)}"] = (t[1] - t[0]) * (
+                np.sum(airborne, axis=1) - 0.5 * (airborne[:, 0] + airborne[:, -1]))
+            lift |= np.any(airborne > 0.5, axis=1)
+        for name in kinds.get("stop_force", []):  # 0 while the stops are free
+            engaged = (o[name] != 0.0).astype(np.int8)
+            values[f"bump_stop_impacts{_suffix(name)}"] = (
+                engaged[:, 0] + np.sum(np.diff(engaged, axis=1) == 1, axis=1)).astype(float)
+            values[f"peak_bump_stop_force{_suffix(name)}"] = np.max(np.abs(o[name]), axis=1)
         values["travel_exceeded"] = travel
         values["lift_off"] = lift.astype(float)
         excursion = x[rows, positions[0]] - u[:, -1:, 0]
