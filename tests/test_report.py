@@ -59,9 +59,35 @@ def test_markdown_has_the_models_figures_claims_and_validity(report):
     assert "## 8. Beyond the paper" in md
     for m in QUARTER_CARS:  # every quarter-car model on every road of the table
         assert md.count(f"| {m} |") >= 3
-    for claim in CLAIMS:
-        assert f"| {claim.key} |" in md
-    assert md.count("**holds") + md.count("**does not hold**") == len(CLAIMS)
+    _, result = report
+    paper, limits = evaluate(result.studies), evaluate(result.limits)
+    for v, w in zip(paper, limits, strict=True):  # each claim's two verdicts, in its row
+        row = next(line for line in md.splitlines() if line.startswith(f"| {v.claim.key} |"))
+        assert row.endswith(f"| **{v.verdict}** | **{w.verdict}** |")
+        assert f"| {w.claim.key} | {w.evidence} | **{w.verdict}** |" in md
+    assert "**Summary.** Of the paper's 24 claims" in md
+    assert "### With bump stops and a tyre that leaves the road" in md
+
+
+def test_claims_csv_has_both_verdicts_and_the_numbers_behind_them(report):
+    folder, result = report
+    with open(folder / "data" / "claims.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert list(rows[0]) == ["id", "claim", "verdict", "verdict_with_limits", "criterion",
+                             "evidence", "evidence_with_limits"]
+    paper, limits = evaluate(result.studies), evaluate(result.limits)
+    assert [r["id"] for r in rows] == [c.key for c in CLAIMS]
+    for r, v, w in zip(rows, paper, limits, strict=True):
+        assert (r["verdict"], r["verdict_with_limits"]) == (v.verdict, w.verdict)
+        assert (r["evidence"], r["evidence_with_limits"]) == (v.evidence, w.evidence)
+    # the limit models' own studies: the wheel flies and the stops engage somewhere, and
+    # their validity table gives it
+    with open(folder / "data" / "validity_limits.csv", newline="") as f:
+        validity = list(csv.DictReader(f))
+    assert {r["model"] for r in validity} == {"passive_limits", "skyhook_limits"}
+    assert any(float(r["airborne_time"]) > 0 for r in validity)
+    assert any(float(r["bump_stop_impacts"]) > 0 for r in validity)
+    assert all(s.model.endswith("_limits") for s in result.limits.all())
 
 
 def test_the_equations_shown_are_the_derived_ones():
@@ -184,7 +210,7 @@ def test_the_readme_figure_is_the_reports(tmp_path):
 
     from runner.report.figures import draw
 
-    draw(run_studies(), tmp_path)
+    draw(run_studies(), run_studies(limits=True), tmp_path)
     docs = Path(__file__).resolve().parents[1] / "docs" / "fig6_sprung_10000.png"
     assert docs.read_bytes() == (tmp_path / "fig6_sprung_10000.png").read_bytes()
 

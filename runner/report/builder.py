@@ -23,12 +23,12 @@ from .. import MODELS
 from .._library import MODEL_INFO
 from ..files import write_csv
 from .beyond import STATIONARY_COLUMNS, TABLE_METRICS, Beyond, BeyondConfig, run_beyond
-from .claims import evaluate
+from .claims import Verdict, evaluate
 from .context import build_context, validity_rows
 from .figures import draw, draw_beyond
 from .folder import commit, discard, stage
 from .more_models import HALF_CAR_METRICS, SEAT_METRICS
-from .studies import Scenario, Studies, StudyConfig, run_studies
+from .studies import LIMIT_METRICS, Scenario, Studies, StudyConfig, run_studies
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 _TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#",
@@ -60,6 +60,7 @@ class BuildResult:
     pdf_note: str
     seconds: float
     studies: Studies = field(repr=False)
+    limits: Studies = field(repr=False)
     beyond: Beyond = field(repr=False)
 
 
@@ -81,30 +82,45 @@ def _scenario_columns(scenarios: list[Scenario]) -> tuple[list[str], np.ndarray]
         tag = s.model + "".join(f"_{k}{v:g}" for k, v in s.fixed.items())
         header.append(f"{tag}_{s.varied}")
         columns.append(s.values)
-        for m in metrics:
+        for m in (*metrics, *(k for k in LIMIT_METRICS if k in s.metrics)):
             header.append(f"{tag}_{m}")
             columns.append(s.metrics[m])
     return header, np.column_stack(columns)
 
 
-def _write_data(studies: Studies, folder: Path) -> None:
+def _write_data(studies: Studies, limits: Studies, folder: Path) -> None:
+    """The studies' CSVs: each study's table and the figures' curves with the paper's models
+    and the limit models side by side; the validity checks of each."""
     folder.mkdir(parents=True, exist_ok=True)
-    rows = validity_rows(studies)
     header = ["study", "model", "point", "height", "max_deflection", "travel_exceeded",
               "min_tire_force", "static_load", "lift_off"]
-    write_csv(folder / "validity.csv", header,
-              np.array([[r[k] for k in header] for r in rows], dtype=object))
-    for name, scenarios in (("study1_height", studies.study1), ("study2_damping", studies.study2),
-                            ("study3_csky", [studies.study3_csky]),
-                            ("study3_alpha", studies.study3_alpha)):
+    for name, runs, extra in (("validity", studies, ()), ("validity_limits", limits,
+                                                         LIMIT_METRICS)):
+        rows = validity_rows(runs)
+        write_csv(folder / f"{name}.csv", [*header, *extra],
+                  np.array([[r[k] for k in (*header, *extra)] for r in rows], dtype=object))
+    for name, scenarios in (("study1_height", studies.study1 + limits.study1),
+                            ("study2_damping", studies.study2 + limits.study2),
+                            ("study3_csky", [studies.study3_csky, limits.study3_csky]),
+                            ("study3_alpha", studies.study3_alpha + limits.study3_alpha)):
         write_csv(folder / f"{name}.csv", *_scenario_columns(scenarios))
     header, columns = ["t"], [studies.figures[0].t]
-    for s in studies.figures:
+    for s in studies.figures + limits.figures:
         for i, v in enumerate(s.values):
             for k, state in enumerate(("xs", "xu")):
                 header.append(f"{s.model}_{s.varied}{v:g}_{state}")
                 columns.append(s.y[i, k])
     write_csv(folder / "figures.csv", header, np.column_stack(columns))
+
+
+def _write_claims(verdicts: list[Verdict], limits: list[Verdict], folder: Path) -> None:
+    """``claims.csv``: each claim's verdict for the paper's models and with limits, and the
+    numbers behind each."""
+    header = ["id", "claim", "verdict", "verdict_with_limits", "criterion", "evidence",
+              "evidence_with_limits"]
+    rows = [[v.claim.key, v.claim.text, v.verdict, w.verdict, v.claim.criterion, v.evidence,
+             w.evidence] for v, w in zip(verdicts, limits, strict=True)]
+    write_csv(folder / "claims.csv", header, np.array(rows, dtype=object))
 
 
 def _write_beyond(extra: Beyond, folder: Path) -> None:
@@ -205,14 +221,19 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
         _say("running the studies", progress)
         studies = run_studies(config, params)
         verdicts = evaluate(studies)
+        _say("the studies again with bump stops and a unilateral tyre", progress)
+        limits = run_studies(config, params, limits=True)
+        verdicts_limits = evaluate(limits)
         _say("beyond the paper: roads, semi-active laws, frequency responses", progress)
         extra = run_beyond(QUARTER_CARS, beyond, params)
         _say("drawing the figures", progress)
-        figures = draw(studies, work / "figures")
+        figures = draw(studies, limits, work / "figures")
         extra_figures = draw_beyond(extra, work / "figures")
-        _write_data(studies, work / "data")
+        _write_data(studies, limits, work / "data")
+        _write_claims(verdicts, verdicts_limits, work / "data")
         _write_beyond(extra, work / "data")
-        context = build_context(studies, verdicts, figures, extra, extra_figures)
+        context = build_context(studies, verdicts, figures, extra, extra_figures, limits,
+                                verdicts_limits)
         env = _environment()
         for name in ("report.md", "report.tex"):
             (work / name).write_text(env.get_template(name + ".j2").render(context))
@@ -229,4 +250,4 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
         discard(work)
         raise
     return BuildResult(folder, pdf and engine is not None, note, time.perf_counter() - start,
-                       studies, extra)
+                       studies, limits, extra)

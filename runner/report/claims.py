@@ -85,7 +85,8 @@ def _span(s: Scenario, metric: str, unit: str = "m") -> str:
 
 
 def _model(scenarios: list[Scenario], model: str) -> Scenario:
-    return next(s for s in scenarios if s.model == model)
+    """The scenario of the paper's ``model`` (or of its ``*_limits`` version)."""
+    return next(s for s in scenarios if s.family == model)
 
 
 def _grows_with_height(studies: Studies, metric: str, want: str) -> tuple[str, str]:

@@ -18,7 +18,7 @@ from derive.freebody import FreeBodyModel, LinearDamper, force_on, generalized_f
 from derive.tableau import HAIRER
 
 from .beyond import Beyond
-from .claims import VERDICTS, Verdict
+from .claims import FAILS, HOLDS, PARTLY, TRIVIAL, VERDICTS, Verdict
 from .figures import Figure
 from .studies import SETTLING_BAND, Studies
 
@@ -224,6 +224,52 @@ def _validity(studies: Studies) -> tuple[list[Row], dict]:
     return summary_rows, summary
 
 
+def _limits_validity(limits: Studies) -> tuple[list[Row], dict]:
+    """What the limit models do in the studies' scenarios, by study: how many lift the
+    wheel (and the longest airborne time), how many hit the bump stops (and the most
+    impacts, the largest stop force)."""
+    rows = validity_rows(limits)
+    out = []
+
+    def where(r: dict) -> str:
+        return f"{r['model']}, {r['point']}"
+
+    for study in dict.fromkeys(r["study"] for r in rows):
+        mine = [r for r in rows if r["study"] == study]
+        longest = max(mine, key=lambda r: r["airborne_time"])
+        most = max(mine, key=lambda r: r["bump_stop_impacts"])
+        hardest = max(mine, key=lambda r: r["peak_bump_stop_force"])
+        out.append(Row((
+            study, str(len(mine)), str(sum(r["airborne_time"] > 0 for r in mine)),
+            f"{_fmt(longest['airborne_time'], 3)} ({where(longest)})",
+            str(sum(r["bump_stop_impacts"] > 0 for r in mine)),
+            f"{int(most['bump_stop_impacts'])} ({where(most)})",
+            f"{_fmt(hardest['peak_bump_stop_force'], 4)} ({where(hardest)})")))
+    summary = {"total": len(rows), "airborne": sum(r["airborne_time"] > 0 for r in rows),
+               "stops": sum(r["bump_stop_impacts"] > 0 for r in rows),
+               "longest": _fmt(max(r["airborne_time"] for r in rows), 3),
+               "most_impacts": str(int(max(r["bump_stop_impacts"] for r in rows))),
+               "kbs": _fmt(limits.params["Kbs"]), "g": _fmt(limits.params["g"])}
+    return out, summary
+
+
+def _survival(verdicts: list[Verdict], limits: list[Verdict]) -> dict:
+    """Which of the paper's claims survive the limits: the ids of those that hold (or hold
+    in part) in both, that held and fail with limits, that fail or hold only trivially in
+    the linear model and hold with limits, and that fail in both."""
+    true = (HOLDS, PARTLY)
+    groups: dict[str, list[str]] = {"survive": [], "fall": [], "gain": [], "still_fail": [],
+                                    "other": []}
+    for v, w in zip(verdicts, limits, strict=True):
+        key = ("survive" if v.verdict in true and w.verdict in true else
+               "fall" if v.verdict != FAILS and w.verdict == FAILS else
+               "gain" if v.verdict in (FAILS, TRIVIAL) and w.verdict in true else
+               "still_fail" if v.verdict == w.verdict == FAILS else "other")
+        groups[key].append(v.claim.key)
+    return {k: ", ".join(ids) if ids else "none" for k, ids in groups.items()} | {
+        f"n_{k}": len(ids) for k, ids in groups.items()}
+
+
 def _figures(figures: list[Figure], first: int) -> list[dict]:
     """Figures as the templates show them: name, number (in document order, as LaTeX
     numbers them) and the whole caption."""
@@ -286,10 +332,13 @@ def _beyond_context(extra: Beyond, figures: list[dict]) -> dict:
 
 
 def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figure],
-                  extra: Beyond, extra_figures: list[Figure]) -> dict:
-    """Everything the templates print, as plain strings and lists."""
+                  extra: Beyond, extra_figures: list[Figure], limits: Studies,
+                  verdicts_limits: list[Verdict]) -> dict:
+    """Everything the templates print, as plain strings and lists (``limits``: the studies
+    with the limit models, ``verdicts_limits`` the claims on them)."""
     c = studies.config
     validity_rows, validity = _validity(studies)
+    limits_rows, limits_validity = _limits_validity(limits)
     shown = _figures(figures, 1)
     counts = {k: sum(v.verdict == k for v in verdicts) for k in VERDICTS}
     return {
@@ -321,9 +370,15 @@ def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figur
         "figure": {f["name"]: f for f in shown},
         "claims": [{"key": v.claim.key, "where": v.claim.where, "text": v.claim.text,
                     "test": v.claim.test, "criterion": v.claim.criterion,
-                    "evidence": v.evidence, "verdict": v.verdict}
-                   for v in verdicts],
+                    "evidence": v.evidence, "verdict": v.verdict,
+                    "evidence_with_limits": w.evidence, "verdict_with_limits": w.verdict}
+                   for v, w in zip(verdicts, verdicts_limits, strict=True)],
         "claim_counts": counts,
+        "claim_counts_limits": {k: sum(v.verdict == k for v in verdicts_limits)
+                                for k in VERDICTS},
+        "survival": _survival(verdicts, verdicts_limits),
+        "limits_rows": limits_rows,
+        "limits": limits_validity,
         "validity_rows": validity_rows,
         "validity": validity,
         "beyond": _beyond_context(extra, _figures(extra_figures, len(shown) + 1)),

@@ -59,15 +59,26 @@ def _invalid(studies: Studies, s: Scenario, i: int) -> tuple[np.ndarray, np.ndar
     return travel, lift
 
 
-def _time_series(studies: Studies, damping: float, state: int, folder: Path, name: str) -> None:
+#: how the limit models (bump stops, unilateral tyre) are drawn over the paper's models
+_LIMITS_STYLE = {"ls": "--", "lw": 1.2}
+
+
+def _time_series(studies: Studies, limits: Studies, damping: float, state: int, folder: Path,
+                 name: str) -> None:
     fig, ax = plt.subplots(figsize=(6.4, 3.8))
     label = "sprung" if state == 0 else "unsprung"
     zoom = None
     if state == 1:  # the wheel hop is over in the first half second: a zoomed inset
         zoom = ax.inset_axes([0.5, 0.45, 0.47, 0.5])
+    for s in limits.figures:  # (drawn first: the paper's models on top)
+        i = int((abs(s.values - damping)).argmin())
+        color, text = _STYLE[s.family]
+        for target in (ax, zoom) if zoom is not None else (ax,):
+            time_history(target, s.t, s.y[i, state], STATE_NAMES[state], color=color,
+                         label=f"{text}, with limits", **_LIMITS_STYLE)
     for s in studies.figures:
         i = int((abs(s.values - damping)).argmin())
-        color, text = _STYLE[s.model]
+        color, text = _STYLE[s.family]
         travel, lift = _invalid(studies, s, i)
         for target in (ax, zoom) if zoom is not None else (ax,):
             time_history(target, s.t, s.y[i, state], STATE_NAMES[state], color=color,
@@ -98,16 +109,20 @@ def _time_series(studies: Studies, damping: float, state: int, folder: Path, nam
     _save(fig, folder, name)
 
 
-def _peaks(scenarios: list[Scenario], xlabel: str, title: str, folder: Path, name: str,
-           labels: list[str] | None = None) -> None:
+def _peaks(scenarios: list[Scenario], limited: list[Scenario], xlabel: str, title: str,
+           folder: Path, name: str, labels: list[str] | None = None) -> None:
+    """Peaks of the paper's models (``scenarios``), and dashed of the same with limits."""
     fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.4), sharex=True)
-    for k, s in enumerate(scenarios):
-        color, text = _STYLE[s.model]
+    for k, (s, lim) in enumerate(zip(scenarios, limited, strict=True)):
+        color, text = _STYLE[s.family]
         if labels:
             color, text = f"C{k}", labels[k]
         for ax, metric, mass in zip(axes, ("peak_xs", "peak_xu"), ("sprung", "unsprung")):
             metric_line(ax, s.values, s.metrics[metric], s.varied, metric, marker="o", ms=3,
                         color=color, label=text)
+            metric_line(ax, lim.values, lim.metrics[metric], lim.varied, metric, marker="o",
+                        ms=3, mfc="none", color=color, label=f"{text}, with limits",
+                        **_LIMITS_STYLE)
             ax.set_title(f"{mass} mass")
             ax.set_xlabel(xlabel)
             ax.set_ylabel(f"peak |x{'s' if mass == 'sprung' else 'u'}| [m]")
@@ -117,13 +132,18 @@ def _peaks(scenarios: list[Scenario], xlabel: str, title: str, folder: Path, nam
     _save(fig, folder, name)
 
 
-def _both_peaks(s: Scenario, xlabel: str, title: str, folder: Path, name: str) -> None:
-    """The sprung and unsprung peaks of one scenario on one panel (they can be compared)."""
+def _both_peaks(s: Scenario, limited: Scenario, xlabel: str, title: str, folder: Path,
+                name: str) -> None:
+    """The sprung and unsprung peaks of one scenario on one panel (they can be compared),
+    and dashed of the same with limits."""
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     for metric, label, color in (("peak_xs", "sprung mass, peak |xs|", "black"),
                                  ("peak_xu", "unsprung mass, peak |xu|", "tab:blue")):
         metric_line(ax, s.values, s.metrics[metric], s.varied, metric, marker="o", ms=3,
                     color=color, label=label)
+        metric_line(ax, limited.values, limited.metrics[metric], limited.varied, metric,
+                    marker="o", ms=3, mfc="none", color=color, label=f"{label}, with limits",
+                    **_LIMITS_STYLE)
     ax.set_xlabel(xlabel)
     ax.set_ylabel("peak displacement [m]")
     ax.set_title(title, fontsize=10)
@@ -237,8 +257,9 @@ def draw_beyond(beyond: Beyond, folder: Path) -> list[Figure]:
                                     "one.", "data/half_car_bump.csv")]
 
 
-def draw(studies: Studies, folder: Path) -> list[Figure]:
-    """Draw every figure into ``folder``; returns them in report order."""
+def draw(studies: Studies, limits: Studies, folder: Path) -> list[Figure]:
+    """Draw every figure into ``folder``, the paper's models and dashed over them the same
+    with bump stops and a unilateral tyre (``limits``); returns them in report order."""
     folder.mkdir(parents=True, exist_ok=True)
     plt.rcParams["svg.hashsalt"] = "quartercar"
     c = studies.config
@@ -247,31 +268,35 @@ def draw(studies: Studies, folder: Path) -> list[Figure]:
                                    (8, 10000.0, 1)):
         mass = "sprung" if state == 0 else "unsprung"
         name = f"fig{number}_{mass}_{damping:.0f}"
-        _time_series(studies, damping, state, folder, name)
+        _time_series(studies, limits, damping, state, folder, name)
         figures.append(Figure(name, f"The {mass} displacement, passive against sky-hook, "
                                     f"Cs = Csky = {damping:.0f} N s/m (the paper's figure "
                                     f"{number}). Thick: beyond the travel limit; ticks: the "
                                     "tyre would lift off; there the linear model does not "
-                                    "describe a car.", "data/figures.csv"))
-    _peaks(studies.study1, "road step height Xr [m]", "Study 1: road displacement", folder,
-           "study1_height")
+                                    "describe a car. Dashed: the same models with bump stops "
+                                    "and a tyre that leaves the road.", "data/figures.csv"))
+    with_limits = "; dashed: with bump stops and a unilateral tyre"
+    _peaks(studies.study1, limits.study1, "road step height Xr [m]",
+           "Study 1: road displacement", folder, "study1_height")
     figures.append(Figure("study1_height", "Study 1: peak displacements against the step "
-                                           "height, both models.", "data/study1_height.csv"))
-    _peaks(studies.study2, "damping Cs = Csky [N s/m]",
+                                           f"height, both models{with_limits}.",
+                          "data/study1_height.csv"))
+    _peaks(studies.study2, limits.study2, "damping Cs = Csky [N s/m]",
            f"Study 2: damping coefficient (Xr = {c.study2_height} m)", folder, "study2_damping")
     figures.append(Figure("study2_damping", "Study 2: peak displacements against the damping "
-                                            "coefficient, both models.",
+                                            f"coefficient, both models{with_limits}.",
                           "data/study2_damping.csv"))
-    _both_peaks(studies.study3_csky, "sky-hook damping Csky [N s/m]",
+    _both_peaks(studies.study3_csky, limits.study3_csky, "sky-hook damping Csky [N s/m]",
                 f"Study 3: Xr = {c.study3_height} m, alpha = {c.study3_alpha}", folder,
                 "fig7_study3_csky")
     figures.append(Figure("fig7_study3_csky", "Study 3: peak displacements of the sky-hook "
                                               "against Csky, sprung and unsprung on one "
-                                              "panel (the paper's figure 7).",
+                                              f"panel (the paper's figure 7){with_limits}.",
                           "data/study3_csky.csv"))
-    _peaks(studies.study3_alpha, "sky-hook constant alpha [-]",
+    _peaks(studies.study3_alpha, limits.study3_alpha, "sky-hook constant alpha [-]",
            f"Study 3: Xr = {c.study3_height} m", folder, "study3_alpha",
            labels=[f"Csky = {s.fixed['Csky']:.0f} N s/m" for s in studies.study3_alpha])
     figures.append(Figure("study3_alpha", "Study 3: peak displacements of the sky-hook "
-                                          "against alpha.", "data/study3_alpha.csv"))
+                                          f"against alpha{with_limits}.",
+                          "data/study3_alpha.csv"))
     return figures

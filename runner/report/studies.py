@@ -23,6 +23,11 @@ from ..simulation import sweep
 
 #: settled: within 2 % of the largest excursion, for good (runner.metrics.settled_after)
 SETTLING_BAND = 0.02
+#: a paper model's name with this suffix: the same model with bump stops and a unilateral
+#: tyre (``passive_limits``)
+LIMITS_SUFFIX = "_limits"
+#: the metrics of the limit models' bump stops and tyre (runner.metrics), where a model has them
+LIMIT_METRICS = ("airborne_time", "bump_stop_impacts", "peak_bump_stop_force")
 
 
 @dataclass(frozen=True)
@@ -72,6 +77,11 @@ class Scenario:
     t: np.ndarray = field(repr=False)
     y: np.ndarray = field(repr=False)
 
+    @property
+    def family(self) -> str:
+        """The paper's model this scenario runs (``passive`` for ``passive_limits``)."""
+        return self.model.removesuffix(LIMITS_SUFFIX)
+
 
 def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping[str, float],
          height: float, base: Mapping[str, float], config: StudyConfig) -> Scenario:
@@ -102,6 +112,7 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
         "static_load": loads["static_load"],
         "lift_off": loads["lift_off"],
         "nfev": columns["nfev"],
+        **{k: loads[k] for k in LIMIT_METRICS if k in loads},
     }
     metrics["travel_exceeded"] = (metrics["max_deflection"] > values_all["x_def_max"]).astype(float)
     return Scenario(study, model, varied, values, dict(fixed), height, metrics, t, y)
@@ -109,7 +120,7 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
 
 @dataclass
 class Studies:
-    """All the report's runs."""
+    """All the report's runs (of the paper's models, or of their ``*_limits`` versions)."""
 
     config: StudyConfig
     params: dict[str, float]
@@ -125,32 +136,35 @@ class Studies:
 
 
 def run_studies(config: StudyConfig | None = None,
-                params: Mapping[str, float] | None = None) -> Studies:
-    """Run every study of the report with ``params`` over the paper values."""
+                params: Mapping[str, float] | None = None, *, limits: bool = False) -> Studies:
+    """Run every study of the report with ``params`` over the paper values; with
+    ``limits``, with the models' bump stops and unilateral tyre (``passive_limits``,
+    ``skyhook_limits``)."""
     config = config or StudyConfig()
     base = merged_all(params)
+    passive, skyhook = (m + (LIMITS_SUFFIX if limits else "") for m in ("passive", "skyhook"))
     damping = np.asarray(config.figure_damping)
     figures = [
-        _run("figures", "passive", "Cs", damping, {}, config.figure_height, base, config),
-        _run("figures", "skyhook", "Csky", damping, {"alpha": config.figure_alpha},
+        _run("figures", passive, "Cs", damping, {}, config.figure_height, base, config),
+        _run("figures", skyhook, "Csky", damping, {"alpha": config.figure_alpha},
              config.figure_height, base, config),
     ]
     heights = np.asarray(config.heights)
     study1 = [
-        _run("study1", "passive", "height", heights, {}, 0.0, base, config),
-        _run("study1", "skyhook", "height", heights, {"alpha": config.figure_alpha}, 0.0, base,
+        _run("study1", passive, "height", heights, {}, 0.0, base, config),
+        _run("study1", skyhook, "height", heights, {"alpha": config.figure_alpha}, 0.0, base,
              config),
     ]
     damp = np.asarray(config.damping)
     study2 = [
-        _run("study2", "passive", "Cs", damp, {}, config.study2_height, base, config),
-        _run("study2", "skyhook", "Csky", damp, {"alpha": config.figure_alpha},
+        _run("study2", passive, "Cs", damp, {}, config.study2_height, base, config),
+        _run("study2", skyhook, "Csky", damp, {"alpha": config.figure_alpha},
              config.study2_height, base, config),
     ]
-    study3_csky = _run("study3", "skyhook", "Csky", np.asarray(config.study3_csky),
+    study3_csky = _run("study3", skyhook, "Csky", np.asarray(config.study3_csky),
                        {"alpha": config.study3_alpha}, config.study3_height, base, config)
     study3_alpha = [
-        _run("study3", "skyhook", "alpha", np.asarray(config.alphas), {"Csky": c},
+        _run("study3", skyhook, "alpha", np.asarray(config.alphas), {"Csky": c},
              config.study3_height, base, config) for c in config.alpha_csky
     ]
     return Studies(config, dict(base), figures, study1, study2, study3_csky, study3_alpha)
