@@ -264,10 +264,14 @@ def _limits(base: ModelDefinition) -> ModelDefinition:
 
 PASSIVE_LIMITS = _limits(PASSIVE)
 SKYHOOK_LIMITS = _limits(SKYHOOK)
+# the on-off law with limits: its sliding surface and the stops' and tyre's switches at
+# once (the clipped laws are integrated across their kinks, events=False: their limits
+# would be too, so they have none here)
+SKYHOOK_ONOFF_LIMITS = _limits(SKYHOOK_ONOFF)
 
 MODELS: tuple[ModelDefinition, ...] = (PASSIVE, SKYHOOK, SKYHOOK_ONOFF, SKYHOOK_CLIPPED,
                                        GROUNDHOOK, HYBRID, QUARTER_SEAT, HALF_CAR,
-                                       PASSIVE_LIMITS, SKYHOOK_LIMITS)
+                                       PASSIVE_LIMITS, SKYHOOK_LIMITS, SKYHOOK_ONOFF_LIMITS)
 BY_NAME: dict[str, ModelDefinition] = {m.name: m for m in MODELS}
 
 

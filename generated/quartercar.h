@@ -367,6 +367,60 @@ int64_t skyhook_limits_dp5_step(qc_dp5_lanes *s);
  * current time and road segment (at the start, and after a stop). */
 void skyhook_limits_dp5_restart(qc_dp5_lanes *s, int64_t n_rows, const int64_t *rows);
 
+/* Model skyhook_onoff_limits: skyhook_onoff with bump stops beyond +-x_def_max (Kbs) and a unilateral tyre (its dynamic force >= -(Ms + Mu) g).
+ * x = (xs, xu, vs, vu) [m, m, m/s, m/s]
+ * u = (xr) [m]
+ * y = (body_acc, deflection, tire_deflection, damper_force, tire_force, tire_contact, bump_stop_force)
+ * p = (Ms, Mu, Ks, Kt, cmin, cmax, x_def_max, Kbs, g) */
+#define SKYHOOK_ONOFF_LIMITS_N_STATES 4
+#define SKYHOOK_ONOFF_LIMITS_N_INPUTS 1
+#define SKYHOOK_ONOFF_LIMITS_N_OUTPUTS 7
+#define SKYHOOK_ONOFF_LIMITS_N_PARAMS 9
+/* A hybrid model (derive/switches.py): 4 switches, switch k set while
+ * g_k > 0; a mode is bit k per switch k, plus (j + 1) << QUARTERCAR_SLIDE_SHIFT
+ * while sliding on switch j's surface.
+ *   g_0 = -x_def_max + xs - xu
+ *   g_1 = -x_def_max - xs + xu
+ *   g_2 = vs**2 - vs*vu (the right-hand side jumps across it)
+ *   g_3 = -Kt*xr + Kt*xu - Ms*g - Mu*g
+ */
+#define SKYHOOK_ONOFF_LIMITS_N_SWITCHES 4
+#define SKYHOOK_ONOFF_LIMITS_N_INDICATORS 6
+/* xdot = f(x, u, p), y = outputs, jac = d xdot / d x (row-major: jac[n*i + j] =
+ * d xdot_i / d x_j). All return QUARTERCAR_OK (0) on success. */
+int skyhook_onoff_limits_rhs_eval(const double *x, const double *u, const double *p, double *xdot);
+int skyhook_onoff_limits_outputs_eval(const double *x, const double *u, const double *p, double *y);
+int skyhook_onoff_limits_jac_eval(const double *x, const double *u, const double *p, double *jac);
+/* The same over n lanes (stopping at the first lane that fails). */
+int skyhook_onoff_limits_rhs_batch(int64_t n, const double *x, const double *u, const double *p, double *xdot);
+int skyhook_onoff_limits_outputs_batch(int64_t n, const double *x, const double *u, const double *p, double *y);
+int skyhook_onoff_limits_jac_batch(int64_t n, const double *x, const double *u, const double *p, double *jac);
+/* loads[1]: the static load [N] of each tyre (x and u unused). */
+int skyhook_onoff_limits_static_eval(const double *x, const double *u, const double *p, double *loads);
+int skyhook_onoff_limits_static_batch(int64_t n, const double *x, const double *u, const double *p, double *loads);
+/* The hybrid form, to integrate the model mode by mode: a smooth right-hand
+ * side per mode, and a new mode where an event indicator of the current one
+ * crosses zero.
+ * mode: the mode at (x, u) given the current one (QUARTERCAR_MODE_UNKNOWN at the start). */
+int skyhook_onoff_limits_mode_eval(const double *x, const double *u, const double *p, int current, int *mode);
+/* 1 when mode is one of the model's modes (or QUARTERCAR_MODE_UNKNOWN), else 0. */
+int skyhook_onoff_limits_mode_valid(double mode);
+/* z[SKYHOOK_ONOFF_LIMITS_N_INDICATORS]: the mode holds while every z >= 0 (NaN: it does not): -g_k
+ * or g_k of each switch k (1 for a sliding one), then the sliding motion's two margins
+ * (derive.switches.HybridForm.sliding_margins; 1 when not sliding). */
+int skyhook_onoff_limits_indicators_eval(const double *x, const double *u, const double *p, int mode, double *z);
+/* xdot and y of the model in a given mode. */
+int skyhook_onoff_limits_rhs_mode_eval(const double *x, const double *u, const double *p, int mode, double *xdot);
+int skyhook_onoff_limits_outputs_mode_eval(const double *x, const double *u, const double *p, int mode, double *y);
+/* The outputs of n lanes, each in its mode (n,). */
+int skyhook_onoff_limits_outputs_mode_batch(int64_t n, const double *x, const double *u, const double *p,
+                                    const int32_t *mode, double *y);
+/* One Dormand-Prince attempt of every lane of the struct (its p and road). */
+int64_t skyhook_onoff_limits_dp5_step(qc_dp5_lanes *s);
+/* The mode and the derivative k[:, 0] of the lanes rows[0..n_rows) at their
+ * current time and road segment (at the start, and after a stop). */
+void skyhook_onoff_limits_dp5_restart(qc_dp5_lanes *s, int64_t n_rows, const int64_t *rows);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

@@ -92,7 +92,20 @@ extern "C" {
 #define casadi_f63 CASADI_PREFIX(f63)
 #define casadi_f64 CASADI_PREFIX(f64)
 #define casadi_f65 CASADI_PREFIX(f65)
+#define casadi_f66 CASADI_PREFIX(f66)
+#define casadi_f67 CASADI_PREFIX(f67)
+#define casadi_f68 CASADI_PREFIX(f68)
+#define casadi_f69 CASADI_PREFIX(f69)
 #define casadi_f7 CASADI_PREFIX(f7)
+#define casadi_f70 CASADI_PREFIX(f70)
+#define casadi_f71 CASADI_PREFIX(f71)
+#define casadi_f72 CASADI_PREFIX(f72)
+#define casadi_f73 CASADI_PREFIX(f73)
+#define casadi_f74 CASADI_PREFIX(f74)
+#define casadi_f75 CASADI_PREFIX(f75)
+#define casadi_f76 CASADI_PREFIX(f76)
+#define casadi_f77 CASADI_PREFIX(f77)
+#define casadi_f78 CASADI_PREFIX(f78)
 #define casadi_f8 CASADI_PREFIX(f8)
 #define casadi_f9 CASADI_PREFIX(f9)
 #define casadi_fmax CASADI_PREFIX(fmax)
@@ -18036,6 +18049,4962 @@ CASADI_SYMBOL_EXPORT int skyhook_limits_dp5_stages_mode_work(casadi_int *sz_arg,
 }
 
 CASADI_SYMBOL_EXPORT int skyhook_limits_dp5_stages_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_static:(x[4],u,p[9])->(loads) */
+static int casadi_f66(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2;
+  a0=arg[2]? arg[2][8] : 0;
+  a1=arg[2]? arg[2][0] : 0;
+  a2=arg[2]? arg[2][1] : 0;
+  a1=(a1+a2);
+  a0=(a0*a1);
+  if (res[0]!=0) res[0][0]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f66(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_static_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_static_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_static_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_static_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_static_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_static_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_static_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_static_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_static_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "loads";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_static_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_static_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_switch:(x[4],u,p[9])->(g[4]) */
+static int casadi_f67(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3;
+  a0=arg[0]? arg[0][0] : 0;
+  a1=arg[0]? arg[0][1] : 0;
+  a2=(a0-a1);
+  a3=arg[2]? arg[2][6] : 0;
+  a2=(a2-a3);
+  if (res[0]!=0) res[0][0]=a2;
+  a0=(a1-a0);
+  a0=(a0-a3);
+  if (res[0]!=0) res[0][1]=a0;
+  a0=arg[0]? arg[0][2] : 0;
+  a3=casadi_sq(a0);
+  a2=arg[0]? arg[0][3] : 0;
+  a0=(a0*a2);
+  a3=(a3-a0);
+  if (res[0]!=0) res[0][2]=a3;
+  a3=arg[2]? arg[2][3] : 0;
+  a1=(a1*a3);
+  a0=arg[1]? arg[1][0] : 0;
+  a0=(a0*a3);
+  a1=(a1-a0);
+  a0=arg[2]? arg[2][0] : 0;
+  a3=arg[2]? arg[2][8] : 0;
+  a0=(a0*a3);
+  a1=(a1-a0);
+  a0=arg[2]? arg[2][1] : 0;
+  a0=(a0*a3);
+  a1=(a1-a0);
+  if (res[0]!=0) res[0][3]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f67(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_switch_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_switch_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_switch_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_switch_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_switch_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_switch_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_switch_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_switch_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_switch_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "g";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_switch_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_switch_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_rates:(x[4],u,p[9],b[4])->(rate_clear[4],rate_set[4]) */
+static int casadi_f68(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25;
+  a00=arg[0]? arg[0][2] : 0;
+  a01=arg[0]? arg[0][3] : 0;
+  a02=(a00-a01);
+  if (res[0]!=0) res[0][0]=a02;
+  a02=(a01-a00);
+  if (res[0]!=0) res[0][1]=a02;
+  a02=(2.*a00);
+  a02=(a02-a01);
+  a03=arg[2]? arg[2][4] : 0;
+  a04=arg[2]? arg[2][0] : 0;
+  a05=(a03/a04);
+  a06=(a01-a00);
+  a05=(a05*a06);
+  a06=arg[0]? arg[0][1] : 0;
+  a07=arg[2]? arg[2][2] : 0;
+  a08=(a06*a07);
+  a08=(a08/a04);
+  a05=(a05+a08);
+  a08=arg[3]? arg[3][0] : 0;
+  a09=0.;
+  a10=(a08<=a09);
+  a10=(!a10);
+  a11=arg[2]? arg[2][7] : 0;
+  a12=(a11/a04);
+  a13=arg[0]? arg[0][0] : 0;
+  a14=(a13-a06);
+  a15=arg[2]? arg[2][6] : 0;
+  a14=(a14-a15);
+  a12=(a12*a14);
+  a12=(-a12);
+  a12=(a10?a12:0);
+  a05=(a05+a12);
+  a12=arg[3]? arg[3][1] : 0;
+  a16=(a12<=a09);
+  a16=(!a16);
+  a17=(a11/a04);
+  a18=(a13+a15);
+  a18=(a18-a06);
+  a17=(a17*a18);
+  a17=(-a17);
+  a17=(a16?a17:0);
+  a05=(a05+a17);
+  a17=(a13*a07);
+  a17=(a17/a04);
+  a05=(a05-a17);
+  a02=(a02*a05);
+  a05=arg[3]? arg[3][3] : 0;
+  a17=(a05<=a09);
+  a19=arg[1]? arg[1][0] : 0;
+  a20=arg[2]? arg[2][3] : 0;
+  a21=(a19*a20);
+  a22=(a06*a20);
+  a21=(a21-a22);
+  a21=(a17?a21:0);
+  a17=(!a17);
+  a22=arg[2]? arg[2][8] : 0;
+  a23=(a04*a22);
+  a24=arg[2]? arg[2][1] : 0;
+  a25=(a24*a22);
+  a23=(a23+a25);
+  a23=(-a23);
+  a17=(a17?a23:0);
+  a21=(a21+a17);
+  a21=(a21/a24);
+  a17=(a11/a24);
+  a17=(a17*a14);
+  a10=(a10?a17:0);
+  a21=(a21+a10);
+  a10=(a11/a24);
+  a10=(a10*a18);
+  a16=(a16?a10:0);
+  a21=(a21+a16);
+  a03=(a03/a24);
+  a16=(a00-a01);
+  a03=(a03*a16);
+  a21=(a21+a03);
+  a03=(a13*a07);
+  a03=(a03/a24);
+  a21=(a21+a03);
+  a03=(a06*a07);
+  a03=(a03/a24);
+  a21=(a21-a03);
+  a21=(a00*a21);
+  a02=(a02-a21);
+  if (res[0]!=0) res[0][2]=a02;
+  a02=(a01*a20);
+  if (res[0]!=0) res[0][3]=a02;
+  a02=(a00-a01);
+  if (res[1]!=0) res[1][0]=a02;
+  a02=(a01-a00);
+  if (res[1]!=0) res[1][1]=a02;
+  a02=(2.*a00);
+  a02=(a02-a01);
+  a21=arg[2]? arg[2][5] : 0;
+  a03=(a21/a04);
+  a16=(a01-a00);
+  a03=(a03*a16);
+  a16=(a06*a07);
+  a16=(a16/a04);
+  a03=(a03+a16);
+  a08=(a08<=a09);
+  a08=(!a08);
+  a16=(a11/a04);
+  a10=(a13-a06);
+  a10=(a10-a15);
+  a16=(a16*a10);
+  a16=(-a16);
+  a16=(a08?a16:0);
+  a03=(a03+a16);
+  a12=(a12<=a09);
+  a12=(!a12);
+  a16=(a11/a04);
+  a15=(a13+a15);
+  a15=(a15-a06);
+  a16=(a16*a15);
+  a16=(-a16);
+  a16=(a12?a16:0);
+  a03=(a03+a16);
+  a16=(a13*a07);
+  a16=(a16/a04);
+  a03=(a03-a16);
+  a02=(a02*a03);
+  a05=(a05<=a09);
+  a19=(a19*a20);
+  a09=(a06*a20);
+  a19=(a19-a09);
+  a19=(a05?a19:0);
+  a05=(!a05);
+  a04=(a04*a22);
+  a22=(a24*a22);
+  a04=(a04+a22);
+  a04=(-a04);
+  a05=(a05?a04:0);
+  a19=(a19+a05);
+  a19=(a19/a24);
+  a05=(a11/a24);
+  a05=(a05*a10);
+  a08=(a08?a05:0);
+  a19=(a19+a08);
+  a11=(a11/a24);
+  a11=(a11*a15);
+  a12=(a12?a11:0);
+  a19=(a19+a12);
+  a21=(a21/a24);
+  a12=(a00-a01);
+  a21=(a21*a12);
+  a19=(a19+a21);
+  a13=(a13*a07);
+  a13=(a13/a24);
+  a19=(a19+a13);
+  a06=(a06*a07);
+  a06=(a06/a24);
+  a19=(a19-a06);
+  a00=(a00*a19);
+  a02=(a02-a00);
+  if (res[1]!=0) res[1][2]=a02;
+  a01=(a01*a20);
+  if (res[1]!=0) res[1][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rates(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f68(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rates_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rates_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rates_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rates_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_rates_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_rates_n_out(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_rates_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_rates_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_rates_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "rate_clear";
+    case 1: return "rate_set";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_rates_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_rates_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rates_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rates_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_rhs_mode:(x[4],u,p[9],b[4])->(xdot[4]) */
+static int casadi_f69(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[2]? arg[2][2] : 0;
+  a04=(a02*a03);
+  a05=arg[2]? arg[2][0] : 0;
+  a04=(a04/a05);
+  a06=(a01-a00);
+  a06=(a06/a05);
+  a07=0.;
+  a08=arg[3]? arg[3][2] : 0;
+  a09=(a07<a08);
+  a10=arg[2]? arg[2][5] : 0;
+  a11=(a09?a10:0);
+  a09=(!a09);
+  a12=arg[2]? arg[2][4] : 0;
+  a09=(a09?a12:0);
+  a11=(a11+a09);
+  a06=(a06*a11);
+  a04=(a04+a06);
+  a06=arg[3]? arg[3][0] : 0;
+  a11=(a06<=a07);
+  a11=(!a11);
+  a09=arg[2]? arg[2][7] : 0;
+  a13=(a09/a05);
+  a14=arg[0]? arg[0][0] : 0;
+  a15=(a14-a02);
+  a16=arg[2]? arg[2][6] : 0;
+  a15=(a15-a16);
+  a13=(a13*a15);
+  a13=(-a13);
+  a11=(a11?a13:0);
+  a04=(a04+a11);
+  a11=arg[3]? arg[3][1] : 0;
+  a13=(a11<=a07);
+  a13=(!a13);
+  a15=(a09/a05);
+  a17=(a14+a16);
+  a17=(a17-a02);
+  a15=(a15*a17);
+  a15=(-a15);
+  a13=(a13?a15:0);
+  a04=(a04+a13);
+  a13=(a14*a03);
+  a13=(a13/a05);
+  a04=(a04-a13);
+  if (res[0]!=0) res[0][2]=a04;
+  a04=arg[3]? arg[3][3] : 0;
+  a04=(a04<=a07);
+  a13=arg[1]? arg[1][0] : 0;
+  a15=arg[2]? arg[2][3] : 0;
+  a13=(a13*a15);
+  a15=(a02*a15);
+  a13=(a13-a15);
+  a13=(a04?a13:0);
+  a04=(!a04);
+  a15=arg[2]? arg[2][8] : 0;
+  a05=(a05*a15);
+  a17=arg[2]? arg[2][1] : 0;
+  a15=(a17*a15);
+  a05=(a05+a15);
+  a05=(-a05);
+  a04=(a04?a05:0);
+  a13=(a13+a04);
+  a13=(a13/a17);
+  a06=(a06<=a07);
+  a06=(!a06);
+  a04=(a09/a17);
+  a05=(a14-a02);
+  a05=(a05-a16);
+  a04=(a04*a05);
+  a06=(a06?a04:0);
+  a13=(a13+a06);
+  a11=(a11<=a07);
+  a11=(!a11);
+  a09=(a09/a17);
+  a16=(a14+a16);
+  a16=(a16-a02);
+  a09=(a09*a16);
+  a11=(a11?a09:0);
+  a13=(a13+a11);
+  a14=(a14*a03);
+  a14=(a14/a17);
+  a13=(a13+a14);
+  a00=(a00-a01);
+  a00=(a00/a17);
+  a07=(a07<a08);
+  a10=(a07?a10:0);
+  a07=(!a07);
+  a07=(a07?a12:0);
+  a10=(a10+a07);
+  a00=(a00*a10);
+  a13=(a13+a00);
+  a02=(a02*a03);
+  a02=(a02/a17);
+  a13=(a13-a02);
+  if (res[0]!=0) res[0][3]=a13;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f69(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_mode_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rhs_mode_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rhs_mode_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rhs_mode_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_rhs_mode_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_rhs_mode_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_rhs_mode_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_rhs_mode_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_rhs_mode_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_rhs_mode_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_rhs_mode_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_outputs_mode:(x[4],u,p[9],b[4])->(body_acc,deflection,tire_deflection,damper_force,tire_force,tire_contact,bump_stop_force) */
+static int casadi_f70(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17;
+  a00=arg[0]? arg[0][1] : 0;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[0]? arg[0][3] : 0;
+  a05=arg[0]? arg[0][2] : 0;
+  a06=(a04-a05);
+  a06=(a06/a03);
+  a07=0.;
+  a08=arg[3]? arg[3][2] : 0;
+  a09=(a07<a08);
+  a10=arg[2]? arg[2][5] : 0;
+  a11=(a09?a10:0);
+  a09=(!a09);
+  a12=arg[2]? arg[2][4] : 0;
+  a09=(a09?a12:0);
+  a11=(a11+a09);
+  a06=(a06*a11);
+  a02=(a02+a06);
+  a06=arg[3]? arg[3][0] : 0;
+  a11=(a06<=a07);
+  a11=(!a11);
+  a09=arg[2]? arg[2][7] : 0;
+  a13=(a09/a03);
+  a14=arg[0]? arg[0][0] : 0;
+  a15=(a14-a00);
+  a16=arg[2]? arg[2][6] : 0;
+  a15=(a15-a16);
+  a13=(a13*a15);
+  a13=(-a13);
+  a11=(a11?a13:0);
+  a02=(a02+a11);
+  a11=arg[3]? arg[3][1] : 0;
+  a13=(a11<=a07);
+  a13=(!a13);
+  a15=(a09/a03);
+  a17=(a14+a16);
+  a17=(a17-a00);
+  a15=(a15*a17);
+  a15=(-a15);
+  a13=(a13?a15:0);
+  a02=(a02+a13);
+  a01=(a14*a01);
+  a01=(a01/a03);
+  a02=(a02-a01);
+  if (res[0]!=0) res[0][0]=a02;
+  a02=(a14-a00);
+  if (res[1]!=0) res[1][0]=a02;
+  a02=arg[1]? arg[1][0] : 0;
+  a01=(a00-a02);
+  if (res[2]!=0) res[2][0]=a01;
+  a05=(a05-a04);
+  a08=(a07<a08);
+  a10=(a08?a10:0);
+  a08=(!a08);
+  a08=(a08?a12:0);
+  a10=(a10+a08);
+  a05=(a05*a10);
+  a05=(-a05);
+  if (res[3]!=0) res[3][0]=a05;
+  a05=arg[3]? arg[3][3] : 0;
+  a10=(a07<a05);
+  a08=arg[2]? arg[2][8] : 0;
+  a12=arg[2]? arg[2][1] : 0;
+  a03=(a03+a12);
+  a08=(a08*a03);
+  a08=(-a08);
+  a08=(a10?a08:0);
+  a10=(!a10);
+  a03=arg[2]? arg[2][3] : 0;
+  a02=(a00-a02);
+  a03=(a03*a02);
+  a03=(-a03);
+  a10=(a10?a03:0);
+  a08=(a08+a10);
+  if (res[4]!=0) res[4][0]=a08;
+  a05=(a05<=a07);
+  a08=1.;
+  a05=(a05?a08:0);
+  if (res[5]!=0) res[5][0]=a05;
+  a06=(a06<=a07);
+  a06=(!a06);
+  a05=(a14-a00);
+  a05=(a05-a16);
+  a06=(a06?a05:0);
+  a11=(a11<=a07);
+  a11=(!a11);
+  a14=(a14+a16);
+  a14=(a14-a00);
+  a11=(a11?a14:0);
+  a06=(a06+a11);
+  a09=(a09*a06);
+  a09=(-a09);
+  if (res[6]!=0) res[6][0]=a09;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f70(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_mode_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_outputs_mode_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_outputs_mode_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_outputs_mode_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_outputs_mode_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_outputs_mode_n_out(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_outputs_mode_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_outputs_mode_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_outputs_mode_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    case 5: return "tire_contact";
+    case 6: return "bump_stop_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_outputs_mode_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_outputs_mode_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
+    case 6: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 7;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 7*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_rhs_slide2:(x[4],u,p[9],b[4])->(xdot[4]) */
+static int casadi_f71(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=1.;
+  a03=0.;
+  a04=-1000.;
+  a05=casadi_sq(a00);
+  a05=(a04*a05);
+  a06=arg[3]? arg[3][3] : 0;
+  a07=(a06<=a03);
+  a08=arg[1]? arg[1][0] : 0;
+  a09=arg[2]? arg[2][3] : 0;
+  a10=(a08*a09);
+  a11=arg[0]? arg[0][1] : 0;
+  a12=(a11*a09);
+  a10=(a10-a12);
+  a10=(a07?a10:0);
+  a07=(!a07);
+  a12=arg[2]? arg[2][0] : 0;
+  a13=arg[2]? arg[2][8] : 0;
+  a14=(a12*a13);
+  a15=arg[2]? arg[2][1] : 0;
+  a16=(a15*a13);
+  a14=(a14+a16);
+  a14=(-a14);
+  a07=(a07?a14:0);
+  a10=(a10+a07);
+  a10=(a10/a15);
+  a07=arg[3]? arg[3][0] : 0;
+  a14=(a07<=a03);
+  a14=(!a14);
+  a16=arg[2]? arg[2][7] : 0;
+  a17=(a16/a15);
+  a18=arg[0]? arg[0][0] : 0;
+  a19=(a18-a11);
+  a20=arg[2]? arg[2][6] : 0;
+  a19=(a19-a20);
+  a17=(a17*a19);
+  a17=(a14?a17:0);
+  a21=(a10+a17);
+  a22=arg[3]? arg[3][1] : 0;
+  a23=(a22<=a03);
+  a23=(!a23);
+  a24=(a16/a15);
+  a25=(a18+a20);
+  a25=(a25-a11);
+  a24=(a24*a25);
+  a24=(a23?a24:0);
+  a21=(a21+a24);
+  a26=arg[2]? arg[2][4] : 0;
+  a27=(a26/a15);
+  a28=(a00-a01);
+  a27=(a27*a28);
+  a21=(a21+a27);
+  a27=arg[2]? arg[2][2] : 0;
+  a29=(a18*a27);
+  a29=(a29/a15);
+  a21=(a21+a29);
+  a30=(a11*a27);
+  a30=(a30/a15);
+  a21=(a21-a30);
+  a21=(a00*a21);
+  a05=(a05+a21);
+  a31=(2.*a00);
+  a31=(a31-a01);
+  a32=(a26/a12);
+  a33=(a01-a00);
+  a32=(a32*a33);
+  a34=(a11*a27);
+  a34=(a34/a12);
+  a32=(a32+a34);
+  a35=(a16/a12);
+  a35=(a35*a19);
+  a35=(-a35);
+  a14=(a14?a35:0);
+  a32=(a32+a14);
+  a35=(a16/a12);
+  a35=(a35*a25);
+  a35=(-a35);
+  a23=(a23?a35:0);
+  a32=(a32+a23);
+  a35=(a18*a27);
+  a35=(a35/a12);
+  a32=(a32-a35);
+  a25=(a31*a32);
+  a05=(a05-a25);
+  a19=1000.;
+  a36=(a19*a00);
+  a36=(a36*a01);
+  a05=(a05+a36);
+  a36=arg[2]? arg[2][5] : 0;
+  a37=(a36/a12);
+  a37=(a37*a33);
+  a37=(a37+a34);
+  a37=(a37+a14);
+  a37=(a37+a23);
+  a37=(a37-a35);
+  a31=(a31*a37);
+  a21=(a21+a31);
+  a10=(a10+a17);
+  a10=(a10+a24);
+  a24=(a36/a15);
+  a24=(a24*a28);
+  a10=(a10+a24);
+  a10=(a10+a29);
+  a10=(a10-a30);
+  a10=(a00*a10);
+  a21=(a21-a10);
+  a21=(a21-a25);
+  a05=(a05/a21);
+  a05=casadi_fmax(a03,a05);
+  a05=casadi_fmin(a02,a05);
+  a21=(a02-a05);
+  a21=(a21*a32);
+  a37=(a37*a05);
+  a21=(a21+a37);
+  if (res[0]!=0) res[0][2]=a21;
+  a21=casadi_sq(a00);
+  a04=(a04*a21);
+  a06=(a06<=a03);
+  a08=(a08*a09);
+  a09=(a11*a09);
+  a08=(a08-a09);
+  a08=(a06?a08:0);
+  a06=(!a06);
+  a09=(a12*a13);
+  a13=(a15*a13);
+  a09=(a09+a13);
+  a09=(-a09);
+  a06=(a06?a09:0);
+  a08=(a08+a06);
+  a08=(a08/a15);
+  a07=(a07<=a03);
+  a07=(!a07);
+  a06=(a16/a15);
+  a09=(a18-a11);
+  a09=(a09-a20);
+  a06=(a06*a09);
+  a06=(a07?a06:0);
+  a13=(a08+a06);
+  a22=(a22<=a03);
+  a22=(!a22);
+  a21=(a16/a15);
+  a20=(a18+a20);
+  a20=(a20-a11);
+  a21=(a21*a20);
+  a21=(a22?a21:0);
+  a13=(a13+a21);
+  a37=(a26/a15);
+  a05=(a00-a01);
+  a37=(a37*a05);
+  a13=(a13+a37);
+  a37=(a18*a27);
+  a37=(a37/a15);
+  a13=(a13+a37);
+  a32=(a11*a27);
+  a32=(a32/a15);
+  a13=(a13-a32);
+  a25=(a00*a13);
+  a04=(a04+a25);
+  a10=(2.*a00);
+  a10=(a10-a01);
+  a26=(a26/a12);
+  a30=(a01-a00);
+  a26=(a26*a30);
+  a11=(a11*a27);
+  a11=(a11/a12);
+  a26=(a26+a11);
+  a29=(a16/a12);
+  a29=(a29*a09);
+  a29=(-a29);
+  a07=(a07?a29:0);
+  a26=(a26+a07);
+  a16=(a16/a12);
+  a16=(a16*a20);
+  a16=(-a16);
+  a22=(a22?a16:0);
+  a26=(a26+a22);
+  a18=(a18*a27);
+  a18=(a18/a12);
+  a26=(a26-a18);
+  a26=(a10*a26);
+  a04=(a04-a26);
+  a19=(a19*a00);
+  a19=(a19*a01);
+  a04=(a04+a19);
+  a12=(a36/a12);
+  a12=(a12*a30);
+  a12=(a12+a11);
+  a12=(a12+a07);
+  a12=(a12+a22);
+  a12=(a12-a18);
+  a10=(a10*a12);
+  a25=(a25+a10);
+  a08=(a08+a06);
+  a08=(a08+a21);
+  a36=(a36/a15);
+  a36=(a36*a05);
+  a08=(a08+a36);
+  a08=(a08+a37);
+  a08=(a08-a32);
+  a00=(a00*a08);
+  a25=(a25-a00);
+  a25=(a25-a26);
+  a04=(a04/a25);
+  a03=casadi_fmax(a03,a04);
+  a03=casadi_fmin(a02,a03);
+  a02=(a02-a03);
+  a02=(a02*a13);
+  a08=(a08*a03);
+  a02=(a02+a08);
+  if (res[0]!=0) res[0][3]=a02;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_slide2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f71(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_slide2_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rhs_slide2_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rhs_slide2_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rhs_slide2_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_rhs_slide2_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_rhs_slide2_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_rhs_slide2_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_rhs_slide2_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_rhs_slide2_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_rhs_slide2_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_rhs_slide2_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_slide2_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_slide2_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_outputs_slide2:(x[4],u,p[9],b[4])->(body_acc,deflection,tire_deflection,damper_force,tire_force,tire_contact,bump_stop_force) */
+static int casadi_f72(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38;
+  a00=1.;
+  a01=0.;
+  a02=-1000.;
+  a03=arg[0]? arg[0][2] : 0;
+  a04=casadi_sq(a03);
+  a04=(a02*a04);
+  a05=arg[3]? arg[3][3] : 0;
+  a06=(a05<=a01);
+  a07=arg[1]? arg[1][0] : 0;
+  a08=arg[2]? arg[2][3] : 0;
+  a09=(a07*a08);
+  a10=arg[0]? arg[0][1] : 0;
+  a11=(a10*a08);
+  a09=(a09-a11);
+  a09=(a06?a09:0);
+  a06=(!a06);
+  a11=arg[2]? arg[2][0] : 0;
+  a12=arg[2]? arg[2][8] : 0;
+  a13=(a11*a12);
+  a14=arg[2]? arg[2][1] : 0;
+  a15=(a14*a12);
+  a13=(a13+a15);
+  a13=(-a13);
+  a06=(a06?a13:0);
+  a09=(a09+a06);
+  a09=(a09/a14);
+  a06=arg[3]? arg[3][0] : 0;
+  a13=(a06<=a01);
+  a13=(!a13);
+  a15=arg[2]? arg[2][7] : 0;
+  a16=(a15/a14);
+  a17=arg[0]? arg[0][0] : 0;
+  a18=(a17-a10);
+  a19=arg[2]? arg[2][6] : 0;
+  a18=(a18-a19);
+  a16=(a16*a18);
+  a16=(a13?a16:0);
+  a20=(a09+a16);
+  a21=arg[3]? arg[3][1] : 0;
+  a22=(a21<=a01);
+  a22=(!a22);
+  a23=(a15/a14);
+  a24=(a17+a19);
+  a24=(a24-a10);
+  a23=(a23*a24);
+  a23=(a22?a23:0);
+  a20=(a20+a23);
+  a25=arg[2]? arg[2][4] : 0;
+  a26=(a25/a14);
+  a27=arg[0]? arg[0][3] : 0;
+  a28=(a03-a27);
+  a26=(a26*a28);
+  a20=(a20+a26);
+  a26=arg[2]? arg[2][2] : 0;
+  a29=(a17*a26);
+  a29=(a29/a14);
+  a20=(a20+a29);
+  a30=(a10*a26);
+  a30=(a30/a14);
+  a20=(a20-a30);
+  a20=(a03*a20);
+  a04=(a04+a20);
+  a31=(2.*a03);
+  a31=(a31-a27);
+  a32=(a25/a11);
+  a33=(a27-a03);
+  a32=(a32*a33);
+  a34=(a10*a26);
+  a34=(a34/a11);
+  a32=(a32+a34);
+  a35=(a15/a11);
+  a35=(a35*a18);
+  a35=(-a35);
+  a13=(a13?a35:0);
+  a32=(a32+a13);
+  a35=(a15/a11);
+  a35=(a35*a24);
+  a35=(-a35);
+  a22=(a22?a35:0);
+  a32=(a32+a22);
+  a35=(a17*a26);
+  a35=(a35/a11);
+  a32=(a32-a35);
+  a24=(a31*a32);
+  a04=(a04-a24);
+  a18=1000.;
+  a36=(a18*a03);
+  a36=(a36*a27);
+  a04=(a04+a36);
+  a36=arg[2]? arg[2][5] : 0;
+  a37=(a36/a11);
+  a37=(a37*a33);
+  a37=(a37+a34);
+  a37=(a37+a13);
+  a37=(a37+a22);
+  a37=(a37-a35);
+  a31=(a31*a37);
+  a20=(a20+a31);
+  a09=(a09+a16);
+  a09=(a09+a23);
+  a23=(a36/a14);
+  a23=(a23*a28);
+  a09=(a09+a23);
+  a09=(a09+a29);
+  a09=(a09-a30);
+  a09=(a03*a09);
+  a20=(a20-a09);
+  a20=(a20-a24);
+  a04=(a04/a20);
+  a04=casadi_fmax(a01,a04);
+  a04=casadi_fmin(a00,a04);
+  a20=(a00-a04);
+  a20=(a20*a32);
+  a37=(a37*a04);
+  a20=(a20+a37);
+  if (res[0]!=0) res[0][0]=a20;
+  a20=casadi_sq(a03);
+  a20=(a02*a20);
+  a37=(a05<=a01);
+  a04=(a07*a08);
+  a32=(a10*a08);
+  a04=(a04-a32);
+  a04=(a37?a04:0);
+  a37=(!a37);
+  a32=(a11*a12);
+  a24=(a14*a12);
+  a32=(a32+a24);
+  a32=(-a32);
+  a37=(a37?a32:0);
+  a04=(a04+a37);
+  a04=(a04/a14);
+  a37=(a06<=a01);
+  a37=(!a37);
+  a32=(a15/a14);
+  a24=(a17-a10);
+  a24=(a24-a19);
+  a32=(a32*a24);
+  a32=(a37?a32:0);
+  a09=(a04+a32);
+  a30=(a21<=a01);
+  a30=(!a30);
+  a29=(a15/a14);
+  a23=(a17+a19);
+  a23=(a23-a10);
+  a29=(a29*a23);
+  a29=(a30?a29:0);
+  a09=(a09+a29);
+  a28=(a25/a14);
+  a16=(a03-a27);
+  a28=(a28*a16);
+  a09=(a09+a28);
+  a28=(a17*a26);
+  a28=(a28/a14);
+  a09=(a09+a28);
+  a31=(a10*a26);
+  a31=(a31/a14);
+  a09=(a09-a31);
+  a09=(a03*a09);
+  a20=(a20+a09);
+  a35=(2.*a03);
+  a35=(a35-a27);
+  a22=(a25/a11);
+  a13=(a27-a03);
+  a22=(a22*a13);
+  a34=(a10*a26);
+  a34=(a34/a11);
+  a22=(a22+a34);
+  a33=(a15/a11);
+  a33=(a33*a24);
+  a33=(-a33);
+  a37=(a37?a33:0);
+  a22=(a22+a37);
+  a33=(a15/a11);
+  a33=(a33*a23);
+  a33=(-a33);
+  a30=(a30?a33:0);
+  a22=(a22+a30);
+  a33=(a17*a26);
+  a33=(a33/a11);
+  a22=(a22-a33);
+  a22=(a35*a22);
+  a20=(a20-a22);
+  a23=(a18*a03);
+  a23=(a23*a27);
+  a20=(a20+a23);
+  a23=(a36/a11);
+  a23=(a23*a13);
+  a23=(a23+a34);
+  a23=(a23+a37);
+  a23=(a23+a30);
+  a23=(a23-a33);
+  a35=(a35*a23);
+  a09=(a09+a35);
+  a04=(a04+a32);
+  a04=(a04+a29);
+  a29=(a36/a14);
+  a29=(a29*a16);
+  a04=(a04+a29);
+  a04=(a04+a28);
+  a04=(a04-a31);
+  a04=(a03*a04);
+  a09=(a09-a04);
+  a09=(a09-a22);
+  a20=(a20/a09);
+  a20=casadi_fmax(a01,a20);
+  a20=casadi_fmin(a00,a20);
+  a09=(a00-a20);
+  a22=(a17-a10);
+  a09=(a09*a22);
+  a22=(a22*a20);
+  a09=(a09+a22);
+  if (res[1]!=0) res[1][0]=a09;
+  a09=casadi_sq(a03);
+  a09=(a02*a09);
+  a22=(a05<=a01);
+  a20=(a07*a08);
+  a04=(a10*a08);
+  a20=(a20-a04);
+  a20=(a22?a20:0);
+  a22=(!a22);
+  a04=(a11*a12);
+  a31=(a14*a12);
+  a04=(a04+a31);
+  a04=(-a04);
+  a22=(a22?a04:0);
+  a20=(a20+a22);
+  a20=(a20/a14);
+  a22=(a06<=a01);
+  a22=(!a22);
+  a04=(a15/a14);
+  a31=(a17-a10);
+  a31=(a31-a19);
+  a04=(a04*a31);
+  a04=(a22?a04:0);
+  a28=(a20+a04);
+  a29=(a21<=a01);
+  a29=(!a29);
+  a16=(a15/a14);
+  a32=(a17+a19);
+  a32=(a32-a10);
+  a16=(a16*a32);
+  a16=(a29?a16:0);
+  a28=(a28+a16);
+  a35=(a25/a14);
+  a23=(a03-a27);
+  a35=(a35*a23);
+  a28=(a28+a35);
+  a35=(a17*a26);
+  a35=(a35/a14);
+  a28=(a28+a35);
+  a33=(a10*a26);
+  a33=(a33/a14);
+  a28=(a28-a33);
+  a28=(a03*a28);
+  a09=(a09+a28);
+  a30=(2.*a03);
+  a30=(a30-a27);
+  a37=(a25/a11);
+  a34=(a27-a03);
+  a37=(a37*a34);
+  a13=(a10*a26);
+  a13=(a13/a11);
+  a37=(a37+a13);
+  a24=(a15/a11);
+  a24=(a24*a31);
+  a24=(-a24);
+  a22=(a22?a24:0);
+  a37=(a37+a22);
+  a24=(a15/a11);
+  a24=(a24*a32);
+  a24=(-a24);
+  a29=(a29?a24:0);
+  a37=(a37+a29);
+  a24=(a17*a26);
+  a24=(a24/a11);
+  a37=(a37-a24);
+  a37=(a30*a37);
+  a09=(a09-a37);
+  a32=(a18*a03);
+  a32=(a32*a27);
+  a09=(a09+a32);
+  a32=(a36/a11);
+  a32=(a32*a34);
+  a32=(a32+a13);
+  a32=(a32+a22);
+  a32=(a32+a29);
+  a32=(a32-a24);
+  a30=(a30*a32);
+  a28=(a28+a30);
+  a20=(a20+a04);
+  a20=(a20+a16);
+  a16=(a36/a14);
+  a16=(a16*a23);
+  a20=(a20+a16);
+  a20=(a20+a35);
+  a20=(a20-a33);
+  a20=(a03*a20);
+  a28=(a28-a20);
+  a28=(a28-a37);
+  a09=(a09/a28);
+  a09=casadi_fmax(a01,a09);
+  a09=casadi_fmin(a00,a09);
+  a28=(a00-a09);
+  a37=(a10-a07);
+  a28=(a28*a37);
+  a37=(a37*a09);
+  a28=(a28+a37);
+  if (res[2]!=0) res[2][0]=a28;
+  a28=(a03-a27);
+  a37=(a36*a28);
+  a09=casadi_sq(a03);
+  a09=(a02*a09);
+  a20=(a05<=a01);
+  a33=(a07*a08);
+  a35=(a10*a08);
+  a33=(a33-a35);
+  a33=(a20?a33:0);
+  a20=(!a20);
+  a35=(a11*a12);
+  a16=(a14*a12);
+  a35=(a35+a16);
+  a35=(-a35);
+  a20=(a20?a35:0);
+  a33=(a33+a20);
+  a33=(a33/a14);
+  a20=(a06<=a01);
+  a20=(!a20);
+  a35=(a15/a14);
+  a16=(a17-a10);
+  a16=(a16-a19);
+  a35=(a35*a16);
+  a35=(a20?a35:0);
+  a23=(a33+a35);
+  a04=(a21<=a01);
+  a04=(!a04);
+  a30=(a15/a14);
+  a32=(a17+a19);
+  a32=(a32-a10);
+  a30=(a30*a32);
+  a30=(a04?a30:0);
+  a23=(a23+a30);
+  a24=(a25/a14);
+  a24=(a24*a28);
+  a23=(a23+a24);
+  a24=(a17*a26);
+  a24=(a24/a14);
+  a23=(a23+a24);
+  a29=(a10*a26);
+  a29=(a29/a14);
+  a23=(a23-a29);
+  a23=(a03*a23);
+  a09=(a09+a23);
+  a22=(2.*a03);
+  a22=(a22-a27);
+  a13=(a25/a11);
+  a34=(a27-a03);
+  a13=(a13*a34);
+  a31=(a10*a26);
+  a31=(a31/a11);
+  a13=(a13+a31);
+  a38=(a15/a11);
+  a38=(a38*a16);
+  a38=(-a38);
+  a20=(a20?a38:0);
+  a13=(a13+a20);
+  a38=(a15/a11);
+  a38=(a38*a32);
+  a38=(-a38);
+  a04=(a04?a38:0);
+  a13=(a13+a04);
+  a38=(a17*a26);
+  a38=(a38/a11);
+  a13=(a13-a38);
+  a13=(a22*a13);
+  a09=(a09-a13);
+  a32=(a18*a03);
+  a32=(a32*a27);
+  a09=(a09+a32);
+  a32=(a36/a11);
+  a32=(a32*a34);
+  a32=(a32+a31);
+  a32=(a32+a20);
+  a32=(a32+a04);
+  a32=(a32-a38);
+  a22=(a22*a32);
+  a23=(a23+a22);
+  a33=(a33+a35);
+  a33=(a33+a30);
+  a30=(a36/a14);
+  a30=(a30*a28);
+  a33=(a33+a30);
+  a33=(a33+a24);
+  a33=(a33-a29);
+  a33=(a03*a33);
+  a23=(a23-a33);
+  a23=(a23-a13);
+  a09=(a09/a23);
+  a09=casadi_fmax(a01,a09);
+  a09=casadi_fmin(a00,a09);
+  a37=(a37*a09);
+  a09=(a00-a09);
+  a09=(a25*a09);
+  a09=(a09*a28);
+  a37=(a37+a09);
+  a37=(-a37);
+  if (res[3]!=0) res[3][0]=a37;
+  a37=casadi_sq(a03);
+  a37=(a02*a37);
+  a09=(a05<=a01);
+  a28=(a07*a08);
+  a23=(a10*a08);
+  a28=(a28-a23);
+  a28=(a09?a28:0);
+  a09=(!a09);
+  a23=(a11*a12);
+  a13=(a14*a12);
+  a23=(a23+a13);
+  a23=(-a23);
+  a09=(a09?a23:0);
+  a28=(a28+a09);
+  a28=(a28/a14);
+  a09=(a06<=a01);
+  a09=(!a09);
+  a23=(a15/a14);
+  a13=(a17-a10);
+  a13=(a13-a19);
+  a23=(a23*a13);
+  a23=(a09?a23:0);
+  a33=(a28+a23);
+  a29=(a21<=a01);
+  a29=(!a29);
+  a24=(a15/a14);
+  a30=(a17+a19);
+  a30=(a30-a10);
+  a24=(a24*a30);
+  a24=(a29?a24:0);
+  a33=(a33+a24);
+  a35=(a25/a14);
+  a22=(a03-a27);
+  a35=(a35*a22);
+  a33=(a33+a35);
+  a35=(a17*a26);
+  a35=(a35/a14);
+  a33=(a33+a35);
+  a32=(a10*a26);
+  a32=(a32/a14);
+  a33=(a33-a32);
+  a33=(a03*a33);
+  a37=(a37+a33);
+  a38=(2.*a03);
+  a38=(a38-a27);
+  a04=(a25/a11);
+  a20=(a27-a03);
+  a04=(a04*a20);
+  a31=(a10*a26);
+  a31=(a31/a11);
+  a04=(a04+a31);
+  a34=(a15/a11);
+  a34=(a34*a13);
+  a34=(-a34);
+  a09=(a09?a34:0);
+  a04=(a04+a09);
+  a34=(a15/a11);
+  a34=(a34*a30);
+  a34=(-a34);
+  a29=(a29?a34:0);
+  a04=(a04+a29);
+  a34=(a17*a26);
+  a34=(a34/a11);
+  a04=(a04-a34);
+  a04=(a38*a04);
+  a37=(a37-a04);
+  a30=(a18*a03);
+  a30=(a30*a27);
+  a37=(a37+a30);
+  a30=(a36/a11);
+  a30=(a30*a20);
+  a30=(a30+a31);
+  a30=(a30+a09);
+  a30=(a30+a29);
+  a30=(a30-a34);
+  a38=(a38*a30);
+  a33=(a33+a38);
+  a28=(a28+a23);
+  a28=(a28+a24);
+  a24=(a36/a14);
+  a24=(a24*a22);
+  a28=(a28+a24);
+  a28=(a28+a35);
+  a28=(a28-a32);
+  a28=(a03*a28);
+  a33=(a33-a28);
+  a33=(a33-a04);
+  a37=(a37/a33);
+  a37=casadi_fmax(a01,a37);
+  a37=casadi_fmin(a00,a37);
+  a33=(a00-a37);
+  a04=(a01<a05);
+  a28=(a11+a14);
+  a28=(a12*a28);
+  a28=(-a28);
+  a28=(a04?a28:0);
+  a04=(!a04);
+  a32=(a10-a07);
+  a32=(a08*a32);
+  a32=(-a32);
+  a04=(a04?a32:0);
+  a28=(a28+a04);
+  a33=(a33*a28);
+  a37=(a37*a28);
+  a33=(a33+a37);
+  if (res[4]!=0) res[4][0]=a33;
+  a33=(a05<=a01);
+  a33=(a33?a00:0);
+  if (res[5]!=0) res[5][0]=a33;
+  a33=casadi_sq(a03);
+  a02=(a02*a33);
+  a05=(a05<=a01);
+  a07=(a07*a08);
+  a08=(a10*a08);
+  a07=(a07-a08);
+  a07=(a05?a07:0);
+  a05=(!a05);
+  a08=(a11*a12);
+  a12=(a14*a12);
+  a08=(a08+a12);
+  a08=(-a08);
+  a05=(a05?a08:0);
+  a07=(a07+a05);
+  a07=(a07/a14);
+  a06=(a06<=a01);
+  a06=(!a06);
+  a05=(a15/a14);
+  a08=(a17-a10);
+  a08=(a08-a19);
+  a05=(a05*a08);
+  a05=(a06?a05:0);
+  a12=(a07+a05);
+  a21=(a21<=a01);
+  a21=(!a21);
+  a33=(a15/a14);
+  a19=(a17+a19);
+  a19=(a19-a10);
+  a33=(a33*a19);
+  a33=(a21?a33:0);
+  a12=(a12+a33);
+  a37=(a25/a14);
+  a28=(a03-a27);
+  a37=(a37*a28);
+  a12=(a12+a37);
+  a37=(a17*a26);
+  a37=(a37/a14);
+  a12=(a12+a37);
+  a04=(a10*a26);
+  a04=(a04/a14);
+  a12=(a12-a04);
+  a12=(a03*a12);
+  a02=(a02+a12);
+  a32=(2.*a03);
+  a32=(a32-a27);
+  a25=(a25/a11);
+  a35=(a27-a03);
+  a25=(a25*a35);
+  a10=(a10*a26);
+  a10=(a10/a11);
+  a25=(a25+a10);
+  a24=(a15/a11);
+  a24=(a24*a08);
+  a24=(-a24);
+  a24=(a06?a24:0);
+  a25=(a25+a24);
+  a22=(a15/a11);
+  a22=(a22*a19);
+  a22=(-a22);
+  a22=(a21?a22:0);
+  a25=(a25+a22);
+  a17=(a17*a26);
+  a17=(a17/a11);
+  a25=(a25-a17);
+  a25=(a32*a25);
+  a02=(a02-a25);
+  a18=(a18*a03);
+  a18=(a18*a27);
+  a02=(a02+a18);
+  a11=(a36/a11);
+  a11=(a11*a35);
+  a11=(a11+a10);
+  a11=(a11+a24);
+  a11=(a11+a22);
+  a11=(a11-a17);
+  a32=(a32*a11);
+  a12=(a12+a32);
+  a07=(a07+a05);
+  a07=(a07+a33);
+  a36=(a36/a14);
+  a36=(a36*a28);
+  a07=(a07+a36);
+  a07=(a07+a37);
+  a07=(a07-a04);
+  a03=(a03*a07);
+  a12=(a12-a03);
+  a12=(a12-a25);
+  a02=(a02/a12);
+  a01=casadi_fmax(a01,a02);
+  a01=casadi_fmin(a00,a01);
+  a00=(a00-a01);
+  a00=(a15*a00);
+  a06=(a06?a08:0);
+  a21=(a21?a19:0);
+  a06=(a06+a21);
+  a00=(a00*a06);
+  a15=(a15*a06);
+  a15=(a15*a01);
+  a00=(a00+a15);
+  a00=(-a00);
+  if (res[6]!=0) res[6][0]=a00;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_slide2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f72(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_slide2_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_outputs_slide2_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_outputs_slide2_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_outputs_slide2_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_outputs_slide2_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_outputs_slide2_n_out(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_outputs_slide2_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_outputs_slide2_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_outputs_slide2_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    case 5: return "tire_contact";
+    case 6: return "bump_stop_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_outputs_slide2_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_outputs_slide2_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
+    case 6: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_slide2_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 7;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_slide2_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 7*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_margins2:(x[4],u,p[9],b[4])->(to_clear,to_set) */
+static int casadi_f73(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  a00=-1000.;
+  a01=arg[0]? arg[0][2] : 0;
+  a02=casadi_sq(a01);
+  a02=(a00*a02);
+  a03=arg[3]? arg[3][3] : 0;
+  a04=0.;
+  a05=(a03<=a04);
+  a06=arg[1]? arg[1][0] : 0;
+  a07=arg[2]? arg[2][3] : 0;
+  a08=(a06*a07);
+  a09=arg[0]? arg[0][1] : 0;
+  a10=(a09*a07);
+  a08=(a08-a10);
+  a08=(a05?a08:0);
+  a05=(!a05);
+  a10=arg[2]? arg[2][0] : 0;
+  a11=arg[2]? arg[2][8] : 0;
+  a12=(a10*a11);
+  a13=arg[2]? arg[2][1] : 0;
+  a14=(a13*a11);
+  a12=(a12+a14);
+  a12=(-a12);
+  a05=(a05?a12:0);
+  a08=(a08+a05);
+  a08=(a08/a13);
+  a05=arg[3]? arg[3][0] : 0;
+  a12=(a05<=a04);
+  a12=(!a12);
+  a14=arg[2]? arg[2][7] : 0;
+  a15=(a14/a13);
+  a16=arg[0]? arg[0][0] : 0;
+  a17=(a16-a09);
+  a18=arg[2]? arg[2][6] : 0;
+  a17=(a17-a18);
+  a15=(a15*a17);
+  a15=(a12?a15:0);
+  a19=(a08+a15);
+  a20=arg[3]? arg[3][1] : 0;
+  a21=(a20<=a04);
+  a21=(!a21);
+  a22=(a14/a13);
+  a23=(a16+a18);
+  a23=(a23-a09);
+  a22=(a22*a23);
+  a22=(a21?a22:0);
+  a19=(a19+a22);
+  a24=arg[2]? arg[2][4] : 0;
+  a25=(a24/a13);
+  a26=arg[0]? arg[0][3] : 0;
+  a27=(a01-a26);
+  a25=(a25*a27);
+  a19=(a19+a25);
+  a25=arg[2]? arg[2][2] : 0;
+  a28=(a16*a25);
+  a28=(a28/a13);
+  a19=(a19+a28);
+  a29=(a09*a25);
+  a29=(a29/a13);
+  a19=(a19-a29);
+  a19=(a01*a19);
+  a02=(a02+a19);
+  a30=(2.*a01);
+  a30=(a30-a26);
+  a31=(a24/a10);
+  a32=(a26-a01);
+  a31=(a31*a32);
+  a33=(a09*a25);
+  a33=(a33/a10);
+  a31=(a31+a33);
+  a34=(a14/a10);
+  a34=(a34*a17);
+  a34=(-a34);
+  a12=(a12?a34:0);
+  a31=(a31+a12);
+  a34=(a14/a10);
+  a34=(a34*a23);
+  a34=(-a34);
+  a21=(a21?a34:0);
+  a31=(a31+a21);
+  a34=(a16*a25);
+  a34=(a34/a10);
+  a31=(a31-a34);
+  a31=(a30*a31);
+  a02=(a02-a31);
+  a23=1000.;
+  a17=(a23*a01);
+  a17=(a17*a26);
+  a02=(a02+a17);
+  a17=arg[2]? arg[2][5] : 0;
+  a35=(a17/a10);
+  a35=(a35*a32);
+  a35=(a35+a33);
+  a35=(a35+a12);
+  a35=(a35+a21);
+  a35=(a35-a34);
+  a30=(a30*a35);
+  a19=(a19+a30);
+  a08=(a08+a15);
+  a08=(a08+a22);
+  a22=(a17/a13);
+  a22=(a22*a27);
+  a08=(a08+a22);
+  a08=(a08+a28);
+  a08=(a08-a29);
+  a08=(a01*a08);
+  a19=(a19-a08);
+  a19=(a19-a31);
+  a19=casadi_sign(a19);
+  a02=(a02*a19);
+  if (res[0]!=0) res[0][0]=a02;
+  a02=casadi_sq(a01);
+  a23=(a23*a02);
+  a02=(2.*a01);
+  a02=(a02-a26);
+  a19=(a17/a10);
+  a31=(a26-a01);
+  a19=(a19*a31);
+  a08=(a09*a25);
+  a08=(a08/a10);
+  a19=(a19+a08);
+  a05=(a05<=a04);
+  a05=(!a05);
+  a29=(a14/a10);
+  a28=(a16-a09);
+  a28=(a28-a18);
+  a29=(a29*a28);
+  a29=(-a29);
+  a29=(a05?a29:0);
+  a19=(a19+a29);
+  a20=(a20<=a04);
+  a20=(!a20);
+  a22=(a14/a10);
+  a18=(a16+a18);
+  a18=(a18-a09);
+  a22=(a22*a18);
+  a22=(-a22);
+  a22=(a20?a22:0);
+  a19=(a19+a22);
+  a27=(a16*a25);
+  a27=(a27/a10);
+  a19=(a19-a27);
+  a19=(a02*a19);
+  a23=(a23+a19);
+  a03=(a03<=a04);
+  a06=(a06*a07);
+  a07=(a09*a07);
+  a06=(a06-a07);
+  a06=(a03?a06:0);
+  a03=(!a03);
+  a07=(a10*a11);
+  a11=(a13*a11);
+  a07=(a07+a11);
+  a07=(-a07);
+  a03=(a03?a07:0);
+  a06=(a06+a03);
+  a06=(a06/a13);
+  a03=(a14/a13);
+  a03=(a03*a28);
+  a05=(a05?a03:0);
+  a03=(a06+a05);
+  a14=(a14/a13);
+  a14=(a14*a18);
+  a20=(a20?a14:0);
+  a03=(a03+a20);
+  a17=(a17/a13);
+  a14=(a01-a26);
+  a17=(a17*a14);
+  a03=(a03+a17);
+  a16=(a16*a25);
+  a16=(a16/a13);
+  a03=(a03+a16);
+  a09=(a09*a25);
+  a09=(a09/a13);
+  a03=(a03-a09);
+  a03=(a01*a03);
+  a23=(a23-a03);
+  a00=(a00*a01);
+  a00=(a00*a26);
+  a23=(a23+a00);
+  a06=(a06+a05);
+  a06=(a06+a20);
+  a13=(a24/a13);
+  a13=(a13*a14);
+  a06=(a06+a13);
+  a06=(a06+a16);
+  a06=(a06-a09);
+  a01=(a01*a06);
+  a01=(a01+a19);
+  a01=(a01-a03);
+  a24=(a24/a10);
+  a24=(a24*a31);
+  a24=(a24+a08);
+  a24=(a24+a29);
+  a24=(a24+a22);
+  a24=(a24-a27);
+  a02=(a02*a24);
+  a01=(a01-a02);
+  a01=casadi_sign(a01);
+  a23=(a23*a01);
+  if (res[1]!=0) res[1][0]=a23;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_margins2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f73(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_margins2_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_margins2_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_margins2_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_margins2_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_margins2_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_margins2_n_out(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_margins2_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_margins2_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    case 3: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_margins2_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "to_clear";
+    case 1: return "to_set";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_margins2_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_margins2_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_margins2_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_margins2_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_rhs:(x[4],u,p[9])->(xdot[4]) */
+static int casadi_f74(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13;
+  a00=arg[0]? arg[0][2] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=arg[0]? arg[0][3] : 0;
+  if (res[0]!=0) res[0][1]=a01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[2]? arg[2][2] : 0;
+  a04=(a02*a03);
+  a05=arg[2]? arg[2][0] : 0;
+  a04=(a04/a05);
+  a06=(a01-a00);
+  a06=(a06/a05);
+  a07=0.;
+  a08=casadi_sq(a00);
+  a09=(a00*a01);
+  a08=(a08-a09);
+  a08=(a07<a08);
+  a09=arg[2]? arg[2][5] : 0;
+  a10=(a08?a09:0);
+  a08=(!a08);
+  a11=arg[2]? arg[2][4] : 0;
+  a08=(a08?a11:0);
+  a10=(a10+a08);
+  a06=(a06*a10);
+  a04=(a04+a06);
+  a06=arg[2]? arg[2][7] : 0;
+  a10=(a06/a05);
+  a08=arg[0]? arg[0][0] : 0;
+  a12=(a08-a02);
+  a13=arg[2]? arg[2][6] : 0;
+  a12=(a12-a13);
+  a12=casadi_fmax(a07,a12);
+  a10=(a10*a12);
+  a04=(a04-a10);
+  a10=(a06/a05);
+  a12=(a08+a13);
+  a12=(a12-a02);
+  a12=casadi_fmin(a07,a12);
+  a10=(a10*a12);
+  a04=(a04-a10);
+  a10=(a08*a03);
+  a10=(a10/a05);
+  a04=(a04-a10);
+  if (res[0]!=0) res[0][2]=a04;
+  a04=arg[1]? arg[1][0] : 0;
+  a10=arg[2]? arg[2][3] : 0;
+  a04=(a04*a10);
+  a10=(a02*a10);
+  a04=(a04-a10);
+  a10=arg[2]? arg[2][8] : 0;
+  a05=(a05*a10);
+  a12=arg[2]? arg[2][1] : 0;
+  a10=(a12*a10);
+  a05=(a05+a10);
+  a05=(-a05);
+  a04=casadi_fmax(a04,a05);
+  a04=(a04/a12);
+  a05=(a06/a12);
+  a10=(a08-a02);
+  a10=(a10-a13);
+  a10=casadi_fmax(a07,a10);
+  a05=(a05*a10);
+  a04=(a04+a05);
+  a06=(a06/a12);
+  a13=(a08+a13);
+  a13=(a13-a02);
+  a13=casadi_fmin(a07,a13);
+  a06=(a06*a13);
+  a04=(a04+a06);
+  a08=(a08*a03);
+  a08=(a08/a12);
+  a04=(a04+a08);
+  a08=(a00-a01);
+  a08=(a08/a12);
+  a06=casadi_sq(a00);
+  a00=(a00*a01);
+  a06=(a06-a00);
+  a07=(a07<a06);
+  a09=(a07?a09:0);
+  a07=(!a07);
+  a07=(a07?a11:0);
+  a09=(a09+a07);
+  a08=(a08*a09);
+  a04=(a04+a08);
+  a02=(a02*a03);
+  a02=(a02/a12);
+  a04=(a04-a02);
+  if (res[0]!=0) res[0][3]=a04;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f74(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rhs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rhs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_rhs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_rhs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_rhs_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_rhs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_rhs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_rhs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_rhs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_rhs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_outputs:(x[4],u,p[9])->(body_acc,deflection,tire_deflection,damper_force,tire_force,tire_contact,bump_stop_force) */
+static int casadi_f75(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13;
+  a00=arg[0]? arg[0][1] : 0;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=(a00*a01);
+  a03=arg[2]? arg[2][0] : 0;
+  a02=(a02/a03);
+  a04=arg[0]? arg[0][3] : 0;
+  a05=arg[0]? arg[0][2] : 0;
+  a06=(a04-a05);
+  a06=(a06/a03);
+  a07=0.;
+  a08=casadi_sq(a05);
+  a09=(a05*a04);
+  a08=(a08-a09);
+  a08=(a07<a08);
+  a09=arg[2]? arg[2][5] : 0;
+  a10=(a08?a09:0);
+  a08=(!a08);
+  a11=arg[2]? arg[2][4] : 0;
+  a08=(a08?a11:0);
+  a10=(a10+a08);
+  a06=(a06*a10);
+  a02=(a02+a06);
+  a06=arg[2]? arg[2][7] : 0;
+  a10=(a06/a03);
+  a08=arg[0]? arg[0][0] : 0;
+  a12=(a08-a00);
+  a13=arg[2]? arg[2][6] : 0;
+  a12=(a12-a13);
+  a12=casadi_fmax(a07,a12);
+  a10=(a10*a12);
+  a02=(a02-a10);
+  a10=(a06/a03);
+  a12=(a08+a13);
+  a12=(a12-a00);
+  a12=casadi_fmin(a07,a12);
+  a10=(a10*a12);
+  a02=(a02-a10);
+  a01=(a08*a01);
+  a01=(a01/a03);
+  a02=(a02-a01);
+  if (res[0]!=0) res[0][0]=a02;
+  a02=(a08-a00);
+  if (res[1]!=0) res[1][0]=a02;
+  a02=arg[1]? arg[1][0] : 0;
+  a01=(a00-a02);
+  if (res[2]!=0) res[2][0]=a01;
+  a04=(a05-a04);
+  a05=(a05*a04);
+  a05=(a07<a05);
+  a09=(a05?a09:0);
+  a05=(!a05);
+  a05=(a05?a11:0);
+  a09=(a09+a05);
+  a04=(a04*a09);
+  a04=(-a04);
+  if (res[3]!=0) res[3][0]=a04;
+  a04=arg[2]? arg[2][8] : 0;
+  a09=arg[2]? arg[2][1] : 0;
+  a05=(a03+a09);
+  a05=(a04*a05);
+  a05=(-a05);
+  a11=arg[2]? arg[2][3] : 0;
+  a01=(a00-a02);
+  a01=(a11*a01);
+  a01=(-a01);
+  a05=casadi_fmax(a05,a01);
+  if (res[4]!=0) res[4][0]=a05;
+  a02=(a02-a00);
+  a11=(a11*a02);
+  a03=(a03+a09);
+  a04=(a04*a03);
+  a11=(a11+a04);
+  a11=(a07<a11);
+  a04=1.;
+  a11=(a11?a04:0);
+  if (res[5]!=0) res[5][0]=a11;
+  a11=(a08-a00);
+  a11=(a11-a13);
+  a11=casadi_fmax(a07,a11);
+  a08=(a08+a13);
+  a08=(a08-a00);
+  a07=casadi_fmin(a07,a08);
+  a11=(a11+a07);
+  a06=(a06*a11);
+  a06=(-a06);
+  if (res[6]!=0) res[6][0]=a06;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f75(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_outputs_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_outputs_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_outputs_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_outputs_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_outputs_n_out(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_outputs_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_outputs_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_outputs_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "body_acc";
+    case 1: return "deflection";
+    case 2: return "tire_deflection";
+    case 3: return "damper_force";
+    case 4: return "tire_force";
+    case 5: return "tire_contact";
+    case 6: return "bump_stop_force";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_outputs_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_outputs_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s1;
+    case 1: return casadi_s1;
+    case 2: return casadi_s1;
+    case 3: return casadi_s1;
+    case 4: return casadi_s1;
+    case 5: return casadi_s1;
+    case 6: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 7;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 7*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_jac:(x[4],u,p[9])->(jac[4x4]) */
+static int casadi_f76(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  if (res[0]!=0) res[0][1]=a00;
+  a01=arg[2]? arg[2][2] : 0;
+  a02=arg[2]? arg[2][0] : 0;
+  a03=(a01/a02);
+  a04=arg[2]? arg[2][7] : 0;
+  a05=(a04/a02);
+  a06=arg[0]? arg[0][0] : 0;
+  a07=arg[0]? arg[0][1] : 0;
+  a08=(a06-a07);
+  a09=arg[2]? arg[2][6] : 0;
+  a08=(a08-a09);
+  a10=(a00<a08);
+  a11=1.;
+  a12=(a10?a11:0);
+  a10=(!a10);
+  a08=(a08<a00);
+  a08=(!a08);
+  a13=5.0000000000000000e-01;
+  a08=(a08?a13:0);
+  a10=(a10?a08:0);
+  a12=(a12+a10);
+  a05=(a05*a12);
+  a03=(a03+a05);
+  a05=(a04/a02);
+  a12=(a07-a06);
+  a12=(a12-a09);
+  a10=(a00<a12);
+  a08=(a10?a11:0);
+  a10=(!a10);
+  a12=(a12<a00);
+  a12=(!a12);
+  a12=(a12?a13:0);
+  a10=(a10?a12:0);
+  a08=(a08+a10);
+  a05=(a05*a08);
+  a03=(a03+a05);
+  a03=(-a03);
+  if (res[0]!=0) res[0][2]=a03;
+  a03=arg[2]? arg[2][1] : 0;
+  a05=(a01/a03);
+  a08=(a04/a03);
+  a10=(a06-a07);
+  a10=(a10-a09);
+  a12=(a00<a10);
+  a14=(a12?a11:0);
+  a12=(!a12);
+  a10=(a10<a00);
+  a10=(!a10);
+  a10=(a10?a13:0);
+  a12=(a12?a10:0);
+  a14=(a14+a12);
+  a08=(a08*a14);
+  a05=(a05+a08);
+  a08=(a04/a03);
+  a14=(a07-a06);
+  a14=(a14-a09);
+  a12=(a00<a14);
+  a10=(a12?a11:0);
+  a12=(!a12);
+  a14=(a14<a00);
+  a14=(!a14);
+  a14=(a14?a13:0);
+  a12=(a12?a14:0);
+  a10=(a10+a12);
+  a08=(a08*a10);
+  a05=(a05+a08);
+  if (res[0]!=0) res[0][3]=a05;
+  if (res[0]!=0) res[0][4]=a00;
+  if (res[0]!=0) res[0][5]=a00;
+  a05=(a01/a02);
+  a08=(a04/a02);
+  a10=(a06-a07);
+  a10=(a10-a09);
+  a12=(a00<a10);
+  a14=(a12?a11:0);
+  a12=(!a12);
+  a10=(a10<a00);
+  a10=(!a10);
+  a10=(a10?a13:0);
+  a12=(a12?a10:0);
+  a14=(a14+a12);
+  a08=(a08*a14);
+  a05=(a05+a08);
+  a08=(a04/a02);
+  a14=(a07-a06);
+  a14=(a14-a09);
+  a12=(a00<a14);
+  a10=(a12?a11:0);
+  a12=(!a12);
+  a14=(a14<a00);
+  a14=(!a14);
+  a14=(a14?a13:0);
+  a12=(a12?a14:0);
+  a10=(a10+a12);
+  a08=(a08*a10);
+  a05=(a05+a08);
+  if (res[0]!=0) res[0][6]=a05;
+  a01=(a01/a03);
+  a05=(a04/a03);
+  a08=(a06-a07);
+  a08=(a08-a09);
+  a10=(a00<a08);
+  a12=(a10?a11:0);
+  a10=(!a10);
+  a08=(a08<a00);
+  a08=(!a08);
+  a08=(a08?a13:0);
+  a10=(a10?a08:0);
+  a12=(a12+a10);
+  a05=(a05*a12);
+  a01=(a01+a05);
+  a04=(a04/a03);
+  a06=(a07-a06);
+  a06=(a06-a09);
+  a09=(a00<a06);
+  a05=(a09?a11:0);
+  a09=(!a09);
+  a06=(a06<a00);
+  a06=(!a06);
+  a06=(a06?a13:0);
+  a09=(a09?a06:0);
+  a05=(a05+a09);
+  a04=(a04*a05);
+  a01=(a01+a04);
+  a04=arg[2]? arg[2][3] : 0;
+  a05=(a04/a03);
+  a09=arg[1]? arg[1][0] : 0;
+  a09=(a09*a04);
+  a06=arg[2]? arg[2][8] : 0;
+  a12=(a02*a06);
+  a09=(a09+a12);
+  a06=(a03*a06);
+  a09=(a09+a06);
+  a07=(a07*a04);
+  a09=(a09-a07);
+  a07=(a00<a09);
+  a04=(a07?a11:0);
+  a07=(!a07);
+  a09=(a09<a00);
+  a09=(!a09);
+  a09=(a09?a13:0);
+  a07=(a07?a09:0);
+  a04=(a04+a07);
+  a05=(a05*a04);
+  a01=(a01+a05);
+  a01=(-a01);
+  if (res[0]!=0) res[0][7]=a01;
+  if (res[0]!=0) res[0][8]=a11;
+  if (res[0]!=0) res[0][9]=a00;
+  a01=arg[0]? arg[0][2] : 0;
+  a05=casadi_sq(a01);
+  a04=arg[0]? arg[0][3] : 0;
+  a07=(a01*a04);
+  a05=(a05-a07);
+  a05=(a00<a05);
+  a07=arg[2]? arg[2][5] : 0;
+  a09=(a05?a07:0);
+  a05=(!a05);
+  a13=arg[2]? arg[2][4] : 0;
+  a05=(a05?a13:0);
+  a09=(a09+a05);
+  a09=(a09/a02);
+  a09=(-a09);
+  if (res[0]!=0) res[0][10]=a09;
+  a09=casadi_sq(a01);
+  a05=(a01*a04);
+  a09=(a09-a05);
+  a09=(a00<a09);
+  a05=(a09?a07:0);
+  a09=(!a09);
+  a09=(a09?a13:0);
+  a05=(a05+a09);
+  a05=(a05/a03);
+  if (res[0]!=0) res[0][11]=a05;
+  if (res[0]!=0) res[0][12]=a00;
+  if (res[0]!=0) res[0][13]=a11;
+  a11=casadi_sq(a01);
+  a05=(a01*a04);
+  a11=(a11-a05);
+  a11=(a00<a11);
+  a05=(a11?a07:0);
+  a11=(!a11);
+  a11=(a11?a13:0);
+  a05=(a05+a11);
+  a05=(a05/a02);
+  if (res[0]!=0) res[0][14]=a05;
+  a05=casadi_sq(a01);
+  a01=(a01*a04);
+  a05=(a05-a01);
+  a00=(a00<a05);
+  a07=(a00?a07:0);
+  a00=(!a00);
+  a00=(a00?a13:0);
+  a07=(a07+a00);
+  a07=(a07/a03);
+  a07=(-a07);
+  if (res[0]!=0) res[0][15]=a07;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f76(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_jac_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_jac_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_jac_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_jac_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_jac_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_jac_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_jac_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_jac_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "u";
+    case 2: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_jac_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_jac_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s1;
+    case 2: return casadi_s8;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_jac_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_dp5_stages_mode:(y[4],k1[4],h,u[6],p[9],q[2],b[4])->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f77(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57, a58, a59;
+  casadi_real a60;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=arg[0]? arg[0][1] : 0;
+  a12=2.0000000000000001e-01;
+  a13=arg[1]? arg[1][1] : 0;
+  a14=(a12*a13);
+  a14=(a01*a14);
+  a14=(a11+a14);
+  a15=arg[4]? arg[4][2] : 0;
+  a16=(a14*a15);
+  a17=arg[5]? arg[5][0] : 0;
+  a16=(a16*a17);
+  a18=arg[0]? arg[0][3] : 0;
+  a19=arg[1]? arg[1][3] : 0;
+  a20=(a12*a19);
+  a20=(a01*a20);
+  a20=(a18+a20);
+  a21=(a12*a08);
+  a21=(a01*a21);
+  a21=(a06+a21);
+  a22=(a20-a21);
+  a22=(a17*a22);
+  a23=0.;
+  a24=arg[6]? arg[6][2] : 0;
+  a25=(a23<a24);
+  a26=arg[4]? arg[4][5] : 0;
+  a27=(a25?a26:0);
+  a25=(!a25);
+  a28=arg[4]? arg[4][4] : 0;
+  a25=(a25?a28:0);
+  a27=(a27+a25);
+  a22=(a22*a27);
+  a16=(a16+a22);
+  a22=arg[6]? arg[6][0] : 0;
+  a25=(a22<=a23);
+  a25=(!a25);
+  a29=arg[4]? arg[4][7] : 0;
+  a30=(a29*a17);
+  a12=(a12*a03);
+  a12=(a01*a12);
+  a12=(a00+a12);
+  a31=(a12-a14);
+  a32=arg[4]? arg[4][6] : 0;
+  a31=(a31-a32);
+  a31=(a30*a31);
+  a31=(-a31);
+  a31=(a25?a31:0);
+  a16=(a16+a31);
+  a31=arg[6]? arg[6][1] : 0;
+  a33=(a31<=a23);
+  a33=(!a33);
+  a34=(a29*a17);
+  a35=(a12+a32);
+  a35=(a35-a14);
+  a35=(a34*a35);
+  a35=(-a35);
+  a35=(a33?a35:0);
+  a16=(a16+a35);
+  a35=(a12*a15);
+  a35=(a35*a17);
+  a16=(a16-a35);
+  a35=(a10*a16);
+  a09=(a09+a35);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a35=(a05*a09);
+  a04=(a04+a35);
+  a35=6.5104166666666663e-01;
+  a36=9.7777777777777775e-01;
+  a37=(a36*a08);
+  a38=-3.7333333333333334e+00;
+  a39=(a38*a16);
+  a37=(a37+a39);
+  a39=3.5555555555555554e+00;
+  a40=(a07*a13);
+  a41=(a10*a20);
+  a40=(a40+a41);
+  a40=(a01*a40);
+  a40=(a11+a40);
+  a41=(a40*a15);
+  a41=(a41*a17);
+  a42=(a07*a19);
+  a43=arg[5]? arg[5][1] : 0;
+  a44=arg[6]? arg[6][3] : 0;
+  a44=(a44<=a23);
+  a45=arg[3]? arg[3][0] : 0;
+  a46=arg[4]? arg[4][3] : 0;
+  a45=(a45*a46);
+  a47=(a14*a46);
+  a45=(a45-a47);
+  a45=(a44?a45:0);
+  a47=(!a44);
+  a48=arg[4]? arg[4][0] : 0;
+  a49=arg[4]? arg[4][8] : 0;
+  a48=(a48*a49);
+  a50=arg[4]? arg[4][1] : 0;
+  a50=(a50*a49);
+  a48=(a48+a50);
+  a48=(-a48);
+  a47=(a47?a48:0);
+  a45=(a45+a47);
+  a45=(a43*a45);
+  a22=(a22<=a23);
+  a22=(!a22);
+  a48=(a29*a43);
+  a50=(a12-a14);
+  a50=(a50-a32);
+  a50=(a48*a50);
+  a50=(a22?a50:0);
+  a45=(a45+a50);
+  a31=(a31<=a23);
+  a31=(!a31);
+  a29=(a29*a43);
+  a50=(a12+a32);
+  a50=(a50-a14);
+  a50=(a29*a50);
+  a50=(a31?a50:0);
+  a45=(a45+a50);
+  a12=(a12*a15);
+  a12=(a12*a43);
+  a45=(a45+a12);
+  a12=(a21-a20);
+  a12=(a43*a12);
+  a23=(a23<a24);
+  a26=(a23?a26:0);
+  a23=(!a23);
+  a23=(a23?a28:0);
+  a26=(a26+a23);
+  a12=(a12*a26);
+  a45=(a45+a12);
+  a14=(a14*a15);
+  a14=(a14*a43);
+  a45=(a45-a14);
+  a14=(a10*a45);
+  a42=(a42+a14);
+  a42=(a01*a42);
+  a42=(a18+a42);
+  a14=(a42-a09);
+  a14=(a17*a14);
+  a14=(a14*a27);
+  a41=(a41+a14);
+  a07=(a07*a03);
+  a10=(a10*a21);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a00+a07);
+  a10=(a07-a40);
+  a10=(a10-a32);
+  a10=(a30*a10);
+  a10=(-a10);
+  a10=(a25?a10:0);
+  a41=(a41+a10);
+  a10=(a07+a32);
+  a10=(a10-a40);
+  a10=(a34*a10);
+  a10=(-a10);
+  a10=(a33?a10:0);
+  a41=(a41+a10);
+  a10=(a07*a15);
+  a10=(a10*a17);
+  a41=(a41-a10);
+  a10=(a39*a41);
+  a37=(a37+a10);
+  a37=(a01*a37);
+  a37=(a06+a37);
+  a10=(a35*a37);
+  a04=(a04+a10);
+  a10=-3.2237617924528300e-01;
+  a14=2.9525986892242035e+00;
+  a12=(a14*a08);
+  a23=-1.1595793324188385e+01;
+  a28=(a23*a16);
+  a12=(a12+a28);
+  a28=9.8228928516994358e+00;
+  a24=(a28*a41);
+  a12=(a12+a24);
+  a24=-2.9080932784636487e-01;
+  a50=(a36*a13);
+  a49=(a38*a20);
+  a50=(a50+a49);
+  a49=(a39*a42);
+  a50=(a50+a49);
+  a50=(a01*a50);
+  a50=(a11+a50);
+  a49=(a50*a15);
+  a49=(a49*a17);
+  a51=(a36*a19);
+  a52=(a38*a45);
+  a51=(a51+a52);
+  a52=arg[3]? arg[3][1] : 0;
+  a52=(a52*a46);
+  a53=(a40*a46);
+  a52=(a52-a53);
+  a52=(a44?a52:0);
+  a52=(a52+a47);
+  a52=(a43*a52);
+  a53=(a07-a40);
+  a53=(a53-a32);
+  a53=(a48*a53);
+  a53=(a22?a53:0);
+  a52=(a52+a53);
+  a53=(a07+a32);
+  a53=(a53-a40);
+  a53=(a29*a53);
+  a53=(a31?a53:0);
+  a52=(a52+a53);
+  a07=(a07*a15);
+  a07=(a07*a43);
+  a52=(a52+a07);
+  a07=(a09-a42);
+  a07=(a43*a07);
+  a07=(a07*a26);
+  a52=(a52+a07);
+  a40=(a40*a15);
+  a40=(a40*a43);
+  a52=(a52-a40);
+  a40=(a39*a52);
+  a51=(a51+a40);
+  a51=(a01*a51);
+  a51=(a18+a51);
+  a40=(a51-a37);
+  a40=(a17*a40);
+  a40=(a40*a27);
+  a49=(a49+a40);
+  a36=(a36*a03);
+  a38=(a38*a21);
+  a36=(a36+a38);
+  a39=(a39*a09);
+  a36=(a36+a39);
+  a36=(a01*a36);
+  a36=(a00+a36);
+  a39=(a36-a50);
+  a39=(a39-a32);
+  a39=(a30*a39);
+  a39=(-a39);
+  a39=(a25?a39:0);
+  a49=(a49+a39);
+  a39=(a36+a32);
+  a39=(a39-a50);
+  a39=(a34*a39);
+  a39=(-a39);
+  a39=(a33?a39:0);
+  a49=(a49+a39);
+  a39=(a36*a15);
+  a39=(a39*a17);
+  a49=(a49-a39);
+  a39=(a24*a49);
+  a12=(a12+a39);
+  a12=(a01*a12);
+  a12=(a06+a12);
+  a39=(a10*a12);
+  a04=(a04+a39);
+  a39=1.3095238095238096e-01;
+  a38=2.8462752525252526e+00;
+  a40=(a38*a08);
+  a07=-1.0757575757575758e+01;
+  a53=(a07*a16);
+  a40=(a40+a53);
+  a53=8.9064227177434727e+00;
+  a54=(a53*a41);
+  a40=(a40+a54);
+  a54=2.7840909090909088e-01;
+  a55=(a54*a49);
+  a40=(a40+a55);
+  a55=-2.7353130360205830e-01;
+  a56=(a14*a13);
+  a57=(a23*a20);
+  a56=(a56+a57);
+  a57=(a28*a42);
+  a56=(a56+a57);
+  a57=(a24*a51);
+  a56=(a56+a57);
+  a56=(a01*a56);
+  a56=(a11+a56);
+  a57=(a56*a15);
+  a57=(a57*a17);
+  a58=(a14*a19);
+  a59=(a23*a45);
+  a58=(a58+a59);
+  a59=(a28*a52);
+  a58=(a58+a59);
+  a59=arg[3]? arg[3][2] : 0;
+  a59=(a59*a46);
+  a60=(a50*a46);
+  a59=(a59-a60);
+  a59=(a44?a59:0);
+  a59=(a59+a47);
+  a59=(a43*a59);
+  a60=(a36-a50);
+  a60=(a60-a32);
+  a60=(a48*a60);
+  a60=(a22?a60:0);
+  a59=(a59+a60);
+  a60=(a36+a32);
+  a60=(a60-a50);
+  a60=(a29*a60);
+  a60=(a31?a60:0);
+  a59=(a59+a60);
+  a36=(a36*a15);
+  a36=(a36*a43);
+  a59=(a59+a36);
+  a36=(a37-a51);
+  a36=(a43*a36);
+  a36=(a36*a26);
+  a59=(a59+a36);
+  a50=(a50*a15);
+  a50=(a50*a43);
+  a59=(a59-a50);
+  a50=(a24*a59);
+  a58=(a58+a50);
+  a58=(a01*a58);
+  a58=(a18+a58);
+  a50=(a58-a12);
+  a50=(a17*a50);
+  a50=(a50*a27);
+  a57=(a57+a50);
+  a14=(a14*a03);
+  a23=(a23*a21);
+  a14=(a14+a23);
+  a28=(a28*a09);
+  a14=(a14+a28);
+  a24=(a24*a37);
+  a14=(a14+a24);
+  a14=(a01*a14);
+  a14=(a00+a14);
+  a24=(a14-a56);
+  a24=(a24-a32);
+  a24=(a30*a24);
+  a24=(-a24);
+  a24=(a25?a24:0);
+  a57=(a57+a24);
+  a24=(a14+a32);
+  a24=(a24-a56);
+  a24=(a34*a24);
+  a24=(-a24);
+  a24=(a33?a24:0);
+  a57=(a57+a24);
+  a24=(a14*a15);
+  a24=(a24*a17);
+  a57=(a57-a24);
+  a24=(a55*a57);
+  a40=(a40+a24);
+  a40=(a01*a40);
+  a40=(a06+a40);
+  a24=(a39*a40);
+  a04=(a04+a24);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a24=(a02*a13);
+  a28=(a05*a42);
+  a24=(a24+a28);
+  a28=(a35*a51);
+  a24=(a24+a28);
+  a28=(a10*a58);
+  a24=(a24+a28);
+  a28=(a38*a19);
+  a23=(a07*a45);
+  a28=(a28+a23);
+  a23=(a53*a52);
+  a28=(a28+a23);
+  a23=(a54*a59);
+  a28=(a28+a23);
+  a23=arg[3]? arg[3][3] : 0;
+  a23=(a23*a46);
+  a50=(a56*a46);
+  a23=(a23-a50);
+  a23=(a44?a23:0);
+  a23=(a23+a47);
+  a23=(a43*a23);
+  a50=(a14-a56);
+  a50=(a50-a32);
+  a50=(a48*a50);
+  a50=(a22?a50:0);
+  a23=(a23+a50);
+  a50=(a14+a32);
+  a50=(a50-a56);
+  a50=(a29*a50);
+  a50=(a31?a50:0);
+  a23=(a23+a50);
+  a14=(a14*a15);
+  a14=(a14*a43);
+  a23=(a23+a14);
+  a14=(a12-a58);
+  a14=(a43*a14);
+  a14=(a14*a26);
+  a23=(a23+a14);
+  a56=(a56*a15);
+  a56=(a56*a43);
+  a23=(a23-a56);
+  a56=(a55*a23);
+  a28=(a28+a56);
+  a28=(a01*a28);
+  a28=(a18+a28);
+  a56=(a39*a28);
+  a24=(a24+a56);
+  a24=(a01*a24);
+  a24=(a11+a24);
+  if (res[0]!=0) res[0][1]=a24;
+  a56=(a02*a08);
+  a14=(a05*a41);
+  a56=(a56+a14);
+  a14=(a35*a49);
+  a56=(a56+a14);
+  a14=(a10*a57);
+  a56=(a56+a14);
+  a14=(a38*a13);
+  a50=(a07*a20);
+  a14=(a14+a50);
+  a50=(a53*a42);
+  a14=(a14+a50);
+  a50=(a54*a51);
+  a14=(a14+a50);
+  a50=(a55*a58);
+  a14=(a14+a50);
+  a14=(a01*a14);
+  a11=(a11+a14);
+  a14=(a11*a15);
+  a14=(a14*a17);
+  a50=(a28-a40);
+  a50=(a17*a50);
+  a50=(a50*a27);
+  a14=(a14+a50);
+  a38=(a38*a03);
+  a07=(a07*a21);
+  a38=(a38+a07);
+  a53=(a53*a09);
+  a38=(a38+a53);
+  a54=(a54*a37);
+  a38=(a38+a54);
+  a55=(a55*a12);
+  a38=(a38+a55);
+  a38=(a01*a38);
+  a00=(a00+a38);
+  a38=(a00-a11);
+  a38=(a38-a32);
+  a38=(a30*a38);
+  a38=(-a38);
+  a38=(a25?a38:0);
+  a14=(a14+a38);
+  a38=(a00+a32);
+  a38=(a38-a11);
+  a38=(a34*a38);
+  a38=(-a38);
+  a38=(a33?a38:0);
+  a14=(a14+a38);
+  a38=(a00*a15);
+  a38=(a38*a17);
+  a14=(a14-a38);
+  a38=(a39*a14);
+  a56=(a56+a38);
+  a56=(a01*a56);
+  a06=(a06+a56);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a19);
+  a05=(a05*a52);
+  a02=(a02+a05);
+  a35=(a35*a59);
+  a02=(a02+a35);
+  a10=(a10*a23);
+  a02=(a02+a10);
+  a10=arg[3]? arg[3][4] : 0;
+  a10=(a10*a46);
+  a35=(a11*a46);
+  a10=(a10-a35);
+  a10=(a44?a10:0);
+  a10=(a10+a47);
+  a10=(a43*a10);
+  a35=(a00-a11);
+  a35=(a35-a32);
+  a35=(a48*a35);
+  a35=(a22?a35:0);
+  a10=(a10+a35);
+  a35=(a00+a32);
+  a35=(a35-a11);
+  a35=(a29*a35);
+  a35=(a31?a35:0);
+  a10=(a10+a35);
+  a00=(a00*a15);
+  a00=(a00*a43);
+  a10=(a10+a00);
+  a00=(a40-a28);
+  a00=(a43*a00);
+  a00=(a00*a26);
+  a10=(a10+a00);
+  a11=(a11*a15);
+  a11=(a11*a43);
+  a10=(a10-a11);
+  a39=(a39*a10);
+  a02=(a02+a39);
+  a02=(a01*a02);
+  a18=(a18+a02);
+  if (res[0]!=0) res[0][3]=a18;
+  if (res[1]!=0) res[1][0]=a21;
+  if (res[1]!=0) res[1][1]=a20;
+  if (res[1]!=0) res[1][2]=a16;
+  if (res[1]!=0) res[1][3]=a45;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a42;
+  if (res[1]!=0) res[1][6]=a41;
+  if (res[1]!=0) res[1][7]=a52;
+  if (res[1]!=0) res[1][8]=a37;
+  if (res[1]!=0) res[1][9]=a51;
+  if (res[1]!=0) res[1][10]=a49;
+  if (res[1]!=0) res[1][11]=a59;
+  if (res[1]!=0) res[1][12]=a12;
+  if (res[1]!=0) res[1][13]=a58;
+  if (res[1]!=0) res[1][14]=a57;
+  if (res[1]!=0) res[1][15]=a23;
+  if (res[1]!=0) res[1][16]=a40;
+  if (res[1]!=0) res[1][17]=a28;
+  if (res[1]!=0) res[1][18]=a14;
+  if (res[1]!=0) res[1][19]=a10;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a18;
+  a45=(a24*a15);
+  a45=(a45*a17);
+  a16=(a18-a06);
+  a16=(a17*a16);
+  a16=(a16*a27);
+  a45=(a45+a16);
+  a16=(a04-a24);
+  a16=(a16-a32);
+  a30=(a30*a16);
+  a30=(-a30);
+  a25=(a25?a30:0);
+  a45=(a45+a25);
+  a25=(a04+a32);
+  a25=(a25-a24);
+  a34=(a34*a25);
+  a34=(-a34);
+  a33=(a33?a34:0);
+  a45=(a45+a33);
+  a33=(a04*a15);
+  a33=(a33*a17);
+  a45=(a45-a33);
+  if (res[1]!=0) res[1][22]=a45;
+  a33=arg[3]? arg[3][5] : 0;
+  a33=(a33*a46);
+  a46=(a24*a46);
+  a33=(a33-a46);
+  a44=(a44?a33:0);
+  a44=(a44+a47);
+  a44=(a43*a44);
+  a47=(a04-a24);
+  a47=(a47-a32);
+  a48=(a48*a47);
+  a22=(a22?a48:0);
+  a44=(a44+a22);
+  a32=(a04+a32);
+  a32=(a32-a24);
+  a29=(a29*a32);
+  a31=(a31?a29:0);
+  a44=(a44+a31);
+  a04=(a04*a15);
+  a04=(a04*a43);
+  a44=(a44+a04);
+  a04=(a06-a18);
+  a04=(a43*a04);
+  a04=(a04*a26);
+  a44=(a44+a04);
+  a24=(a24*a15);
+  a24=(a24*a43);
+  a44=(a44-a24);
+  if (res[1]!=0) res[1][23]=a44;
+  a24=1.2326388888888888e-03;
+  a43=(a24*a03);
+  a15=-4.2527702905061394e-03;
+  a04=(a15*a09);
+  a43=(a43+a04);
+  a04=3.6979166666666667e-02;
+  a26=(a04*a37);
+  a43=(a43+a26);
+  a26=-5.0863797169811320e-02;
+  a31=(a26*a12);
+  a43=(a43+a31);
+  a31=4.1904761904761903e-02;
+  a29=(a31*a40);
+  a43=(a43+a29);
+  a29=-2.5000000000000001e-02;
+  a32=(a29*a06);
+  a43=(a43+a32);
+  a43=(a01*a43);
+  if (res[2]!=0) res[2][0]=a43;
+  a43=(a24*a13);
+  a32=(a15*a42);
+  a43=(a43+a32);
+  a32=(a04*a51);
+  a43=(a43+a32);
+  a32=(a26*a58);
+  a43=(a43+a32);
+  a32=(a31*a28);
+  a43=(a43+a32);
+  a32=(a29*a18);
+  a43=(a43+a32);
+  a43=(a01*a43);
+  if (res[2]!=0) res[2][1]=a43;
+  a43=(a24*a08);
+  a32=(a15*a41);
+  a43=(a43+a32);
+  a32=(a04*a49);
+  a43=(a43+a32);
+  a32=(a26*a57);
+  a43=(a43+a32);
+  a32=(a31*a14);
+  a43=(a43+a32);
+  a32=(a29*a45);
+  a43=(a43+a32);
+  a43=(a01*a43);
+  if (res[2]!=0) res[2][2]=a43;
+  a24=(a24*a19);
+  a15=(a15*a52);
+  a24=(a24+a15);
+  a04=(a04*a59);
+  a24=(a24+a04);
+  a26=(a26*a23);
+  a24=(a24+a26);
+  a31=(a31*a10);
+  a24=(a24+a31);
+  a29=(a29*a44);
+  a24=(a24+a29);
+  a24=(a01*a24);
+  if (res[2]!=0) res[2][3]=a24;
+  a24=-1.1270175653862835e+00;
+  a03=(a24*a03);
+  a29=2.6754244843515980e+00;
+  a09=(a29*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a37=(a09*a37);
+  a03=(a03+a37);
+  a37=3.5219323679207912e+00;
+  a12=(a37*a12);
+  a03=(a03+a12);
+  a12=-1.7672812570757455e+00;
+  a40=(a12*a40);
+  a03=(a03+a40);
+  a40=2.3824689317781438e+00;
+  a06=(a40*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a13=(a24*a13);
+  a42=(a29*a42);
+  a13=(a13+a42);
+  a51=(a09*a51);
+  a13=(a13+a51);
+  a58=(a37*a58);
+  a13=(a13+a58);
+  a28=(a12*a28);
+  a13=(a13+a28);
+  a18=(a40*a18);
+  a13=(a13+a18);
+  a13=(a01*a13);
+  if (res[3]!=0) res[3][1]=a13;
+  a08=(a24*a08);
+  a41=(a29*a41);
+  a08=(a08+a41);
+  a49=(a09*a49);
+  a08=(a08+a49);
+  a57=(a37*a57);
+  a08=(a08+a57);
+  a14=(a12*a14);
+  a08=(a08+a14);
+  a45=(a40*a45);
+  a08=(a08+a45);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a24=(a24*a19);
+  a29=(a29*a52);
+  a24=(a24+a29);
+  a09=(a09*a59);
+  a24=(a24+a09);
+  a37=(a37*a23);
+  a24=(a24+a37);
+  a12=(a12*a10);
+  a24=(a24+a12);
+  a40=(a40*a44);
+  a24=(a24+a40);
+  a01=(a01*a24);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_dp5_stages_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f77(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_dp5_stages_mode_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_dp5_stages_mode_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_dp5_stages_mode_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_dp5_stages_mode_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_dp5_stages_mode_n_in(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_dp5_stages_mode_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_dp5_stages_mode_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_dp5_stages_mode_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    case 5: return "q";
+    case 6: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_dp5_stages_mode_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_dp5_stages_mode_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s8;
+    case 5: return casadi_s5;
+    case 6: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_dp5_stages_mode_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s6;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_dp5_stages_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_dp5_stages_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 4*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* skyhook_onoff_limits_dp5_stages_slide2:(y[4],k1[4],h,u[6],p[9],q[2],b[4])->(y_new[4],k[24],err[4],d5[4]) */
+static int casadi_f78(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49, a50, a51, a52, a53, a54, a55, a56, a57, a58, a59;
+  casadi_real a60, a61, a62, a63, a64, a65, a66, a67, a68, a69, a70, a71;
+  casadi_real a72, a73, a74, a75, a76, a77, a78, a79, a80, a81, a82, a83;
+  casadi_real a84, a85, a86, a87, a88, a89, a90, a91, a92, a93, a94;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a02=9.1145833333333329e-02;
+  a03=arg[1]? arg[1][0] : 0;
+  a04=(a02*a03);
+  a05=4.4923629829290207e-01;
+  a06=arg[0]? arg[0][2] : 0;
+  a07=7.4999999999999997e-02;
+  a08=arg[1]? arg[1][2] : 0;
+  a09=(a07*a08);
+  a10=2.2500000000000001e-01;
+  a11=1.;
+  a12=0.;
+  a13=-1000.;
+  a14=2.0000000000000001e-01;
+  a15=(a14*a08);
+  a15=(a01*a15);
+  a15=(a06+a15);
+  a16=casadi_sq(a15);
+  a16=(a13*a16);
+  a17=arg[5]? arg[5][1] : 0;
+  a18=arg[6]? arg[6][3] : 0;
+  a19=(a18<=a12);
+  a20=arg[3]? arg[3][0] : 0;
+  a21=arg[4]? arg[4][3] : 0;
+  a22=(a20*a21);
+  a23=arg[0]? arg[0][1] : 0;
+  a24=arg[1]? arg[1][1] : 0;
+  a25=(a14*a24);
+  a25=(a01*a25);
+  a25=(a23+a25);
+  a26=(a25*a21);
+  a22=(a22-a26);
+  a22=(a19?a22:0);
+  a26=(!a19);
+  a27=arg[4]? arg[4][0] : 0;
+  a28=arg[4]? arg[4][8] : 0;
+  a29=(a27*a28);
+  a30=arg[4]? arg[4][1] : 0;
+  a31=(a30*a28);
+  a29=(a29+a31);
+  a29=(-a29);
+  a26=(a26?a29:0);
+  a22=(a22+a26);
+  a22=(a17*a22);
+  a29=arg[6]? arg[6][0] : 0;
+  a31=(a29<=a12);
+  a31=(!a31);
+  a32=arg[4]? arg[4][7] : 0;
+  a33=(a32*a17);
+  a34=(a14*a03);
+  a34=(a01*a34);
+  a34=(a00+a34);
+  a35=(a34-a25);
+  a36=arg[4]? arg[4][6] : 0;
+  a35=(a35-a36);
+  a37=(a33*a35);
+  a37=(a31?a37:0);
+  a38=(a22+a37);
+  a39=arg[6]? arg[6][1] : 0;
+  a40=(a39<=a12);
+  a40=(!a40);
+  a41=(a32*a17);
+  a42=(a34+a36);
+  a42=(a42-a25);
+  a43=(a41*a42);
+  a43=(a40?a43:0);
+  a38=(a38+a43);
+  a44=arg[4]? arg[4][4] : 0;
+  a45=(a44*a17);
+  a46=arg[0]? arg[0][3] : 0;
+  a47=arg[1]? arg[1][3] : 0;
+  a14=(a14*a47);
+  a14=(a01*a14);
+  a14=(a46+a14);
+  a48=(a15-a14);
+  a49=(a45*a48);
+  a38=(a38+a49);
+  a49=arg[4]? arg[4][2] : 0;
+  a50=(a34*a49);
+  a50=(a50*a17);
+  a38=(a38+a50);
+  a51=(a25*a49);
+  a51=(a51*a17);
+  a38=(a38-a51);
+  a38=(a15*a38);
+  a16=(a16+a38);
+  a52=(2.*a15);
+  a52=(a52-a14);
+  a53=arg[5]? arg[5][0] : 0;
+  a54=(a44*a53);
+  a55=(a14-a15);
+  a56=(a54*a55);
+  a57=(a25*a49);
+  a57=(a57*a53);
+  a56=(a56+a57);
+  a58=(a32*a53);
+  a35=(a58*a35);
+  a35=(-a35);
+  a35=(a31?a35:0);
+  a56=(a56+a35);
+  a59=(a32*a53);
+  a42=(a59*a42);
+  a42=(-a42);
+  a42=(a40?a42:0);
+  a56=(a56+a42);
+  a60=(a34*a49);
+  a60=(a60*a53);
+  a56=(a56-a60);
+  a61=(a52*a56);
+  a16=(a16-a61);
+  a62=1000.;
+  a63=(a62*a15);
+  a63=(a63*a14);
+  a16=(a16+a63);
+  a63=arg[4]? arg[4][5] : 0;
+  a64=(a63*a53);
+  a55=(a64*a55);
+  a55=(a55+a57);
+  a55=(a55+a35);
+  a55=(a55+a42);
+  a55=(a55-a60);
+  a52=(a52*a55);
+  a38=(a38+a52);
+  a22=(a22+a37);
+  a22=(a22+a43);
+  a43=(a63*a17);
+  a48=(a43*a48);
+  a22=(a22+a48);
+  a22=(a22+a50);
+  a22=(a22-a51);
+  a22=(a15*a22);
+  a38=(a38-a22);
+  a38=(a38-a61);
+  a16=(a16/a38);
+  a16=casadi_fmax(a12,a16);
+  a16=casadi_fmin(a11,a16);
+  a38=(a11-a16);
+  a38=(a38*a56);
+  a55=(a55*a16);
+  a38=(a38+a55);
+  a55=(a10*a38);
+  a09=(a09+a55);
+  a09=(a01*a09);
+  a09=(a06+a09);
+  a55=(a05*a09);
+  a04=(a04+a55);
+  a55=6.5104166666666663e-01;
+  a16=9.7777777777777775e-01;
+  a56=(a16*a08);
+  a61=-3.7333333333333334e+00;
+  a22=(a61*a38);
+  a56=(a56+a22);
+  a22=3.5555555555555554e+00;
+  a51=casadi_sq(a09);
+  a51=(a13*a51);
+  a50=arg[3]? arg[3][1] : 0;
+  a48=(a50*a21);
+  a37=(a07*a24);
+  a52=(a10*a14);
+  a37=(a37+a52);
+  a37=(a01*a37);
+  a37=(a23+a37);
+  a52=(a37*a21);
+  a48=(a48-a52);
+  a48=(a19?a48:0);
+  a48=(a48+a26);
+  a48=(a17*a48);
+  a52=(a07*a03);
+  a60=(a10*a15);
+  a52=(a52+a60);
+  a52=(a01*a52);
+  a52=(a00+a52);
+  a60=(a52-a37);
+  a60=(a60-a36);
+  a42=(a33*a60);
+  a42=(a31?a42:0);
+  a35=(a48+a42);
+  a57=(a52+a36);
+  a57=(a57-a37);
+  a65=(a41*a57);
+  a65=(a40?a65:0);
+  a35=(a35+a65);
+  a07=(a07*a47);
+  a66=casadi_sq(a15);
+  a66=(a13*a66);
+  a18=(a18<=a12);
+  a20=(a20*a21);
+  a67=(a25*a21);
+  a20=(a20-a67);
+  a20=(a18?a20:0);
+  a67=(!a18);
+  a27=(a27*a28);
+  a30=(a30*a28);
+  a27=(a27+a30);
+  a27=(-a27);
+  a67=(a67?a27:0);
+  a20=(a20+a67);
+  a20=(a17*a20);
+  a29=(a29<=a12);
+  a29=(!a29);
+  a27=(a32*a17);
+  a30=(a34-a25);
+  a30=(a30-a36);
+  a28=(a27*a30);
+  a28=(a29?a28:0);
+  a68=(a20+a28);
+  a39=(a39<=a12);
+  a39=(!a39);
+  a69=(a32*a17);
+  a70=(a34+a36);
+  a70=(a70-a25);
+  a71=(a69*a70);
+  a71=(a39?a71:0);
+  a68=(a68+a71);
+  a72=(a44*a17);
+  a73=(a15-a14);
+  a74=(a72*a73);
+  a68=(a68+a74);
+  a74=(a34*a49);
+  a74=(a74*a17);
+  a68=(a68+a74);
+  a75=(a25*a49);
+  a75=(a75*a17);
+  a68=(a68-a75);
+  a76=(a15*a68);
+  a66=(a66+a76);
+  a77=(2.*a15);
+  a77=(a77-a14);
+  a44=(a44*a53);
+  a78=(a14-a15);
+  a79=(a44*a78);
+  a25=(a25*a49);
+  a25=(a25*a53);
+  a79=(a79+a25);
+  a80=(a32*a53);
+  a30=(a80*a30);
+  a30=(-a30);
+  a30=(a29?a30:0);
+  a79=(a79+a30);
+  a32=(a32*a53);
+  a70=(a32*a70);
+  a70=(-a70);
+  a70=(a39?a70:0);
+  a79=(a79+a70);
+  a34=(a34*a49);
+  a34=(a34*a53);
+  a79=(a79-a34);
+  a79=(a77*a79);
+  a66=(a66-a79);
+  a81=(a62*a15);
+  a81=(a81*a14);
+  a66=(a66+a81);
+  a81=(a63*a53);
+  a78=(a81*a78);
+  a78=(a78+a25);
+  a78=(a78+a30);
+  a78=(a78+a70);
+  a78=(a78-a34);
+  a77=(a77*a78);
+  a76=(a76+a77);
+  a20=(a20+a28);
+  a20=(a20+a71);
+  a63=(a63*a17);
+  a73=(a63*a73);
+  a20=(a20+a73);
+  a20=(a20+a74);
+  a20=(a20-a75);
+  a75=(a15*a20);
+  a76=(a76-a75);
+  a76=(a76-a79);
+  a66=(a66/a76);
+  a66=casadi_fmax(a12,a66);
+  a66=casadi_fmin(a11,a66);
+  a76=(a11-a66);
+  a76=(a76*a68);
+  a20=(a20*a66);
+  a76=(a76+a20);
+  a10=(a10*a76);
+  a07=(a07+a10);
+  a07=(a01*a07);
+  a07=(a46+a07);
+  a10=(a09-a07);
+  a20=(a45*a10);
+  a35=(a35+a20);
+  a20=(a52*a49);
+  a20=(a20*a17);
+  a35=(a35+a20);
+  a66=(a37*a49);
+  a66=(a66*a17);
+  a35=(a35-a66);
+  a35=(a09*a35);
+  a51=(a51+a35);
+  a68=(2.*a09);
+  a68=(a68-a07);
+  a79=(a07-a09);
+  a75=(a54*a79);
+  a74=(a37*a49);
+  a74=(a74*a53);
+  a75=(a75+a74);
+  a60=(a58*a60);
+  a60=(-a60);
+  a60=(a31?a60:0);
+  a75=(a75+a60);
+  a57=(a59*a57);
+  a57=(-a57);
+  a57=(a40?a57:0);
+  a75=(a75+a57);
+  a73=(a52*a49);
+  a73=(a73*a53);
+  a75=(a75-a73);
+  a71=(a68*a75);
+  a51=(a51-a71);
+  a28=(a62*a09);
+  a28=(a28*a07);
+  a51=(a51+a28);
+  a79=(a64*a79);
+  a79=(a79+a74);
+  a79=(a79+a60);
+  a79=(a79+a57);
+  a79=(a79-a73);
+  a68=(a68*a79);
+  a35=(a35+a68);
+  a48=(a48+a42);
+  a48=(a48+a65);
+  a10=(a43*a10);
+  a48=(a48+a10);
+  a48=(a48+a20);
+  a48=(a48-a66);
+  a48=(a09*a48);
+  a35=(a35-a48);
+  a35=(a35-a71);
+  a51=(a51/a35);
+  a51=casadi_fmax(a12,a51);
+  a51=casadi_fmin(a11,a51);
+  a35=(a11-a51);
+  a35=(a35*a75);
+  a79=(a79*a51);
+  a35=(a35+a79);
+  a79=(a22*a35);
+  a56=(a56+a79);
+  a56=(a01*a56);
+  a56=(a06+a56);
+  a79=(a55*a56);
+  a04=(a04+a79);
+  a79=-3.2237617924528300e-01;
+  a51=2.9525986892242035e+00;
+  a75=(a51*a08);
+  a71=-1.1595793324188385e+01;
+  a48=(a71*a38);
+  a75=(a75+a48);
+  a48=9.8228928516994358e+00;
+  a66=(a48*a35);
+  a75=(a75+a66);
+  a66=-2.9080932784636487e-01;
+  a20=casadi_sq(a56);
+  a20=(a13*a20);
+  a10=arg[3]? arg[3][2] : 0;
+  a65=(a10*a21);
+  a42=(a16*a24);
+  a68=(a61*a14);
+  a42=(a42+a68);
+  a68=(a22*a07);
+  a42=(a42+a68);
+  a42=(a01*a42);
+  a42=(a23+a42);
+  a68=(a42*a21);
+  a65=(a65-a68);
+  a65=(a19?a65:0);
+  a65=(a65+a26);
+  a65=(a17*a65);
+  a68=(a16*a03);
+  a73=(a61*a15);
+  a68=(a68+a73);
+  a73=(a22*a09);
+  a68=(a68+a73);
+  a68=(a01*a68);
+  a68=(a00+a68);
+  a73=(a68-a42);
+  a73=(a73-a36);
+  a57=(a33*a73);
+  a57=(a31?a57:0);
+  a60=(a65+a57);
+  a74=(a68+a36);
+  a74=(a74-a42);
+  a28=(a41*a74);
+  a28=(a40?a28:0);
+  a60=(a60+a28);
+  a16=(a16*a47);
+  a61=(a61*a76);
+  a16=(a16+a61);
+  a61=casadi_sq(a09);
+  a61=(a13*a61);
+  a50=(a50*a21);
+  a77=(a37*a21);
+  a50=(a50-a77);
+  a50=(a18?a50:0);
+  a50=(a50+a67);
+  a50=(a17*a50);
+  a77=(a52-a37);
+  a77=(a77-a36);
+  a78=(a27*a77);
+  a78=(a29?a78:0);
+  a34=(a50+a78);
+  a70=(a52+a36);
+  a70=(a70-a37);
+  a30=(a69*a70);
+  a30=(a39?a30:0);
+  a34=(a34+a30);
+  a25=(a09-a07);
+  a82=(a72*a25);
+  a34=(a34+a82);
+  a82=(a52*a49);
+  a82=(a82*a17);
+  a34=(a34+a82);
+  a83=(a37*a49);
+  a83=(a83*a17);
+  a34=(a34-a83);
+  a84=(a09*a34);
+  a61=(a61+a84);
+  a85=(2.*a09);
+  a85=(a85-a07);
+  a86=(a07-a09);
+  a87=(a44*a86);
+  a37=(a37*a49);
+  a37=(a37*a53);
+  a87=(a87+a37);
+  a77=(a80*a77);
+  a77=(-a77);
+  a77=(a29?a77:0);
+  a87=(a87+a77);
+  a70=(a32*a70);
+  a70=(-a70);
+  a70=(a39?a70:0);
+  a87=(a87+a70);
+  a52=(a52*a49);
+  a52=(a52*a53);
+  a87=(a87-a52);
+  a87=(a85*a87);
+  a61=(a61-a87);
+  a88=(a62*a09);
+  a88=(a88*a07);
+  a61=(a61+a88);
+  a86=(a81*a86);
+  a86=(a86+a37);
+  a86=(a86+a77);
+  a86=(a86+a70);
+  a86=(a86-a52);
+  a85=(a85*a86);
+  a84=(a84+a85);
+  a50=(a50+a78);
+  a50=(a50+a30);
+  a25=(a63*a25);
+  a50=(a50+a25);
+  a50=(a50+a82);
+  a50=(a50-a83);
+  a83=(a09*a50);
+  a84=(a84-a83);
+  a84=(a84-a87);
+  a61=(a61/a84);
+  a61=casadi_fmax(a12,a61);
+  a61=casadi_fmin(a11,a61);
+  a84=(a11-a61);
+  a84=(a84*a34);
+  a50=(a50*a61);
+  a84=(a84+a50);
+  a22=(a22*a84);
+  a16=(a16+a22);
+  a16=(a01*a16);
+  a16=(a46+a16);
+  a22=(a56-a16);
+  a50=(a45*a22);
+  a60=(a60+a50);
+  a50=(a68*a49);
+  a50=(a50*a17);
+  a60=(a60+a50);
+  a61=(a42*a49);
+  a61=(a61*a17);
+  a60=(a60-a61);
+  a60=(a56*a60);
+  a20=(a20+a60);
+  a34=(2.*a56);
+  a34=(a34-a16);
+  a87=(a16-a56);
+  a83=(a54*a87);
+  a82=(a42*a49);
+  a82=(a82*a53);
+  a83=(a83+a82);
+  a73=(a58*a73);
+  a73=(-a73);
+  a73=(a31?a73:0);
+  a83=(a83+a73);
+  a74=(a59*a74);
+  a74=(-a74);
+  a74=(a40?a74:0);
+  a83=(a83+a74);
+  a25=(a68*a49);
+  a25=(a25*a53);
+  a83=(a83-a25);
+  a30=(a34*a83);
+  a20=(a20-a30);
+  a78=(a62*a56);
+  a78=(a78*a16);
+  a20=(a20+a78);
+  a87=(a64*a87);
+  a87=(a87+a82);
+  a87=(a87+a73);
+  a87=(a87+a74);
+  a87=(a87-a25);
+  a34=(a34*a87);
+  a60=(a60+a34);
+  a65=(a65+a57);
+  a65=(a65+a28);
+  a22=(a43*a22);
+  a65=(a65+a22);
+  a65=(a65+a50);
+  a65=(a65-a61);
+  a65=(a56*a65);
+  a60=(a60-a65);
+  a60=(a60-a30);
+  a20=(a20/a60);
+  a20=casadi_fmax(a12,a20);
+  a20=casadi_fmin(a11,a20);
+  a60=(a11-a20);
+  a60=(a60*a83);
+  a87=(a87*a20);
+  a60=(a60+a87);
+  a87=(a66*a60);
+  a75=(a75+a87);
+  a75=(a01*a75);
+  a75=(a06+a75);
+  a87=(a79*a75);
+  a04=(a04+a87);
+  a87=1.3095238095238096e-01;
+  a20=2.8462752525252526e+00;
+  a83=(a20*a08);
+  a30=-1.0757575757575758e+01;
+  a65=(a30*a38);
+  a83=(a83+a65);
+  a65=8.9064227177434727e+00;
+  a61=(a65*a35);
+  a83=(a83+a61);
+  a61=2.7840909090909088e-01;
+  a50=(a61*a60);
+  a83=(a83+a50);
+  a50=-2.7353130360205830e-01;
+  a22=casadi_sq(a75);
+  a22=(a13*a22);
+  a28=arg[3]? arg[3][3] : 0;
+  a57=(a28*a21);
+  a34=(a51*a24);
+  a25=(a71*a14);
+  a34=(a34+a25);
+  a25=(a48*a07);
+  a34=(a34+a25);
+  a25=(a66*a16);
+  a34=(a34+a25);
+  a34=(a01*a34);
+  a34=(a23+a34);
+  a25=(a34*a21);
+  a57=(a57-a25);
+  a57=(a19?a57:0);
+  a57=(a57+a26);
+  a57=(a17*a57);
+  a25=(a51*a03);
+  a74=(a71*a15);
+  a25=(a25+a74);
+  a74=(a48*a09);
+  a25=(a25+a74);
+  a74=(a66*a56);
+  a25=(a25+a74);
+  a25=(a01*a25);
+  a25=(a00+a25);
+  a74=(a25-a34);
+  a74=(a74-a36);
+  a73=(a33*a74);
+  a73=(a31?a73:0);
+  a82=(a57+a73);
+  a78=(a25+a36);
+  a78=(a78-a34);
+  a85=(a41*a78);
+  a85=(a40?a85:0);
+  a82=(a82+a85);
+  a51=(a51*a47);
+  a71=(a71*a76);
+  a51=(a51+a71);
+  a48=(a48*a84);
+  a51=(a51+a48);
+  a48=casadi_sq(a56);
+  a48=(a13*a48);
+  a10=(a10*a21);
+  a71=(a42*a21);
+  a10=(a10-a71);
+  a10=(a18?a10:0);
+  a10=(a10+a67);
+  a10=(a17*a10);
+  a71=(a68-a42);
+  a71=(a71-a36);
+  a86=(a27*a71);
+  a86=(a29?a86:0);
+  a52=(a10+a86);
+  a70=(a68+a36);
+  a70=(a70-a42);
+  a77=(a69*a70);
+  a77=(a39?a77:0);
+  a52=(a52+a77);
+  a37=(a56-a16);
+  a88=(a72*a37);
+  a52=(a52+a88);
+  a88=(a68*a49);
+  a88=(a88*a17);
+  a52=(a52+a88);
+  a89=(a42*a49);
+  a89=(a89*a17);
+  a52=(a52-a89);
+  a90=(a56*a52);
+  a48=(a48+a90);
+  a91=(2.*a56);
+  a91=(a91-a16);
+  a92=(a16-a56);
+  a93=(a44*a92);
+  a42=(a42*a49);
+  a42=(a42*a53);
+  a93=(a93+a42);
+  a71=(a80*a71);
+  a71=(-a71);
+  a71=(a29?a71:0);
+  a93=(a93+a71);
+  a70=(a32*a70);
+  a70=(-a70);
+  a70=(a39?a70:0);
+  a93=(a93+a70);
+  a68=(a68*a49);
+  a68=(a68*a53);
+  a93=(a93-a68);
+  a93=(a91*a93);
+  a48=(a48-a93);
+  a94=(a62*a56);
+  a94=(a94*a16);
+  a48=(a48+a94);
+  a92=(a81*a92);
+  a92=(a92+a42);
+  a92=(a92+a71);
+  a92=(a92+a70);
+  a92=(a92-a68);
+  a91=(a91*a92);
+  a90=(a90+a91);
+  a10=(a10+a86);
+  a10=(a10+a77);
+  a37=(a63*a37);
+  a10=(a10+a37);
+  a10=(a10+a88);
+  a10=(a10-a89);
+  a89=(a56*a10);
+  a90=(a90-a89);
+  a90=(a90-a93);
+  a48=(a48/a90);
+  a48=casadi_fmax(a12,a48);
+  a48=casadi_fmin(a11,a48);
+  a90=(a11-a48);
+  a90=(a90*a52);
+  a10=(a10*a48);
+  a90=(a90+a10);
+  a66=(a66*a90);
+  a51=(a51+a66);
+  a51=(a01*a51);
+  a51=(a46+a51);
+  a66=(a75-a51);
+  a10=(a45*a66);
+  a82=(a82+a10);
+  a10=(a25*a49);
+  a10=(a10*a17);
+  a82=(a82+a10);
+  a48=(a34*a49);
+  a48=(a48*a17);
+  a82=(a82-a48);
+  a82=(a75*a82);
+  a22=(a22+a82);
+  a52=(2.*a75);
+  a52=(a52-a51);
+  a93=(a51-a75);
+  a89=(a54*a93);
+  a88=(a34*a49);
+  a88=(a88*a53);
+  a89=(a89+a88);
+  a74=(a58*a74);
+  a74=(-a74);
+  a74=(a31?a74:0);
+  a89=(a89+a74);
+  a78=(a59*a78);
+  a78=(-a78);
+  a78=(a40?a78:0);
+  a89=(a89+a78);
+  a37=(a25*a49);
+  a37=(a37*a53);
+  a89=(a89-a37);
+  a77=(a52*a89);
+  a22=(a22-a77);
+  a86=(a62*a75);
+  a86=(a86*a51);
+  a22=(a22+a86);
+  a93=(a64*a93);
+  a93=(a93+a88);
+  a93=(a93+a74);
+  a93=(a93+a78);
+  a93=(a93-a37);
+  a52=(a52*a93);
+  a82=(a82+a52);
+  a57=(a57+a73);
+  a57=(a57+a85);
+  a66=(a43*a66);
+  a57=(a57+a66);
+  a57=(a57+a10);
+  a57=(a57-a48);
+  a57=(a75*a57);
+  a82=(a82-a57);
+  a82=(a82-a77);
+  a22=(a22/a82);
+  a22=casadi_fmax(a12,a22);
+  a22=casadi_fmin(a11,a22);
+  a82=(a11-a22);
+  a82=(a82*a89);
+  a93=(a93*a22);
+  a82=(a82+a93);
+  a93=(a50*a82);
+  a83=(a83+a93);
+  a83=(a01*a83);
+  a83=(a06+a83);
+  a93=(a87*a83);
+  a04=(a04+a93);
+  a04=(a01*a04);
+  a04=(a00+a04);
+  if (res[0]!=0) res[0][0]=a04;
+  a93=(a02*a24);
+  a22=(a05*a07);
+  a93=(a93+a22);
+  a22=(a55*a16);
+  a93=(a93+a22);
+  a22=(a79*a51);
+  a93=(a93+a22);
+  a22=(a20*a47);
+  a89=(a30*a76);
+  a22=(a22+a89);
+  a89=(a65*a84);
+  a22=(a22+a89);
+  a89=(a61*a90);
+  a22=(a22+a89);
+  a89=casadi_sq(a75);
+  a89=(a13*a89);
+  a28=(a28*a21);
+  a77=(a34*a21);
+  a28=(a28-a77);
+  a28=(a18?a28:0);
+  a28=(a28+a67);
+  a28=(a17*a28);
+  a77=(a25-a34);
+  a77=(a77-a36);
+  a57=(a27*a77);
+  a57=(a29?a57:0);
+  a48=(a28+a57);
+  a10=(a25+a36);
+  a10=(a10-a34);
+  a66=(a69*a10);
+  a66=(a39?a66:0);
+  a48=(a48+a66);
+  a85=(a75-a51);
+  a73=(a72*a85);
+  a48=(a48+a73);
+  a73=(a25*a49);
+  a73=(a73*a17);
+  a48=(a48+a73);
+  a52=(a34*a49);
+  a52=(a52*a17);
+  a48=(a48-a52);
+  a37=(a75*a48);
+  a89=(a89+a37);
+  a78=(2.*a75);
+  a78=(a78-a51);
+  a74=(a51-a75);
+  a88=(a44*a74);
+  a34=(a34*a49);
+  a34=(a34*a53);
+  a88=(a88+a34);
+  a77=(a80*a77);
+  a77=(-a77);
+  a77=(a29?a77:0);
+  a88=(a88+a77);
+  a10=(a32*a10);
+  a10=(-a10);
+  a10=(a39?a10:0);
+  a88=(a88+a10);
+  a25=(a25*a49);
+  a25=(a25*a53);
+  a88=(a88-a25);
+  a88=(a78*a88);
+  a89=(a89-a88);
+  a86=(a62*a75);
+  a86=(a86*a51);
+  a89=(a89+a86);
+  a74=(a81*a74);
+  a74=(a74+a34);
+  a74=(a74+a77);
+  a74=(a74+a10);
+  a74=(a74-a25);
+  a78=(a78*a74);
+  a37=(a37+a78);
+  a28=(a28+a57);
+  a28=(a28+a66);
+  a85=(a63*a85);
+  a28=(a28+a85);
+  a28=(a28+a73);
+  a28=(a28-a52);
+  a52=(a75*a28);
+  a37=(a37-a52);
+  a37=(a37-a88);
+  a89=(a89/a37);
+  a89=casadi_fmax(a12,a89);
+  a89=casadi_fmin(a11,a89);
+  a37=(a11-a89);
+  a37=(a37*a48);
+  a28=(a28*a89);
+  a37=(a37+a28);
+  a28=(a50*a37);
+  a22=(a22+a28);
+  a22=(a01*a22);
+  a22=(a46+a22);
+  a28=(a87*a22);
+  a93=(a93+a28);
+  a93=(a01*a93);
+  a93=(a23+a93);
+  if (res[0]!=0) res[0][1]=a93;
+  a28=(a02*a08);
+  a89=(a05*a35);
+  a28=(a28+a89);
+  a89=(a55*a60);
+  a28=(a28+a89);
+  a89=(a79*a82);
+  a28=(a28+a89);
+  a89=casadi_sq(a83);
+  a89=(a13*a89);
+  a48=arg[3]? arg[3][4] : 0;
+  a88=(a48*a21);
+  a52=(a20*a24);
+  a73=(a30*a14);
+  a52=(a52+a73);
+  a73=(a65*a07);
+  a52=(a52+a73);
+  a73=(a61*a16);
+  a52=(a52+a73);
+  a73=(a50*a51);
+  a52=(a52+a73);
+  a52=(a01*a52);
+  a23=(a23+a52);
+  a52=(a23*a21);
+  a88=(a88-a52);
+  a88=(a19?a88:0);
+  a88=(a88+a26);
+  a88=(a17*a88);
+  a20=(a20*a03);
+  a30=(a30*a15);
+  a20=(a20+a30);
+  a65=(a65*a09);
+  a20=(a20+a65);
+  a61=(a61*a56);
+  a20=(a20+a61);
+  a50=(a50*a75);
+  a20=(a20+a50);
+  a20=(a01*a20);
+  a00=(a00+a20);
+  a20=(a00-a23);
+  a20=(a20-a36);
+  a50=(a33*a20);
+  a50=(a31?a50:0);
+  a61=(a88+a50);
+  a65=(a00+a36);
+  a65=(a65-a23);
+  a30=(a41*a65);
+  a30=(a40?a30:0);
+  a61=(a61+a30);
+  a52=(a83-a22);
+  a73=(a45*a52);
+  a61=(a61+a73);
+  a73=(a00*a49);
+  a73=(a73*a17);
+  a61=(a61+a73);
+  a85=(a23*a49);
+  a85=(a85*a17);
+  a61=(a61-a85);
+  a61=(a83*a61);
+  a89=(a89+a61);
+  a66=(2.*a83);
+  a66=(a66-a22);
+  a57=(a22-a83);
+  a78=(a54*a57);
+  a74=(a23*a49);
+  a74=(a74*a53);
+  a78=(a78+a74);
+  a20=(a58*a20);
+  a20=(-a20);
+  a20=(a31?a20:0);
+  a78=(a78+a20);
+  a65=(a59*a65);
+  a65=(-a65);
+  a65=(a40?a65:0);
+  a78=(a78+a65);
+  a25=(a00*a49);
+  a25=(a25*a53);
+  a78=(a78-a25);
+  a10=(a66*a78);
+  a89=(a89-a10);
+  a77=(a62*a83);
+  a77=(a77*a22);
+  a89=(a89+a77);
+  a57=(a64*a57);
+  a57=(a57+a74);
+  a57=(a57+a20);
+  a57=(a57+a65);
+  a57=(a57-a25);
+  a66=(a66*a57);
+  a61=(a61+a66);
+  a88=(a88+a50);
+  a88=(a88+a30);
+  a52=(a43*a52);
+  a88=(a88+a52);
+  a88=(a88+a73);
+  a88=(a88-a85);
+  a88=(a83*a88);
+  a61=(a61-a88);
+  a61=(a61-a10);
+  a89=(a89/a61);
+  a89=casadi_fmax(a12,a89);
+  a89=casadi_fmin(a11,a89);
+  a61=(a11-a89);
+  a61=(a61*a78);
+  a57=(a57*a89);
+  a61=(a61+a57);
+  a57=(a87*a61);
+  a28=(a28+a57);
+  a28=(a01*a28);
+  a06=(a06+a28);
+  if (res[0]!=0) res[0][2]=a06;
+  a02=(a02*a47);
+  a05=(a05*a84);
+  a02=(a02+a05);
+  a55=(a55*a90);
+  a02=(a02+a55);
+  a79=(a79*a37);
+  a02=(a02+a79);
+  a79=casadi_sq(a83);
+  a79=(a13*a79);
+  a48=(a48*a21);
+  a55=(a23*a21);
+  a48=(a48-a55);
+  a48=(a18?a48:0);
+  a48=(a48+a67);
+  a48=(a17*a48);
+  a55=(a00-a23);
+  a55=(a55-a36);
+  a05=(a27*a55);
+  a05=(a29?a05:0);
+  a28=(a48+a05);
+  a57=(a00+a36);
+  a57=(a57-a23);
+  a89=(a69*a57);
+  a89=(a39?a89:0);
+  a28=(a28+a89);
+  a78=(a83-a22);
+  a10=(a72*a78);
+  a28=(a28+a10);
+  a10=(a00*a49);
+  a10=(a10*a17);
+  a28=(a28+a10);
+  a88=(a23*a49);
+  a88=(a88*a17);
+  a28=(a28-a88);
+  a85=(a83*a28);
+  a79=(a79+a85);
+  a73=(2.*a83);
+  a73=(a73-a22);
+  a52=(a22-a83);
+  a30=(a44*a52);
+  a23=(a23*a49);
+  a23=(a23*a53);
+  a30=(a30+a23);
+  a55=(a80*a55);
+  a55=(-a55);
+  a55=(a29?a55:0);
+  a30=(a30+a55);
+  a57=(a32*a57);
+  a57=(-a57);
+  a57=(a39?a57:0);
+  a30=(a30+a57);
+  a00=(a00*a49);
+  a00=(a00*a53);
+  a30=(a30-a00);
+  a30=(a73*a30);
+  a79=(a79-a30);
+  a50=(a62*a83);
+  a50=(a50*a22);
+  a79=(a79+a50);
+  a52=(a81*a52);
+  a52=(a52+a23);
+  a52=(a52+a55);
+  a52=(a52+a57);
+  a52=(a52-a00);
+  a73=(a73*a52);
+  a85=(a85+a73);
+  a48=(a48+a05);
+  a48=(a48+a89);
+  a78=(a63*a78);
+  a48=(a48+a78);
+  a48=(a48+a10);
+  a48=(a48-a88);
+  a88=(a83*a48);
+  a85=(a85-a88);
+  a85=(a85-a30);
+  a79=(a79/a85);
+  a79=casadi_fmax(a12,a79);
+  a79=casadi_fmin(a11,a79);
+  a85=(a11-a79);
+  a85=(a85*a28);
+  a48=(a48*a79);
+  a85=(a85+a48);
+  a87=(a87*a85);
+  a02=(a02+a87);
+  a02=(a01*a02);
+  a46=(a46+a02);
+  if (res[0]!=0) res[0][3]=a46;
+  if (res[1]!=0) res[1][0]=a15;
+  if (res[1]!=0) res[1][1]=a14;
+  if (res[1]!=0) res[1][2]=a38;
+  if (res[1]!=0) res[1][3]=a76;
+  if (res[1]!=0) res[1][4]=a09;
+  if (res[1]!=0) res[1][5]=a07;
+  if (res[1]!=0) res[1][6]=a35;
+  if (res[1]!=0) res[1][7]=a84;
+  if (res[1]!=0) res[1][8]=a56;
+  if (res[1]!=0) res[1][9]=a16;
+  if (res[1]!=0) res[1][10]=a60;
+  if (res[1]!=0) res[1][11]=a90;
+  if (res[1]!=0) res[1][12]=a75;
+  if (res[1]!=0) res[1][13]=a51;
+  if (res[1]!=0) res[1][14]=a82;
+  if (res[1]!=0) res[1][15]=a37;
+  if (res[1]!=0) res[1][16]=a83;
+  if (res[1]!=0) res[1][17]=a22;
+  if (res[1]!=0) res[1][18]=a61;
+  if (res[1]!=0) res[1][19]=a85;
+  if (res[1]!=0) res[1][20]=a06;
+  if (res[1]!=0) res[1][21]=a46;
+  a76=casadi_sq(a06);
+  a76=(a13*a76);
+  a38=arg[3]? arg[3][5] : 0;
+  a14=(a38*a21);
+  a15=(a93*a21);
+  a14=(a14-a15);
+  a19=(a19?a14:0);
+  a19=(a19+a26);
+  a19=(a17*a19);
+  a26=(a04-a93);
+  a26=(a26-a36);
+  a33=(a33*a26);
+  a33=(a31?a33:0);
+  a14=(a19+a33);
+  a15=(a04+a36);
+  a15=(a15-a93);
+  a41=(a41*a15);
+  a41=(a40?a41:0);
+  a14=(a14+a41);
+  a02=(a06-a46);
+  a45=(a45*a02);
+  a14=(a14+a45);
+  a45=(a04*a49);
+  a45=(a45*a17);
+  a14=(a14+a45);
+  a87=(a93*a49);
+  a87=(a87*a17);
+  a14=(a14-a87);
+  a14=(a06*a14);
+  a76=(a76+a14);
+  a48=(2.*a06);
+  a48=(a48-a46);
+  a79=(a46-a06);
+  a54=(a54*a79);
+  a28=(a93*a49);
+  a28=(a28*a53);
+  a54=(a54+a28);
+  a58=(a58*a26);
+  a58=(-a58);
+  a31=(a31?a58:0);
+  a54=(a54+a31);
+  a59=(a59*a15);
+  a59=(-a59);
+  a40=(a40?a59:0);
+  a54=(a54+a40);
+  a59=(a04*a49);
+  a59=(a59*a53);
+  a54=(a54-a59);
+  a15=(a48*a54);
+  a76=(a76-a15);
+  a58=(a62*a06);
+  a58=(a58*a46);
+  a76=(a76+a58);
+  a64=(a64*a79);
+  a64=(a64+a28);
+  a64=(a64+a31);
+  a64=(a64+a40);
+  a64=(a64-a59);
+  a48=(a48*a64);
+  a14=(a14+a48);
+  a19=(a19+a33);
+  a19=(a19+a41);
+  a43=(a43*a02);
+  a19=(a19+a43);
+  a19=(a19+a45);
+  a19=(a19-a87);
+  a19=(a06*a19);
+  a14=(a14-a19);
+  a14=(a14-a15);
+  a76=(a76/a14);
+  a76=casadi_fmax(a12,a76);
+  a76=casadi_fmin(a11,a76);
+  a14=(a11-a76);
+  a14=(a14*a54);
+  a64=(a64*a76);
+  a14=(a14+a64);
+  if (res[1]!=0) res[1][22]=a14;
+  a64=casadi_sq(a06);
+  a13=(a13*a64);
+  a38=(a38*a21);
+  a21=(a93*a21);
+  a38=(a38-a21);
+  a18=(a18?a38:0);
+  a18=(a18+a67);
+  a18=(a17*a18);
+  a67=(a04-a93);
+  a67=(a67-a36);
+  a27=(a27*a67);
+  a27=(a29?a27:0);
+  a38=(a18+a27);
+  a36=(a04+a36);
+  a36=(a36-a93);
+  a69=(a69*a36);
+  a69=(a39?a69:0);
+  a38=(a38+a69);
+  a21=(a06-a46);
+  a72=(a72*a21);
+  a38=(a38+a72);
+  a72=(a04*a49);
+  a72=(a72*a17);
+  a38=(a38+a72);
+  a64=(a93*a49);
+  a64=(a64*a17);
+  a38=(a38-a64);
+  a17=(a06*a38);
+  a13=(a13+a17);
+  a76=(2.*a06);
+  a76=(a76-a46);
+  a54=(a46-a06);
+  a44=(a44*a54);
+  a93=(a93*a49);
+  a93=(a93*a53);
+  a44=(a44+a93);
+  a80=(a80*a67);
+  a80=(-a80);
+  a29=(a29?a80:0);
+  a44=(a44+a29);
+  a32=(a32*a36);
+  a32=(-a32);
+  a39=(a39?a32:0);
+  a44=(a44+a39);
+  a04=(a04*a49);
+  a04=(a04*a53);
+  a44=(a44-a04);
+  a44=(a76*a44);
+  a13=(a13-a44);
+  a62=(a62*a06);
+  a62=(a62*a46);
+  a13=(a13+a62);
+  a81=(a81*a54);
+  a81=(a81+a93);
+  a81=(a81+a29);
+  a81=(a81+a39);
+  a81=(a81-a04);
+  a76=(a76*a81);
+  a17=(a17+a76);
+  a18=(a18+a27);
+  a18=(a18+a69);
+  a63=(a63*a21);
+  a18=(a18+a63);
+  a18=(a18+a72);
+  a18=(a18-a64);
+  a64=(a06*a18);
+  a17=(a17-a64);
+  a17=(a17-a44);
+  a13=(a13/a17);
+  a12=casadi_fmax(a12,a13);
+  a12=casadi_fmin(a11,a12);
+  a11=(a11-a12);
+  a11=(a11*a38);
+  a18=(a18*a12);
+  a11=(a11+a18);
+  if (res[1]!=0) res[1][23]=a11;
+  a18=1.2326388888888888e-03;
+  a12=(a18*a03);
+  a38=-4.2527702905061394e-03;
+  a13=(a38*a09);
+  a12=(a12+a13);
+  a13=3.6979166666666667e-02;
+  a17=(a13*a56);
+  a12=(a12+a17);
+  a17=-5.0863797169811320e-02;
+  a44=(a17*a75);
+  a12=(a12+a44);
+  a44=4.1904761904761903e-02;
+  a64=(a44*a83);
+  a12=(a12+a64);
+  a64=-2.5000000000000001e-02;
+  a72=(a64*a06);
+  a12=(a12+a72);
+  a12=(a01*a12);
+  if (res[2]!=0) res[2][0]=a12;
+  a12=(a18*a24);
+  a72=(a38*a07);
+  a12=(a12+a72);
+  a72=(a13*a16);
+  a12=(a12+a72);
+  a72=(a17*a51);
+  a12=(a12+a72);
+  a72=(a44*a22);
+  a12=(a12+a72);
+  a72=(a64*a46);
+  a12=(a12+a72);
+  a12=(a01*a12);
+  if (res[2]!=0) res[2][1]=a12;
+  a12=(a18*a08);
+  a72=(a38*a35);
+  a12=(a12+a72);
+  a72=(a13*a60);
+  a12=(a12+a72);
+  a72=(a17*a82);
+  a12=(a12+a72);
+  a72=(a44*a61);
+  a12=(a12+a72);
+  a72=(a64*a14);
+  a12=(a12+a72);
+  a12=(a01*a12);
+  if (res[2]!=0) res[2][2]=a12;
+  a18=(a18*a47);
+  a38=(a38*a84);
+  a18=(a18+a38);
+  a13=(a13*a90);
+  a18=(a18+a13);
+  a17=(a17*a37);
+  a18=(a18+a17);
+  a44=(a44*a85);
+  a18=(a18+a44);
+  a64=(a64*a11);
+  a18=(a18+a64);
+  a18=(a01*a18);
+  if (res[2]!=0) res[2][3]=a18;
+  a18=-1.1270175653862835e+00;
+  a03=(a18*a03);
+  a64=2.6754244843515980e+00;
+  a09=(a64*a09);
+  a03=(a03+a09);
+  a09=-5.6855269615885042e+00;
+  a56=(a09*a56);
+  a03=(a03+a56);
+  a56=3.5219323679207912e+00;
+  a75=(a56*a75);
+  a03=(a03+a75);
+  a75=-1.7672812570757455e+00;
+  a83=(a75*a83);
+  a03=(a03+a83);
+  a83=2.3824689317781438e+00;
+  a06=(a83*a06);
+  a03=(a03+a06);
+  a03=(a01*a03);
+  if (res[3]!=0) res[3][0]=a03;
+  a24=(a18*a24);
+  a07=(a64*a07);
+  a24=(a24+a07);
+  a16=(a09*a16);
+  a24=(a24+a16);
+  a51=(a56*a51);
+  a24=(a24+a51);
+  a22=(a75*a22);
+  a24=(a24+a22);
+  a46=(a83*a46);
+  a24=(a24+a46);
+  a24=(a01*a24);
+  if (res[3]!=0) res[3][1]=a24;
+  a08=(a18*a08);
+  a35=(a64*a35);
+  a08=(a08+a35);
+  a60=(a09*a60);
+  a08=(a08+a60);
+  a82=(a56*a82);
+  a08=(a08+a82);
+  a61=(a75*a61);
+  a08=(a08+a61);
+  a14=(a83*a14);
+  a08=(a08+a14);
+  a08=(a01*a08);
+  if (res[3]!=0) res[3][2]=a08;
+  a18=(a18*a47);
+  a64=(a64*a84);
+  a18=(a18+a64);
+  a09=(a09*a90);
+  a18=(a18+a09);
+  a56=(a56*a37);
+  a18=(a18+a56);
+  a75=(a75*a85);
+  a18=(a18+a75);
+  a83=(a83*a11);
+  a18=(a18+a83);
+  a01=(a01*a18);
+  if (res[3]!=0) res[3][3]=a01;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_dp5_stages_slide2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f78(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_dp5_stages_slide2_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_dp5_stages_slide2_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_dp5_stages_slide2_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void skyhook_onoff_limits_dp5_stages_slide2_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_dp5_stages_slide2_n_in(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_int skyhook_onoff_limits_dp5_stages_slide2_n_out(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_real skyhook_onoff_limits_dp5_stages_slide2_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_dp5_stages_slide2_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "y";
+    case 1: return "k1";
+    case 2: return "h";
+    case 3: return "u";
+    case 4: return "p";
+    case 5: return "q";
+    case 6: return "b";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* skyhook_onoff_limits_dp5_stages_slide2_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "y_new";
+    case 1: return "k";
+    case 2: return "err";
+    case 3: return "d5";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_dp5_stages_slide2_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    case 3: return casadi_s4;
+    case 4: return casadi_s8;
+    case 5: return casadi_s5;
+    case 6: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* skyhook_onoff_limits_dp5_stages_slide2_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s6;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_dp5_stages_slide2_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7;
+  if (sz_res) *sz_res = 4;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int skyhook_onoff_limits_dp5_stages_slide2_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 7*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 4*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);

@@ -1205,6 +1205,240 @@ int skyhook_limits_dp5_stages_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz
 #define skyhook_limits_dp5_stages_mode_SZ_RES 4
 #define skyhook_limits_dp5_stages_mode_SZ_IW 0
 #define skyhook_limits_dp5_stages_mode_SZ_W 0
+int skyhook_onoff_limits_static(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_static_checkout(void);
+void skyhook_onoff_limits_static_release(int mem);
+void skyhook_onoff_limits_static_incref(void);
+void skyhook_onoff_limits_static_decref(void);
+casadi_int skyhook_onoff_limits_static_n_in(void);
+casadi_int skyhook_onoff_limits_static_n_out(void);
+casadi_real skyhook_onoff_limits_static_default_in(casadi_int i);
+const char* skyhook_onoff_limits_static_name_in(casadi_int i);
+const char* skyhook_onoff_limits_static_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_static_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_static_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_static_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_static_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_static_SZ_ARG 3
+#define skyhook_onoff_limits_static_SZ_RES 1
+#define skyhook_onoff_limits_static_SZ_IW 0
+#define skyhook_onoff_limits_static_SZ_W 0
+int skyhook_onoff_limits_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_switch_checkout(void);
+void skyhook_onoff_limits_switch_release(int mem);
+void skyhook_onoff_limits_switch_incref(void);
+void skyhook_onoff_limits_switch_decref(void);
+casadi_int skyhook_onoff_limits_switch_n_in(void);
+casadi_int skyhook_onoff_limits_switch_n_out(void);
+casadi_real skyhook_onoff_limits_switch_default_in(casadi_int i);
+const char* skyhook_onoff_limits_switch_name_in(casadi_int i);
+const char* skyhook_onoff_limits_switch_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_switch_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_switch_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_switch_SZ_ARG 3
+#define skyhook_onoff_limits_switch_SZ_RES 1
+#define skyhook_onoff_limits_switch_SZ_IW 0
+#define skyhook_onoff_limits_switch_SZ_W 0
+int skyhook_onoff_limits_rates(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_rates_checkout(void);
+void skyhook_onoff_limits_rates_release(int mem);
+void skyhook_onoff_limits_rates_incref(void);
+void skyhook_onoff_limits_rates_decref(void);
+casadi_int skyhook_onoff_limits_rates_n_in(void);
+casadi_int skyhook_onoff_limits_rates_n_out(void);
+casadi_real skyhook_onoff_limits_rates_default_in(casadi_int i);
+const char* skyhook_onoff_limits_rates_name_in(casadi_int i);
+const char* skyhook_onoff_limits_rates_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_rates_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_rates_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_rates_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_rates_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_rates_SZ_ARG 4
+#define skyhook_onoff_limits_rates_SZ_RES 2
+#define skyhook_onoff_limits_rates_SZ_IW 0
+#define skyhook_onoff_limits_rates_SZ_W 0
+int skyhook_onoff_limits_rhs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_rhs_mode_checkout(void);
+void skyhook_onoff_limits_rhs_mode_release(int mem);
+void skyhook_onoff_limits_rhs_mode_incref(void);
+void skyhook_onoff_limits_rhs_mode_decref(void);
+casadi_int skyhook_onoff_limits_rhs_mode_n_in(void);
+casadi_int skyhook_onoff_limits_rhs_mode_n_out(void);
+casadi_real skyhook_onoff_limits_rhs_mode_default_in(casadi_int i);
+const char* skyhook_onoff_limits_rhs_mode_name_in(casadi_int i);
+const char* skyhook_onoff_limits_rhs_mode_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_rhs_mode_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_rhs_mode_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_rhs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_rhs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_rhs_mode_SZ_ARG 4
+#define skyhook_onoff_limits_rhs_mode_SZ_RES 1
+#define skyhook_onoff_limits_rhs_mode_SZ_IW 0
+#define skyhook_onoff_limits_rhs_mode_SZ_W 0
+int skyhook_onoff_limits_outputs_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_outputs_mode_checkout(void);
+void skyhook_onoff_limits_outputs_mode_release(int mem);
+void skyhook_onoff_limits_outputs_mode_incref(void);
+void skyhook_onoff_limits_outputs_mode_decref(void);
+casadi_int skyhook_onoff_limits_outputs_mode_n_in(void);
+casadi_int skyhook_onoff_limits_outputs_mode_n_out(void);
+casadi_real skyhook_onoff_limits_outputs_mode_default_in(casadi_int i);
+const char* skyhook_onoff_limits_outputs_mode_name_in(casadi_int i);
+const char* skyhook_onoff_limits_outputs_mode_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_outputs_mode_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_outputs_mode_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_outputs_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_outputs_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_outputs_mode_SZ_ARG 4
+#define skyhook_onoff_limits_outputs_mode_SZ_RES 7
+#define skyhook_onoff_limits_outputs_mode_SZ_IW 0
+#define skyhook_onoff_limits_outputs_mode_SZ_W 0
+int skyhook_onoff_limits_rhs_slide2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_rhs_slide2_checkout(void);
+void skyhook_onoff_limits_rhs_slide2_release(int mem);
+void skyhook_onoff_limits_rhs_slide2_incref(void);
+void skyhook_onoff_limits_rhs_slide2_decref(void);
+casadi_int skyhook_onoff_limits_rhs_slide2_n_in(void);
+casadi_int skyhook_onoff_limits_rhs_slide2_n_out(void);
+casadi_real skyhook_onoff_limits_rhs_slide2_default_in(casadi_int i);
+const char* skyhook_onoff_limits_rhs_slide2_name_in(casadi_int i);
+const char* skyhook_onoff_limits_rhs_slide2_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_rhs_slide2_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_rhs_slide2_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_rhs_slide2_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_rhs_slide2_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_rhs_slide2_SZ_ARG 4
+#define skyhook_onoff_limits_rhs_slide2_SZ_RES 1
+#define skyhook_onoff_limits_rhs_slide2_SZ_IW 0
+#define skyhook_onoff_limits_rhs_slide2_SZ_W 0
+int skyhook_onoff_limits_outputs_slide2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_outputs_slide2_checkout(void);
+void skyhook_onoff_limits_outputs_slide2_release(int mem);
+void skyhook_onoff_limits_outputs_slide2_incref(void);
+void skyhook_onoff_limits_outputs_slide2_decref(void);
+casadi_int skyhook_onoff_limits_outputs_slide2_n_in(void);
+casadi_int skyhook_onoff_limits_outputs_slide2_n_out(void);
+casadi_real skyhook_onoff_limits_outputs_slide2_default_in(casadi_int i);
+const char* skyhook_onoff_limits_outputs_slide2_name_in(casadi_int i);
+const char* skyhook_onoff_limits_outputs_slide2_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_outputs_slide2_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_outputs_slide2_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_outputs_slide2_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_outputs_slide2_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_outputs_slide2_SZ_ARG 4
+#define skyhook_onoff_limits_outputs_slide2_SZ_RES 7
+#define skyhook_onoff_limits_outputs_slide2_SZ_IW 0
+#define skyhook_onoff_limits_outputs_slide2_SZ_W 0
+int skyhook_onoff_limits_margins2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_margins2_checkout(void);
+void skyhook_onoff_limits_margins2_release(int mem);
+void skyhook_onoff_limits_margins2_incref(void);
+void skyhook_onoff_limits_margins2_decref(void);
+casadi_int skyhook_onoff_limits_margins2_n_in(void);
+casadi_int skyhook_onoff_limits_margins2_n_out(void);
+casadi_real skyhook_onoff_limits_margins2_default_in(casadi_int i);
+const char* skyhook_onoff_limits_margins2_name_in(casadi_int i);
+const char* skyhook_onoff_limits_margins2_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_margins2_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_margins2_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_margins2_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_margins2_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_margins2_SZ_ARG 4
+#define skyhook_onoff_limits_margins2_SZ_RES 2
+#define skyhook_onoff_limits_margins2_SZ_IW 0
+#define skyhook_onoff_limits_margins2_SZ_W 0
+int skyhook_onoff_limits_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_rhs_checkout(void);
+void skyhook_onoff_limits_rhs_release(int mem);
+void skyhook_onoff_limits_rhs_incref(void);
+void skyhook_onoff_limits_rhs_decref(void);
+casadi_int skyhook_onoff_limits_rhs_n_in(void);
+casadi_int skyhook_onoff_limits_rhs_n_out(void);
+casadi_real skyhook_onoff_limits_rhs_default_in(casadi_int i);
+const char* skyhook_onoff_limits_rhs_name_in(casadi_int i);
+const char* skyhook_onoff_limits_rhs_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_rhs_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_rhs_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_rhs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_rhs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_rhs_SZ_ARG 3
+#define skyhook_onoff_limits_rhs_SZ_RES 1
+#define skyhook_onoff_limits_rhs_SZ_IW 0
+#define skyhook_onoff_limits_rhs_SZ_W 0
+int skyhook_onoff_limits_outputs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_outputs_checkout(void);
+void skyhook_onoff_limits_outputs_release(int mem);
+void skyhook_onoff_limits_outputs_incref(void);
+void skyhook_onoff_limits_outputs_decref(void);
+casadi_int skyhook_onoff_limits_outputs_n_in(void);
+casadi_int skyhook_onoff_limits_outputs_n_out(void);
+casadi_real skyhook_onoff_limits_outputs_default_in(casadi_int i);
+const char* skyhook_onoff_limits_outputs_name_in(casadi_int i);
+const char* skyhook_onoff_limits_outputs_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_outputs_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_outputs_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_outputs_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_outputs_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_outputs_SZ_ARG 3
+#define skyhook_onoff_limits_outputs_SZ_RES 7
+#define skyhook_onoff_limits_outputs_SZ_IW 0
+#define skyhook_onoff_limits_outputs_SZ_W 0
+int skyhook_onoff_limits_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_jac_checkout(void);
+void skyhook_onoff_limits_jac_release(int mem);
+void skyhook_onoff_limits_jac_incref(void);
+void skyhook_onoff_limits_jac_decref(void);
+casadi_int skyhook_onoff_limits_jac_n_in(void);
+casadi_int skyhook_onoff_limits_jac_n_out(void);
+casadi_real skyhook_onoff_limits_jac_default_in(casadi_int i);
+const char* skyhook_onoff_limits_jac_name_in(casadi_int i);
+const char* skyhook_onoff_limits_jac_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_jac_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_jac_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_jac_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_jac_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_jac_SZ_ARG 3
+#define skyhook_onoff_limits_jac_SZ_RES 1
+#define skyhook_onoff_limits_jac_SZ_IW 0
+#define skyhook_onoff_limits_jac_SZ_W 0
+int skyhook_onoff_limits_dp5_stages_mode(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_dp5_stages_mode_checkout(void);
+void skyhook_onoff_limits_dp5_stages_mode_release(int mem);
+void skyhook_onoff_limits_dp5_stages_mode_incref(void);
+void skyhook_onoff_limits_dp5_stages_mode_decref(void);
+casadi_int skyhook_onoff_limits_dp5_stages_mode_n_in(void);
+casadi_int skyhook_onoff_limits_dp5_stages_mode_n_out(void);
+casadi_real skyhook_onoff_limits_dp5_stages_mode_default_in(casadi_int i);
+const char* skyhook_onoff_limits_dp5_stages_mode_name_in(casadi_int i);
+const char* skyhook_onoff_limits_dp5_stages_mode_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_dp5_stages_mode_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_dp5_stages_mode_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_dp5_stages_mode_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_dp5_stages_mode_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_dp5_stages_mode_SZ_ARG 7
+#define skyhook_onoff_limits_dp5_stages_mode_SZ_RES 4
+#define skyhook_onoff_limits_dp5_stages_mode_SZ_IW 0
+#define skyhook_onoff_limits_dp5_stages_mode_SZ_W 0
+int skyhook_onoff_limits_dp5_stages_slide2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int skyhook_onoff_limits_dp5_stages_slide2_checkout(void);
+void skyhook_onoff_limits_dp5_stages_slide2_release(int mem);
+void skyhook_onoff_limits_dp5_stages_slide2_incref(void);
+void skyhook_onoff_limits_dp5_stages_slide2_decref(void);
+casadi_int skyhook_onoff_limits_dp5_stages_slide2_n_in(void);
+casadi_int skyhook_onoff_limits_dp5_stages_slide2_n_out(void);
+casadi_real skyhook_onoff_limits_dp5_stages_slide2_default_in(casadi_int i);
+const char* skyhook_onoff_limits_dp5_stages_slide2_name_in(casadi_int i);
+const char* skyhook_onoff_limits_dp5_stages_slide2_name_out(casadi_int i);
+const casadi_int* skyhook_onoff_limits_dp5_stages_slide2_sparsity_in(casadi_int i);
+const casadi_int* skyhook_onoff_limits_dp5_stages_slide2_sparsity_out(casadi_int i);
+int skyhook_onoff_limits_dp5_stages_slide2_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int skyhook_onoff_limits_dp5_stages_slide2_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define skyhook_onoff_limits_dp5_stages_slide2_SZ_ARG 7
+#define skyhook_onoff_limits_dp5_stages_slide2_SZ_RES 4
+#define skyhook_onoff_limits_dp5_stages_slide2_SZ_IW 0
+#define skyhook_onoff_limits_dp5_stages_slide2_SZ_W 0
 void quartercar_casadi_casadi_version(int* major, int* minor, int* patch);
 int quartercar_casadi_casadi_int_size(void);
 int quartercar_casadi_casadi_real_size(void);

@@ -6276,3 +6276,84 @@ void skyhook_limits_dp5_restart(qc_dp5_lanes *s, int64_t n_rows, const int64_t *
                         (was < 0 || (s->mode[i] >> QUARTERCAR_SLIDE_SHIFT) != (was >> QUARTERCAR_SLIDE_SHIFT));
     }
 }
+
+/* One attempted step of every active lane of model skyhook_onoff_limits (p has 9
+ * columns), each with the stage function of its mode (derive/switches.py): the
+ * road at the stage times, then the stages, error terms and dense-output row
+ * in one CasADi function. An accepted step whose mode's indicators cross zero
+ * (at its end, or at a check point inside it: a double crossing) is cut at
+ * the first crossing, where the mode changes and f restarts.
+ * Returns the number of lanes with an event. */
+int64_t skyhook_onoff_limits_dp5_step(qc_dp5_lanes *s) {
+    const casadi_real *arg[skyhook_onoff_limits_dp5_stages_mode_SZ_ARG + skyhook_onoff_limits_dp5_stages_slide2_SZ_ARG + 1] = {0};
+    casadi_real *res[skyhook_onoff_limits_dp5_stages_mode_SZ_RES + skyhook_onoff_limits_dp5_stages_slide2_SZ_RES + 1] = {0};
+    casadi_int iw[skyhook_onoff_limits_dp5_stages_mode_SZ_IW + skyhook_onoff_limits_dp5_stages_slide2_SZ_IW + 1];
+    casadi_real w[skyhook_onoff_limits_dp5_stages_mode_SZ_W + skyhook_onoff_limits_dp5_stages_slide2_SZ_W + 1];
+    double u[6], h, err_terms[4], d5_terms[4];
+    double q[2];  /* 1 / Ms, 1 / Mu */
+    double b[4], hnew, end, xr[1];
+    const double *p;
+    int64_t i, events = 0;
+    int mode, k;
+    arg[2] = &h;
+    arg[3] = u;
+    arg[5] = q;
+    arg[6] = b;
+    res[2] = err_terms;
+    res[3] = d5_terms;
+    for (i = 0; i < s->n_lanes; ++i) {
+        if (s->event[i] != QC_DP5_NONE) continue;
+        h = s->h[i];
+        road_stages(s, i, h, u, 1);
+        arg[0] = s->y + i * 4;
+        arg[1] = s->k + i * 28;
+        arg[4] = p = s->p + i * 9;
+        q[0] = 1.0 / p[0];
+        q[1] = 1.0 / p[1];
+        res[0] = s->y_new + i * 4;
+        res[1] = s->k + i * 28 + 4;
+        mode = s->mode[i];
+        for (k = 0; k < 4; ++k) b[k] = (double)((mode >> k) & 1);
+        switch (mode >> QUARTERCAR_SLIDE_SHIFT) {
+        case 3:
+            skyhook_onoff_limits_dp5_stages_slide2(arg, res, iw, w, 0);
+            break;
+        default:
+            skyhook_onoff_limits_dp5_stages_mode(arg, res, iw, w, 0);
+        }
+        if (control_step(s, i, 4, err_terms, d5_terms, &hnew)) {
+            end = first_crossing(s, i, skyhook_onoff_limits_indicators_eval, SKYHOOK_ONOFF_LIMITS_N_INDICATORS);
+            accept_step(s, i, 4, hnew, end, end < 1.0);
+            if (end < 1.0) {
+                road_inputs(s, i, s->t[i], xr);
+                if (skyhook_onoff_limits_mode_eval(s->y + i * 4, xr, p, mode, s->mode + i) ||
+                    skyhook_onoff_limits_rhs_mode_eval(s->y + i * 4, xr, p, s->mode[i],
+                                             s->k + i * 28))
+                    s->event[i] = QC_DP5_NONFINITE;
+                s->nslide[i] += (s->mode[i] >> QUARTERCAR_SLIDE_SHIFT) != 0 &&
+                                (s->mode[i] >> QUARTERCAR_SLIDE_SHIFT) != (mode >> QUARTERCAR_SLIDE_SHIFT);
+                s->nfev[i] += 1;
+            }
+        }
+        events += pending(s, i);
+    }
+    return events;
+}
+
+void skyhook_onoff_limits_dp5_restart(qc_dp5_lanes *s, int64_t n_rows, const int64_t *rows) {
+    int64_t r, i;
+    int was;
+    double xr[1];
+    for (r = 0; r < n_rows; ++r) {
+        i = rows[r];
+        road_inputs(s, i, s->t[i], xr);
+        was = s->mode[i];
+        if (skyhook_onoff_limits_mode_eval(s->y + i * 4, xr, s->p + i * 9, was,
+                                 s->mode + i) ||
+            skyhook_onoff_limits_rhs_mode_eval(s->y + i * 4, xr, s->p + i * 9,
+                                     s->mode[i], s->k + i * 28))
+            s->event[i] = QC_DP5_NONFINITE;
+        s->nslide[i] += (s->mode[i] >> QUARTERCAR_SLIDE_SHIFT) != 0 &&
+                        (was < 0 || (s->mode[i] >> QUARTERCAR_SLIDE_SHIFT) != (was >> QUARTERCAR_SLIDE_SHIFT));
+    }
+}

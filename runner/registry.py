@@ -27,7 +27,7 @@ from pathlib import Path
 from derive import models
 from derive.spec import ModelDefinition
 
-from ._library import MODEL_INFO, SHIPPED, add_library, load
+from ._library import SHIPPED, add_library, load
 
 #: flags of the compiled user models (those of the package's library, setup.py)
 CFLAGS = ("-std=c99", "-O3", "-fno-math-errno", "-ffp-contract=off", "-fPIC", "-shared")
@@ -146,14 +146,6 @@ def register(definition: ModelDefinition, *, progress: bool | None = None) -> st
     if entry["fingerprint"] != definition.fingerprint():
         raise RuntimeError(f"register: {folder} holds another model; remove it")
     add_library(lib, manifest)
-    MODEL_INFO[name]["sources"] = str(folder)
     _DEFINITIONS[name] = definition
     return name
 
-
-def sources(model: str) -> Path:
-    """The folder of ``model``'s generated C (``generated/`` for a shipped model)."""
-    info = MODEL_INFO[model]
-    if "sources" in info:
-        return Path(info["sources"])
-    return Path(__file__).resolve().parent.parent / "generated"

@@ -131,7 +131,7 @@ def test_compiled_library_is_built_from_the_committed_generated_folder():
 def test_interface_names_orders_and_paper_values():
     assert runner.MODELS == ("passive", "skyhook", "skyhook_onoff", "skyhook_clipped",
                              "groundhook", "hybrid", "quarter_seat", "half_car",
-                             "passive_limits", "skyhook_limits")
+                             "passive_limits", "skyhook_limits", "skyhook_onoff_limits")
     assert runner.STATE_NAMES == ("xs", "xu", "vs", "vu")
     assert runner.rhs("passive").parameter_names == ("Ms", "Mu", "Ks", "Cs", "Kt")
     assert runner.rhs("skyhook").parameter_names == ("Ms", "Mu", "Ks", "Kt", "Csky", "alpha")
@@ -155,7 +155,7 @@ def test_interface_names_orders_and_paper_values():
     assert [i["name"] for i in info["half_car"]["inputs"]] == ["xrf", "xrr"]
     assert [s["name"] for s in info["quarter_seat"]["states"]] == ["xs", "xu", "xh", "vs", "vu",
                                                                    "vh"]
-    for limits in ("passive_limits", "skyhook_limits"):
+    for limits in ("passive_limits", "skyhook_limits", "skyhook_onoff_limits"):
         base = limits.removesuffix("_limits")
         assert info[limits]["states"] == info[base]["states"]
         assert runner.default_params(limits) == runner.default_params(base) | {
@@ -208,7 +208,7 @@ def test_plain_c99_program_uses_generated_folder_alone(tmp_path):
 def test_unknown_model_lists_the_models():
     with pytest.raises(ValueError, match=r"model: expected one of passive, skyhook, .*hybrid, "
                                          r"quarter_seat, half_car, passive_limits, "
-                                         r"skyhook_limits, got 'nosuch'"):
+                                         r"skyhook_limits, skyhook_onoff_limits, got 'nosuch'"):
         runner.rhs("nosuch")
 
 

@@ -4,6 +4,8 @@ References: an event-driven scipy DOP853 with the equations written here, the en
 balance, FMPy's CVode on the FMUs, and the base models they reduce to.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.integrate import simpson, solve_ivp
@@ -13,6 +15,7 @@ import runner.fmu
 from runner.roads import Sine, Step
 
 LIMITS = ("passive_limits", "skyhook_limits")
+ROOT = Path(__file__).resolve().parents[1]
 #: the switches' orientation (derive.switches): set while the upper stop is engaged, the
 #: lower stop is engaged, the wheel flies
 UPPER, LOWER, FLYING = 1, 2, 4
@@ -31,6 +34,9 @@ def _switch_bits(model):
 
 
 def test_the_switches_are_the_stops_and_the_tyre():
+    info = runner.MANIFEST["models"][runner.MODELS.index("skyhook_onoff_limits")]
+    assert [s["discontinuous"] for s in info["switches"]] == [False, False, True, False]
+    assert info["sliding"] == [2] and info["n_indicators"] == 6
     for model in LIMITS:
         assert _switch_bits(model) == {"upper": UPPER, "lower": LOWER, "flying": FLYING}
         info = runner.MANIFEST["models"][runner.MODELS.index(model)]
@@ -156,6 +162,50 @@ def test_without_stops_or_lift_off_the_limit_model_is_its_base_model(model):
         assert np.all(ours.outputs["tire_contact"] == 1.0)
         np.testing.assert_allclose(ours.outputs["tire_force"], theirs.outputs["tire_force"],
                                    rtol=0, atol=1e-8 * np.abs(theirs.outputs["tire_force"]).max())
+
+
+def test_the_on_off_law_with_limits_slides_and_reduces_to_the_on_off_law():
+    # four switches, one of them (the law's) discontinuous: without stops or lift-off the
+    # stops' and tyre's switches never change, and the motion is the on-off law's
+    t = np.linspace(0.01, 2.0, 200)
+    road = Sine(0.05, 2.0)
+    ours = runner.simulate("skyhook_onoff_limits", road, 2.0, t_eval=t,
+                           params={"Kbs": 0.0, "g": 1e6}, rtol=1e-10, atol=1e-13)
+    theirs = runner.simulate("skyhook_onoff", road, 2.0, t_eval=t, rtol=1e-10, atol=1e-13)
+    assert ours.nslide == theirs.nslide >= 1
+    # (its law is switch 2: set 1 << 2, sliding 3 << 8; the on-off law's 1 and 1 << 8)
+    law = ((ours.mode >> 2) & 1) | (((ours.mode >> 8) == 3) << 8)
+    np.testing.assert_array_equal(law, theirs.mode)
+    assert np.all((ours.mode & 0b1011) == 0)  # the stops free, the tyre on the road
+    scale = np.abs(theirs.y).max(axis=1, keepdims=True)
+    assert np.max(np.abs(ours.y - theirs.y) / scale) < 1e-8
+    # with them, on the paper's 0.3 m step: it slides, hits the stops and flies
+    sol = runner.simulate("skyhook_onoff_limits", Step(0.3), 3.0)
+    m = runner.metrics(sol)
+    assert sol.nslide >= 1 and m["bump_stop_impacts"] >= 1 and m["airborne_time"] > 0
+
+
+@pytest.mark.slow
+def test_a_users_piecewise_model_is_hybrid_with_no_code_of_its_own(tmp_path, monkeypatch):
+    """A registered definition with a bump stop and a unilateral tyre (the derive API,
+    nothing else) gets its switches, modes and events derived: it runs as passive_limits."""
+    import dataclasses
+
+    from derive import models
+
+    monkeypatch.setenv("QUARTERCAR_CACHE", str(tmp_path))
+    name = runner.register(dataclasses.replace(models.PASSIVE_LIMITS, name="my_limits"))
+    from runner.compiled import check_model
+
+    info = check_model(name)
+    assert info["hybrid"] and runner.registry.definition(name).name == "my_limits"
+    t = np.linspace(0.01, 3.0, 100)
+    a = runner.simulate(name, Step(0.3), 3.0, t_eval=t)
+    b = runner.simulate("passive_limits", Step(0.3), 3.0, t_eval=t)
+    np.testing.assert_array_equal(a.y, b.y)
+    np.testing.assert_array_equal(a.mode, b.mode)
+    assert runner.metrics(a) == runner.metrics(b)
+    assert info["switches"] == check_model("passive_limits")["switches"]
 
 
 def test_a_grazing_stop_changes_nothing_and_a_short_contact_inside_a_step_is_found():

@@ -41,7 +41,7 @@ def test_markdown_has_the_models_figures_claims_and_validity(report):
     for m in models.MODELS:
         assert f"### Model `{m.name}`" in md
     n = sum(models.SPRUNG in m.bodies for m in models.MODELS)  # the quarter cars
-    assert n == 9
+    assert n == 10
     # (a long equation is set one element per line: "&=")
     for lhs, count in ((r"M_s \ddot{x}_{s}", n), (r"M_u \ddot{x}_{u}", n),
                        (r"M_h \ddot{x}_{h}", 1), (r"I_y \ddot{\theta}", 1),

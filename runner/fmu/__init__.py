@@ -29,12 +29,12 @@ import jinja2
 import sympy as sp
 
 from derive import spec
+from derive.codegen import render_sources
 
 from .._library import MANIFEST, MODEL_INFO
 from ..compiled import check_model
 from ..params import parameter_info, range_text
 from ..registry import definition
-from ..registry import sources as model_sources
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 
@@ -207,10 +207,11 @@ def build_fmu(model: str, outdir: Path, compiler: str | None = None) -> Path:
         root = Path(tmp) / model
         sources = root / "sources"
         sources.mkdir(parents=True)
-        for path in sorted(model_sources(model).iterdir()):
-            # the model's C; not the runner's Dormand-Prince kernels (an FMU's solver is the tool's)
-            if path.suffix in {".c", ".h"} and path.name not in {"quartercar_dopri5.c", "qc_dp5.c"}:
-                shutil.copyfile(path, sources / path.name)
+        # the generated C of this model alone (the templates of generated/, rendered for
+        # it); not the runner's Dormand-Prince kernels (an FMU's solver is the tool's)
+        for name, text in render_sources((definition(model),)).items():
+            if name.endswith((".c", ".h")) and name not in {"quartercar_dopri5.c", "qc_dp5.c"}:
+                (sources / name).write_text(text)
         wrapper = f"{model}_fmi2.c"
         (sources / wrapper).write_text(env.get_template("fmi2_model.c.j2").render(context))
         c_files = sorted(p.name for p in sources.glob("*.c"))
