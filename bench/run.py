@@ -1,6 +1,7 @@
 """``make bench``: every benchmark of bench/, one after the other."""
 
 import dopri5_vs_scipy
+import limits
 import models
 import rhs
 import roads
@@ -13,3 +14,5 @@ if __name__ == "__main__":
     roads.main()
     print()
     models.main()
+    print()
+    limits.main()
