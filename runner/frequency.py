@@ -26,9 +26,10 @@ OUTPUTS = ("body_acc", "deflection", "tire_deflection")
 def check_linear(model: str) -> dict:
     """The specification of a linear ``model``; ValueError for a switching one."""
     info = check_model(model)
-    if not info["linear"]:  # a controllable damper: the law switches
+    if not info["linear"]:  # a law, a stop or a tyre that switches
         raise ValueError(f"model: expected a linear model (passive, skyhook, ...); {model!r} "
-                         "is not linear (its damper switches), so it has no transfer function")
+                         "is not linear (its right-hand side switches), so it has no "
+                         "transfer function")
     return info
 
 
