@@ -240,3 +240,14 @@ def test_on_off_hybrid_agrees_with_an_event_driven_scipy_reference():
     assert len(switches) >= 7 and len(changes) == len(switches)  # measured: 7 on [0, 2] s
     np.testing.assert_allclose(changes, switches, rtol=0, atol=1e-9)
     assert np.max(np.abs(ours.y - y_ref) / scale) < 1e-8  # measured: 6e-11
+
+
+def test_a_mode_decided_across_its_surface_does_not_lock_the_lane():
+    # leaving a sliding motion across the surface, the new mode's indicator can start at
+    # -1e-13: it is not armed until it is >= 0 (before, this lane made a million steps of
+    # zero length at t = 9.99997 s and stopped at max_steps)
+    road = ISO8608("C", 20.0, 200.0, seed=1)
+    sol = runner.simulate("skyhook_onoff", road, 10.0,
+                          params={"cmax": 2761.904761904762, "cmin": 271.42857142857144})
+    assert sol.status == 0 and sol.naccept < 20000 and sol.nslide >= 10
+    assert np.all(np.diff(sol.t) > 0)

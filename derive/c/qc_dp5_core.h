@@ -467,27 +467,43 @@ static QC_DP5_NOINLINE void road_stages(qc_dp5_lanes *s, int64_t i, double h, do
 typedef int (*qc_indicators_fn)(const double *x, const double *u, const double *p, int mode,
                                 double *z);
 
-/* The smallest of the n_indicators event indicators of lane i's mode at state
- * x and time t; NaN and failures count as crossed (-1). */
-static inline double lowest_indicator(qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
-                                      int n_indicators, const double *x, double t) {
-    double z[QC_DP5_MAX_INDICATORS], u[QC_DP5_MAX_INPUTS], lowest;
-    int m;
+/* The event indicators of a model over a step: the function, their number,
+ * and those armed in this step (bit m: indicator m). An indicator that is
+ * negative where the step starts is not armed: the mode was just decided
+ * there by the motion's direction across a surface it sits on, to rounding
+ * (it moves to the mode's side at once); it is armed again from the next
+ * step that starts with it >= 0. */
+typedef struct {
+    qc_indicators_fn fn;
+    int n;
+    uint32_t armed;
+} qc_indicators;
+
+/* The smallest armed event indicator of lane i's mode at state x and time t
+ * (1 when none is armed); NaN and failures count as crossed (-1). With
+ * start, the indicators below zero are disarmed first. */
+static inline double lowest_indicator(qc_dp5_lanes *s, int64_t i, qc_indicators *ind,
+                                      const double *x, double t, int start) {
+    double z[QC_DP5_MAX_INDICATORS], u[QC_DP5_MAX_INPUTS], lowest = 1.0;
+    int m, any = 0;
     road_inputs(s, i, t, u);
-    if (indicators(x, u, s->p + i * s->n_params, s->mode[i], z)) return -1.0;
-    lowest = z[0];
-    for (m = 1; m < n_indicators; ++m)
-        if (!(z[m] >= lowest)) lowest = z[m];
+    if (ind->fn(x, u, s->p + i * s->n_params, s->mode[i], z)) return -1.0;
+    for (m = 0; m < ind->n; ++m) {
+        if (start && z[m] < 0.0) ind->armed &= ~(UINT32_C(1) << m);
+        if (!((ind->armed >> m) & 1)) continue;
+        if (!any || !(z[m] >= lowest)) lowest = z[m];
+        any = 1;
+    }
     return lowest == lowest ? lowest : -1.0;
 }
 
 /* Where on lane i's accepted step an indicator first crosses zero, given
- * that one is >= 0 at theta = lo (g_lo) and negative at theta = hi (g_hi):
- * Illinois regula falsi on the dense output, to 1e-12 of the step. Returns
- * the theta just past the crossing, with the state there in x. */
-static inline double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
-                                  int n_indicators, double lo, double g_lo, double hi,
-                                  double g_hi, double *x) {
+ * that the armed ones are >= 0 at theta = lo (the smallest g_lo) and one is
+ * negative at theta = hi (g_hi): Illinois regula falsi on the dense output,
+ * to 1e-12 of the step. Returns the theta just past the crossing, with the
+ * state there in x. */
+static inline double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators *ind, double lo,
+                                  double g_lo, double hi, double g_hi, double *x) {
     const int64_t n = s->n_states;
     const double t = s->t[i], h = s->h[i], *dense = s->dense + i * QC_DP5_DENSE_ROWS * n;
     double mid, g, x_mid[QC_DP5_MAX_STATES];
@@ -496,7 +512,7 @@ static inline double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators_fn i
         mid = g_lo > 0.0 ? (lo * g_hi - hi * g_lo) / (g_hi - g_lo) : 0.5 * (lo + hi);
         if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
         contd5(dense, n, mid, x_mid, 1);
-        g = lowest_indicator(s, i, indicators, n_indicators, x_mid, t + mid * h);
+        g = lowest_indicator(s, i, ind, x_mid, t + mid * h, 0);
         if (g < 0.0) {
             hi = mid;
             g_hi = g;
@@ -514,31 +530,35 @@ static inline double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators_fn i
 }
 
 /* Where lane i's accepted step (stages done, y_new its end) ends: 1, or theta
- * just past the first zero crossing of the indicators of its mode, with
- * y_new the state there. The indicators are checked at QC_DP5_CHECKS evenly
- * spaced points of the step (its end the last): a double crossing (out and
- * back inside one step) is found when a check point falls between the two;
- * one narrower than that goes unseen. */
+ * just past the first zero crossing of the armed indicators of its mode
+ * (fn, n of them), with y_new the state there. The indicators are checked
+ * where the step starts and at QC_DP5_CHECKS evenly spaced points of it (its
+ * end the last): a double crossing (out and back inside one step) is found
+ * when a check point falls between the two; one narrower than that goes
+ * unseen. */
 #define QC_DP5_CHECKS 4
-static inline double first_crossing(qc_dp5_lanes *s, int64_t i, qc_indicators_fn indicators,
-                                    int n_indicators) {
+static inline double first_crossing(qc_dp5_lanes *s, int64_t i, qc_indicators_fn fn, int n_ind) {
     const int64_t n = s->n_states;
     const double t = s->t[i], h = s->h[i], *dense = s->dense + i * QC_DP5_DENSE_ROWS * n;
     const double t_end = s->flags[i] & QC_DP5_FLAG_LAST ? s->t_stop[i] : t + h;
-    double *y_new = s->y_new + i * n, x[QC_DP5_MAX_STATES], theta, lo = 0.0, g_lo = 1.0, g;
+    double *y_new = s->y_new + i * n, x[QC_DP5_MAX_STATES], theta, lo = 0.0, g_lo, g;
+    qc_indicators ind;
     int c;
+    ind.fn = fn;
+    ind.n = n_ind;
+    ind.armed = ~UINT32_C(0);
+    g_lo = lowest_indicator(s, i, &ind, s->y + i * n, t, 1);
     for (c = 1; c <= QC_DP5_CHECKS; ++c) {
         theta = (double)c / QC_DP5_CHECKS;
         if (c < QC_DP5_CHECKS) {
             contd5(dense, n, theta, x, 1);
-            g = lowest_indicator(s, i, indicators, n_indicators, x, t + theta * h);
+            g = lowest_indicator(s, i, &ind, x, t + theta * h, 0);
         } else {
-            g = lowest_indicator(s, i, indicators, n_indicators, y_new, t_end);
+            g = lowest_indicator(s, i, &ind, y_new, t_end, 0);
         }
         if (g < 0.0) {
             if (c < QC_DP5_CHECKS) memcpy(y_new, x, (size_t)n * sizeof *x);
-            if (c == 1) g_lo = lowest_indicator(s, i, indicators, n_indicators, s->y + i * n, t);
-            return locate_event(s, i, indicators, n_indicators, lo, g_lo, theta, g, y_new);
+            return locate_event(s, i, &ind, lo, g_lo, theta, g, y_new);
         }
         lo = theta;
         g_lo = g;
