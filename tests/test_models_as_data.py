@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import sympy as sp
 import pytest
 from scipy.integrate import solve_ivp
 
@@ -194,6 +195,14 @@ def test_definition_errors_are_clear_value_errors(tmp_path, monkeypatch):
     assert runner.register(ok) == "my_thing"
     with pytest.raises(ValueError, match="taken by another registered model"):
         runner.register(make((LinearSpring("s", 2 * k.symbol, body, road),)))
+    # a force that jumps where the road input crosses a surface: its rates would need the
+    # road's velocity, which is not an input
+    jump = sp.Piecewise((2 * k.symbol, xr.symbol - body.position > sp.Rational(1, 100)),
+                        (k.symbol, True))
+    with pytest.raises(ValueError, match="jumps where .* changes sign, which depends on a "
+                                         "road input"):
+        runner.register(make((LinearSpring("s", jump, body, road),), name="my_jump"))
+    assert "my_jump" not in runner.MODELS and not list(tmp_path.glob("models/*my_jump*"))
 
 
 #: the quarter-car models' numbers at fixed points, written by the code before the models
