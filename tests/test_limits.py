@@ -219,17 +219,35 @@ def test_a_grazing_stop_changes_nothing_and_a_short_contact_inside_a_step_is_fou
     plain = runner.simulate("passive", road, 4.0, t_eval=t, rtol=1e-10, atol=1e-13)
     np.testing.assert_allclose(touching.y, plain.y, rtol=0, atol=1e-9)
     assert np.all(touching.mode == 0)
-    # a little inside it, at a coarse tolerance (steps of ~40 ms): the stop engages for
-    # less than a step, out and back between two step ends; a check point inside the
-    # step finds it, and the contact is located
-    coarse = runner.simulate("passive_limits", road, 4.0, params={"x_def_max": 0.995 * peak},
-                             rtol=1e-3, atol=1e-6)
-    steps = np.diff(coarse.sol.t_old)
-    engaged = coarse.sol.modes & (UPPER | LOWER) != 0
-    assert engaged.any()
-    contact = coarse.sol.h[engaged].sum() / engaged.sum()
-    assert contact < np.median(steps)  # each contact is shorter than a typical step
+    # a contact that begins and ends inside one step, between its check points: at a
+    # coarse tolerance (steps of ~19 ms), the limit 1e-6 below the peak of the coarse
+    # run's own dense output, the stops without force (Kbs = 0: the run is the passive
+    # one up to the event). The deflection over the step is its dense output's quartic,
+    # so the quartic through the indicator's five values finds the dip (without it, the
+    # four check points miss it: measured), and the contact is located where the coarse
+    # run's dense output crosses the limit
+    from scipy.optimize import brentq
 
+    tolerances = {"rtol": 1e-3, "atol": 1e-6}
+    coarse_base = runner.simulate("passive", road, 4.0, **tolerances)
+    coarse_peak = float(runner.sweep("passive", road, 4.0, {"Cs": [1500.0]}, threads=1,
+                                     **tolerances)["max_deflection"][0])
+    limit = (1 - 1e-6) * coarse_peak
+    coarse = runner.simulate("passive_limits", road, 4.0, params={"x_def_max": limit,
+                             "Kbs": 0.0, "g": 1e6}, **tolerances)
+    engaged = np.flatnonzero((coarse.sol.modes & (UPPER | LOWER)) != 0)
+    spans = np.diff(np.append(coarse.sol.t_old, 4.0))  # (steps cut at events end there)
+    assert len(engaged) == 1 and spans[engaged[0]] < np.median(spans) / 50  # measured 1/117
+    entry = coarse.sol.t_old[engaged[0]]
+    k = np.searchsorted(coarse_base.sol.t_old, entry) - 1  # the base run's step holding it
+    a = coarse_base.sol.t_old[k]
+
+    def over(t):
+        x = coarse_base.sol(t)
+        return abs(x[0] - x[1]) - limit
+
+    crossing = brentq(over, a, entry + 1e-5, xtol=1e-14)
+    assert abs(entry - crossing) < 1e-9
 
 @pytest.mark.slow
 @pytest.mark.parametrize("model", LIMITS)

@@ -12,8 +12,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import sympy as sp
 import pytest
+import sympy as sp
 from scipy.integrate import solve_ivp
 
 import runner
@@ -199,8 +199,8 @@ def test_definition_errors_are_clear_value_errors(tmp_path, monkeypatch):
     # road's velocity, which is not an input
     jump = sp.Piecewise((2 * k.symbol, xr.symbol - body.position > sp.Rational(1, 100)),
                         (k.symbol, True))
-    with pytest.raises(ValueError, match="jumps where .* changes sign, which depends on a "
-                                         "road input"):
+    with pytest.raises(ValueError, match=r"jumps where .* changes sign, which depends on a "
+                                         r"road input"):
         runner.register(make((LinearSpring("s", jump, body, road),), name="my_jump"))
     assert "my_jump" not in runner.MODELS and not list(tmp_path.glob("models/*my_jump*"))
 

@@ -480,11 +480,11 @@ typedef struct {
 } qc_indicators;
 
 /* The smallest armed event indicator of lane i's mode at state x and time t
- * (1 when none is armed); NaN and failures count as crossed (-1). With
- * start, the indicators below zero are disarmed first. */
+ * (1 when none is armed), each indicator's value in z; NaN and failures count
+ * as crossed (-1). With start, the indicators below zero are disarmed first. */
 static inline double lowest_indicator(qc_dp5_lanes *s, int64_t i, qc_indicators *ind,
-                                      const double *x, double t, int start) {
-    double z[QC_DP5_MAX_INDICATORS], u[QC_DP5_MAX_INPUTS], lowest = 1.0;
+                                      const double *x, double t, int start, double *z) {
+    double u[QC_DP5_MAX_INPUTS], lowest = 1.0;
     int m, any = 0;
     road_inputs(s, i, t, u);
     if (ind->fn(x, u, s->p + i * s->n_params, s->mode[i], z)) return -1.0;
@@ -506,13 +506,13 @@ static inline double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators *ind
                                   double g_lo, double hi, double g_hi, double *x) {
     const int64_t n = s->n_states;
     const double t = s->t[i], h = s->h[i], *dense = s->dense + i * QC_DP5_DENSE_ROWS * n;
-    double mid, g, x_mid[QC_DP5_MAX_STATES];
+    double mid, g, x_mid[QC_DP5_MAX_STATES], z[QC_DP5_MAX_INDICATORS];
     int side = 0, it;
     for (it = 0; it < 100 && hi - lo > 1e-12; ++it) {
         mid = g_lo > 0.0 ? (lo * g_hi - hi * g_lo) / (g_hi - g_lo) : 0.5 * (lo + hi);
         if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
         contd5(dense, n, mid, x_mid, 1);
-        g = lowest_indicator(s, i, ind, x_mid, t + mid * h, 0);
+        g = lowest_indicator(s, i, ind, x_mid, t + mid * h, 0, z);
         if (g < 0.0) {
             hi = mid;
             g_hi = g;
@@ -529,41 +529,106 @@ static inline double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators *ind
     return hi;
 }
 
+/* The quartic in theta through v[j] at theta = j / 4 (j = 0..4), at s = 4 theta
+ * (Newton's forward differences). */
+static inline double quartic(const double v[5], double s) {
+    const double d1 = v[1] - v[0], d2 = v[2] - 2.0 * v[1] + v[0];
+    const double d3 = v[3] - 3.0 * v[2] + 3.0 * v[1] - v[0];
+    const double d4 = v[4] - 4.0 * v[3] + 6.0 * v[2] - 4.0 * v[1] + v[0];
+    return v[0] + s * (d1 + (s - 1.0) * (0.5 * d2 + (s - 2.0) * (d3 / 6.0
+        + (s - 3.0) * d4 / 24.0)));
+}
+
+/* Whether the quartic through v (as quartic) may dip below zero on [0, 1] between
+ * the samples, all >= 0: its Bernstein coefficients bound it below (the middle
+ * three; the end ones are v[0] and v[4]). If it may, the theta of its
+ * smallest value (searched on 33 points, then a parabola's vertex) in *at. */
+static inline int quartic_dips(const double v[5], double *at) {
+    const double b1 = (-13.0 * v[0] + 48.0 * v[1] - 36.0 * v[2] + 16.0 * v[3] - 3.0 * v[4]) / 12.0;
+    const double b2 = (13.0 * v[0] - 64.0 * v[1] + 120.0 * v[2] - 64.0 * v[3] + 13.0 * v[4]) / 18.0;
+    const double b3 = (-3.0 * v[0] + 16.0 * v[1] - 36.0 * v[2] + 48.0 * v[3] - 13.0 * v[4]) / 12.0;
+    double best, p, left, right, curvature, s;
+    int j, k = 0;
+    if (b1 >= 0.0 && b2 >= 0.0 && b3 >= 0.0) return 0;
+    best = v[0];
+    for (j = 1; j <= 32; ++j) {
+        p = quartic(v, j / 8.0);
+        if (p < best) {
+            best = p;
+            k = j;
+        }
+    }
+    s = k / 8.0;
+    if (k > 0 && k < 32) {  /* the vertex of the parabola through the three around it */
+        left = quartic(v, s - 0.125);
+        right = quartic(v, s + 0.125);
+        curvature = left - 2.0 * best + right;
+        if (curvature > 0.0) s += 0.0625 * (left - right) / curvature;
+        if (quartic(v, s) < best) best = quartic(v, s);
+        else s = k / 8.0;
+    }
+    *at = 0.25 * s;
+    return best < 0.0;
+}
+
 /* Where lane i's accepted step (stages done, y_new its end) ends: 1, or theta
  * just past the first zero crossing of the armed indicators of its mode
- * (fn, n of them), with y_new the state there. The indicators are checked
- * where the step starts and at QC_DP5_CHECKS evenly spaced points of it (its
- * end the last): a double crossing (out and back inside one step) is found
- * when a check point falls between the two; one narrower than that goes
- * unseen. */
+ * (fn, n_ind of them), with y_new the state there. The indicators are
+ * evaluated where the step starts and at QC_DP5_CHECKS = 4 evenly spaced
+ * points of it (its end the last); where all are >= 0 there, an indicator
+ * that may still dip below zero in between (out and back inside one step: a
+ * double crossing) is evaluated where the quartic through its five values is
+ * smallest. That quartic is the indicator itself for one affine in the
+ * states (the dense output is a quartic) and in a road that is polynomial of
+ * degree <= 4 over the step: a double crossing of such an indicator is found
+ * however narrow; of another, when the quartic predicts it. */
 #define QC_DP5_CHECKS 4
 static inline double first_crossing(qc_dp5_lanes *s, int64_t i, qc_indicators_fn fn, int n_ind) {
     const int64_t n = s->n_states;
     const double t = s->t[i], h = s->h[i], *dense = s->dense + i * QC_DP5_DENSE_ROWS * n;
     const double t_end = s->flags[i] & QC_DP5_FLAG_LAST ? s->t_stop[i] : t + h;
-    double *y_new = s->y_new + i * n, x[QC_DP5_MAX_STATES], theta, lo = 0.0, g_lo, g;
+    double *y_new = s->y_new + i * n, x[QC_DP5_MAX_STATES], theta, g[QC_DP5_CHECKS + 1];
+    double z[QC_DP5_CHECKS + 1][QC_DP5_MAX_INDICATORS], v[QC_DP5_CHECKS + 1], at, g_at, lo;
     qc_indicators ind;
-    int c;
+    int c, m, first;
     ind.fn = fn;
     ind.n = n_ind;
     ind.armed = ~UINT32_C(0);
-    g_lo = lowest_indicator(s, i, &ind, s->y + i * n, t, 1);
+    g[0] = lowest_indicator(s, i, &ind, s->y + i * n, t, 1, z[0]);
     for (c = 1; c <= QC_DP5_CHECKS; ++c) {
         theta = (double)c / QC_DP5_CHECKS;
         if (c < QC_DP5_CHECKS) {
             contd5(dense, n, theta, x, 1);
-            g = lowest_indicator(s, i, &ind, x, t + theta * h, 0);
+            g[c] = lowest_indicator(s, i, &ind, x, t + theta * h, 0, z[c]);
         } else {
-            g = lowest_indicator(s, i, &ind, y_new, t_end, 0);
+            g[c] = lowest_indicator(s, i, &ind, y_new, t_end, 0, z[c]);
         }
-        if (g < 0.0) {
+        if (g[c] < 0.0) {
             if (c < QC_DP5_CHECKS) memcpy(y_new, x, (size_t)n * sizeof *x);
-            return locate_event(s, i, &ind, lo, g_lo, theta, g, y_new);
+            return locate_event(s, i, &ind, theta - 1.0 / QC_DP5_CHECKS, g[c - 1], theta, g[c],
+                                y_new);
         }
-        lo = theta;
-        g_lo = g;
     }
-    return 1.0;
+    /* every armed indicator >= 0 at the five points: one that dips in between? */
+    first = 0;
+    at = 2.0;
+    for (m = 0; m < n_ind; ++m) {
+        double where;
+        if (!((ind.armed >> m) & 1)) continue;
+        for (c = 0; c <= QC_DP5_CHECKS; ++c) v[c] = z[c][m];
+        if (quartic_dips(v, &where) && where < at) {
+            at = where;
+            first = 1;
+        }
+    }
+    if (!first || !(at > 0.0 && at < 1.0)) return 1.0;
+    contd5(dense, n, at, x, 1);
+    g_at = lowest_indicator(s, i, &ind, x, t + at * h, 0, z[0]);
+    if (!(g_at < 0.0)) return 1.0;  /* (the quartic was not the indicator: no crossing) */
+    c = (int)(at * QC_DP5_CHECKS);  /* the check point before it, all >= 0 there */
+    lo = (double)c / QC_DP5_CHECKS;
+    memcpy(y_new, x, (size_t)n * sizeof *x);
+    return locate_event(s, i, &ind, lo, g[c], at, g_at, y_new);
 }
 
 #endif /* QC_DP5_CORE_H */
