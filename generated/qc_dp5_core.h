@@ -502,7 +502,7 @@ static inline double lowest_indicator(qc_dp5_lanes *s, int64_t i, qc_indicators 
  * negative at theta = hi (g_hi): Illinois regula falsi on the dense output,
  * to 1e-12 of the step. Returns the theta just past the crossing, with the
  * state there in x. */
-static inline double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators *ind, double lo,
+static QC_DP5_NOINLINE double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators *ind, double lo,
                                   double g_lo, double hi, double g_hi, double *x) {
     const int64_t n = s->n_states;
     const double t = s->t[i], h = s->h[i], *dense = s->dense + i * QC_DP5_DENSE_ROWS * n;
@@ -543,7 +543,7 @@ static inline double quartic(const double v[5], double s) {
  * the samples, all >= 0: its Bernstein coefficients bound it below (the middle
  * three; the end ones are v[0] and v[4]). If it may, the theta of its
  * smallest value (searched on 33 points, then a parabola's vertex) in *at. */
-static inline int quartic_dips(const double v[5], double *at) {
+static QC_DP5_NOINLINE int quartic_dips(const double v[5], double *at) {
     const double b1 = (-13.0 * v[0] + 48.0 * v[1] - 36.0 * v[2] + 16.0 * v[3] - 3.0 * v[4]) / 12.0;
     const double b2 = (13.0 * v[0] - 64.0 * v[1] + 120.0 * v[2] - 64.0 * v[3] + 13.0 * v[4]) / 18.0;
     const double b3 = (-3.0 * v[0] + 16.0 * v[1] - 36.0 * v[2] + 48.0 * v[3] - 13.0 * v[4]) / 12.0;
@@ -581,9 +581,12 @@ static inline int quartic_dips(const double v[5], double *at) {
  * smallest. That quartic is the indicator itself for one affine in the
  * states (the dense output is a quartic) and in a road that is polynomial of
  * degree <= 4 over the step: a double crossing of such an indicator is found
- * however narrow; of another, when the quartic predicts it. */
+ * however narrow; of another, when the quartic predicts it. Not inlined, nor
+ * the search and the location: inlined into every hybrid kernel, they used up
+ * the compiler's inlining budget of the unit, and the blocked kernels of the
+ * other models (not inlining their step's finish) ran up to 3.6x slower. */
 #define QC_DP5_CHECKS 4
-static inline double first_crossing(qc_dp5_lanes *s, int64_t i, qc_indicators_fn fn, int n_ind) {
+static QC_DP5_NOINLINE double first_crossing(qc_dp5_lanes *s, int64_t i, qc_indicators_fn fn, int n_ind) {
     const int64_t n = s->n_states;
     const double t = s->t[i], h = s->h[i], *dense = s->dense + i * QC_DP5_DENSE_ROWS * n;
     const double t_end = s->flags[i] & QC_DP5_FLAG_LAST ? s->t_stop[i] : t + h;
