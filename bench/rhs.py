@@ -22,11 +22,12 @@ def _median_seconds(call, number: int, repeat: int = 15) -> float:
 
 def _model_row(model: str) -> str:
     f = runner.rhs(model)
-    p = np.array([runner.PAPER_PARAMS[n] for n in f.parameter_names])
+    info = runner.MANIFEST["models"][runner.MODELS.index(model)]
+    p = np.array([runner.default_params(model)[n] for n in f.parameter_names])
     rng = np.random.default_rng(0)
     lanes = 10_000
-    x = rng.normal(size=(lanes, 4))
-    u = rng.normal(size=(lanes, 1))
+    x = rng.normal(size=(lanes, len(info["states"])))
+    u = rng.normal(size=(lanes, len(info["inputs"])))
     pl = np.tile(p, (lanes, 1))
     f(x, u, pl)  # warm up
     per_lane = _median_seconds(lambda: f(x, u, pl), number=200) / lanes
@@ -34,7 +35,7 @@ def _model_row(model: str) -> str:
     single = _median_seconds(lambda: f(x1, u1, p), number=20_000)
     cf = casadi_functions(model)["rhs"]
     casadi_call = _median_seconds(lambda: cf(x1, u1, p), number=2_000)
-    return f"{model:<16}{per_lane * 1e9:>22.1f}{single * 1e6:>18.2f}{casadi_call * 1e6:>28.1f}"
+    return f"{model:<22}{per_lane * 1e9:>16.1f}{single * 1e6:>18.2f}{casadi_call * 1e6:>28.1f}"
 
 
 def warm_up(seconds: float = 0.5) -> None:
@@ -47,10 +48,11 @@ def warm_up(seconds: float = 0.5) -> None:
 def main() -> None:
     warm_up()
     print("runner.rhs: generated C through ctypes (median of 15 repeats)")
-    print(f"{'model':<16}{'ns/lane (1e4 lanes)':>22}{'single call [us]':>18}"
+    print(f"{'model':<22}{'ns/lane (1e4 lanes)':>16}{'single call [us]':>18}"
           f"{'casadi.Function call [us]':>28}")
     for model in runner.MODELS:
         print(_model_row(model))
+
 
 if __name__ == "__main__":
     main()
