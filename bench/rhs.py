@@ -35,7 +35,7 @@ def _model_row(model: str) -> str:
     single = _median_seconds(lambda: f(x1, u1, p), number=20_000)
     cf = casadi_functions(model)["rhs"]
     casadi_call = _median_seconds(lambda: cf(x1, u1, p), number=2_000)
-    return f"{model:<22}{per_lane * 1e9:>16.1f}{single * 1e6:>18.2f}{casadi_call * 1e6:>28.1f}"
+    return f"{model:<22}{per_lane * 1e9:>20.1f}{single * 1e6:>18.2f}{casadi_call * 1e6:>28.1f}"
 
 
 def warm_up(seconds: float = 0.5) -> None:
@@ -48,7 +48,7 @@ def warm_up(seconds: float = 0.5) -> None:
 def main() -> None:
     warm_up()
     print("runner.rhs: generated C through ctypes (median of 15 repeats)")
-    print(f"{'model':<22}{'ns/lane (1e4 lanes)':>16}{'single call [us]':>18}"
+    print(f"{'model':<22}{'ns/lane (1e4 lanes)':>20}{'single call [us]':>18}"
           f"{'casadi.Function call [us]':>28}")
     for model in runner.MODELS:
         print(_model_row(model))
