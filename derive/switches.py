@@ -10,8 +10,8 @@ that the switch is clear at rest (x = 0, u = 0, default parameters) wherever it
 is not on its surface there, and its denominators are cleared (a ratio N / D
 becomes N D: the same sign, no pole).
 
-A **mode** is the state of every switch: an integer whose bit k is switch k
-(:func:`mode_bits`), plus, for a switch whose right-hand side jumps across its
+A **mode** is the state of every switch: an integer whose bit k is switch k,
+plus, for a switch whose right-hand side jumps across its
 surface (a *discontinuous* switch), the sliding motion on that surface
 (``SLIDE_SHIFT``). In each mode the model is smooth: its expressions with each
 switch's condition replaced by the mode's bit (:attr:`HybridForm.rhs`, in the
@@ -252,11 +252,6 @@ def in_rest_mode(definition: ModelDefinition, expr: sp.Expr) -> sp.Expr:
         return sp.sympify(expr)
     indicators = [s.indicator for s in form.switches]
     return in_bits(definition, expr, indicators, form.bits).subs({b: 0 for b in form.bits})
-
-
-def mode_bits(mode: int, n_switches: int) -> tuple[int, ...]:
-    """The bits of a mode (0 clear, 1 set), switch by switch; a sliding switch's is 0."""
-    return tuple((mode >> k) & 1 for k in range(n_switches))
 
 
 def output_switches(definition: ModelDefinition, index: int) -> list[int]:
