@@ -3,6 +3,7 @@
  * Written by `make derive` (sympy 1.14.0, casadi 3.8.2); do not edit.
  */
 #include <math.h>
+#include <stddef.h>
 
 #include "quartercar.h"
 
@@ -22,11 +23,11 @@ static const char quartercar_manifest_json[] = {
     46, 48, 34, 44, 10, 32, 32, 32, 32, 34, 99, 97, 115, 97, 100, 105,
     34, 58, 32, 34, 51, 46, 56, 46, 50, 34, 10, 32, 32, 125, 44, 10,
     32, 32, 34, 105, 110, 112, 117, 116, 115, 95, 115, 104, 97, 50, 53, 54,
-    34, 58, 32, 34, 99, 55, 54, 101, 48, 55, 97, 49, 56, 99, 98, 55,
-    97, 56, 101, 99, 52, 53, 55, 102, 48, 53, 98, 48, 56, 55, 52, 98,
-    52, 98, 50, 99, 97, 97, 53, 48, 100, 97, 52, 102, 97, 55, 57, 54,
-    102, 53, 101, 48, 97, 56, 98, 53, 102, 50, 49, 101, 53, 49, 97, 97,
-    52, 57, 54, 101, 34, 44, 10, 32, 32, 34, 112, 97, 114, 97, 109, 101,
+    34, 58, 32, 34, 52, 97, 98, 53, 50, 56, 49, 51, 49, 55, 97, 49,
+    50, 49, 98, 51, 52, 100, 102, 101, 101, 99, 49, 48, 54, 48, 56, 99,
+    99, 49, 53, 54, 56, 97, 55, 52, 49, 49, 52, 102, 51, 98, 57, 55,
+    52, 52, 55, 54, 52, 97, 55, 51, 52, 54, 50, 102, 97, 55, 52, 98,
+    54, 51, 99, 54, 34, 44, 10, 32, 32, 34, 112, 97, 114, 97, 109, 101,
     116, 101, 114, 115, 34, 58, 32, 91, 10, 32, 32, 32, 32, 123, 10, 32,
     32, 32, 32, 32, 32, 34, 110, 97, 109, 101, 34, 58, 32, 34, 77, 115,
     34, 44, 10, 32, 32, 32, 32, 32, 32, 34, 117, 110, 105, 116, 34, 58,
@@ -5057,8 +5058,8 @@ static int skyhook_onoff_outputs_slide0_at(const double *x, const double *u, con
 /* Whether the right-hand side of skyhook_onoff may jump across each switch's surface. */
 static const int skyhook_onoff_discontinuous[1] = { 1 };
 
-/* The checks of every evaluation, then g[1] and the bits b[1] of mode (a sliding
- * switch's 0). */
+/* The checks of every evaluation, then the bits b[1] of mode (a sliding switch's
+ * 0), and with g the indicators g[1]. */
 static int skyhook_onoff_start(const double *x, const double *u, const double *p, int mode,
                             double *g, double *b) {
     double *out[1];
@@ -5067,6 +5068,7 @@ static int skyhook_onoff_start(const double *x, const double *u, const double *p
     if (!all_finite(u, 1)) return QUARTERCAR_NONFINITE_U;
     if (!all_finite(p, 6)) return QUARTERCAR_NONFINITE_P;
     for (k = 0; k < 1; ++k) b[k] = mode >= 0 ? (double)((mode >> k) & 1) : 0.0;
+    if (!g) return QUARTERCAR_OK;
     out[0] = g;
     return skyhook_onoff_switch_at(x, u, p, b, out);
 }
@@ -5153,8 +5155,8 @@ int skyhook_onoff_indicators_eval(const double *x, const double *u, const double
 }
 
 int skyhook_onoff_rhs_mode_eval(const double *x, const double *u, const double *p, int mode, double *xdot) {
-    double g[1], b[1], *out[1];
-    int status = skyhook_onoff_start(x, u, p, mode, g, b);
+    double b[1], *out[1];
+    int status = skyhook_onoff_start(x, u, p, mode, NULL, b);
     if (status != QUARTERCAR_OK) return status;
     out[0] = xdot;
     switch (mode >= 0 ? mode >> QUARTERCAR_SLIDE_SHIFT : 0) {
@@ -5166,8 +5168,8 @@ int skyhook_onoff_rhs_mode_eval(const double *x, const double *u, const double *
 }
 
 int skyhook_onoff_outputs_mode_eval(const double *x, const double *u, const double *p, int mode, double *y) {
-    double g[1], b[1], *out[5];
-    int j, status = skyhook_onoff_start(x, u, p, mode, g, b);
+    double b[1], *out[5];
+    int j, status = skyhook_onoff_start(x, u, p, mode, NULL, b);
     if (status != QUARTERCAR_OK) return status;
     for (j = 0; j < 5; ++j) out[j] = y + j;
     switch (mode >= 0 ? mode >> QUARTERCAR_SLIDE_SHIFT : 0) {
@@ -6231,8 +6233,8 @@ static int passive_limits_outputs_mode_at(const double *x, const double *u, cons
 /* Whether the right-hand side of passive_limits may jump across each switch's surface. */
 static const int passive_limits_discontinuous[3] = { 0, 0, 0 };
 
-/* The checks of every evaluation, then g[3] and the bits b[3] of mode (a sliding
- * switch's 0). */
+/* The checks of every evaluation, then the bits b[3] of mode (a sliding switch's
+ * 0), and with g the indicators g[3]. */
 static int passive_limits_start(const double *x, const double *u, const double *p, int mode,
                             double *g, double *b) {
     double *out[1];
@@ -6241,6 +6243,7 @@ static int passive_limits_start(const double *x, const double *u, const double *
     if (!all_finite(u, 1)) return QUARTERCAR_NONFINITE_U;
     if (!all_finite(p, 8)) return QUARTERCAR_NONFINITE_P;
     for (k = 0; k < 3; ++k) b[k] = mode >= 0 ? (double)((mode >> k) & 1) : 0.0;
+    if (!g) return QUARTERCAR_OK;
     out[0] = g;
     return passive_limits_switch_at(x, u, p, b, out);
 }
@@ -6317,8 +6320,8 @@ int passive_limits_indicators_eval(const double *x, const double *u, const doubl
 }
 
 int passive_limits_rhs_mode_eval(const double *x, const double *u, const double *p, int mode, double *xdot) {
-    double g[3], b[3], *out[1];
-    int status = passive_limits_start(x, u, p, mode, g, b);
+    double b[3], *out[1];
+    int status = passive_limits_start(x, u, p, mode, NULL, b);
     if (status != QUARTERCAR_OK) return status;
     out[0] = xdot;
     switch (mode >= 0 ? mode >> QUARTERCAR_SLIDE_SHIFT : 0) {
@@ -6328,8 +6331,8 @@ int passive_limits_rhs_mode_eval(const double *x, const double *u, const double 
 }
 
 int passive_limits_outputs_mode_eval(const double *x, const double *u, const double *p, int mode, double *y) {
-    double g[3], b[3], *out[7];
-    int j, status = passive_limits_start(x, u, p, mode, g, b);
+    double b[3], *out[7];
+    int j, status = passive_limits_start(x, u, p, mode, NULL, b);
     if (status != QUARTERCAR_OK) return status;
     for (j = 0; j < 7; ++j) out[j] = y + j;
     switch (mode >= 0 ? mode >> QUARTERCAR_SLIDE_SHIFT : 0) {
@@ -6581,8 +6584,8 @@ static int skyhook_limits_outputs_mode_at(const double *x, const double *u, cons
 /* Whether the right-hand side of skyhook_limits may jump across each switch's surface. */
 static const int skyhook_limits_discontinuous[3] = { 0, 0, 0 };
 
-/* The checks of every evaluation, then g[3] and the bits b[3] of mode (a sliding
- * switch's 0). */
+/* The checks of every evaluation, then the bits b[3] of mode (a sliding switch's
+ * 0), and with g the indicators g[3]. */
 static int skyhook_limits_start(const double *x, const double *u, const double *p, int mode,
                             double *g, double *b) {
     double *out[1];
@@ -6591,6 +6594,7 @@ static int skyhook_limits_start(const double *x, const double *u, const double *
     if (!all_finite(u, 1)) return QUARTERCAR_NONFINITE_U;
     if (!all_finite(p, 9)) return QUARTERCAR_NONFINITE_P;
     for (k = 0; k < 3; ++k) b[k] = mode >= 0 ? (double)((mode >> k) & 1) : 0.0;
+    if (!g) return QUARTERCAR_OK;
     out[0] = g;
     return skyhook_limits_switch_at(x, u, p, b, out);
 }
@@ -6667,8 +6671,8 @@ int skyhook_limits_indicators_eval(const double *x, const double *u, const doubl
 }
 
 int skyhook_limits_rhs_mode_eval(const double *x, const double *u, const double *p, int mode, double *xdot) {
-    double g[3], b[3], *out[1];
-    int status = skyhook_limits_start(x, u, p, mode, g, b);
+    double b[3], *out[1];
+    int status = skyhook_limits_start(x, u, p, mode, NULL, b);
     if (status != QUARTERCAR_OK) return status;
     out[0] = xdot;
     switch (mode >= 0 ? mode >> QUARTERCAR_SLIDE_SHIFT : 0) {
@@ -6678,8 +6682,8 @@ int skyhook_limits_rhs_mode_eval(const double *x, const double *u, const double 
 }
 
 int skyhook_limits_outputs_mode_eval(const double *x, const double *u, const double *p, int mode, double *y) {
-    double g[3], b[3], *out[7];
-    int j, status = skyhook_limits_start(x, u, p, mode, g, b);
+    double b[3], *out[7];
+    int j, status = skyhook_limits_start(x, u, p, mode, NULL, b);
     if (status != QUARTERCAR_OK) return status;
     for (j = 0; j < 7; ++j) out[j] = y + j;
     switch (mode >= 0 ? mode >> QUARTERCAR_SLIDE_SHIFT : 0) {
@@ -6979,8 +6983,8 @@ static int skyhook_onoff_limits_outputs_slide2_at(const double *x, const double 
 /* Whether the right-hand side of skyhook_onoff_limits may jump across each switch's surface. */
 static const int skyhook_onoff_limits_discontinuous[4] = { 0, 0, 1, 0 };
 
-/* The checks of every evaluation, then g[4] and the bits b[4] of mode (a sliding
- * switch's 0). */
+/* The checks of every evaluation, then the bits b[4] of mode (a sliding switch's
+ * 0), and with g the indicators g[4]. */
 static int skyhook_onoff_limits_start(const double *x, const double *u, const double *p, int mode,
                             double *g, double *b) {
     double *out[1];
@@ -6989,6 +6993,7 @@ static int skyhook_onoff_limits_start(const double *x, const double *u, const do
     if (!all_finite(u, 1)) return QUARTERCAR_NONFINITE_U;
     if (!all_finite(p, 9)) return QUARTERCAR_NONFINITE_P;
     for (k = 0; k < 4; ++k) b[k] = mode >= 0 ? (double)((mode >> k) & 1) : 0.0;
+    if (!g) return QUARTERCAR_OK;
     out[0] = g;
     return skyhook_onoff_limits_switch_at(x, u, p, b, out);
 }
@@ -7075,8 +7080,8 @@ int skyhook_onoff_limits_indicators_eval(const double *x, const double *u, const
 }
 
 int skyhook_onoff_limits_rhs_mode_eval(const double *x, const double *u, const double *p, int mode, double *xdot) {
-    double g[4], b[4], *out[1];
-    int status = skyhook_onoff_limits_start(x, u, p, mode, g, b);
+    double b[4], *out[1];
+    int status = skyhook_onoff_limits_start(x, u, p, mode, NULL, b);
     if (status != QUARTERCAR_OK) return status;
     out[0] = xdot;
     switch (mode >= 0 ? mode >> QUARTERCAR_SLIDE_SHIFT : 0) {
@@ -7088,8 +7093,8 @@ int skyhook_onoff_limits_rhs_mode_eval(const double *x, const double *u, const d
 }
 
 int skyhook_onoff_limits_outputs_mode_eval(const double *x, const double *u, const double *p, int mode, double *y) {
-    double g[4], b[4], *out[7];
-    int j, status = skyhook_onoff_limits_start(x, u, p, mode, g, b);
+    double b[4], *out[7];
+    int j, status = skyhook_onoff_limits_start(x, u, p, mode, NULL, b);
     if (status != QUARTERCAR_OK) return status;
     for (j = 0; j < 7; ++j) out[j] = y + j;
     switch (mode >= 0 ? mode >> QUARTERCAR_SLIDE_SHIFT : 0) {
