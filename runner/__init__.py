@@ -5,13 +5,15 @@ parameter values, ``runner.rhs(model)`` evaluates a model's generated C
 right-hand side over many lanes at once, ``runner.simulate`` and
 ``runner.sweep`` integrate them with the Dormand-Prince runner
 (:mod:`runner.dopri5`) over the roads of :mod:`runner.roads`, ``runner.metrics``
-reduces a run to ride and road-holding metrics, and ``runner.stationary_metrics``
-gives the exact stationary values of the linear models on an ISO 8608 road.
+reduces a run to ride and road-holding metrics, ``runner.stationary_metrics``
+gives the exact stationary values of the linear models on an ISO 8608 road, and
+``runner.optimize`` finds the best design under constraints (:mod:`runner.design`).
 """
 
 from . import dopri5, roads
 from ._library import MANIFEST, OUTPUT_NAMES, STATE_NAMES
 from .compiled import jacobian, outputs, rhs
+from .design import OptimizeResult, optimize
 from .frequency import frequency_response
 from .metrics import metrics
 from .params import PAPER_PARAMS, default_params
@@ -28,6 +30,7 @@ __all__ = [
     "OUTPUT_NAMES",
     "PAPER_PARAMS",
     "STATE_NAMES",
+    "OptimizeResult",
     "Solution",
     "SweepResult",
     "default_params",
@@ -35,6 +38,7 @@ __all__ = [
     "frequency_response",
     "jacobian",
     "metrics",
+    "optimize",
     "outputs",
     "register",
     "rhs",

@@ -1,4 +1,4 @@
-"""Command line: ``python -m runner simulate ...`` and ``python -m runner report``.
+"""Command line: ``python -m runner simulate ...``, ``optimize ...`` and ``report``.
 
 Bad input (argparse's usage errors included) exits with status 2 and one
 line on stderr, and writes no output file. Warnings (a run longer than its
@@ -129,11 +129,40 @@ def _parser() -> _Parser:
                      help="output interval [s]: rows at every multiple of dt, and t-end "
                           "(default: every accepted step)")
     sim.add_argument("-o", "--output", required=True, help="CSV file to write, - for stdout")
+    opt = commands.add_parser("optimize", help="the best design in bounds under constraints "
+                                                "(runner.optimize); print it, write the "
+                                                "candidates as CSV")
+    opt.add_argument("--model", required=True, choices=MODELS)
+    opt.add_argument("--road", required=True, choices=tuple(_ROAD_OPTIONS))
+    for name, (kind, text) in _ROAD_ARGUMENTS.items():
+        opt.add_argument(f"--{name.replace('_', '-')}", type=kind, help=text)
+    opt.add_argument("--t-end", type=_number,
+                     help="simulate every candidate this long [s] (default: the exact "
+                          "stationary metrics of a linear model on an ISO 8608 road)")
+    opt.add_argument("--objective", required=True, help="the metric to minimise")
+    opt.add_argument("--bound", action="append", type=_range, default=[],
+                     metavar="NAME=LO:HI", help="a parameter's range (repeatable, at least one)")
+    opt.add_argument("--constraint", action="append", type=_assignment, default=[],
+                     metavar="METRIC=MAX", help="an upper bound on a metric (repeatable)")
+    opt.add_argument("--set", action="append", type=_assignment, default=[], metavar="NAME=VALUE",
+                     help="set another parameter of the model (repeatable)")
+    opt.add_argument("--method", choices=("SLSQP", "zoom", "grid"),
+                     help="the local stage (default: SLSQP, stationary; zoom, time domain)")
+    opt.add_argument("-o", "--output", help="CSV file of every candidate (the history)")
     rep = commands.add_parser("report", help="run the paper's studies, write the report folder")
     rep.add_argument("-o", "--output", default="report", help="folder to write (default: report)")
     rep.add_argument("--quick", action="store_true", help="small grids (a fast preview)")
     rep.add_argument("--no-pdf", action="store_true", help="do not compile report.tex")
     return parser
+
+
+def _range(text: str) -> tuple[str, tuple[float, float]]:
+    """``NAME=LO:HI`` as (name, (lo, hi))."""
+    name, sep, value = text.partition("=")
+    low, colon, high = value.partition(":")
+    if not (sep and colon and name.isidentifier()):
+        raise argparse.ArgumentTypeError(f"expected NAME=LO:HI, got {text!r}")
+    return name, (_number(low), _number(high))
 
 
 def _road(args: argparse.Namespace) -> roads.Road:
@@ -195,11 +224,7 @@ def _check_output(path: str) -> None:
 
 def _simulate(args: argparse.Namespace) -> None:
     _check_output(args.output)
-    used = check_model(args.model)["parameters"]
-    unused = [name for name, _ in args.set if name not in used and name in known_parameters()]
-    if unused:
-        raise UsageError(f"--set {unused[0]}: the model {args.model} does not use it (its "
-                         f"parameters: {', '.join(used)})")
+    _check_used(args.model, [name for name, _ in args.set], "--set")
     road = _road(args)
     if args.t_end <= 0:
         raise UsageError(f"--t-end: expected a value > 0 [s], got {args.t_end:g}")
@@ -234,6 +259,41 @@ def _simulate(args: argparse.Namespace) -> None:
         write_csv(args.output, header, rows())
 
 
+def _check_used(model: str, names: Sequence[str], option: str) -> None:
+    used = check_model(model)["parameters"]
+    unused = [name for name in names if name not in used and name in known_parameters()]
+    if unused:
+        raise UsageError(f"{option} {unused[0]}: the model {model} does not use it (its "
+                         f"parameters: {', '.join(used)})")
+
+
+def _optimize(args: argparse.Namespace) -> None:
+    from .design import optimize
+
+    if args.output is not None:
+        _check_output(args.output)
+        if args.output == "-":
+            raise UsageError("-o: expected a file name (the optimum is printed on stdout)")
+    if not args.bound:
+        raise UsageError("--bound: expected at least one NAME=LO:HI")
+    _check_used(args.model, [name for name, _ in args.bound], "--bound")
+    _check_used(args.model, [name for name, _ in args.set], "--set")
+    if args.t_end is not None and args.t_end <= 0:
+        raise UsageError(f"--t-end: expected a value > 0 [s], got {args.t_end:g}")
+    result = optimize(args.model, _road(args), args.t_end, objective=args.objective,
+                      bounds=dict(args.bound), constraints=dict(args.constraint) or None,
+                      params=dict(args.set), method=args.method)
+    print(f"{'optimum' if result.success else 'no feasible design; least violating'}: "
+          + ", ".join(f"{k} = {v:.6g}" for k, v in result.x.items()))
+    print(f"{args.objective} = {result.fun:.6g}"
+          + "".join(f", {k} = {result.metrics[k]:.6g} (<= {b:g})"
+                    for k, b in args.constraint))
+    print(f"{result.nsim} {'evaluations' if args.t_end is None else 'simulations'}; "
+          f"{result.message}")
+    if args.output is not None:
+        result.history.to_csv(args.output)
+
+
 def _report(args: argparse.Namespace) -> None:
     from .report import BeyondConfig, StudyConfig, build  # matplotlib, SymPy: only here
 
@@ -248,6 +308,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = _parser().parse_args(argv)
         if args.command == "simulate":
             _simulate(args)
+        elif args.command == "optimize":
+            _optimize(args)
         elif args.command == "report":
             _report(args)
     except (UsageError, ValueError) as error:

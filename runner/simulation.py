@@ -329,9 +329,29 @@ def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Seque
     SweepResult
     """
     check_model(model)
+    axes, points = _grid_points(grid)
+    return sweep_points(model, road, t_end, points, axes=axes, params=params, rtol=rtol,
+                        atol=atol, t_eval=t_eval, executor=executor, batch_size=batch_size,
+                        threads=threads, progress=progress, metrics=metrics,
+                        sample_rate=sample_rate, t_start=t_start, max_steps=max_steps,
+                        max_step=max_step, max_memory=max_memory)
+
+
+def sweep_points(model: str, road: Road | tuple, t_end: float, points: dict[str, np.ndarray], *,
+                 axes: dict[str, np.ndarray] | None = None, params: Mapping | None = None,
+                 rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
+                 executor: Executor | None = None, batch_size: int = 8192,
+                 threads: int | None = None, progress: bool | None = None,
+                 metrics: bool = False, sample_rate: float = 1000.0,
+                 t_start: float | None = None, max_steps: int = MAX_STEPS,
+                 max_step: float = math.inf, max_memory: float = MAX_MEMORY) -> SweepResult:
+    """:func:`sweep` at given points: ``points`` name -> values (N,), one lane per index
+    (not a product); ``axes`` the grid they come from, if any (for
+    :meth:`SweepResult.grid`). The other arguments are :func:`sweep`'s."""
+    check_model(model)
     t_end = positive_number("t_end", t_end, "s")
     batch_size = count("batch_size", batch_size)
-    axes, points = _grid_points(grid)
+    axes = dict(points) if axes is None else axes
     values, inputs = _sweep_lanes(model, road, t_end, points, params)
     n_points = len(next(iter(points.values())))
     p = parameter_matrix(model, values, n_points)

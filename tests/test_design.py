@@ -1,0 +1,133 @@
+"""runner.optimize: stationary and time-domain designs against searches written here."""
+
+import re
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize_scalar
+
+import runner
+from runner.roads import ISO8608, Step
+
+ROAD = ISO8608("C", 20.0, 1000.0)
+
+
+def test_stationary_optimum_of_the_passive_damper_is_the_scalar_search():
+    result = runner.optimize("passive", ROAD, objective="rms_body_acc_wk",
+                             bounds={"Cs": (100.0, 10000.0)})
+
+    def comfort(cs):
+        return runner.stationary_metrics("passive", ROAD, params={"Cs": cs})["rms_body_acc_wk"]
+
+    reference = minimize_scalar(comfort, bounds=(100.0, 10000.0), method="bounded",
+                                options={"xatol": 1e-6})
+    assert result.success
+    assert result.x["Cs"] == pytest.approx(reference.x, rel=1e-3)
+    assert result.fun <= reference.fun * (1 + 1e-9)
+    assert result.metrics == runner.stationary_metrics("passive", ROAD, params=result.x)
+    assert result.nsim == len(result.history) and result.nsim < 100
+
+
+def test_constrained_optimum_is_feasible_and_beats_a_dense_grid():
+    bounds = {"Csky": (500.0, 10000.0), "alpha": (0.0, 1.0)}
+    limit = 0.012
+    result = runner.optimize("skyhook", ROAD, objective="rms_body_acc_wk", bounds=bounds,
+                             constraints={"rms_deflection": limit})
+    assert result.success and result.metrics["rms_deflection"] <= limit
+    best = np.inf
+    for csky in np.linspace(500.0, 10000.0, 61):
+        for alpha in np.linspace(0.0, 1.0, 41):
+            m = runner.stationary_metrics("skyhook", ROAD, params={"Csky": csky, "alpha": alpha})
+            if m["rms_deflection"] <= limit:
+                best = min(best, m["rms_body_acc_wk"])
+    assert np.isfinite(best) and result.fun <= best
+    # every candidate is in the history, the optimum among the feasible ones
+    h = result.history
+    feasible = h["feasible"] == 1.0
+    assert result.fun == h["rms_body_acc_wk"][feasible].min()
+    assert np.all(h["rms_deflection"][feasible] <= limit)
+
+
+@pytest.mark.slow
+def test_time_domain_optimum_of_a_switching_law_beats_a_coarse_sweep():
+    road = ISO8608("C", 20.0, 400.0, seed=3)
+    bounds = {"cmax": (1000.0, 10000.0)}
+    constraints = {"rms_deflection": 0.011}
+    result = runner.optimize("skyhook_onoff", road, 20.0, objective="rms_body_acc_wk",
+                             bounds=bounds, constraints=constraints)
+    coarse = runner.sweep("skyhook_onoff", road, 20.0, {"cmax": np.linspace(1000, 10000, 10)},
+                          metrics=True, rtol=1e-8, atol=1e-11)
+    ok = coarse["rms_deflection"] <= 0.011
+    assert ok.any() and result.success
+    assert result.fun <= coarse["rms_body_acc_wk"][ok].min() * (1 + 1e-9)
+    assert result.metrics["rms_deflection"] <= 0.011
+    # the same realisation for every candidate: the optimum's own run gives its numbers
+    again = runner.metrics(runner.simulate("skyhook_onoff", road, 20.0, params=result.x,
+                                           rtol=1e-8, atol=1e-11))
+    assert again["rms_body_acc_wk"] == pytest.approx(result.fun, rel=1e-9)
+
+
+def test_bad_objectives_constraints_and_bounds_are_value_errors_naming_them():
+    cases = [
+        ({"objective": "comfort", "bounds": {"Cs": (100, 1000)}}, "objective: expected a metric"),
+        ({"objective": "rms_body_acc", "bounds": {"Cs": (1000, 100)}}, r"bounds\['Cs'\]: expected"
+                                                                       " finite low < high"),
+        ({"objective": "rms_body_acc", "bounds": {"Cs": (-1, 100)}}, r"bounds\['Cs'\]: .* leaves "
+                                                                     "the parameter's valid range"),
+        ({"objective": "rms_body_acc", "bounds": {"Csky": (1, 100)}}, "bounds: 'Csky' is not a "
+                                                                      "parameter of passive"),
+        ({"objective": "rms_body_acc", "bounds": {}}, "bounds: expected a non-empty dict"),
+        ({"objective": "rms_body_acc", "bounds": {"Cs": (100, 1000)},
+          "constraints": {"peak_xs": 0.1}}, "constraints: 'peak_xs' is not a metric"),
+        ({"objective": "rms_body_acc", "bounds": {"Cs": (100, 1000)},
+          "constraints": {"rms_deflection": float("nan")}}, "constraints.* finite upper bound"),
+        ({"objective": "rms_body_acc", "bounds": {"Cs": (100, 1000)}, "method": "newton"},
+         "method: expected one of"),
+    ]
+    for kwargs, message in cases:
+        with pytest.raises(ValueError, match=message):
+            runner.optimize("passive", ROAD, **kwargs)
+    with pytest.raises(ValueError, match="t_end: expected a simulation length"):
+        runner.optimize("passive", Step(0.1), objective="rms_body_acc", bounds={"Cs": (1, 9)})
+    with pytest.raises(ValueError, match=r"t_end: expected a simulation length .* not linear"):
+        runner.optimize("skyhook_onoff", ROAD, objective="rms_body_acc",
+                        bounds={"cmax": (1000, 9000)})
+    with pytest.raises(ValueError, match="model: expected one of"):
+        runner.optimize("nosuch", ROAD, objective="rms_body_acc", bounds={"Cs": (1, 9)})
+
+
+def test_command_line_optimize_prints_the_optimum_and_writes_the_history(tmp_path, capsys):
+    from runner.cli import main
+
+    out = tmp_path / "history.csv"
+    argv = ["optimize", "--model", "skyhook", "--road", "iso8608", "--road-class", "C",
+            "--speed", "20", "--length", "1000", "--objective", "rms_body_acc_wk",
+            "--bound", "Csky=500:10000", "--bound", "alpha=0:1",
+            "--constraint", "rms_deflection=0.012"]
+    assert main([*argv, "-o", str(out)]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    result = runner.optimize("skyhook", ROAD, objective="rms_body_acc_wk",
+                             bounds={"Csky": (500, 10000), "alpha": (0, 1)},
+                             constraints={"rms_deflection": 0.012})
+    assert printed[0] == (f"optimum: Csky = {result.x['Csky']:.6g}, "
+                          f"alpha = {result.x['alpha']:.6g}")
+    rows = np.genfromtxt(out, delimiter=",", names=True)
+    assert rows.dtype.names == ("Csky", "alpha", "rms_body_acc_wk", "rms_deflection",
+                                "feasible", "stage")
+    assert len(rows) == result.nsim
+    road = argv[:11]
+    good = ["--objective", "rms_body_acc_wk", "--bound", "Csky=500:10000"]
+    for tail, message in (
+            (["--objective", "nope", "--bound", "Csky=500:10000"], "objective: expected a metric"),
+            (["--objective", "rms_body_acc_wk", "--bound", "Cs=1:2"],
+             "--bound Cs: the model skyhook does not use it"),
+            (["--objective", "rms_body_acc_wk", "--bound", "Csky=500"], "expected NAME=LO:HI"),
+            (["--objective", "rms_body_acc_wk", "--bound", "Csky=600:500"],
+             r"bounds\['Csky'\]: expected finite low < high"),
+            ([*good, "--t-end", "-1"], "--t-end: expected a value > 0"),
+            (["--objective", "rms_body_acc_wk"], "--bound: expected at least one")):
+        target = tmp_path / "bad.csv"
+        assert main([*road, *tail, "-o", str(target)]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and re.search(message, err[0]), err
+        assert not target.exists()
