@@ -13,7 +13,7 @@ gives the exact stationary values of the linear models on an ISO 8608 road, and
 from . import dopri5, roads
 from ._library import MANIFEST, OUTPUT_NAMES, STATE_NAMES
 from .compiled import jacobian, outputs, rhs
-from .design import OptimizeResult, optimize
+from .design import OptimizeResult, ParetoResult, optimize, pareto
 from .frequency import frequency_response
 from .metrics import metrics
 from .params import PAPER_PARAMS, default_params
@@ -31,6 +31,7 @@ __all__ = [
     "PAPER_PARAMS",
     "STATE_NAMES",
     "OptimizeResult",
+    "ParetoResult",
     "Solution",
     "SweepResult",
     "default_params",
@@ -40,6 +41,7 @@ __all__ = [
     "metrics",
     "optimize",
     "outputs",
+    "pareto",
     "register",
     "rhs",
     "roads",

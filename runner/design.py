@@ -1,4 +1,4 @@
-"""Design: the best dampers and gains under constraints.
+"""Design: the best dampers and gains under constraints, and Pareto fronts.
 
 :func:`optimize` searches a box of parameters for the smallest value of one
 metric with upper bounds on others, in two stages:
@@ -23,6 +23,9 @@ candidate is a simulation of ``t_end`` seconds on the same road (the same
 realisation for every candidate: common random numbers), as lanes of one
 :func:`runner.sweep`. The result is the best feasible point evaluated in
 either stage, so it is never worse than the grid.
+
+:func:`pareto` evaluates a grid over the box the same way, as one batch, and
+keeps the feasible designs that no other beats in both of two metrics.
 """
 
 from __future__ import annotations
@@ -48,6 +51,10 @@ GLOBAL_POINTS = {1: 17, 2: 9, 3: 5}
 ZOOM_ROUNDS, ZOOM_POINTS = 4, 5
 #: forward-difference steps (in the box scaled to [0, 1]) of SLSQP's gradients
 FD_STEP = {"stationary": 1e-6, "simulation": 1e-3}
+#: grid points per parameter of :func:`pareto` by default, by the number of parameters
+PARETO_POINTS = {1: 33, 2: 17, 3: 9}
+#: most candidates :func:`pareto` evaluates
+MAX_CANDIDATES = 100_000
 #: tolerances of the candidates' simulations
 DESIGN_RTOL, DESIGN_ATOL = 1e-8, 1e-11
 METHODS = ("SLSQP", "zoom", "grid")
@@ -117,6 +124,46 @@ class OptimizeResult:
     nsim: int
     history: DesignHistory = field(repr=False)
     method: str = "SLSQP"
+
+
+@dataclass(frozen=True)
+class ParetoResult:
+    """The non-dominated designs of :func:`pareto`, by the first objective.
+
+    ``columns``: each bounded parameter, both objectives and each constrained
+    metric, one entry per design; ``nsim`` the candidates evaluated.
+    """
+
+    objectives: tuple[str, str]
+    names: tuple[str, ...]
+    columns: dict[str, np.ndarray] = field(repr=False)
+    nsim: int = 0
+
+    def __len__(self) -> int:
+        return len(self.columns[self.names[0]])
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.columns[name]
+
+    def table(self) -> np.ndarray:
+        """The designs as rows (len, len(names)), columns in :attr:`names` order."""
+        return np.column_stack([self.columns[n] for n in self.names])
+
+    def to_csv(self, path: object) -> None:
+        """Write the designs to ``path`` as CSV (atomically)."""
+        write_csv(path, self.names, self.table())
+
+    def to_pandas(self):  # (pandas is an optional extra: no annotation to import)
+        """The designs as a ``pandas.DataFrame``."""
+        import pandas as pd
+
+        return pd.DataFrame({n: self.columns[n] for n in self.names})
+
+    def to_xarray(self):  # (xarray is an optional extra)
+        """The designs as an ``xarray.Dataset`` over the dimension ``design``."""
+        import xarray as xr
+
+        return xr.Dataset({n: ("design", self.columns[n]) for n in self.names})
 
 
 def _check_bounds(model: str, bounds: object) -> dict[str, tuple[float, float]]:
@@ -379,3 +426,67 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
         x={k: best[k] for k in bounds}, fun=best[objective],
         metrics={k: best[k] for k in evaluate.names()}, success=feasible,
         message=message, nsim=evaluate.count, history=history, method=method)
+
+
+def _non_dominated(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Indices of the points that no other is at least as good as in both (and better in
+    one) of two minimised values, ordered by the first."""
+    order = np.lexsort((second, first))
+    keep, best = [], math.inf
+    for i in order:
+        if second[i] < best:
+            keep.append(i)
+            best = second[i]
+    return np.array(keep, dtype=np.int64)
+
+
+def pareto(model: str, road: object, t_end: float | None = None, *,
+           objectives: tuple[str, str], bounds: Mapping[str, tuple[float, float]],
+           constraints: Mapping[str, float] | None = None, params: Mapping | None = None,
+           n: int | None = None) -> ParetoResult:
+    """The designs in ``bounds`` that no other beats in both ``objectives`` (minimised).
+
+    Parameters
+    ----------
+    model, road, t_end, bounds, constraints, params
+        As :func:`optimize` (``t_end=None``: stationary metrics).
+    objectives : (str, str)
+        Two metrics, both minimised (comfort against road holding:
+        ``("rms_body_acc_wk", "rms_dynamic_tire_load")``).
+    n : int, optional
+        Grid points per parameter (default 33 on one parameter, 17 on two, 9 on
+        three, 5 beyond); every point is a candidate, evaluated as one batch.
+
+    Returns
+    -------
+    ParetoResult
+        The feasible non-dominated candidates, by the first objective.
+    """
+    check_model(model)
+    bounds = _check_bounds(model, bounds)
+    if t_end is not None:
+        t_end = positive_number("t_end", t_end, "s")
+    elif not isinstance(road, ISO8608) or not check_model(model)["linear"]:
+        raise ValueError(f"t_end: expected a simulation length [s] (stationary metrics need "
+                         f"a linear model on an ISO8608 road), got None for {model} on {road!r}")
+    if not (isinstance(objectives, tuple | list) and len(objectives) == 2
+            and objectives[0] != objectives[1]):
+        raise ValueError(f"objectives: expected two different metrics, got {objectives!r}")
+    evaluate = _Evaluator(model, road, t_end, params)
+    where = "runner.stationary_metrics" if t_end is None else "runner.sweep(metrics=True)"
+    constraints = _check_metrics(objectives[0], constraints, evaluate.names(), where)
+    _check_metrics(objectives[1], None, evaluate.names(), where)
+    d = len(bounds)
+    points = PARETO_POINTS.get(d, 5) if n is None else n
+    if not (isinstance(points, int | np.integer) and points >= 2) or points**d > MAX_CANDIDATES:
+        raise ValueError(f"n: expected an integer >= 2 with n^{d} <= {MAX_CANDIDATES} "
+                         f"candidates, got {n!r}")
+    search = _Search(bounds, evaluate, objectives[0], constraints)
+    rows = search.run(_grid(d, int(points)), stage=0)
+    names = (*bounds, *objectives, *[k for k in constraints if k not in objectives])
+    ok = [r for r in rows if r["feasible"] and math.isfinite(r[objectives[1]])]
+    columns = {k: np.array([r[k] for r in ok]) for k in names}
+    keep = _non_dominated(columns[objectives[0]], columns[objectives[1]]) if ok else \
+        np.zeros(0, dtype=np.int64)
+    return ParetoResult(tuple(objectives), names, {k: v[keep] for k, v in columns.items()},
+                        evaluate.count)

@@ -131,3 +131,39 @@ def test_command_line_optimize_prints_the_optimum_and_writes_the_history(tmp_pat
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and re.search(message, err[0]), err
         assert not target.exists()
+
+
+def test_pareto_front_is_the_non_dominated_feasible_grid_points():
+    bounds = {"Csky": (500.0, 10000.0), "alpha": (0.0, 1.0)}
+    objectives = ("rms_body_acc_wk", "rms_dynamic_tire_load")
+    front = runner.pareto("skyhook", ROAD, objectives=objectives, bounds=bounds,
+                          constraints={"rms_deflection": 0.012}, n=9)
+    assert front.nsim == 81 and 2 <= len(front) <= 81
+    # the same grid, evaluated and filtered here
+    points = []
+    for csky in np.linspace(500.0, 10000.0, 9):
+        for alpha in np.linspace(0.0, 1.0, 9):
+            m = runner.stationary_metrics("skyhook", ROAD, params={"Csky": csky, "alpha": alpha})
+            if m["rms_deflection"] <= 0.012:
+                points.append((csky, alpha, m[objectives[0]], m[objectives[1]]))
+    points = np.array(points)
+    ours = np.column_stack([front["Csky"], front["alpha"], front[objectives[0]],
+                            front[objectives[1]]])
+
+    def dominated(p, by):
+        return np.any((by[:, 2] <= p[2]) & (by[:, 3] <= p[3]) & ((by[:, 2] < p[2])
+                                                                  | (by[:, 3] < p[3])))
+
+    assert not any(dominated(p, points) for p in ours)  # nothing feasible beats them
+    others = [p for p in points if not np.any(np.all(np.isclose(ours[:, :2], p[:2]), axis=1))]
+    assert all(dominated(p, ours) for p in others)  # and they beat everything else
+    assert np.all(np.diff(front[objectives[0]]) > 0) and np.all(np.diff(front[objectives[1]]) < 0)
+    assert list(front.to_pandas().columns) == ["Csky", "alpha", *objectives, "rms_deflection"]
+    xarray = pytest.importorskip("xarray")
+    assert isinstance(front.to_xarray(), xarray.Dataset)
+    for kwargs, message in (({"objectives": ("rms_body_acc", "rms_body_acc")},
+                             "objectives: expected two different metrics"),
+                            ({"objectives": ("rms_body_acc", "nope")}, "objective: expected"),
+                            ({"objectives": objectives, "n": 1}, "n: expected an integer >= 2")):
+        with pytest.raises(ValueError, match=message):
+            runner.pareto("skyhook", ROAD, bounds=bounds, **kwargs)
