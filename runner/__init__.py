@@ -7,11 +7,14 @@ right-hand side over many lanes at once, ``runner.simulate`` and
 (:mod:`runner.dopri5`) over the roads of :mod:`runner.roads`, ``runner.metrics``
 reduces a run to ride and road-holding metrics, ``runner.stationary_metrics``
 gives the exact stationary values of the linear models on an ISO 8608 road, and
-``runner.optimize`` finds the best design under constraints (:mod:`runner.design`).
+``runner.optimize`` and ``runner.pareto`` find the best designs under constraints
+(:mod:`runner.design`), and ``runner.active_bound`` the frontier no suspension can
+beat (:mod:`runner.active`).
 """
 
 from . import dopri5, roads
 from ._library import MANIFEST, OUTPUT_NAMES, STATE_NAMES
+from .active import ActiveBound, active_bound
 from .compiled import jacobian, outputs, rhs
 from .design import OptimizeResult, ParetoResult, optimize, pareto
 from .frequency import frequency_response
@@ -30,10 +33,12 @@ __all__ = [
     "OUTPUT_NAMES",
     "PAPER_PARAMS",
     "STATE_NAMES",
+    "ActiveBound",
     "OptimizeResult",
     "ParetoResult",
     "Solution",
     "SweepResult",
+    "active_bound",
     "default_params",
     "dopri5",
     "frequency_response",

@@ -107,36 +107,65 @@ def stationary_metrics(model: str, road: ISO8608, *,
     G0 = np.linalg.solve(A, B)  # H(s) / s = C (s I - A)^-1 A^-1 B when H(0) = 0
     if np.any(np.abs(D - C @ G0) > 1e-9 * (np.abs(D) + np.abs(C) @ np.abs(G0) + 1e-300)):
         raise ValueError(f"model: {model!r} has an output that does not vanish at DC")
-    # the model, then a Wk filter driven by each comfort acceleration: states (x, x_wk...)
-    Aw, Bw, Cw, Dw = wk_state_space()
     names = output_names(model)
     metrics = stationary_metric_names(model)
-    comfort = [o for o in metrics.values() if o.endswith("_wk")]
+    comfort = [o.removesuffix("_wk") for o in metrics.values() if o.endswith("_wk")]
+    rms = band_rms(A, G0, {name: C[i] for i, name in enumerate(names)}, comfort, road)
+    return {metric: rms[out] for metric, out in metrics.items()}
+
+
+def band_rms(A: np.ndarray, G: np.ndarray, rows: Mapping[str, np.ndarray],
+             weighted: list[str], road: ISO8608, band: bool = True) -> dict[str, float]:
+    """RMS values of the outputs of a linear system driven by the road velocity of an ISO
+    8608 road (see the module docstring).
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+    G : ndarray, shape (n, 1)
+        The input matrix of the road velocity [m/s].
+    rows : dict of name -> ndarray, shape (n,)
+        Each output's row.
+    weighted : list of str
+        Outputs (accelerations) to give also Wk-weighted, as ``<name>_wk``.
+    road : ISO8608
+        Its class and speed set the intensity of the white road velocity.
+    band : bool
+        The ISO 8608 band (0.011-2.83 cycles/m, as :func:`stationary_metrics`);
+        False: all frequencies.
+
+    Returns
+    -------
+    dict of name -> float
+        inf for every output when A is not asymptotically stable.
+    """
+    # the system, then a Wk filter driven by each weighted acceleration: states (x, x_wk...)
+    Aw, Bw, Cw, Dw = wk_state_space()
     n, m = A.shape[0], Aw.shape[0]
-    N = n + m * len(comfort)
+    N = n + m * len(weighted)
     F = np.zeros((N, N))
     F[:n, :n] = A
-    rows = {name: np.concatenate([C[i], np.zeros(N - n)]) for i, name in enumerate(names)}
-    for k, weighted in enumerate(comfort):
-        acc = C[names.index(weighted.removesuffix("_wk"))][None, :]
+    out = {name: np.concatenate([row, np.zeros(N - n)]) for name, row in rows.items()}
+    for k, name in enumerate(weighted):
+        acc = np.asarray(rows[name])[None, :]
         block = slice(n + k * m, n + (k + 1) * m)
         F[block, :n] = Bw @ acc
         F[block, block] = Aw
-        rows[weighted] = np.zeros(N)
-        rows[weighted][:n] = (Dw @ acc)[0]
-        rows[weighted][block] = Cw[0]
-    G = np.vstack([G0, np.zeros((N - n, 1))])
+        out[f"{name}_wk"] = np.zeros(N)
+        out[f"{name}_wk"][:n] = (Dw @ acc)[0]
+        out[f"{name}_wk"][block] = Cw[0]
+    G = np.vstack([np.reshape(G, (n, 1)), np.zeros((N - n, 1))])
     lam, vectors = np.linalg.eig(F)
     if not np.all(lam.real < 0):
-        return dict.fromkeys(metrics, np.inf)
+        return dict.fromkeys(out, np.inf)
     v = road.speed
     q = 2 * np.pi**2 * ISO8608_GD0[road.road_class] * ISO8608_N0**2 * v  # Gv / 2
     from scipy.linalg import solve_continuous_lyapunov
 
     P = solve_continuous_lyapunov(F, -q * (G @ G.T))
-    eig = (lam, vectors) if np.linalg.cond(vectors) < _MAX_EIGENVECTOR_CONDITION else None
-    w1, w2 = (2 * np.pi * n_band * v for n_band in ISO8608_BAND)
-    S = _log_ratio(F, w2, eig) - _log_ratio(F, w1, eig)
-    P_band = S @ P + P @ S.T
-    return {metric: float(np.sqrt(max(rows[out] @ P_band @ rows[out], 0.0)))
-            for metric, out in metrics.items()}
+    if band:
+        eig = (lam, vectors) if np.linalg.cond(vectors) < _MAX_EIGENVECTOR_CONDITION else None
+        w1, w2 = (2 * np.pi * n_band * v for n_band in ISO8608_BAND)
+        S = _log_ratio(F, w2, eig) - _log_ratio(F, w1, eig)
+        P = S @ P + P @ S.T
+    return {name: float(np.sqrt(max(row @ P @ row, 0.0))) for name, row in out.items()}

@@ -167,3 +167,47 @@ def test_pareto_front_is_the_non_dominated_feasible_grid_points():
                             ({"objectives": objectives, "n": 1}, "n: expected an integer >= 2")):
         with pytest.raises(ValueError, match=message):
             runner.pareto("skyhook", ROAD, bounds=bounds, **kwargs)
+
+
+def test_the_lqr_frontier_lies_below_every_passive_design():
+    # the LQR minimises E[acc^2] + q_d E[defl^2] + q_t E[tyre^2] over every linear feedback of
+    # the state, passive dampers included: its cost is below each passive design's, for
+    # every pair of weights (over all frequencies, where the optimality is exact)
+    from runner.compiled import output_names
+    from runner.frequency import state_space
+    from runner.params import merged
+    from runner.stationary import band_rms
+
+    bound = runner.active_bound(ROAD, n=7, band=False)
+    assert len(bound) == 49
+
+    def cost(acc, defl, tyre):
+        return acc**2 + bound["q_deflection"] * defl**2 + bound["q_tire"] * tyre**2
+
+    lqr = cost(bound["rms_body_acc"], bound["rms_deflection"], bound["rms_tire_deflection"])
+    for cs in np.geomspace(100.0, 20000.0, 25):
+        for ks in (15000.0, 29500.0, 60000.0):
+            A, B, C, _ = state_space("passive", merged("passive", {"Cs": cs, "Ks": ks}))
+            rows = dict(zip(output_names("passive"), C, strict=True))
+            r = band_rms(A, np.linalg.solve(A, B), rows, [], ROAD, band=False)
+            passive = cost(r["body_acc"], r["deflection"], r["tire_deflection"])
+            assert np.all(lqr <= passive * (1 + 1e-9))
+    # in the stationary metrics' band, the LQR designs keep their order: the tyre weight
+    # trades comfort for road holding
+    banded = runner.active_bound(ROAD, weights=[(1e4, 1e3), (1e4, 1e7)])
+    assert banded["rms_body_acc"][0] < banded["rms_body_acc"][1]
+    assert banded["rms_dynamic_tire_load"][0] > banded["rms_dynamic_tire_load"][1]
+
+
+def test_with_a_weight_on_body_acceleration_only_the_lqr_beats_the_skyhook():
+    lqr = runner.active_bound(ROAD, weights=[(1e-2, 1e-2)])  # (tiny deflection weights)
+    skyhook = runner.stationary_metrics("skyhook", ROAD)
+    assert lqr["rms_body_acc"][0] < skyhook["rms_body_acc"] / 10
+    assert lqr["rms_body_acc_wk"][0] < skyhook["rms_body_acc_wk"] / 10
+    for kwargs, message in (({"weights": [(1.0, -1.0)]}, "weights: expected pairs of finite"),
+                            ({"weights": "ab"}, "weights: expected pairs"),
+                            ({"n": 1}, r"n: expected an integer in \[2, 100\]")):
+        with pytest.raises(ValueError, match=message):
+            runner.active_bound(ROAD, **kwargs)
+    with pytest.raises(ValueError, match="road: expected an ISO8608 road"):
+        runner.active_bound(Step(0.1))

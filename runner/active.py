@@ -1,0 +1,147 @@
+"""The active-suspension bound: LQR-optimal full-state feedback on an ISO 8608 road.
+
+On an ISO 8608 road (w = 2) the road velocity is white noise, so the best any
+suspension of the quarter car can do is a linear-quadratic regulator (Hrovat,
+*Survey of advanced suspension developments and related optimal control
+applications*, Automatica 33, 1997): a force u between the masses from the
+full state
+
+    x = (xs - xu, vs, xu - xr, vu),   Ms vs' = u,   Mu vu' = -u - Kt (xu - xr),
+
+minimising ``E[(u / Ms)^2] + q_d E[(xs - xu)^2] + q_t E[(xu - xr)^2]``: body
+acceleration, suspension deflection and tyre deflection. Every passive or
+semi-active design is a feedback of the same state, so for its weights none
+has a lower cost: over the weights, the LQR designs are the frontier no
+suspension can beat. Their metrics are those of
+:func:`runner.stationary_metrics` (the same band and Wk filter,
+:func:`runner.stationary.band_rms`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .files import write_csv
+from .params import merged
+from .roads import ISO8608
+from .stationary import band_rms
+
+#: the frontier's metrics, as runner.stationary_metrics names them
+METRICS = ("rms_body_acc", "rms_body_acc_wk", "rms_deflection", "rms_tire_deflection",
+           "rms_dynamic_tire_load")
+#: default weight ranges [1/s^4 per m^2]: suspension deflection, tyre deflection
+DEFLECTION_WEIGHTS = (1e2, 1e7)
+TIRE_WEIGHTS = (1e2, 1e8)
+
+
+@dataclass(frozen=True)
+class ActiveBound:
+    """The LQR designs of :func:`active_bound`, one per pair of weights.
+
+    ``columns``: ``q_deflection``, ``q_tire`` and the metrics of :data:`METRICS`;
+    ``gains`` (len, 4): each design's K (u = -K x).
+    """
+
+    names: tuple[str, ...]
+    columns: dict[str, np.ndarray] = field(repr=False)
+    gains: np.ndarray = field(repr=False)
+
+    def __len__(self) -> int:
+        return len(self.gains)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.columns[name]
+
+    def table(self) -> np.ndarray:
+        """The designs as rows (len, len(names))."""
+        return np.column_stack([self.columns[n] for n in self.names])
+
+    def to_csv(self, path: object) -> None:
+        """Write the designs to ``path`` as CSV (atomically)."""
+        write_csv(path, self.names, self.table())
+
+    def to_pandas(self):  # (pandas is an optional extra: no annotation to import)
+        """The designs as a ``pandas.DataFrame``."""
+        import pandas as pd
+
+        return pd.DataFrame({n: self.columns[n] for n in self.names})
+
+
+def quarter_car_plant(values: Mapping[str, float]) -> tuple[np.ndarray, ...]:
+    """A, B (the force u), G (the road velocity) of the state of the module docstring."""
+    Ms, Mu, Kt = (float(values[k]) for k in ("Ms", "Mu", "Kt"))
+    A = np.array([[0.0, 1.0, 0.0, -1.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0],
+                  [0.0, 0.0, -Kt / Mu, 0.0]])
+    B = np.array([[0.0], [1.0 / Ms], [0.0], [-1.0 / Mu]])
+    G = np.array([[0.0], [0.0], [-1.0], [0.0]])
+    return A, B, G
+
+
+def _weights(weights: object, n: object) -> list[tuple[float, float]]:
+    if weights is not None:
+        try:
+            pairs = [(float(a), float(b)) for a, b in weights]
+        except (TypeError, ValueError):
+            raise ValueError(f"weights: expected pairs (q_deflection, q_tire), got "
+                             f"{weights!r}") from None
+        if not pairs or not all(np.isfinite(p).all() and min(p) > 0 for p in pairs):
+            raise ValueError(f"weights: expected pairs of finite weights > 0, got {weights!r}")
+        return pairs
+    if not (isinstance(n, int | np.integer) and 2 <= n <= 100):
+        raise ValueError(f"n: expected an integer in [2, 100], got {n!r}")
+    qd = np.geomspace(*DEFLECTION_WEIGHTS, int(n))
+    qt = np.geomspace(*TIRE_WEIGHTS, int(n))
+    return [(a, b) for a in qd for b in qt]
+
+
+def active_bound(road: ISO8608, *, params: Mapping | None = None, n: int = 9,
+                 weights: Sequence[tuple[float, float]] | None = None,
+                 band: bool = True) -> ActiveBound:
+    """The LQR-optimal active quarter car on ``road``, over weights (module docstring).
+
+    Parameters
+    ----------
+    road : ISO8608
+        Its class and speed (w = 2: a white road velocity).
+    params : dict, optional
+        Ms, Mu, Kt over the paper values.
+    n : int
+        Weights per axis: ``q_deflection`` over 1e2-1e7 and ``q_tire`` over
+        1e2-1e8 [1/s^4 per m^2], geometric, every pair (n^2 designs).
+    weights : sequence of (q_deflection, q_tire), optional
+        These pairs instead of the grid.
+    band : bool
+        Metrics over the ISO 8608 band (as :func:`runner.stationary_metrics`);
+        False: over all frequencies, where the LQR's optimality is exact.
+
+    Returns
+    -------
+    ActiveBound
+    """
+    from scipy.linalg import solve_continuous_are
+
+    if not isinstance(road, ISO8608) or road.n_lanes > 1:
+        raise ValueError(f"road: expected an ISO8608 road of one lane, got {road!r}")
+    values = merged("passive", params)
+    pairs = _weights(weights, n)
+    A, B, G = quarter_car_plant(values)
+    Ms, Kt = float(values["Ms"]), float(values["Kt"])
+    R = np.array([[1.0 / Ms**2]])  # (u / Ms)^2
+    out = {k: [] for k in ("q_deflection", "q_tire", *METRICS)}
+    gains = []
+    for qd, qt in pairs:
+        P = solve_continuous_are(A, B, np.diag([qd, 0.0, qt, 0.0]), R)
+        K = np.linalg.solve(R, B.T @ P)  # (1, 4)
+        rows = {"body_acc": -K[0] / Ms, "deflection": np.eye(4)[0],
+                "tire_deflection": np.eye(4)[2], "tire_force": -Kt * np.eye(4)[2]}
+        rms = band_rms(A - B @ K, G, rows, ["body_acc"], road, band=band)
+        out["q_deflection"].append(qd)
+        out["q_tire"].append(qt)
+        for metric, name in zip(METRICS, ("body_acc", "body_acc_wk", "deflection",
+                                          "tire_deflection", "tire_force"), strict=True):
+            out[metric].append(rms[name])
+        gains.append(K[0])
+    return ActiveBound(tuple(out), {k: np.array(v) for k, v in out.items()}, np.array(gains))
