@@ -295,10 +295,11 @@ def _optimize(args: argparse.Namespace) -> None:
 
 
 def _report(args: argparse.Namespace) -> None:
-    from .report import BeyondConfig, StudyConfig, build  # matplotlib, SymPy: only here
+    from .report import BeyondConfig, DesignConfig, StudyConfig, build  # (matplotlib, SymPy)
 
     result = build(args.output, config=StudyConfig.quick() if args.quick else None,
-                   beyond=BeyondConfig.quick() if args.quick else None, pdf=not args.no_pdf)
+                   beyond=BeyondConfig.quick() if args.quick else None,
+                   design=DesignConfig.quick() if args.quick else None, pdf=not args.no_pdf)
     print(f"report: wrote {result.folder} in {result.seconds:.1f} s; {result.pdf_note}")
 
 

@@ -428,7 +428,7 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
         message=message, nsim=evaluate.count, history=history, method=method)
 
 
-def _non_dominated(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+def non_dominated(first: np.ndarray, second: np.ndarray) -> np.ndarray:
     """Indices of the points that no other is at least as good as in both (and better in
     one) of two minimised values, ordered by the first."""
     order = np.lexsort((second, first))
@@ -486,7 +486,7 @@ def pareto(model: str, road: object, t_end: float | None = None, *,
     names = (*bounds, *objectives, *[k for k in constraints if k not in objectives])
     ok = [r for r in rows if r["feasible"] and math.isfinite(r[objectives[1]])]
     columns = {k: np.array([r[k] for r in ok]) for k in names}
-    keep = _non_dominated(columns[objectives[0]], columns[objectives[1]]) if ok else \
+    keep = non_dominated(columns[objectives[0]], columns[objectives[1]]) if ok else \
         np.zeros(0, dtype=np.int64)
     return ParetoResult(tuple(objectives), names, {k: v[keep] for k, v in columns.items()},
                         evaluate.count)

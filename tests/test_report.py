@@ -12,7 +12,7 @@ import sympy as sp
 import runner
 from derive import models
 from runner.cli import main
-from runner.report import BeyondConfig, StudyConfig, build
+from runner.report import BeyondConfig, DesignConfig, StudyConfig, build
 from runner.report import builder as build_module
 from runner.report import folder as report_folder
 from runner.report.builder import QUARTER_CARS
@@ -23,6 +23,7 @@ from runner.roads import ISO8608, Bump
 
 QUICK = StudyConfig.quick()
 BEYOND = BeyondConfig.quick()
+DESIGN = DesignConfig.quick()
 
 pytestmark = pytest.mark.slow
 
@@ -30,7 +31,7 @@ pytestmark = pytest.mark.slow
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     folder = tmp_path_factory.mktemp("report") / "report"
-    result = build(folder, config=QUICK, beyond=BEYOND,
+    result = build(folder, config=QUICK, beyond=BEYOND, design=DESIGN,
                    pdf=build_module.latex_engine() is not None)
     return folder, result
 
@@ -177,7 +178,7 @@ def test_latex_compiles_to_pdf(report):
 def test_two_builds_are_byte_identical(report, tmp_path):
     folder, _ = report
     again = tmp_path / "again"
-    build(again, config=QUICK, beyond=BEYOND, pdf=False)
+    build(again, config=QUICK, beyond=BEYOND, design=DESIGN, pdf=False)
     for name in ("report.md", "report.tex", "figures/fig4_sprung_1500.pdf",
                  "figures/study2_damping.png", "data/study2_damping.csv"):
         assert (again / name).read_bytes() == (folder / name).read_bytes(), name
@@ -194,7 +195,7 @@ def test_a_failed_build_leaves_the_previous_report(tmp_path, monkeypatch):
 
     monkeypatch.setattr(build_module, "draw", broken)
     with pytest.raises(RuntimeError, match="figure failed"):
-        build(folder, config=QUICK, beyond=BEYOND, pdf=False)
+        build(folder, config=QUICK, beyond=BEYOND, design=DESIGN, pdf=False)
     assert (folder / "report.md").read_text() == "previous"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]
 
@@ -290,3 +291,29 @@ def test_the_seat_and_half_car_studies_are_reported_with_their_numbers(report):
         single = runner.metrics(sol, sample_rate=20000.0)
         assert float(r["peak_theta"]) == pytest.approx(single["peak_theta"], rel=1e-4)
         assert float(r["peak_zb"]) == pytest.approx(single["peak_zb"], rel=1e-4)
+
+
+def test_design_section_and_its_data(report):
+    folder, result = report
+    md = (folder / "report.md").read_text()
+    assert "## 9. Design: optimal dampers and gains, Pareto fronts, the active bound" in md
+    assert "![" in md and "figures/design_fronts.png" in md
+    with open(folder / "data" / "optimal_designs.csv", newline="") as f:
+        designs = list(csv.DictReader(f))
+    assert [d["family"] for d in designs] == [r["label"] for r in result.design.designs]
+    for d, r in zip(designs, result.design.designs, strict=True):
+        assert float(d["rms_deflection"]) == r["metrics"]["rms_deflection"]
+        assert (float(d["feasible"]) == 1.0) == (r["metrics"]["rms_deflection"] <= 0.012)
+    with open(folder / "data" / "pareto.csv", newline="") as f:
+        fronts = list(csv.DictReader(f))
+    families = {r["family"] for r in fronts}
+    assert "LQR active (the bound)" in families and "passive" in families
+    # every design of a family whose force acts between the masses lies above the bound
+    bound = result.design.fronts["LQR active (the bound)"]
+    order = np.argsort(bound["y"])
+    for label, front in result.design.fronts.items():
+        if label.startswith("LQR") or label == "ideal sky-hook":
+            continue
+        inside = (front["y"] >= bound["y"].min()) & (front["y"] <= bound["y"].max())
+        limit = np.interp(front["y"][inside], bound["y"][order], bound["x"][order])
+        assert np.all(front["x"][inside] >= limit), label

@@ -7,6 +7,7 @@ Jinja templates of ``templates/`` from one context (:mod:`.context`).
 
 from .beyond import BeyondConfig
 from .builder import BuildResult, build
+from .design_study import DesignConfig
 from .studies import StudyConfig
 
-__all__ = ["BeyondConfig", "BuildResult", "StudyConfig", "build"]
+__all__ = ["BeyondConfig", "BuildResult", "DesignConfig", "StudyConfig", "build"]

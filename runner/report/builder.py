@@ -25,7 +25,8 @@ from ..files import write_csv
 from .beyond import STATIONARY_COLUMNS, TABLE_METRICS, Beyond, BeyondConfig, run_beyond
 from .claims import Verdict, evaluate
 from .context import build_context, validity_rows
-from .figures import draw, draw_beyond
+from .design_study import DESIGN_METRICS, DesignConfig, DesignStudy, run_design
+from .figures import draw, draw_beyond, draw_design
 from .folder import commit, discard, stage
 from .more_models import HALF_CAR_METRICS, SEAT_METRICS
 from .studies import LIMIT_METRICS, Scenario, Studies, StudyConfig, run_studies
@@ -62,6 +63,7 @@ class BuildResult:
     studies: Studies = field(repr=False)
     limits: Studies = field(repr=False)
     beyond: Beyond = field(repr=False)
+    design: DesignStudy = field(repr=False)
 
 
 def _environment() -> jinja2.Environment:
@@ -155,6 +157,28 @@ def _write_beyond(extra: Beyond, folder: Path) -> None:
                                *(half.metrics[k] for k in HALF_CAR_METRICS)]))
 
 
+def _values_text(values: dict) -> str:
+    return ", ".join(f"{k} = {v:.6g}" for k, v in values.items())
+
+
+def _write_design(study: DesignStudy, folder: Path) -> None:
+    """``optimal_designs.csv`` (each family's optimum under the travel limit) and
+    ``pareto.csv`` (each family's front, and the paper's choices)."""
+    header = ["family", "model", "domain", "design", "feasible", "evaluations",
+              *DESIGN_METRICS]
+    rows = [[r["label"], r["model"], r["domain"], _values_text(r["x"]), float(r["success"]),
+             r["nsim"], *(r["metrics"][k] for k in DESIGN_METRICS)] for r in study.designs]
+    write_csv(folder / "optimal_designs.csv", header, np.array(rows, dtype=object))
+    rows = []
+    for label, front in study.fronts.items():
+        for i, (x, y) in enumerate(zip(front["x"], front["y"], strict=True)):
+            rows.append([label, _values_text({k: v[i] for k, v in front["values"].items()}),
+                         x, y])
+    rows += [[label, "", x, y] for label, (x, y) in study.paper.items()]
+    write_csv(folder / "pareto.csv", ["family", "design", "rms_body_acc",
+                                      "rms_dynamic_tire_load"], np.array(rows, dtype=object))
+
+
 def latex_engine() -> list[str] | None:
     """The command that turns report.tex into a PDF here, or None."""
     if shutil.which("latexmk"):
@@ -186,8 +210,9 @@ def _say(message: str, progress: bool) -> None:
 
 
 def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = None,
-          beyond: BeyondConfig | None = None, params: Mapping[str, float] | None = None,
-          pdf: bool = True, progress: bool | None = None) -> BuildResult:
+          beyond: BeyondConfig | None = None, design: DesignConfig | None = None,
+          params: Mapping[str, float] | None = None, pdf: bool = True,
+          progress: bool | None = None) -> BuildResult:
     """Run the studies and write the report into ``folder``.
 
     Parameters
@@ -200,6 +225,8 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
         Grids of the studies (``StudyConfig.quick()`` for a fast, small report).
     beyond : BeyondConfig, optional
         Settings of the beyond-the-paper section (``BeyondConfig.quick()``).
+    design : DesignConfig, optional
+        Settings of the design section (``DesignConfig.quick()``).
     params : dict, optional
         Overrides of the paper's parameter values.
     pdf : bool
@@ -226,14 +253,18 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
         verdicts_limits = evaluate(limits)
         _say("beyond the paper: roads, semi-active laws, frequency responses", progress)
         extra = run_beyond(QUARTER_CARS, beyond, params)
+        _say("design: optimal dampers and gains, Pareto fronts, the LQR bound", progress)
+        design_study = run_design(design, params)
         _say("drawing the figures", progress)
         figures = draw(studies, limits, work / "figures")
         extra_figures = draw_beyond(extra, work / "figures")
+        design_figures = draw_design(design_study, work / "figures")
         _write_data(studies, limits, work / "data")
         _write_claims(verdicts, verdicts_limits, work / "data")
         _write_beyond(extra, work / "data")
+        _write_design(design_study, work / "data")
         context = build_context(studies, verdicts, figures, extra, extra_figures, limits,
-                                verdicts_limits)
+                                verdicts_limits, design_study, design_figures)
         env = _environment()
         for name in ("report.md", "report.tex"):
             (work / name).write_text(env.get_template(name + ".j2").render(context))
@@ -250,4 +281,4 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
         discard(work)
         raise
     return BuildResult(folder, pdf and engine is not None, note, time.perf_counter() - start,
-                       studies, limits, extra)
+                       studies, limits, extra, design_study)

@@ -19,6 +19,7 @@ from derive.tableau import HAIRER
 
 from .beyond import Beyond
 from .claims import FAILS, HOLDS, PARTLY, TRIVIAL, VERDICTS, Verdict
+from .design_study import DesignStudy, bound_gap
 from .figures import Figure
 from .studies import SETTLING_BAND, Studies
 
@@ -331,11 +332,38 @@ def _beyond_context(extra: Beyond, figures: list[dict]) -> dict:
             "gains": ", ".join(_fmt(v) for v in c.trade_off_values)}
 
 
+def _design_context(study: DesignStudy, figures: list[dict]) -> dict:
+    """The design section: the optimal designs' table, and where the paper's choices sit
+    against the LQR bound."""
+    rows = [Row((r["label"], r["domain"],
+                 ", ".join(f"{k} = {_fmt(v, 4)}" for k, v in r["x"].items()),
+                 _fmt(r["metrics"]["rms_body_acc_wk"], 3), _fmt(r["metrics"]["rms_body_acc"], 3),
+                 _fmt(r["metrics"]["rms_deflection"] * 1000, 3),
+                 _fmt(r["metrics"]["rms_dynamic_tire_load"], 4),
+                 "yes" if r["success"] else "no", str(r["nsim"])))
+            for r in study.designs]
+    paper = []
+    for label, (x, y) in study.paper.items():
+        gap = bound_gap(study, x, y)
+        paper.append({"label": label.removeprefix("paper: "), "comfort": _fmt(x, 3),
+                      "holding": _fmt(y, 4),
+                      "gap": "outside the bound's range" if not np.isfinite(gap) else
+                      f"{gap:.0%} more RMS acceleration than the bound at its tyre load"})
+    infeasible = [r["label"] for r in study.designs if not r["success"]]
+    c = study.config
+    return {"road": study.road, "limit_mm": _fmt(c.travel_limit * 1000),
+            "length": _fmt(c.length), "duration": _fmt(c.length / c.speed), "rows": rows,
+            "paper": paper, "infeasible": ", ".join(infeasible),
+            "figures": {f["name"]: f for f in figures}}
+
+
 def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figure],
                   extra: Beyond, extra_figures: list[Figure], limits: Studies,
-                  verdicts_limits: list[Verdict]) -> dict:
+                  verdicts_limits: list[Verdict], design: DesignStudy,
+                  design_figures: list[Figure]) -> dict:
     """Everything the templates print, as plain strings and lists (``limits``: the studies
-    with the limit models, ``verdicts_limits`` the claims on them)."""
+    with the limit models, ``verdicts_limits`` the claims on them; ``design``: the design
+    section's study)."""
     c = studies.config
     validity_rows, validity = _validity(studies)
     limits_rows, limits_validity = _limits_validity(limits)
@@ -382,4 +410,6 @@ def build_context(studies: Studies, verdicts: list[Verdict], figures: list[Figur
         "validity_rows": validity_rows,
         "validity": validity,
         "beyond": _beyond_context(extra, _figures(extra_figures, len(shown) + 1)),
+        "design": _design_context(design, _figures(design_figures, len(shown)
+                                                   + len(extra_figures) + 1)),
     }

@@ -18,6 +18,7 @@ import numpy as np
 from .._library import STATE_NAMES
 from ..plotting import metric_line, time_history
 from .beyond import CONVERGENCE, LINEAR_MODELS, Beyond
+from .design_study import DesignStudy
 from .studies import Scenario, Studies
 
 _STYLE = {"passive": ("tab:red", "passive"), "skyhook": ("black", "sky-hook")}
@@ -300,3 +301,37 @@ def draw(studies: Studies, limits: Studies, folder: Path) -> list[Figure]:
                                           f"against alpha{with_limits}.",
                           "data/study3_alpha.csv"))
     return figures
+
+
+def draw_design(study: DesignStudy, folder: Path) -> list[Figure]:
+    """The Pareto fronts of the design section, the LQR bound and the paper's choices."""
+    fig, ax = plt.subplots(figsize=(6.8, 5.6), layout="constrained")
+    for k, (label, front) in enumerate(study.fronts.items()):
+        bound = label.startswith("LQR")
+        style = ({"color": "0.25", "lw": 2.5, "marker": None} if bound else
+                 {"color": f"C{k}", "lw": 1.2, "marker": "o", "ms": 3})
+        ax.plot(front["x"], front["y"], label=label, **style)
+    for k, (label, (x, y)) in enumerate(study.paper.items()):
+        ax.plot(x, y, marker="*", ms=11, ls="none", color=f"C{k + 6}", label=label)
+    # the region of the designs (the bound spans far wider)
+    xs = np.concatenate([f["x"] for k, f in study.fronts.items() if not k.startswith("LQR")]
+                        + [np.array([x for x, _ in study.paper.values()])])
+    ys = np.concatenate([f["y"] for k, f in study.fronts.items() if not k.startswith("LQR")]
+                        + [np.array([y for _, y in study.paper.values()])])
+    ax.set_xlim(0.5 * xs.min(), 1.2 * xs.max())
+    ax.set_ylim(0.5 * ys.min(), 1.2 * ys.max())
+    ax.set_xlabel("RMS body acceleration [m/s^2]")
+    ax.set_ylabel("RMS dynamic tyre load [N]")
+    ax.set_title(f"Pareto fronts: comfort against road holding, {study.road}", fontsize=10)
+    ax.grid(alpha=0.3)
+    fig.legend(fontsize=8, loc="outside lower center", ncol=2, frameon=False)
+    _save(fig, folder, "design_fronts")
+    return [Figure("design_fronts", "Pareto fronts of each family (the non-dominated designs "
+                                    "of a grid over its gains; the passive and the ideal "
+                                    "sky-hook from the exact stationary metrics, the "
+                                    "semi-active laws from one realisation of the road), the "
+                                    "LQR-optimal active suspension's frontier that no "
+                                    "suspension with a force between the masses can beat "
+                                    "(the ideal sky-hook's pushes against the sky), and the "
+                                    "paper's choices (stars).",
+                   "data/pareto.csv")]
