@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .files import write_csv
+from .design import DesignTable
 from .params import merged
 from .roads import ISO8608
 from .stationary import band_rms
@@ -38,36 +38,12 @@ TIRE_WEIGHTS = (1e2, 1e8)
 
 
 @dataclass(frozen=True)
-class ActiveBound:
-    """The LQR designs of :func:`active_bound`, one per pair of weights.
+class ActiveBound(DesignTable):
+    """The LQR designs of :func:`active_bound`, one per pair of weights: ``q_deflection``,
+    ``q_tire`` and the metrics of :data:`METRICS`; ``gains`` (len, 4): each design's K
+    (u = -K x)."""
 
-    ``columns``: ``q_deflection``, ``q_tire`` and the metrics of :data:`METRICS`;
-    ``gains`` (len, 4): each design's K (u = -K x).
-    """
-
-    names: tuple[str, ...]
-    columns: dict[str, np.ndarray] = field(repr=False)
-    gains: np.ndarray = field(repr=False)
-
-    def __len__(self) -> int:
-        return len(self.gains)
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        return self.columns[name]
-
-    def table(self) -> np.ndarray:
-        """The designs as rows (len, len(names))."""
-        return np.column_stack([self.columns[n] for n in self.names])
-
-    def to_csv(self, path: object) -> None:
-        """Write the designs to ``path`` as CSV (atomically)."""
-        write_csv(path, self.names, self.table())
-
-    def to_pandas(self):  # (pandas is an optional extra: no annotation to import)
-        """The designs as a ``pandas.DataFrame``."""
-        import pandas as pd
-
-        return pd.DataFrame({n: self.columns[n] for n in self.names})
+    gains: np.ndarray = field(default=None, repr=False)
 
 
 def quarter_car_plant(values: Mapping[str, float]) -> tuple[np.ndarray, ...]:

@@ -61,13 +61,9 @@ METHODS = ("SLSQP", "zoom", "grid")
 
 
 @dataclass(frozen=True)
-class DesignHistory:
-    """Every candidate an optimisation evaluated, in order.
-
-    ``columns``: each bounded parameter, the objective and constrained metrics,
-    ``feasible`` (1.0 or 0.0) and ``stage`` (0 global, 1 local); arrays of
-    one entry per candidate.
-    """
+class DesignTable:
+    """Designs as a table: ``columns`` name -> array, one entry per design, in the order
+    of ``names``."""
 
     names: tuple[str, ...]
     columns: dict[str, np.ndarray] = field(repr=False)
@@ -79,18 +75,31 @@ class DesignHistory:
         return self.columns[name]
 
     def table(self) -> np.ndarray:
-        """The candidates as rows (len, len(names)), columns in :attr:`names` order."""
+        """The designs as rows (len, len(names)), columns in :attr:`names` order."""
         return np.column_stack([self.columns[n] for n in self.names])
 
     def to_csv(self, path: object) -> None:
-        """Write the candidates to ``path`` as CSV (atomically)."""
+        """Write the designs to ``path`` as CSV (atomically)."""
         write_csv(path, self.names, self.table())
 
     def to_pandas(self):  # (pandas is an optional extra: no annotation to import)
-        """The candidates as a ``pandas.DataFrame`` (pandas is an optional extra)."""
+        """The designs as a ``pandas.DataFrame``."""
         import pandas as pd
 
         return pd.DataFrame({n: self.columns[n] for n in self.names})
+
+    def to_xarray(self):  # (xarray is an optional extra)
+        """The designs as an ``xarray.Dataset`` over the dimension ``design``."""
+        import xarray as xr
+
+        return xr.Dataset({n: ("design", self.columns[n]) for n in self.names})
+
+
+@dataclass(frozen=True)
+class DesignHistory(DesignTable):
+    """Every candidate an optimisation evaluated, in order: each bounded parameter, the
+    objective and constrained metrics, ``feasible`` (1.0 or 0.0) and ``stage`` (0 global,
+    1 local)."""
 
 
 @dataclass(frozen=True)
@@ -127,43 +136,13 @@ class OptimizeResult:
 
 
 @dataclass(frozen=True)
-class ParetoResult:
-    """The non-dominated designs of :func:`pareto`, by the first objective.
+class ParetoResult(DesignTable):
+    """The non-dominated designs of :func:`pareto`, by the first objective: each bounded
+    parameter, both objectives and each constrained metric; ``nsim`` the candidates
+    evaluated."""
 
-    ``columns``: each bounded parameter, both objectives and each constrained
-    metric, one entry per design; ``nsim`` the candidates evaluated.
-    """
-
-    objectives: tuple[str, str]
-    names: tuple[str, ...]
-    columns: dict[str, np.ndarray] = field(repr=False)
+    objectives: tuple[str, str] = ("", "")
     nsim: int = 0
-
-    def __len__(self) -> int:
-        return len(self.columns[self.names[0]])
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        return self.columns[name]
-
-    def table(self) -> np.ndarray:
-        """The designs as rows (len, len(names)), columns in :attr:`names` order."""
-        return np.column_stack([self.columns[n] for n in self.names])
-
-    def to_csv(self, path: object) -> None:
-        """Write the designs to ``path`` as CSV (atomically)."""
-        write_csv(path, self.names, self.table())
-
-    def to_pandas(self):  # (pandas is an optional extra: no annotation to import)
-        """The designs as a ``pandas.DataFrame``."""
-        import pandas as pd
-
-        return pd.DataFrame({n: self.columns[n] for n in self.names})
-
-    def to_xarray(self):  # (xarray is an optional extra)
-        """The designs as an ``xarray.Dataset`` over the dimension ``design``."""
-        import xarray as xr
-
-        return xr.Dataset({n: ("design", self.columns[n]) for n in self.names})
 
 
 def _check_bounds(model: str, bounds: object) -> dict[str, tuple[float, float]]:
@@ -488,5 +467,5 @@ def pareto(model: str, road: object, t_end: float | None = None, *,
     columns = {k: np.array([r[k] for r in ok]) for k in names}
     keep = non_dominated(columns[objectives[0]], columns[objectives[1]]) if ok else \
         np.zeros(0, dtype=np.int64)
-    return ParetoResult(tuple(objectives), names, {k: v[keep] for k, v in columns.items()},
+    return ParetoResult(names, {k: v[keep] for k, v in columns.items()}, tuple(objectives),
                         evaluate.count)
