@@ -131,17 +131,18 @@ def _piecewise(expr: sp.Expr, variables: set) -> sp.Expr:
     return expr.xreplace({f: f.rewrite(sp.Piecewise) for f in found}) if found else expr
 
 
-def _signed(relation: sp.Rel) -> sp.Expr | None:
-    """h with the relation true where h > 0 (its boundary aside); None for = and !=."""
+def _switching(relation: sp.Rel, variables: set) -> sp.Expr | None:
+    """The indicator g of a relation of the states or inputs (the relation holds where g >
+    0, its boundary aside), its denominator cleared (N / D -> N D, the same sign where D !=
+    0); None for = and !=, and for a relation of the parameters alone."""
     if isinstance(relation, _GREATER):
-        return relation.lhs - relation.rhs
-    if isinstance(relation, _LESS):
-        return relation.rhs - relation.lhs
-    return None
-
-
-def _cleared(h: sp.Expr) -> sp.Expr:
-    """h with its denominator cleared (N / D -> N D, the same sign where D != 0)."""
+        h = relation.lhs - relation.rhs
+    elif isinstance(relation, _LESS):
+        h = relation.rhs - relation.lhs
+    else:
+        return None
+    if not h.free_symbols & variables:
+        return None
     numerator, denominator = sp.fraction(sp.together(h))
     if denominator.is_number or denominator.is_positive:
         return sp.expand(numerator)
@@ -161,11 +162,8 @@ def _indicators(definition: ModelDefinition, exprs: list[sp.Expr]) -> list[sp.Ex
     indicators: list[sp.Expr] = []
     for expr in exprs:
         for relation in sorted(expr.atoms(sp.Rel), key=sp.default_sort_key):
-            h = _signed(relation)
-            if h is None or not h.free_symbols & variables:
-                continue
-            g = _cleared(h)
-            if any(sp.expand(known - g) == 0 or sp.expand(known + g) == 0
+            g = _switching(relation, variables)
+            if g is None or any(sp.expand(known - g) == 0 or sp.expand(known + g) == 0
                    for known in indicators):
                 continue
             rest = _at_rest(definition, g)
@@ -181,11 +179,8 @@ def in_bits(definition: ModelDefinition, expr: sp.Expr, indicators: list[sp.Expr
     expr = _piecewise(sp.sympify(expr), variables)
     replace = {}
     for relation in expr.atoms(sp.Rel):
-        h = _signed(relation)
-        if h is None or not h.free_symbols & variables:
-            continue
-        g = _cleared(h)
-        for k, known in enumerate(indicators):
+        g = _switching(relation, variables)
+        for k, known in enumerate(indicators if g is not None else ()):
             if sp.expand(known - g) == 0:
                 replace[relation] = bits[k] > 0
             elif sp.expand(known + g) == 0:

@@ -170,6 +170,20 @@ def _check_bounds(model: str, bounds: object) -> dict[str, tuple[float, float]]:
     return out
 
 
+def _check_t_end(model: str, road: object, t_end: object) -> float | None:
+    """``t_end`` [s], or None where the stationary metrics serve (a linear model on an
+    ISO 8608 road)."""
+    if t_end is not None:
+        return positive_number("t_end", t_end, "s")
+    if not isinstance(road, ISO8608):
+        raise ValueError(f"t_end: expected a simulation length [s] for a road other than "
+                         f"ISO8608 (stationary metrics need one), got None for {road!r}")
+    if not check_model(model)["linear"]:
+        raise ValueError(f"t_end: expected a simulation length [s] for {model}, which is "
+                         "not linear (it has no stationary metrics), got None")
+    return None
+
+
 def _check_metrics(objective: object, constraints: object, names: tuple[str, ...],
                    where: str) -> dict[str, float]:
     if not isinstance(objective, str) or objective not in names:
@@ -203,6 +217,9 @@ class _Evaluator:
         self.model, self.road, self.t_end = model, road, t_end
         self.params = dict(params or {})
         self.kind = "stationary" if t_end is None else "simulation"
+        #: where its metrics come from, for messages
+        self.source = ("runner.stationary_metrics" if t_end is None
+                       else "runner.sweep(metrics=True)")
         self.count = 0
 
     def names(self) -> tuple[str, ...]:
@@ -367,18 +384,9 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
     """
     check_model(model)
     bounds = _check_bounds(model, bounds)
-    if t_end is None:
-        if not isinstance(road, ISO8608):
-            raise ValueError(f"t_end: expected a simulation length [s] for a road other than "
-                             f"ISO8608 (stationary metrics need one), got None for {road!r}")
-        if not check_model(model)["linear"]:
-            raise ValueError(f"t_end: expected a simulation length [s] for {model}, which is "
-                             "not linear (it has no stationary metrics), got None")
-    else:
-        t_end = positive_number("t_end", t_end, "s")
+    t_end = _check_t_end(model, road, t_end)
     evaluate = _Evaluator(model, road, t_end, params)
-    where = "runner.stationary_metrics" if t_end is None else "runner.sweep(metrics=True)"
-    constraints = _check_metrics(objective, constraints, evaluate.names(), where)
+    constraints = _check_metrics(objective, constraints, evaluate.names(), evaluate.source)
     if method is None:
         method = "SLSQP" if t_end is None else "zoom"
     if method not in METHODS:
@@ -443,18 +451,13 @@ def pareto(model: str, road: object, t_end: float | None = None, *,
     """
     check_model(model)
     bounds = _check_bounds(model, bounds)
-    if t_end is not None:
-        t_end = positive_number("t_end", t_end, "s")
-    elif not isinstance(road, ISO8608) or not check_model(model)["linear"]:
-        raise ValueError(f"t_end: expected a simulation length [s] (stationary metrics need "
-                         f"a linear model on an ISO8608 road), got None for {model} on {road!r}")
+    t_end = _check_t_end(model, road, t_end)
     if not (isinstance(objectives, tuple | list) and len(objectives) == 2
             and objectives[0] != objectives[1]):
         raise ValueError(f"objectives: expected two different metrics, got {objectives!r}")
     evaluate = _Evaluator(model, road, t_end, params)
-    where = "runner.stationary_metrics" if t_end is None else "runner.sweep(metrics=True)"
-    constraints = _check_metrics(objectives[0], constraints, evaluate.names(), where)
-    _check_metrics(objectives[1], None, evaluate.names(), where)
+    constraints = _check_metrics(objectives[0], constraints, evaluate.names(), evaluate.source)
+    _check_metrics(objectives[1], None, evaluate.names(), evaluate.source)
     d = len(bounds)
     points = PARETO_POINTS.get(d, 5) if n is None else n
     if not (isinstance(points, int | np.integer) and points >= 2) or points**d > MAX_CANDIDATES:
