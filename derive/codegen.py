@@ -17,7 +17,7 @@ import casadi as ca
 import jinja2
 import sympy as sp
 
-from . import blocks, kernels, models, parameters, spec
+from . import blocks, ctext, kernels, models, parameters, spec
 from .spec import ModelDefinition
 from .switches import SLIDE_SHIFT, hybrid_form, output_switches
 from .tableau import DOPRI5, HAIRER
@@ -164,6 +164,9 @@ def render_sources(definitions: tuple[ModelDefinition, ...] | None = None) -> di
         lstrip_blocks=True,
         keep_trailing_newline=True,
     )
+    # user text reaches the C only through derive/ctext.py: names are checked C identifiers,
+    # texts are written into comments by this filter
+    env.filters["comment"] = ctext.c_comment
     width_zero, width_one = kernels.history_width(0), kernels.history_width(1)
     context = {
         "tools": ", ".join(f"{k} {v}" for k, v in PINNED_TOOLS.items()),

@@ -44,6 +44,7 @@ from functools import cache
 
 import sympy as sp
 
+from .ctext import c_comment, check_identifier
 from .freebody import (
     Body,
     DerivedModel,
@@ -88,8 +89,8 @@ class Input:
     behind: sp.Expr | float = 0.0
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.name, str) and self.name.isidentifier() and self.name.isascii()):
-            raise ValueError(f"input name: expected a C identifier, got {self.name!r}")
+        check_identifier("input name", self.name)
+        _check_texts(f"input {self.name!r}", unit=self.unit, description=self.description)
         object.__setattr__(self, "behind", sp.sympify(self.behind))
 
     @property
@@ -117,8 +118,8 @@ class Output:
     kind: str | None = None
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.name, str) and self.name.isidentifier() and self.name.isascii()):
-            raise ValueError(f"output name: expected a C identifier, got {self.name!r}")
+        check_identifier("output name", self.name)
+        _check_texts(f"output {self.name!r}", unit=self.unit, description=self.description)
         if self.kind is not None and self.kind not in OUTPUT_KINDS:
             raise ValueError(f"output {self.name!r}: kind expected one of "
                              f"{', '.join(OUTPUT_KINDS)} or None, got {self.kind!r}")
@@ -127,6 +128,15 @@ class Output:
             raise ValueError(f"output {self.name!r}: a {self.kind} output's name starts with "
                              f"{prefix!r} (its metrics are named after the rest)")
         object.__setattr__(self, "expression", sp.sympify(self.expression))
+
+
+def _check_texts(owner: str, **texts: object) -> None:
+    """Raise ValueError unless each of ``texts`` (a unit, a description) is a string that
+    can be written into generated C (:func:`derive.ctext.c_comment`: no ``*/``)."""
+    for field, text in texts.items():
+        if not isinstance(text, str):
+            raise ValueError(f"{owner}: {field} expected a string, got {text!r}")
+        c_comment(text, f"{owner}: {field}")
 
 
 def acceleration(node: Body | Point) -> sp.Expr:
@@ -146,9 +156,14 @@ class ModelDefinition:
     Parameters
     ----------
     name : str
-        A C identifier, the name every runner function takes.
+        The name every runner function takes: a C identifier and a CasADi name
+        (:func:`derive.ctext.check_identifier`: an ASCII letter, then letters,
+        digits and single underscores, not ending in one, no C keyword), as
+        are the names of its states, inputs, parameters and outputs.
     description : str
-        One line for the report and the manifest.
+        One line for the report and the manifest. It and the units and
+        descriptions of the inputs, parameters and outputs are written into the
+        generated C (escaped, :mod:`derive.ctext`), so none may hold ``*/``.
     bodies, frames, elements
         As :class:`derive.freebody.FreeBodyModel`.
     inputs : tuple of Input
@@ -177,8 +192,8 @@ class ModelDefinition:
     events: bool = True
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.name, str) and self.name.isidentifier() and self.name.isascii()):
-            raise ValueError(f"name: expected a C identifier, got {self.name!r}")
+        check_identifier("model name", self.name)
+        _check_texts(f"model {self.name!r}", description=self.description)
         for what, kind in (("bodies", Body), ("frames", Frame), ("inputs", Input),
                            ("parameters", Parameter), ("outputs", Output)):
             values = getattr(self, what)
@@ -189,12 +204,16 @@ class ModelDefinition:
             object.__setattr__(self, what, tuple(values))
         object.__setattr__(self, "elements", tuple(self.elements))
         mechanics = self.mechanics  # (checks the bodies, frames and elements)
+        for p in self.parameters:
+            _check_texts(f"model {self.name!r}: parameter {p.name!r}", unit=p.unit,
+                         description=p.description)
         names = {}
         for kind, items in (("state", [s.name for s in mechanics.states]),
                             ("input", [i.name for i in self.inputs]),
                             ("parameter", [p.name for p in self.parameters]),
                             ("output", [o.name for o in self.outputs])):
             for item in items:
+                check_identifier(f"model {self.name!r}: {kind} name", item)
                 if item in names:
                     what = (f"used by two {kind}s" if names[item] == kind
                             else f"both a {names[item]} and a {kind}")

@@ -10,18 +10,33 @@ The model is then known by name to every runner function and to
 ``runner.fmu.build``. Nothing is written inside the package.
 
 The cache folder is ``$QUARTERCAR_CACHE``, else ``$XDG_CACHE_HOME/quartercar``,
-else ``~/.cache/quartercar``.
+else ``~/.cache/quartercar``. A library is loaded only from folders that no one
+but the user could have written (as ssh and pip check theirs): the cache
+folder, its ``models/`` and the model's folder must each be owned by the user
+(or root) and writable by no one else, or :func:`register` refuses. Each entry
+records the SHA-256 of its library, checked before the library is loaded: an
+entry that is truncated, half-written or not one of ours is rebuilt. A build
+works in a locked folder ``models/.<key>.<random>``; the next build removes
+those that killed builds left (unlocked, and older than a minute).
 """
 
 from __future__ import annotations
 
+import errno
+import fcntl
 import hashlib
+import json
 import os
+import re
 import shutil
+import stat
 import subprocess
 import sys
 import sysconfig
 import tempfile
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager, suppress
 from pathlib import Path
 
 from derive import models
@@ -32,6 +47,12 @@ from ._library import SHIPPED, add_library, load
 #: flags of the compiled user models (those of the package's library, setup.py)
 CFLAGS = ("-std=c99", "-O3", "-fno-math-errno", "-ffp-contract=off", "-fPIC", "-shared")
 _LIBRARY = "model.so"
+#: each entry's record of its key and its library's SHA-256
+_ENTRY = "entry.json"
+#: the build folders (``.<key[:32]>.<random>``); one unlocked for _STALE_AGE seconds is a
+#: killed build's (a builder locks its folder as soon as it makes it)
+_STAGING = re.compile(r"\.[0-9a-f]{32}\.")
+_STALE_AGE = 60.0
 
 #: registered model name -> its definition
 _DEFINITIONS: dict[str, ModelDefinition] = {}
@@ -70,13 +91,128 @@ def definition(model: str) -> ModelDefinition:
     return models.BY_NAME[model]
 
 
-def _build(definition: ModelDefinition, folder: Path) -> None:
-    """Generate and compile ``definition`` into ``folder`` (made whole or not at all)."""
+def _check_private(path: Path, status: os.stat_result) -> None:
+    """Raise RuntimeError unless ``path`` (its ``status``) is owned by the user or root and
+    writable by no one else."""
+    if status.st_uid not in (os.geteuid(), 0):
+        why = f"owned by another user (uid {status.st_uid})"
+    elif status.st_mode & (stat.S_IWGRP | stat.S_IWOTH):
+        why = f"writable by others (mode {stat.filemode(status.st_mode)})"
+    else:
+        return
+    raise RuntimeError(f"register: {path} is {why}; libraries are loaded only from a cache "
+                       "that no one else can write: fix its owner or mode (chmod go-w), or "
+                       "set QUARTERCAR_CACHE to a private folder")
+
+
+def _models_folder() -> Path:
+    """The cache's ``models/`` folder, made if need be, checked private with the cache folder."""
+    root = cache_root()
+    models_folder = root / "models"
+    try:
+        root.mkdir(mode=0o700, parents=True, exist_ok=True)
+        _check_private(root, root.stat())
+        models_folder.mkdir(mode=0o700, exist_ok=True)
+        status = models_folder.lstat()
+    except OSError as error:
+        raise RuntimeError(f"register: cannot use the cache folder {root}: "
+                           f"{error.strerror or error}") from None
+    if not stat.S_ISDIR(status.st_mode):
+        raise RuntimeError(f"register: {models_folder} is not a folder (a link?); remove it")
+    _check_private(models_folder, status)
+    return models_folder
+
+
+def _entry_library(folder: Path, key: str) -> Path | None:
+    """The library of the cache entry ``folder`` when the entry is whole and is the build of
+    ``key`` (its recorded SHA-256 checked), else None; RuntimeError if others could write it."""
+    try:
+        status = folder.lstat()
+    except FileNotFoundError:
+        return None
+    if not stat.S_ISDIR(status.st_mode):  # a link or a file: not an entry of ours
+        return None
+    _check_private(folder, status)
+    library = folder / _LIBRARY
+    try:
+        entry = json.loads((folder / _ENTRY).read_text())
+        library_status = library.lstat()
+        if not stat.S_ISREG(library_status.st_mode):
+            return None
+        _check_private(library, library_status)
+        digest = hashlib.sha256(library.read_bytes()).hexdigest()
+    except (OSError, ValueError):  # (UnicodeDecodeError and JSONDecodeError are ValueErrors)
+        return None
+    if not isinstance(entry, dict) or entry.get("key") != key or entry.get("sha256") != digest:
+        return None
+    return library
+
+
+def _lock(fd: int) -> bool:
+    """Lock the open folder ``fd`` for this process; False if another process holds it (or the
+    file system has no locks)."""
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        return False
+    return True
+
+
+@contextmanager
+def _staging(models_folder: Path, key: str) -> Iterator[Path]:
+    """A new private folder ``.<key[:32]>.<random>`` of ``models_folder``, locked while in use
+    and removed after it (unless it was renamed into place)."""
+    path = Path(tempfile.mkdtemp(prefix=f".{key[:32]}.", dir=models_folder))
+    fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        _lock(fd)  # (where the file system has locks)
+        yield path
+    finally:
+        shutil.rmtree(path, ignore_errors=True)
+        os.close(fd)
+
+
+def _remove_stale_builds(models_folder: Path) -> None:
+    """Remove the build folders that killed builds left: unlocked, older than _STALE_AGE."""
+    for path in models_folder.iterdir():
+        if not _STAGING.match(path.name):
+            continue
+        try:
+            fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW)
+        except OSError:  # gone meanwhile, or not a folder: not ours to remove
+            continue
+        try:
+            if time.time() - os.fstat(fd).st_mtime > _STALE_AGE and _lock(fd):
+                shutil.rmtree(path, ignore_errors=True)
+        finally:
+            os.close(fd)
+
+
+def _install(built: Path, folder: Path, key: str) -> None:
+    """Rename the finished build ``built`` to the entry ``folder``; an entry already there is
+    kept when it is a whole build of ``key`` (another process's) and replaced otherwise."""
+    for _ in range(3):
+        try:
+            os.rename(built, folder)
+            return
+        except OSError as error:
+            if error.errno not in (errno.EEXIST, errno.ENOTEMPTY, errno.ENOTDIR):
+                raise RuntimeError(f"register: cannot write {folder}: {error.strerror}") from None
+        if _entry_library(folder, key) is not None:
+            return
+        # set the bad entry aside, then remove it (unless another process did)
+        with _staging(folder.parent, key) as trash, suppress(FileNotFoundError):
+            os.rename(folder, trash / "replaced")
+    raise RuntimeError(f"register: {folder} keeps changing while this process installs it")
+
+
+def _build(definition: ModelDefinition, models_folder: Path, key: str) -> None:
+    """Generate and compile ``definition`` into its entry of ``models_folder`` (made whole or
+    not at all), its library's SHA-256 recorded."""
     from derive.codegen import render_sources
 
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
-    try:
+    _remove_stale_builds(models_folder)
+    with _staging(models_folder, key) as tmp:
         sources = render_sources((definition,))
         for name, text in sources.items():
             (tmp / name).write_text(text)
@@ -84,19 +220,16 @@ def _build(definition: ModelDefinition, folder: Path) -> None:
         if shutil.which(_compiler()[0]) is None:
             raise RuntimeError(f"register: no C compiler {_compiler()[0]!r} to compile "
                                f"{definition.name!r} (set CC)")
+        library = tmp / _LIBRARY
         done = subprocess.run([*_compiler(), *CFLAGS, "-I", str(tmp), *c_files, "-lm",
-                               "-o", str(tmp / _LIBRARY)], capture_output=True, text=True)
+                               "-o", str(library)], capture_output=True, text=True)
         if done.returncode:
             raise RuntimeError(f"register: compiling {definition.name!r} failed:\n"
                                f"{done.stderr[-2000:]}")
-        try:
-            os.rename(tmp, folder)
-        except OSError:  # another process built it first: use theirs
-            if not (folder / _LIBRARY).exists():
-                raise
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
+        library.chmod(library.stat().st_mode & ~(stat.S_IWGRP | stat.S_IWOTH))
+        digest = hashlib.sha256(library.read_bytes()).hexdigest()
+        (tmp / _ENTRY).write_text(json.dumps({"key": key, "sha256": digest}) + "\n")
+        _install(tmp, models_folder / key[:32], key)
 
 
 def register(definition: ModelDefinition, *, progress: bool | None = None) -> str:
@@ -121,7 +254,10 @@ def register(definition: ModelDefinition, *, progress: bool | None = None) -> st
         Not a definition, or its name is a shipped model's or another registered
         definition's. (A definition that is wrong in itself raises when it is
         made: a body without mass, a force on an unknown body, a parameter
-        without a default.)
+        without a default, a name that is no C identifier.)
+    RuntimeError
+        A cache folder that others could write (see the module docstring), no C
+        compiler, or a compiler that fails.
     """
     if not isinstance(definition, ModelDefinition):
         raise ValueError(f"definition: expected a derive.spec.ModelDefinition, got "
@@ -136,12 +272,18 @@ def register(definition: ModelDefinition, *, progress: bool | None = None) -> st
             return name
         raise ValueError(f"definition: the name {name!r} is taken by another registered "
                          "model; choose another")
-    folder = cache_root() / "models" / cache_key(definition)[:32]
-    if not (folder / _LIBRARY).exists():
+    key = cache_key(definition)
+    models_folder = _models_folder()
+    folder = models_folder / key[:32]
+    library = _entry_library(folder, key)
+    if library is None:
         if progress if progress is not None else sys.stderr.isatty():
             print(f"register: compiling {name} into {folder}", file=sys.stderr)
-        _build(definition, folder)
-    lib, manifest = load(folder / _LIBRARY)
+        _build(definition, models_folder, key)
+        library = _entry_library(folder, key)
+        if library is None:
+            raise RuntimeError(f"register: {folder} changed while it was built; try again")
+    lib, manifest = load(library)
     (entry,) = manifest["models"]
     if entry["fingerprint"] != definition.fingerprint():
         raise RuntimeError(f"register: {folder} holds another model; remove it")

@@ -1,0 +1,1 @@
+"""One test per defect of the hostile trial (issue 24): each fails on the code before its fix."""
