@@ -18,6 +18,7 @@ from runner.report import folder as report_folder
 from runner.report.builder import QUARTER_CARS
 from runner.report.claims import CLAIMS, evaluate
 from runner.report.context import _grouped, model_equations
+from runner.report.design_study import BOUND
 from runner.report.studies import run_studies
 from runner.roads import ISO8608, Bump
 
@@ -303,16 +304,16 @@ def test_design_section_and_its_data(report):
     assert [d["family"] for d in designs] == [r["label"] for r in result.design.designs]
     for d, r in zip(designs, result.design.designs, strict=True):
         assert float(d["rms_deflection"]) == r["metrics"]["rms_deflection"]
-        assert (float(d["feasible"]) == 1.0) == (r["metrics"]["rms_deflection"] <= 0.012)
+        assert (d["feasible"] == "True") == (r["metrics"]["rms_deflection"] <= 0.012)
     with open(folder / "data" / "pareto.csv", newline="") as f:
         fronts = list(csv.DictReader(f))
     families = {r["family"] for r in fronts}
-    assert "LQR active (the bound)" in families and "passive" in families
+    assert BOUND in families and "passive" in families
     # every design of a family whose force acts between the masses lies above the bound
-    bound = result.design.fronts["LQR active (the bound)"]
+    bound = result.design.fronts[BOUND]
     order = np.argsort(bound["y"])
     for label, front in result.design.fronts.items():
-        if label.startswith("LQR") or label == "ideal sky-hook":
+        if label in (BOUND, "ideal sky-hook"):
             continue
         inside = (front["y"] >= bound["y"].min()) & (front["y"] <= bound["y"].max())
         limit = np.interp(front["y"][inside], bound["y"][order], bound["x"][order])

@@ -348,7 +348,8 @@ def _design_context(study: DesignStudy, figures: list[dict]) -> dict:
         paper.append({"label": label.removeprefix("paper: "), "comfort": _fmt(x, 3),
                       "holding": _fmt(y, 4),
                       "gap": "outside the bound's range" if not np.isfinite(gap) else
-                      f"{gap:.0%} more RMS acceleration than the bound at its tyre load"})
+                      f"{abs(gap):.0%} {'more' if gap >= 0 else 'less'} RMS acceleration "
+                      "than the bound at its tyre load"})
     infeasible = [r["label"] for r in study.designs if not r["success"]]
     c = study.config
     return {"road": study.road, "limit_mm": _fmt(c.travel_limit * 1000),

@@ -48,6 +48,9 @@ COMFORT, HOLDING, TRAVEL = "rms_body_acc", "rms_dynamic_tire_load", "rms_deflect
 #: the LQR bound of the figure: a negligible weight on the deflection (the frontier of
 #: comfort against road holding whatever the travel), the tyre weights it spans
 LQR_DEFLECTION_WEIGHT, LQR_TIRE_WEIGHTS = 1e-2, (1e-1, 1e9)
+#: the LQR front's label (the figure's legend, pareto.csv): a bound of the suspensions whose
+#: force acts between the masses only (the ideal sky-hook's front can cross below it)
+BOUND = "LQR active: the bound of suspensions whose force acts between the masses"
 #: the columns of optimal_designs.csv beside the model and the values
 DESIGN_METRICS = ("rms_body_acc_wk", COMFORT, TRAVEL, HOLDING)
 
@@ -125,7 +128,7 @@ def run_design(config: DesignConfig | None = None,
                          weights=[(LQR_DEFLECTION_WEIGHT, q)
                                   for q in np.geomspace(*LQR_TIRE_WEIGHTS, c.lqr_points)])
     keep = non_dominated(bound[COMFORT], bound["rms_dynamic_tire_load"])
-    fronts["LQR active (the bound)"] = {
+    fronts[BOUND] = {
         "x": bound[COMFORT][keep], "y": bound["rms_dynamic_tire_load"][keep],
         "values": {"q_deflection": bound["q_deflection"][keep],
                    "q_tire": bound["q_tire"][keep]}}
@@ -140,7 +143,7 @@ def run_design(config: DesignConfig | None = None,
 def bound_gap(study: DesignStudy, x: float, y: float) -> float:
     """How much more comfort-RMS a design (x, y) has than the LQR frontier at its road
     holding y (the frontier interpolated; NaN outside it), as a fraction."""
-    front = study.fronts["LQR active (the bound)"]
+    front = study.fronts[BOUND]
     order = np.argsort(front["y"])
     ys, xs = front["y"][order], front["x"][order]
     if not ys[0] <= y <= ys[-1]:

@@ -18,7 +18,7 @@ import numpy as np
 from .._library import STATE_NAMES
 from ..plotting import metric_line, time_history
 from .beyond import CONVERGENCE, LINEAR_MODELS, Beyond
-from .design_study import DesignStudy
+from .design_study import BOUND, DesignStudy
 from .studies import Scenario, Studies
 
 _STYLE = {"passive": ("tab:red", "passive"), "skyhook": ("black", "sky-hook")}
@@ -307,16 +307,16 @@ def draw_design(study: DesignStudy, folder: Path) -> list[Figure]:
     """The Pareto fronts of the design section, the LQR bound and the paper's choices."""
     fig, ax = plt.subplots(figsize=(6.8, 5.6), layout="constrained")
     for k, (label, front) in enumerate(study.fronts.items()):
-        bound = label.startswith("LQR")
+        bound = label == BOUND
         style = ({"color": "0.25", "lw": 2.5, "marker": None} if bound else
                  {"color": f"C{k}", "lw": 1.2, "marker": "o", "ms": 3})
         ax.plot(front["x"], front["y"], label=label, **style)
     for k, (label, (x, y)) in enumerate(study.paper.items()):
         ax.plot(x, y, marker="*", ms=11, ls="none", color=f"C{k + 6}", label=label)
     # the region of the designs (the bound spans far wider)
-    xs = np.concatenate([f["x"] for k, f in study.fronts.items() if not k.startswith("LQR")]
+    xs = np.concatenate([f["x"] for k, f in study.fronts.items() if k != BOUND]
                         + [np.array([x for x, _ in study.paper.values()])])
-    ys = np.concatenate([f["y"] for k, f in study.fronts.items() if not k.startswith("LQR")]
+    ys = np.concatenate([f["y"] for k, f in study.fronts.items() if k != BOUND]
                         + [np.array([y for _, y in study.paper.values()])])
     ax.set_xlim(0.5 * xs.min(), 1.2 * xs.max())
     ax.set_ylim(0.5 * ys.min(), 1.2 * ys.max())
