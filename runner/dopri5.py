@@ -526,6 +526,21 @@ def _first_stop_index(stops: np.ndarray, t: np.ndarray | float, direction: float
     return np.argmax(beyond, axis=1)
 
 
+def _next_stop_index(stops: np.ndarray, lane_ids: np.ndarray, index: np.ndarray,
+                     t: np.ndarray, direction: float) -> np.ndarray:
+    """Index of the first stop strictly beyond ``t`` of each lane ``lane_ids``, searched
+    forward from ``index`` (the stop it reached): a lane's stops cost O(S) over its whole
+    run, not O(S) each."""
+    nxt = index.copy()
+    last = stops.shape[1] - 1
+    while True:
+        behind = nxt < last
+        behind[behind] = (stops[lane_ids[behind], nxt[behind]] - t[behind]) * direction <= 0
+        if not behind.any():
+            return nxt
+        nxt[behind] += 1
+
+
 def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction: float,
                    result: Integration) -> int:
     """Move lanes that reached a stop on to the next one; retire failed lanes (their
@@ -538,9 +553,11 @@ def _handle_events(lanes: _Lanes, stepper: Stepper, stops: np.ndarray, direction
     ids = lanes.lane_id
     if np.any(reached):
         rows = np.flatnonzero(reached)
-        nxt = _first_stop_index(stops[ids[rows]], lanes.t[rows], direction)
+        lane_ids = ids[rows]
+        nxt = _next_stop_index(stops, lane_ids, lanes.stop_index[rows], lanes.t[rows],
+                               direction)
         lanes.stop_index[rows] = nxt
-        lanes.t_stop[rows] = stops[ids[rows], nxt]
+        lanes.t_stop[rows] = stops[lane_ids, nxt]
         # the input may jump at a stop: restart from the derivative just after it
         stepper.enter_segment(lanes, rows)
         stepper.restart(lanes, rows)

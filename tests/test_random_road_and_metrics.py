@@ -126,7 +126,7 @@ def test_a_run_longer_than_the_profile_warns_and_one_period_does_not(recwarn):
 
 def test_an_absurd_length_is_refused_at_once_with_the_memory_it_needs():
     with pytest.raises(ValueError, match=r"length: a profile of 1e\+09 m, sampled every 0.05 "
-                                         r"m, needs about 2.98e\+03 GiB; expected at most"):
+                                         r"m, needs about 1.34e\+03 GiB; expected at most"):
         ISO8608("C", 20.0, 1e9)
 
 

@@ -183,11 +183,11 @@ class InputRoads:
         lowest = own.extent[0] - 1e-12 * max(abs(own.extent[0]), 1.0)
         for k, name in enumerate(self.names):
             if np.any(first[:, k] < lowest):
-                worst = float(np.min(first[:, k]))
+                worst = float(np.min(first[:, k])) + own.origin
                 raise ValueError(
                     f"road: the wheel of input {name!r} starts at {worst:g} m, before the "
-                    f"profile's first sample at {own.extent[0]:g} m; give a start at "
-                    f"least its distance behind the front axle past the first sample")
+                    f"profile's first sample at {own.extent[0] + own.origin:g} m; give a "
+                    f"start at least its distance behind the front axle past the first sample")
 
     def displacement(self, t: np.ndarray) -> np.ndarray:
         """The inputs at times ``t`` (n,) [s] of a one-lane road: shape (n, m) [m]."""

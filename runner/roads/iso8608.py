@@ -12,7 +12,7 @@ from typing import ClassVar
 import numpy as np
 
 from .base import Road, Value
-from .pieces import RoadPieces, concatenated, spline_table
+from .pieces import RoadPieces, concatenated
 
 #: ISO 8608 geometric class means of Gd(n0) [m^3], n0 = 0.1 cycles/m.
 ISO8608_GD0: dict[str, float] = {c: 16e-6 * 4**i for i, c in enumerate("ABCDEFGH")}
@@ -20,10 +20,12 @@ ISO8608_N0 = 0.1  # cycles/m
 ISO8608_BAND = (0.011, 2.83)  # cycles/m
 #: the largest spacing [m] of the samples of the realised profile
 ISO8608_SPACING = 0.05
-#: memory [bytes] per sample while a realisation is built (spectrum, samples, the
-#: spline's solve and its table), and the most a realisation may take
-BUILD_BYTES_PER_SAMPLE = 160
-MAX_REALISATION_BYTES = 2 * 2**30
+#: memory [bytes] per sample of a realisation: held (its knots and coefficients), and at
+#: the peak of its build (measured: 65, the table with the spectrum and the FFTs'), and the
+#: most a build may take (one is built at a time)
+TABLE_BYTES_PER_SAMPLE = 40
+BUILD_BYTES_PER_SAMPLE = 72
+MAX_REALISATION_BYTES = 2**30
 #: seeds are exact integers in a float below this (a sweep's grid values are floats)
 MAX_SEED = 2**53
 #: the realisations kept for reuse (in a thread pool's batches, say), at most this many bytes
@@ -54,31 +56,95 @@ _cache: OrderedDict[tuple, tuple[np.ndarray, np.ndarray]] = OrderedDict()
 _cache_lock = threading.Lock()
 
 
-def _realisation(road_class: str, length: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """Knots and coefficients of the periodic spline through one period of the profile
-    (kept for reuse while the kept ones hold at most :data:`CACHE_BYTES`).
+_build_lock = threading.Lock()  # one realisation is built at a time (its memory: the limit)
 
-    The samples are the exact sum of cosines at x_m = m length / N: with n_k =
-    k / length, that sum is an inverse real DFT (O(N log N), not O(N K)).
-    """
-    key = (road_class, length, seed)
+
+def _cached(key: tuple) -> tuple[np.ndarray, np.ndarray] | None:
     with _cache_lock:
         if key in _cache:
             _cache.move_to_end(key)
             return _cache[key]
+    return None
+
+
+def _keep(key: tuple | None, table: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+    """Cache ``table`` under ``key`` (None: none), then drop the oldest until the kept ones
+    hold at most :data:`CACHE_BYTES` (the newest excepted)."""
+    with _cache_lock:
+        if key is not None:
+            _cache[key] = table
+        while len(_cache) > (key is not None) and \
+                sum(a.nbytes + b.nbytes for a, b in _cache.values()) > CACHE_BYTES:
+            _cache.popitem(last=False)
+
+
+def _realisation(road_class: str, length: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """Knots and coefficients of the periodic spline through one period of the profile.
+
+    Built one at a time (threads wait for the one being built), after the cache is
+    cut to :data:`CACHE_BYTES`, and kept for reuse while the kept ones hold at most
+    that. The samples are the exact sum of cosines at x_m = m length / N: with
+    n_k = k / length, that sum is an inverse real DFT (O(N log N), not O(N K)).
+    """
+    key = (road_class, length, seed)
+    table = _cached(key)
+    if table is not None:
+        return table
+    with _build_lock:
+        table = _cached(key)  # (built by another thread while this one waited)
+        if table is None:
+            _keep(None)
+            n = n_samples(length)
+            table = _periodic_spline(_line_spectrum(road_class, length, seed, n), n, length)
+            _keep(key, table)
+    return table
+
+
+def _line_spectrum(road_class: str, length: float, seed: int, n: int) -> np.ndarray:
+    """The lines of the profile as the real DFT of n samples of one period."""
     k, _, amp, phase = _lines(road_class, length, seed)
-    n = n_samples(length)
     spectrum = np.zeros(n // 2 + 1, dtype=complex)
     spectrum[k] = amp * np.exp(1j * phase)
-    h = np.fft.irfft(spectrum, n) * (n / 2)  # irfft divides by n and halves each line
-    x = np.arange(n + 1) * (length / n)
-    knots, coef = spline_table(x, np.append(h, h[0]), periodic=True)
+    return spectrum
+
+
+def _periodic_spline(spectrum: np.ndarray, n: int, length: float) -> tuple[np.ndarray,
+                                                                            np.ndarray]:
+    """Knots (n,) and coefficients (n, 4) of the periodic C2 cubic spline through the n
+    samples over ``length`` of the profile of real-DFT ``spectrum`` (amplitude per line).
+
+    The spline's second derivatives M at the samples solve the circulant system
+    ``M_{m-1} + 4 M_m + M_{m+1} = 6 (y_{m-1} - 2 y_m + y_{m+1}) / dx^2``, which the
+    DFT diagonalises: line k of M is line k of y times ``-12 s^2 / (dx^2 (3 - 2
+    s^2))``, s = sin(pi k / n). Then on piece m, ``c0 = y_m``, ``c1 = (y_{m+1} - y_m)
+    / dx - dx (2 M_m + M_{m+1}) / 6``, ``c2 = M_m / 2``, ``c3 = (M_{m+1} - M_m) / (6
+    dx)``. (As scipy's periodic ``CubicSpline``, in less memory and continuous to
+    rounding.) ``spectrum`` is overwritten, and freed as soon as it is used (when the
+    caller keeps no reference to it).
+    """
+    dx = length / n
+    coef = np.empty((n, 4))
+    coef[:, 0] = np.fft.irfft(spectrum, n)
+    s2 = np.sin(np.arange(len(spectrum)) * (np.pi / n)) ** 2
+    spectrum *= -12.0 / dx**2 * s2 / (3.0 - 2.0 * s2)
+    del s2
+    m2 = np.fft.irfft(spectrum, n)
+    del spectrum
+    coef[:, 0] *= n / 2  # (irfft divides by n and halves each line)
+    m2 *= n / 2
+    y, up = coef[:, 0], coef[:, 1]
+    up[:-1] = y[1:]  # c1: y_{m+1} first
+    up[-1] = y[0]
+    up -= y
+    up /= dx
+    coef[:-1, 3] = m2[1:]  # c3: M_{m+1} first
+    coef[-1, 3] = m2[0]
+    up -= (dx / 6.0) * (2.0 * m2 + coef[:, 3])
+    coef[:, 3] -= m2
+    coef[:, 3] /= 6.0 * dx
+    np.multiply(m2, 0.5, out=coef[:, 2])
+    knots = np.arange(n) * dx
     knots.flags.writeable = coef.flags.writeable = False
-    with _cache_lock:
-        _cache[key] = knots, coef
-        while len(_cache) > 1 and sum(a.nbytes + b.nbytes for a, b in _cache.values()) > \
-                CACHE_BYTES:
-            _cache.popitem(last=False)
     return knots, coef
 
 
@@ -101,8 +167,10 @@ class ISO8608(Road):
     (:mod:`runner.roads.pieces`). Measured against the exact sum on classes
     A-H, lengths 100-5000 m and several seeds, the largest difference at any
     point is 1.9e-4 of the road's RMS (tests/test_roads.py bounds it by 1e-3).
-    Building one costs about 160 bytes per sample, 10 ms for 1200 m; a
-    length that would need more than 2 GiB (about 670 km) is refused.
+    A realisation holds 40 bytes per sample; building one takes at most 72
+    (measured: 65) and about 1 s per 100 km, one at a time (threads wait),
+    the last ones kept for reuse within 256 MiB. A length whose build would
+    need more than 1 GiB (about 745 km) is refused.
 
     **Length.** The lines start at the first multiple of 1/length in the band,
     ceil(0.011 length) / length, so the profile's RMS departs from the band
@@ -143,6 +211,9 @@ class ISO8608(Road):
         if np.any(seed != np.floor(seed)) or np.any(seed < 0) or np.any(seed >= MAX_SEED):
             raise ValueError(f"seed: expected an integer >= 0 (one per lane) below 2^53, got "
                              f"{self.seed!r}")
+        # an integer as what it is (in the repr); the lanes' values stay floats
+        object.__setattr__(self, "seed", int(self.seed) if np.ndim(self.seed) == 0 else
+                           self.seed.astype(np.int64))
         length = self.lane_values("length")
         longest = float(np.max(length))
         need = BUILD_BYTES_PER_SAMPLE * longest / ISO8608_SPACING
@@ -182,11 +253,11 @@ class ISO8608(Road):
             period=length.copy(), level=coef[lo, 0].copy())  # z(0): xr(0) = 0
 
     def bytes_per_lane(self) -> int:
-        """Building and holding one realisation when lanes differ in length or seed, else 0
-        (the lanes share one)."""
+        """Holding one realisation and its copy in the batch's table when lanes differ in
+        length or seed, else 0 (the lanes share one; builds are one at a time)."""
         if np.size(self.length) == 1 and np.size(self.seed) == 1:
             return 0
-        return BUILD_BYTES_PER_SAMPLE * n_samples(float(np.max(self.length)))
+        return 2 * TABLE_BYTES_PER_SAMPLE * n_samples(float(np.max(self.length)))
 
     def check_span(self, t_end: float) -> None:
         """Warn (:class:`ProfileRepeatsWarning`) when the run is longer than one period."""

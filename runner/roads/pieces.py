@@ -74,8 +74,11 @@ class RoadPieces(LaneSegments):
         ``a = scale t + shift``; the period of ``a`` (0: not periodic); the
         value subtracted from each lane's road [m].
     extent : (float, float) or None
-        The arguments the pieces describe (a sampled profile's first and last
-        distance [m]); None for all.
+        The arguments the pieces describe (a sampled profile's, from 0 to its
+        last distance from its first sample [m]); None for all.
+    origin : float
+        What argument 0 stands for, in messages (a profile's first distance [m]: its
+        arguments are distances from it, so that they keep their precision).
     """
 
     knots: np.ndarray
@@ -89,6 +92,7 @@ class RoadPieces(LaneSegments):
     period: np.ndarray
     level: np.ndarray
     extent: tuple[float, float] | None = None
+    origin: float = 0.0
 
     def evaluate(self, t: np.ndarray, lanes: np.ndarray, left: bool = False) -> np.ndarray:
         """The road at times ``t`` (m, k) [s] of ``lanes`` (m,) (indices of lanes): (m, k) [m].
@@ -111,7 +115,8 @@ class RoadPieces(LaneSegments):
             if a.min() < lowest - slack or a.max() > highest + slack:
                 outside = a.min() if a.min() < lowest - slack else a.max()
                 raise ValueError(f"t: expected times within the profile, which covers "
-                                 f"{lowest:g} to {highest:g} m; got one at {outside:g} m")
+                                 f"{lowest + self.origin:g} to {highest + self.origin:g} m; "
+                                 f"got one at {outside + self.origin:g} m")
         piece = lo.copy()
         search = hi > lo
         if search.any():
@@ -131,17 +136,40 @@ class RoadPieces(LaneSegments):
         return value - self.level[rows]
 
 
-def spline_table(x: np.ndarray, y: np.ndarray, periodic: bool = False) -> tuple[np.ndarray,
-                                                                                 np.ndarray]:
-    """Knots (n - 1,) and coefficients (n - 1, 4) of the C2 cubic spline through (x, y).
+def spline_table(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Knots (n - 1,) and coefficients (n - 1, 4) of the C2 cubic spline through (x, y),
+    scipy's with not-a-knot ends.
 
-    ``periodic``: the spline of a profile that repeats after ``x[-1] - x[0]``
-    (``y[-1]`` must equal ``y[0]``); otherwise scipy's not-a-knot end conditions.
+    Solved on the distances over their span (so that scipy's arithmetic holds whatever
+    their scale), then each c_k divided by span^k. A ValueError naming ``distance,
+    elevation`` where a piece's coefficients are not finite, or not kept to 1e-12 of the
+    piece's largest value by that division (it overflows or underflows: spacings too
+    small or too large, or elevations too large, for floats).
     """
     from scipy.interpolate import CubicSpline
 
-    spline = CubicSpline(x, y, bc_type="periodic" if periodic else "not-a-knot")
-    return np.ascontiguousarray(x[:-1]), np.ascontiguousarray(spline.c[::-1].T)
+    span = x[-1] - x[0]
+    with np.errstate(all="ignore"):
+        try:
+            unit = CubicSpline((x - x[0]) / span, y).c[::-1].T  # c_k over the unit span
+        except ValueError:  # (scipy's: the slopes it solves for are not finite)
+            unit = np.full((len(x) - 1, 4), np.nan)
+        coef = unit.copy()
+        for k in range(1, 4):  # c_k / span^k, and back (span^k alone may overflow)
+            coef[:, k:] /= span
+        back = coef.copy()
+        for k in range(1, 4):
+            back[:, k:] *= span
+        # a piece's share of the span, r: its terms weigh |c_k| r^k over the unit span
+        weights = (np.diff(x) / span)[:, None] ** np.arange(4)
+        lost = (np.abs(back - unit) * weights).sum(axis=1)
+        largest = (np.abs(unit) * weights).sum(axis=1)
+    if not np.all(lost <= 1e-12 * largest):
+        h = np.diff(x)
+        raise ValueError(f"distance, elevation: the cubic spline through the samples does not "
+                         f"fit in floats (spacings {h.min():g} to {h.max():g} m, elevations up "
+                         f"to {np.abs(y).max():g} m); expected samples it can hold")
+    return np.ascontiguousarray(x[:-1]), np.ascontiguousarray(coef)
 
 
 def concatenated(tables: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray,

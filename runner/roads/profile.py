@@ -5,24 +5,30 @@ from __future__ import annotations
 import csv
 import dataclasses
 import os
+import re
 from dataclasses import dataclass
 from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
 
-from .base import Road, Value
+from .base import Road, Value, field_value
 from .pieces import RoadPieces, spline_table
 
 #: fewest samples of a profile (a cubic spline needs four)
 MIN_SAMPLES = 4
 
 
+#: a number as a CSV cell writes it: decimal, an optional exponent, or nan / inf (no
+#: underscores, hexadecimal or non-ASCII digits, which Python's float also reads)
+_NUMBER = re.compile(r"[+-]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|"
+                     r"(?i:nan|inf|infinity))")
+
+
 def _number(cell: str) -> float | None:
-    try:
-        return float(cell)
-    except ValueError:
-        return None
+    """The number a cell holds (spaces around it allowed), or None."""
+    cell = cell.strip(" \t")
+    return float(cell) if _NUMBER.fullmatch(cell) else None
 
 
 def _samples(name: str, value: object) -> np.ndarray:
@@ -56,7 +62,10 @@ class Profile(Road):
     so the car starts level; z is the C2 cubic spline through the samples
     (scipy's ``CubicSpline``, not-a-knot ends), evaluated in O(1) per point
     (:mod:`runner.roads.pieces`). A run that needs the profile beyond its
-    last sample is refused before it starts.
+    last sample is refused before it starts. Distances are handled from the
+    first sample on, so that a profile far along a road (at 1e17 m, say) keeps
+    the precision of its samples' spacing; samples whose spline does not fit in
+    floats (spacings too small, elevations too large) are refused.
 
     Parameters
     ----------
@@ -92,8 +101,15 @@ class Profile(Road):
         if i is not None:
             raise ValueError(f"distance: expected strictly increasing values, got "
                              f"{x[i]:g} m at index {i} after {x[i - 1]:g} m")
+        with np.errstate(over="ignore"):
+            relative = x - x[0]
+        if not np.isfinite(relative[-1]) or _first_decrease(relative) is not None:
+            raise ValueError(f"distance: expected distances that stay finite and distinct "
+                             f"measured from the first, {x[0]:g} m; got a span of "
+                             f"{x[-1]:g} - {x[0]:g} m")
         object.__setattr__(self, "distance", x)
         object.__setattr__(self, "elevation", z)
+        self.__dict__["_spline"] = spline_table(relative, z)  # (refused here if it overflows)
         super().__post_init__()
         start = self.lane_values("start")
         if np.any(start < x[0]) or np.any(start >= x[-1]):
@@ -101,13 +117,17 @@ class Profile(Road):
                              f"[{x[0]:g}, {x[-1]:g}) m, got {self.start!r}")
 
     @classmethod
-    def from_csv(cls, path: str | os.PathLike, speed: Value, start: Value = 0.0) -> Profile:
-        """The profile of a CSV file: two columns, distance and elevation [m].
+    def from_csv(cls, path: str | os.PathLike, speed: Value,
+                 start: Value | None = None) -> Profile:
+        """The profile of a CSV file: two columns, distance and elevation [m], driven from
+        ``start`` [m] (by default the first sample's distance).
 
         An optional first line of column names (no cell a number) is skipped,
-        and so are blank lines and a UTF-8 byte-order mark. A line that is not
-        two numbers, a NaN, a distance that does not increase, or fewer than
-        four samples is a ValueError naming the file (and the line).
+        and so are blank lines and a UTF-8 byte-order mark. Numbers are read
+        as written in CSV files: decimal, with an optional exponent (not
+        ``1_0``, hexadecimal or non-ASCII digits). A line that is not two
+        numbers, a NaN, a distance that does not increase, or fewer than four
+        samples is a ValueError naming the file (and the line).
         """
         distance, elevation = [], []
         first = True  # the first row that is not blank is a header when no cell is a number
@@ -138,40 +158,50 @@ class Profile(Road):
         if len(distance) < MIN_SAMPLES:
             raise ValueError(f"{path}: expected at least {MIN_SAMPLES} samples of distance, "
                              f"elevation; found {len(distance)}")
-        return cls(np.array(distance), np.array(elevation), speed, start)
+        return cls(np.array(distance), np.array(elevation), speed,
+                   distance[0] if start is None else start)
 
     @cached_property
     def _spline(self) -> tuple[np.ndarray, np.ndarray]:
-        """Knots and coefficients of the spline through the samples."""
-        return spline_table(self.distance, self.elevation)
+        """Knots and coefficients of the spline through the samples, knots measured from the
+        first sample (built when the profile is made; again after unpickling)."""
+        return spline_table(self.distance - self.distance[0], self.elevation)
 
     def take(self, lanes: np.ndarray) -> Profile:
-        """As :meth:`Road.take`; the lanes taken share this profile's spline."""
-        taken = super().take(lanes)
-        taken.__dict__["_spline"] = self._spline
+        """As :meth:`Road.take`; the lanes taken share this profile's samples and spline
+        (the lanes' speeds and starts are this profile's, checked already)."""
+        if self.n_lanes == 1:
+            return self
+        taken = object.__new__(type(self))
+        kept = {k: v for k, v in self.__dict__.items() if k not in ("pieces", "_values")}
+        values = {k: field_value(k, v[lanes]) if isinstance(v, np.ndarray) else v
+                  for k, v in self._values.items()}
+        taken.__dict__.update(kept, **values, _values=values)
         return taken
 
     def _build_pieces(self) -> RoadPieces:
         knots, coef = self._spline
         n = self.n_lanes
         first = np.zeros((n, 1), dtype=np.int64)
-        start = self.lane_values("start").copy()
+        origin = float(self.distance[0])
+        start = self.lane_values("start") - origin
         # at t = 0 with scale 0: the profile at the start, the level to subtract
         at_start = RoadPieces(knots=knots, coef=coef, wave=None, breaks=np.empty((n, 0)),
                               seg_lo=first, seg_hi=first + len(knots) - 1, scale=np.zeros(n),
                               shift=start, period=np.zeros(n), level=np.zeros(n),
-                              extent=(float(self.distance[0]), float(self.distance[-1])))
+                              extent=(0.0, float(self.distance[-1] - origin)), origin=origin)
         level = at_start.evaluate(np.zeros((n, 1)), np.arange(n))[:, 0]
         return dataclasses.replace(at_start, scale=self.lane_values("speed").copy(), level=level)
 
     def check_span(self, t_end: float) -> None:
         """Refuse a run of [0, t_end] that needs the profile beyond its last sample."""
         start, speed = self.lane_values("start"), self.lane_values("speed")
-        needed = start + speed * t_end
+        origin, span = self.distance[0], self.distance[-1] - self.distance[0]
+        needed = (start - origin) + speed * t_end  # (from the first sample, as the pieces)
         worst = int(np.argmax(needed))
-        slack = 1e-12 * max(abs(self.distance[-1]), 1.0)  # rounding (as the evaluation's)
-        if needed[worst] > self.distance[-1] + slack:
+        slack = 1e-12 * max(span, 1.0)  # rounding (as the evaluation's)
+        if needed[worst] > span + slack:
             raise ValueError(
-                f"road: the run needs the profile up to {needed[worst]:g} m (start "
+                f"road: the run needs the profile up to {needed[worst] + origin:g} m (start "
                 f"{start[worst]:g} m + {speed[worst]:g} m/s x {t_end:g} s); it has "
                 f"{self.distance[0]:g} to {self.distance[-1]:g} m")
