@@ -19,11 +19,13 @@ suspension can beat. Their metrics are those of
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .checks import floats
 from .design import DesignTable
 from .params import merged
 from .roads import ISO8608
@@ -35,6 +37,8 @@ METRICS = ("rms_body_acc", "rms_body_acc_wk", "rms_deflection", "rms_tire_deflec
 #: default weight ranges [1/s^4 per m^2]: suspension deflection, tyre deflection
 DEFLECTION_WEIGHTS = (1e2, 1e7)
 TIRE_WEIGHTS = (1e2, 1e8)
+#: largest relative difference of an LQR's optimal cost and its loop's (see _lqr)
+LQR_COST_AGREEMENT = 1e-7
 
 
 @dataclass(frozen=True)
@@ -47,22 +51,58 @@ class ActiveBound(DesignTable):
 
 
 def quarter_car_plant(values: Mapping[str, float]) -> tuple[np.ndarray, ...]:
-    """A, B (the force u), G (the road velocity) of the state of the module docstring."""
+    """A, B (the body acceleration u / Ms), G (the road velocity) of the state of the
+    module docstring."""
     Ms, Mu, Kt = (float(values[k]) for k in ("Ms", "Mu", "Kt"))
     A = np.array([[0.0, 1.0, 0.0, -1.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0],
                   [0.0, 0.0, -Kt / Mu, 0.0]])
-    B = np.array([[0.0], [1.0 / Ms], [0.0], [-1.0 / Mu]])
+    B = np.array([[0.0], [1.0], [0.0], [-Ms / Mu]])
     G = np.array([[0.0], [0.0], [-1.0], [0.0]])
     return A, B, G
 
 
+def _lqr(A: np.ndarray, B: np.ndarray, G: np.ndarray, qd: float, qt: float, blame: str,
+         values: Mapping[str, float]) -> np.ndarray:
+    """The LQR gain (1, 4) of the body acceleration for the weights ``qd``, ``qt`` (cost
+    weight 1 on the acceleration), or a ValueError naming ``blame`` where it has no
+    accurate solution (weights or masses of extreme ratios): where the Riccati solver
+    fails, the loop is unstable, or the optimal cost per unit road intensity, G' P G, and
+    that of the loop's covariance (a Lyapunov equation) differ by more than
+    :data:`LQR_COST_AGREEMENT`."""
+    from scipy.linalg import solve_continuous_are, solve_continuous_lyapunov
+
+    Q = np.diag([qd, 0.0, qt, 0.0])
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # (the check below judges it)
+        try:
+            P = solve_continuous_are(A, B, Q, np.eye(1))
+            K = B.T @ P
+            X = solve_continuous_lyapunov(A - B @ K, -G @ G.T)
+            cost, optimal = np.trace((Q + K.T @ K) @ X), (G.T @ P @ G)[0, 0]
+            accurate = bool(np.all(np.linalg.eigvals(A - B @ K).real < 0)
+                            and abs(cost - optimal) <= LQR_COST_AGREEMENT * abs(optimal))
+        except (np.linalg.LinAlgError, ValueError):
+            accurate = False
+    if not accurate:
+        masses = ", ".join(f"{k} = {float(values[k]):g}" for k in ("Ms", "Mu", "Kt"))
+        raise ValueError(f"{blame}: the LQR for (q_deflection, q_tire) = ({qd:g}, {qt:g}) with "
+                         f"{masses} has no accurate solution (too ill-conditioned); expected "
+                         "weights and masses of less extreme ratios")
+    return K
+
+
 def _weights(weights: object, n: object) -> list[tuple[float, float]]:
     if weights is not None:
+        expected = "pairs (q_deflection, q_tire) of numbers"
+        if isinstance(weights, str | bytes):
+            raise ValueError(f"weights: expected {expected}, got {weights!r}")
         try:
-            pairs = [(float(a), float(b)) for a, b in weights]
-        except (TypeError, ValueError):
-            raise ValueError(f"weights: expected pairs (q_deflection, q_tire), got "
-                             f"{weights!r}") from None
+            arrays = [floats("weights", pair, expected) for pair in weights]
+        except TypeError:
+            raise ValueError(f"weights: expected {expected}, got {weights!r}") from None
+        if not all(a.shape == (2,) for a in arrays):
+            raise ValueError(f"weights: expected {expected}, got {weights!r}")
+        pairs = [(float(a[0]), float(a[1])) for a in arrays]
         if not pairs or not all(np.isfinite(p).all() and min(p) > 0 for p in pairs):
             raise ValueError(f"weights: expected pairs of finite weights > 0, got {weights!r}")
         return pairs
@@ -96,22 +136,25 @@ def active_bound(road: ISO8608, *, params: Mapping | None = None, n: int = 9,
     Returns
     -------
     ActiveBound
-    """
-    from scipy.linalg import solve_continuous_are
 
+    Raises
+    ------
+    ValueError
+        For bad arguments, and for weights or masses of such extreme ratios that
+        the LQR has no accurate solution (naming ``weights`` or ``params``).
+    """
     if not isinstance(road, ISO8608) or road.n_lanes > 1:
         raise ValueError(f"road: expected an ISO8608 road of one lane, got {road!r}")
     values = merged("passive", params)
     pairs = _weights(weights, n)
+    blame = "params" if weights is None else "weights, params"
     A, B, G = quarter_car_plant(values)
     Ms, Kt = float(values["Ms"]), float(values["Kt"])
-    R = np.array([[1.0 / Ms**2]])  # (u / Ms)^2
     out = {k: [] for k in ("q_deflection", "q_tire", *METRICS)}
     gains = []
     for qd, qt in pairs:
-        P = solve_continuous_are(A, B, np.diag([qd, 0.0, qt, 0.0]), R)
-        K = np.linalg.solve(R, B.T @ P)  # (1, 4)
-        rows = {"body_acc": -K[0] / Ms, "deflection": np.eye(4)[0],
+        K = _lqr(A, B, G, qd, qt, blame, values)  # u / Ms = -K x
+        rows = {"body_acc": -K[0], "deflection": np.eye(4)[0],
                 "tire_deflection": np.eye(4)[2], "tire_force": -Kt * np.eye(4)[2]}
         rms = band_rms(A - B @ K, G, rows, ["body_acc"], road, band=band)
         out["q_deflection"].append(qd)
@@ -119,5 +162,5 @@ def active_bound(road: ISO8608, *, params: Mapping | None = None, n: int = 9,
         for metric, name in zip(METRICS, ("body_acc", "body_acc_wk", "deflection",
                                           "tire_deflection", "tire_force"), strict=True):
             out[metric].append(rms[name])
-        gains.append(K[0])
+        gains.append(Ms * K[0])
     return ActiveBound(tuple(out), {k: np.array(v) for k, v in out.items()}, np.array(gains))

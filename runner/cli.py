@@ -1,8 +1,11 @@
 """Command line: ``python -m runner simulate ...``, ``optimize ...`` and ``report``.
 
 Bad input (argparse's usage errors included) exits with status 2 and one
-line on stderr, and writes no output file. Warnings (a run longer than its
-repeating ISO 8608 profile) are one line each on stderr.
+line on stderr, and writes no output file; a repeatable option that names
+the same parameter or metric twice is bad input. ``optimize`` exits with
+status 3 and one line on stderr when no candidate is feasible (it still prints
+the least violating one and writes the history). Warnings (a run longer than
+its repeating ISO 8608 profile) are one line each on stderr.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from . import MODELS, roads
+from .checks import MAX_COUNT
 from .compiled import check_model
 from .files import write_csv, write_rows
 from .params import known_parameters
@@ -26,6 +30,23 @@ from .simulation import MAX_STEPS, simulate
 
 class UsageError(Exception):
     """A user error: reported in one line, exit status 2."""
+
+
+class InfeasibleError(Exception):
+    """No feasible design: reported in one line, exit status 3."""
+
+
+#: exit status of ``optimize`` when no candidate is feasible
+INFEASIBLE_STATUS = 3
+#: most characters of the user's text a message echoes
+_ECHO = 40
+
+
+def _shown(text: str) -> str:
+    """``text`` quoted for a message: its start alone beyond :data:`_ECHO` characters."""
+    if len(text) <= _ECHO:
+        return repr(text)
+    return f"{text[:_ECHO - 10]!r}... ({len(text)} characters)"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -37,21 +58,25 @@ def _number(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected a number, got {_shown(text)}") from None
     if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {_shown(text)}")
     return value
 
 
 def _integer(minimum: int) -> Callable[[str], int]:
-    """The argparse type of an integer >= ``minimum``."""
+    """The argparse type of an integer in [``minimum``, 2^63 - 1]."""
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
             value = minimum - 1
         if value < minimum:
-            raise argparse.ArgumentTypeError(f"expected an integer >= {minimum}, got {text!r}")
+            raise argparse.ArgumentTypeError(f"expected an integer >= {minimum}, got "
+                                             f"{_shown(text)}")
+        if value > MAX_COUNT:
+            raise argparse.ArgumentTypeError(f"expected an integer <= 2^63 - 1, got "
+                                             f"{_shown(text)}")
         return value
     return parse
 
@@ -59,7 +84,7 @@ def _integer(minimum: int) -> Callable[[str], int]:
 def _assignment(text: str) -> tuple[str, float]:
     name, sep, value = text.partition("=")
     if not sep or not name:
-        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {_shown(text)}")
     return name.strip(), _number(value)
 
 
@@ -101,7 +126,8 @@ def _road_arguments() -> dict[str, tuple[Callable, str]]:
         text += f" (--road {', '.join(takers)})"
         defaults = {inspect.signature(_constructor(n)).parameters[
             "path" if option == "profile" else option].default for n in takers}
-        if len(defaults) == 1 and (default := defaults.pop()) is not inspect.Parameter.empty:
+        if len(defaults) == 1 and (default := defaults.pop()) not in (inspect.Parameter.empty,
+                                                                       None):
             text += f", default {default:g}"
         out[option] = (kind, text)
     return out
@@ -161,7 +187,7 @@ def _range(text: str) -> tuple[str, tuple[float, float]]:
     name, sep, value = text.partition("=")
     low, colon, high = value.partition(":")
     if not (sep and colon and name.isidentifier()):
-        raise argparse.ArgumentTypeError(f"expected NAME=LO:HI, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected NAME=LO:HI, got {_shown(text)}")
     return name, (_number(low), _number(high))
 
 
@@ -195,10 +221,11 @@ def _output_times(t_end: float, dt: float) -> Iterator[np.ndarray]:
     (checked at once: a UsageError before any block)."""
     if dt <= 0:
         raise UsageError(f"--dt: expected a value > 0 [s], got {dt:g}")
-    n = math.floor(t_end / dt * (1 + 1e-12)) + 1
-    if n > MAX_ROWS:
-        raise UsageError(f"--dt: {n:.3g} rows (t-end / dt); expected at most {MAX_ROWS:.0e}")
-    return _time_blocks(t_end, dt, n)
+    steps = t_end / dt * (1 + 1e-12)  # (inf for a subnormal dt)
+    if steps >= MAX_ROWS:
+        raise UsageError(f"--dt: {steps + 1:.3g} rows (t-end / dt); expected at most "
+                         f"{MAX_ROWS:.0e}")
+    return _time_blocks(t_end, dt, math.floor(steps) + 1)
 
 
 def _time_blocks(t_end: float, dt: float, n: int) -> Iterator[np.ndarray]:
@@ -224,14 +251,15 @@ def _check_output(path: str) -> None:
 
 def _simulate(args: argparse.Namespace) -> None:
     _check_output(args.output)
-    _check_used(args.model, [name for name, _ in args.set], "--set")
+    params = _unique(args.set, "--set")
+    _check_used(args.model, list(params), "--set")
     road = _road(args)
     if args.t_end <= 0:
         raise UsageError(f"--t-end: expected a value > 0 [s], got {args.t_end:g}")
     times = None if args.dt is None else _output_times(args.t_end, args.dt)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", roads.ProfileRepeatsWarning)
-        sol = simulate(args.model, road, args.t_end, params=dict(args.set), rtol=args.rtol,
+        sol = simulate(args.model, road, args.t_end, params=params, rtol=args.rtol,
                        atol=args.atol, max_steps=args.max_steps)
     for warning in caught:
         print(f"python -m runner: warning: {warning.message}", file=sys.stderr)
@@ -259,6 +287,17 @@ def _simulate(args: argparse.Namespace) -> None:
         write_csv(args.output, header, rows())
 
 
+def _unique(pairs: Sequence[tuple[str, object]], option: str) -> dict[str, object]:
+    """The ``NAME=...`` values of a repeatable option, by name; a name given twice is a
+    UsageError."""
+    out: dict[str, object] = {}
+    for name, value in pairs:
+        if name in out:
+            raise UsageError(f"{option} {_shown(name)}: given twice; expected each name once")
+        out[name] = value
+    return out
+
+
 def _check_used(model: str, names: Sequence[str], option: str) -> None:
     used = check_model(model)["parameters"]
     unused = [name for name in names if name not in used and name in known_parameters()]
@@ -276,22 +315,31 @@ def _optimize(args: argparse.Namespace) -> None:
             raise UsageError("-o: expected a file name (the optimum is printed on stdout)")
     if not args.bound:
         raise UsageError("--bound: expected at least one NAME=LO:HI")
-    _check_used(args.model, [name for name, _ in args.bound], "--bound")
-    _check_used(args.model, [name for name, _ in args.set], "--set")
+    bounds = _unique(args.bound, "--bound")
+    params = _unique(args.set, "--set")
+    constraints = _unique(args.constraint, "--constraint")
+    _check_used(args.model, list(bounds), "--bound")
+    _check_used(args.model, list(params), "--set")
+    both = [name for name in params if name in bounds]
+    if both:
+        raise UsageError(f"--set {_shown(both[0])}: also given a range by --bound; expected "
+                         "one of the two")
     if args.t_end is not None and args.t_end <= 0:
         raise UsageError(f"--t-end: expected a value > 0 [s], got {args.t_end:g}")
     result = optimize(args.model, _road(args), args.t_end, objective=args.objective,
-                      bounds=dict(args.bound), constraints=dict(args.constraint) or None,
-                      params=dict(args.set), method=args.method)
-    print(f"{'optimum' if result.success else 'no feasible design; least violating'}: "
+                      bounds=bounds, constraints=constraints or None, params=params,
+                      method=args.method)
+    print(f"{'optimum' if result.success else 'no feasible design'}: "
           + ", ".join(f"{k} = {v:.6g}" for k, v in result.x.items()))
     print(f"{args.objective} = {result.fun:.6g}"
           + "".join(f", {k} = {result.metrics[k]:.6g} (<= {b:g})"
-                    for k, b in args.constraint))
+                    for k, b in constraints.items()))
     print(f"{result.nsim} {'evaluations' if args.t_end is None else 'simulations'}; "
           f"{result.message}")
     if args.output is not None:
         result.history.to_csv(args.output)
+    if not result.success:
+        raise InfeasibleError("no feasible design in the bounds (the one printed is not)")
 
 
 def _report(args: argparse.Namespace) -> None:
@@ -316,6 +364,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (UsageError, ValueError) as error:
         print(f"python -m runner: error: {error}", file=sys.stderr)
         return 2
+    except InfeasibleError as error:
+        print(f"python -m runner: infeasible: {error}", file=sys.stderr)
+        return INFEASIBLE_STATUS
     except (RuntimeError, OSError) as error:
         print(f"python -m runner: failed: {error}", file=sys.stderr)
         return 1

@@ -36,11 +36,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .checks import positive_number
+from .checks import floats, positive_number
 from .compiled import check_model
-from .files import write_csv
+from .files import column_blocks, write_csv
 from .metrics import peak_metrics, sampled_metrics
-from .params import parameter_info, range_text
+from .params import merged, parameter_info, range_text
 from .roads import ISO8608
 from .simulation import sweep_points
 from .stationary import stationary_metric_names, stationary_metrics
@@ -79,8 +79,8 @@ class DesignTable:
         return np.column_stack([self.columns[n] for n in self.names])
 
     def to_csv(self, path: object) -> None:
-        """Write the designs to ``path`` as CSV (atomically)."""
-        write_csv(path, self.names, self.table())
+        """Write the designs to ``path`` as CSV (see :func:`runner.files.write_text`)."""
+        write_csv(path, self.names, column_blocks([self.columns[n] for n in self.names]))
 
     def to_pandas(self):  # (pandas is an optional extra: no annotation to import)
         """The designs as a ``pandas.DataFrame``."""
@@ -98,8 +98,8 @@ class DesignTable:
 @dataclass(frozen=True)
 class DesignHistory(DesignTable):
     """Every candidate an optimisation evaluated, in order: each bounded parameter, the
-    objective and constrained metrics, ``feasible`` (1.0 or 0.0) and ``stage`` (0 global,
-    1 local)."""
+    objective and constrained metrics (NaN for a candidate that is no valid design, as
+    cmin > cmax), ``feasible`` (1.0 or 0.0) and ``stage`` (0 global, 1 local)."""
 
 
 @dataclass(frozen=True)
@@ -119,7 +119,8 @@ class OptimizeResult:
         ``message``).
     message : str
     nsim : int
-        Simulations (or stationary evaluations) used.
+        Simulations (or stationary evaluations) used: the candidates of the history
+        that are valid designs.
     history : DesignHistory
     method : str
         The local stage used.
@@ -154,10 +155,10 @@ def _check_bounds(model: str, bounds: object) -> dict[str, tuple[float, float]]:
         if name not in info:
             raise ValueError(f"bounds: {name!r} is not a parameter of {model} (expected one of "
                              f"{', '.join(info)})")
-        try:
-            low, high = (float(v) for v in pair)
-        except (TypeError, ValueError):
-            raise ValueError(f"bounds[{name!r}]: expected (low, high), got {pair!r}") from None
+        values = floats(f"bounds[{name!r}]", pair, "(low, high), two numbers")
+        if values.shape != (2,):
+            raise ValueError(f"bounds[{name!r}]: expected (low, high), two numbers, got {pair!r}")
+        low, high = (float(v) for v in values)
         if not (math.isfinite(low) and math.isfinite(high) and low < high):
             raise ValueError(f"bounds[{name!r}]: expected finite low < high, got "
                              f"({low:g}, {high:g})")
@@ -168,6 +169,17 @@ def _check_bounds(model: str, bounds: object) -> dict[str, tuple[float, float]]:
                              f"valid range {range_text(p)}")
         out[name] = (low, high)
     return out
+
+
+def _check_params(model: str, params: object, bounds: Mapping) -> dict:
+    """``params`` (the values of the parameters not in ``bounds``), checked as
+    :func:`runner.params.merged` does."""
+    merged(model, params)
+    both = [name for name in params or {} if name in bounds]
+    if both:
+        raise ValueError(f"params: {both[0]!r} is also in bounds, which set its value; expected "
+                         "each parameter in one of the two")
+    return dict(params or {})
 
 
 def _check_t_end(model: str, road: object, t_end: object) -> float | None:
@@ -210,12 +222,13 @@ def _check_metrics(objective: object, constraints: object, names: tuple[str, ...
 
 
 class _Evaluator:
-    """The metrics of batches of candidate points, counted."""
+    """The metrics of batches of candidate points, counted; NaN for a candidate that is no
+    valid design (one that :func:`runner.params.merged` refuses, as cmin > cmax)."""
 
-    def __init__(self, model: str, road: object, t_end: float | None,
-                 params: Mapping | None) -> None:
-        self.model, self.road, self.t_end = model, road, t_end
-        self.params = dict(params or {})
+    def __init__(self, model: str, road: object, t_end: float | None, params: dict) -> None:
+        self.model, self.road, self.t_end, self.params = model, road, t_end, params
+        #: why the first invalid candidate is invalid (None: every one was valid)
+        self.invalid: str | None = None
         self.kind = "stationary" if t_end is None else "simulation"
         #: where its metrics come from, for messages
         self.source = ("runner.stationary_metrics" if t_end is None
@@ -227,18 +240,40 @@ class _Evaluator:
             return tuple(stationary_metric_names(self.model))
         return (*peak_metrics(self.model), *sampled_metrics(self.model))
 
+    def _valid(self, points: dict[str, np.ndarray], n: int) -> np.ndarray:
+        """Which of the ``n`` candidates are valid designs (``params`` and the bounds are
+        valid alone: what remains are relations between parameters)."""
+        valid = np.ones(n, dtype=bool)
+        for i in range(n):
+            try:
+                merged(self.model, {**self.params, **{k: float(v[i]) for k, v in points.items()}})
+            except ValueError as error:
+                valid[i] = False
+                self.invalid = self.invalid or str(error)
+        return valid
+
     def __call__(self, points: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         n = len(next(iter(points.values())))
-        self.count += n
+        valid = self._valid(points, n)
+        self.count += int(valid.sum())
+        out = {k: np.full(n, np.nan) for k in self.names()}
+        points = {k: v[valid] for k, v in points.items()}
+        if not valid.any():
+            return out
         if self.kind == "stationary":
             rows = [stationary_metrics(self.model, self.road,
                                        params={**self.params,
                                                **{k: float(v[i]) for k, v in points.items()}})
-                    for i in range(n)]
-            return {k: np.array([r[k] for r in rows]) for k in rows[0]}
-        res = sweep_points(self.model, self.road, self.t_end, points, params=self.params,
-                           rtol=DESIGN_RTOL, atol=DESIGN_ATOL, metrics=True, progress=False)
-        return {k: np.asarray(res[k], dtype=float) for k in self.names()}
+                    for i in range(int(valid.sum()))]
+            values = {k: np.array([r[k] for r in rows]) for k in out}
+        else:
+            res = sweep_points(self.model, self.road, self.t_end, points, params=self.params,
+                               rtol=DESIGN_RTOL, atol=DESIGN_ATOL, metrics=True,
+                               progress=False)
+            values = {k: np.asarray(res[k], dtype=float) for k in out}
+        for k, v in values.items():
+            out[k][valid] = v
+        return out
 
 
 class _Search:
@@ -331,13 +366,15 @@ def _slsqp(search: _Search, d: int, step: float) -> str:
         rows = search.run(np.array(points), stage=1)
         return rows[0], [dict(r, h=h[j]) for j, r in enumerate(rows[1:])]
 
-    def value(u: np.ndarray, name: str) -> float:
-        v = at(u, False)[0][name]
+    def finite(v: float) -> float:  # (an invalid or unstable candidate: NaN or inf)
         return v if math.isfinite(v) else 1e300
+
+    def value(u: np.ndarray, name: str) -> float:
+        return finite(at(u, False)[0][name])
 
     def gradient(u: np.ndarray, name: str) -> np.ndarray:
         row, neighbours = at(u, True)
-        return np.array([(n[name] - row[name]) / n["h"] for n in neighbours])
+        return np.array([(finite(n[name]) - finite(row[name])) / n["h"] for n in neighbours])
 
     scale = abs(search.best[objective]) or 1.0
     cons = [{"type": "ineq", "fun": lambda u, k=k, b=b: (b - value(u, k)) / max(abs(b), 1e-300),
@@ -369,11 +406,13 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
         The metric to minimise (of :func:`runner.stationary_metrics` for
         ``t_end=None``, else of ``runner.sweep(..., metrics=True)``).
     bounds : dict
-        Parameter -> (low, high), within its valid range.
+        Parameter -> (low, high), two numbers within its valid range. A candidate
+        that is no valid design (where cmin > cmax) counts as infeasible.
     constraints : dict, optional
         Metric -> its largest value.
     params : dict, optional
-        Values of the other parameters (overrides of the defaults).
+        Values of the other parameters (overrides of the defaults; a parameter
+        in ``bounds`` is a ValueError).
     method : {"SLSQP", "zoom", "grid"}, optional
         The local stage (see the module docstring); by default SLSQP for
         stationary metrics and zoom in the time domain.
@@ -385,7 +424,7 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
     check_model(model)
     bounds = _check_bounds(model, bounds)
     t_end = _check_t_end(model, road, t_end)
-    evaluate = _Evaluator(model, road, t_end, params)
+    evaluate = _Evaluator(model, road, t_end, _check_params(model, params, bounds))
     constraints = _check_metrics(objective, constraints, evaluate.names(), evaluate.source)
     if method is None:
         method = "SLSQP" if t_end is None else "zoom"
@@ -402,9 +441,15 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
         message += "; " + _slsqp(search, d, FD_STEP[evaluate.kind])
     best = search.best
     feasible = bool(best["feasible"])
-    if not feasible:
-        message = "no candidate met the constraints (the least violating one is given); " + \
-            message
+    if evaluate.count == 0:
+        message = f"no candidate is a valid design ({evaluate.invalid}); {message}"
+    elif not feasible:
+        why = ("met the constraints" if math.isfinite(best[objective])
+               else f"has a finite {objective}")
+        message = f"no candidate {why} (the least violating one is given); {message}"
+    if evaluate.invalid is not None and evaluate.count:
+        message += (f"; candidates that are no valid design count as infeasible "
+                    f"({evaluate.invalid})")
     history = DesignHistory(
         (*bounds, objective, *[k for k in constraints if k != objective], "feasible", "stage"),
         {k: np.array([r[k] for r in search.rows]) for k in
@@ -455,7 +500,7 @@ def pareto(model: str, road: object, t_end: float | None = None, *,
     if not (isinstance(objectives, tuple | list) and len(objectives) == 2
             and objectives[0] != objectives[1]):
         raise ValueError(f"objectives: expected two different metrics, got {objectives!r}")
-    evaluate = _Evaluator(model, road, t_end, params)
+    evaluate = _Evaluator(model, road, t_end, _check_params(model, params, bounds))
     constraints = _check_metrics(objectives[0], constraints, evaluate.names(), evaluate.source)
     _check_metrics(objectives[1], None, evaluate.names(), evaluate.source)
     d = len(bounds)

@@ -16,6 +16,7 @@ from functools import cache
 
 import numpy as np
 
+from .checks import floats
 from .compiled import check_model, jacobian, output_names, outputs, rhs
 from .params import merged
 
@@ -95,7 +96,7 @@ def _numeric(model: str, output: str) -> Callable:
 
 
 def frequency_response(model: str, freqs_hz: object, *, params: Mapping | None = None,
-                       output: str = "body_acc") -> np.ndarray:
+                       strict: bool = True, output: str = "body_acc") -> np.ndarray:
     """Complex frequency response ``output / xr`` of a linear model.
 
     Parameters
@@ -103,9 +104,13 @@ def frequency_response(model: str, freqs_hz: object, *, params: Mapping | None =
     model : str
         ``"passive"`` or ``"skyhook"``; the switching models have no transfer function.
     freqs_hz : array_like
-        Frequencies [Hz], finite and >= 0.
+        Frequencies [Hz], finite and >= 0, where the response is finite
+        (ValueError otherwise: the quarter car's overflows beyond about 1e75 Hz).
     params : dict, optional
         Overrides of the paper values.
+    strict : bool
+        As for :func:`runner.simulate`: False ignores the names of ``params``
+        the model does not use.
     output : {"body_acc", "deflection", "tire_deflection"}
         ``xs''/xr`` [1/s^2], ``(xs - xu)/xr`` [-] or ``(xu - xr)/xr`` [-].
 
@@ -120,9 +125,16 @@ def frequency_response(model: str, freqs_hz: object, *, params: Mapping | None =
     names = output_names(model)
     if output not in names:
         raise ValueError(f"output: expected one of {', '.join(names)}, got {output!r}")
-    f = np.asarray(freqs_hz, dtype=float)
+    f = floats("freqs_hz", freqs_hz, "frequencies [Hz]")
     if not np.all(np.isfinite(f)) or np.any(f < 0):
         raise ValueError("freqs_hz: expected finite frequencies >= 0 [Hz]")
-    values = merged(model, params)
+    values = merged(model, params, strict=strict)
     p = [values[name] for name in info["parameters"]]
-    return np.asarray(_numeric(model, output)(2j * np.pi * f, p), dtype=complex) * np.ones_like(f)
+    with np.errstate(all="ignore"):  # (an overflow is refused below)
+        h = np.asarray(_numeric(model, output)(2j * np.pi * f, p), dtype=complex) * np.ones_like(f)
+    bad = ~np.isfinite(h)
+    if np.any(bad):
+        raise ValueError(f"freqs_hz: the response is not finite at {np.ravel(f[bad])[0]:g} Hz "
+                         "(it overflows there, or the model is undamped); expected frequencies "
+                         "where it is finite")
+    return h

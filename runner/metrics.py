@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Mapping
 
 import numpy as np
 
 from derive.spec import GRAVITY, KIND_PREFIX
 
-from .checks import positive_number
+from .checks import floats, positive_number
 from .comfort import weighted_rms
 from .compiled import check_model, outputs_by_mode, static_loads
 from .params import parameter_matrix
@@ -53,21 +54,32 @@ def settled_after(t: np.ndarray, excursion: np.ndarray, fraction: float) -> np.n
     return settling_time(t, excursion, fraction * np.max(np.abs(excursion), axis=-1))
 
 
+#: the fewest samples of the window the metrics take (RMS values and peaks from fewer
+#: are not the run's)
+MIN_SAMPLES = 10
+
+
 def sample_window(t0: float, t1: float, sample_rate: object, t_start: object = None
                   ) -> tuple[float, float, int]:
     """The window [start, t1] [s] and the number of uniform samples at ``sample_rate`` [Hz]
-    of the metrics of a run of [t0, t1] (start = ``t_start``, t0 by default)."""
+    of the metrics of a run of [t0, t1] (start = ``t_start``, t0 by default): at least
+    :data:`MIN_SAMPLES` (ValueError otherwise)."""
     sample_rate = positive_number("sample_rate", sample_rate, "Hz")
     if t_start is not None:
-        try:
-            start = float(t_start)
-        except (TypeError, ValueError):
-            raise ValueError(f"t_start: expected a time [s], got {t_start!r}") from None
+        start = floats("t_start", t_start, "a time [s]")
+        if start.ndim:
+            raise ValueError(f"t_start: expected a time [s], got {t_start!r}")
+        start = float(start)
         if not t0 <= start < t1:
             raise ValueError(f"t_start: expected a time in [{t0:g}, {t1:g}) s, the span of "
                              f"the run, got {t_start!r}")
         t0 = start
-    return t0, t1, max(round((t1 - t0) * sample_rate) + 1, 2)
+    n = round((t1 - t0) * sample_rate) + 1
+    if n < MIN_SAMPLES:
+        raise ValueError(f"sample_rate: {sample_rate:g} Hz gives {n} sample(s) of the window "
+                         f"[{t0:g}, {t1:g}] s; expected at least {MIN_SAMPLES} (a sample rate "
+                         f">= {(MIN_SAMPLES - 1) / (t1 - t0):.3g} Hz)")
+    return t0, t1, n
 
 
 def metric_samples(t0: float, t1: float, sample_rate: object, t_start: object = None
@@ -88,7 +100,7 @@ def metrics(solution: object, *, sample_rate: float = 1000.0, settle_band: float
     ----------
     solution : runner.Solution
     sample_rate : float
-        [Hz], > 0.
+        [Hz], > 0, enough for :data:`MIN_SAMPLES` samples of the window.
     settle_band : float
         Half-width of the settling band, a fraction (> 0) of the largest excursion.
     t_start : float, optional
@@ -229,7 +241,8 @@ def chunk_memory(model: str, n_samples: int) -> int:
 
 def lanes_metrics(model: str, params: Mapping[str, object], road: InputRoads, t: np.ndarray,
                   x: np.ndarray, mode: np.ndarray | None = None, *,
-                  settle_band: float = 0.02) -> dict[str, np.ndarray]:
+                  settle_band: float = 0.02,
+                  stop: threading.Event | None = None) -> dict[str, np.ndarray]:
     """The metrics of :func:`metrics` of L lanes, vectorised over them.
 
     Parameters
@@ -247,6 +260,9 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: InputRoads, t:
         The integration mode at each sample (:attr:`runner.Solution.mode`); by
         default the outputs of the law itself.
     settle_band : float
+    stop : threading.Event, optional
+        When set (Ctrl-C during a sweep), KeyboardInterrupt before the next chunk
+        of lanes.
 
     Returns
     -------
@@ -267,8 +283,9 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: InputRoads, t:
     chunk = max(1, CHUNK_BYTES // _chunk_lane_bytes(model, n))
     road_rows = np.arange(n_lanes) if road.n_lanes > 1 else np.zeros(n_lanes, dtype=np.int64)
     positions = [[s["name"] for s in info["states"]].index(q) for q in info["positions"]]
-    for first in range(0, n_lanes, chunk):
-        rows = np.arange(first, min(first + chunk, n_lanes))
+    chunks = [np.arange(first, min(first + chunk, n_lanes)) for first in range(0, n_lanes, chunk)]
+    for rows in chunks:
+        _check_stop(stop)
         u = road.pieces.evaluate(np.broadcast_to(t, (len(rows), n)), road_rows[rows])
         states = np.ascontiguousarray(x[rows].transpose(0, 2, 1)).reshape(-1, n_states)
         y = outputs_by_mode(model, states, u.reshape(-1, u.shape[-1]),
@@ -315,6 +332,14 @@ def lanes_metrics(model: str, params: Mapping[str, object], road: InputRoads, t:
         values["settling_time"] = settled_after(t, excursion, settle_band)
         for name, value in values.items():
             out[name][rows] = value
-    for name, signal in comfort.items():
-        out[f"rms_{name}_wk"] = np.atleast_1d(weighted_rms(signal, t[1] - t[0]))
+    for rows in chunks:  # (lane by lane: the same as in one pass)
+        _check_stop(stop)
+        for name, signal in comfort.items():
+            out[f"rms_{name}_wk"][rows] = weighted_rms(signal[rows], t[1] - t[0])
     return out
+
+
+def _check_stop(stop: threading.Event | None) -> None:
+    """KeyboardInterrupt when ``stop`` is set (as :func:`runner.dopri5.integrate` does)."""
+    if stop is not None and stop.is_set():
+        raise KeyboardInterrupt

@@ -2,8 +2,9 @@
 
 Every model's specification (``manifest.json``) lists its parameters with
 their defaults, units and valid ranges; ``x_def_max``, which the metrics use,
-belongs to every model. A name that some known model uses is accepted for any
-model (one dict can drive every model) and ignored where unused; values are
+belongs to every model. A name the model does not use is an error, unless
+``strict=False``: then a name that some known model uses is accepted for any
+model (one dict can drive every model) and ignored where unused. Values are
 checked against the range of the model's own parameter of that name.
 """
 
@@ -15,6 +16,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ._library import MODEL_INFO, PARAMETER_INFO, SHIPPED
+from .checks import floats
 from .compiled import check_model
 
 #: the paper's values (section 2.1), and the semi-active laws' defaults
@@ -57,10 +59,7 @@ def check_value(name: str, value: object, info: dict | None = None) -> np.ndarra
     """``value`` (a number or an array) as floats, checked against the range of ``name``
     (``info``: its entry; by default that of a known model)."""
     info = info or known_parameters()[name]
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number, got {value!r}") from None
+    array = floats(name, value)
     low, high = info["minimum"], info["maximum"]
     high = math.inf if high is None else high
     ok = np.isfinite(array) & (array <= high)
@@ -75,9 +74,11 @@ def check_value(name: str, value: object, info: dict | None = None) -> np.ndarra
     return array
 
 
-def merged(model: str, params: Mapping[str, object] | None) -> dict[str, object]:
+def merged(model: str, params: Mapping[str, object] | None, *,
+           strict: bool = True) -> dict[str, object]:
     """``params`` over :func:`default_params` of ``model``, every value checked; names no
-    known model uses are refused, names ``model`` does not use are ignored."""
+    known model uses are refused, and so are names ``model`` does not use, unless not
+    ``strict`` (then they are ignored: one dict can drive every model)."""
     own = parameter_info(model)
     out: dict[str, object] = {name: p["default"] for name, p in own.items()}
     if params is None:
@@ -93,6 +94,12 @@ def merged(model: str, params: Mapping[str, object] | None) -> dict[str, object]
         raise ValueError(
             f"params: unknown parameter {', '.join(map(repr, unknown))}; "
             f"expected names among {', '.join(known)}"
+        )
+    unused = [name for name in params if name not in own]
+    if strict and unused:
+        raise ValueError(
+            f"params: {model!r} does not use {', '.join(map(repr, unused))}; expected names "
+            f"among {', '.join(own)} (strict=False ignores the names a model does not use)"
         )
     for name, value in params.items():
         checked = check_value(name, value, own.get(name, known[name]))
@@ -137,10 +144,17 @@ def behind(model: str, values: Mapping[str, object]) -> np.ndarray:
     return np.column_stack([np.broadcast_to(r, (lanes,)) for r in rows])
 
 
+def used_params(model: str, params: Mapping[str, object] | None) -> dict[str, object]:
+    """The entries of ``params`` that ``model`` uses (those ``strict=False`` keeps): one
+    dict's share for each model, where a function takes no ``strict``."""
+    own = parameter_info(model)
+    return {name: value for name, value in (params or {}).items() if name in own}
+
+
 def merged_all(params: Mapping[str, object] | None) -> dict[str, object]:
-    """``params`` over the defaults of every shipped model (checked as :func:`merged` does):
-    one dict that drives every shipped model."""
+    """``params`` over the defaults of every shipped model (checked as :func:`merged` does,
+    not strict): one dict that drives every shipped model (with ``strict=False``)."""
     out: dict[str, object] = {}
     for model in SHIPPED:
-        out |= merged(model, params)
+        out |= merged(model, params, strict=False)
     return out

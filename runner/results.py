@@ -16,7 +16,7 @@ import numpy as np
 from . import dopri5
 from ._library import STATE_NAMES
 from .compiled import check_model, output_names, outputs_by_mode
-from .files import write_csv
+from .files import column_blocks, write_csv
 from .params import parameter_matrix
 from .roads import Road
 from .roads.inputs import InputRoads
@@ -197,8 +197,9 @@ class SweepResult:
         return [dict(zip(keys, row)) for row in zip(*(self.columns[k].tolist() for k in keys))]
 
     def to_csv(self, path: str) -> None:
-        """Write the table as CSV (atomically: a temporary file, then a rename)."""
-        write_csv(path, self.names, np.column_stack([self.columns[k] for k in self.names]))
+        """Write the table as CSV (see :func:`runner.files.write_text`: a file replaced
+        atomically, a device or a stream written in place)."""
+        write_csv(path, self.names, column_blocks([self.columns[k] for k in self.names]))
 
     def to_pandas(self) -> pandas.DataFrame:
         """The table as a DataFrame, one row per point (column units in

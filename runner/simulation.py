@@ -18,7 +18,7 @@ from derive.kernels import EVENTS, MODES, history_width
 
 from . import dopri5
 from ._library import model_library
-from .checks import count, positive_number
+from .checks import count, floats, positive_number
 from .compiled import check_model, rhs
 from .metrics import (
     PASS_BYTES_PER_SAMPLE,
@@ -29,10 +29,11 @@ from .metrics import (
     sample_window,
     sampled_metrics,
 )
-from .params import behind, merged, parameter_matrix
+from .params import behind, merged, parameter_info, parameter_matrix
 from .results import Solution, SweepResult, outputs_of
 from .roads import Road
 from .roads.inputs import InputRoads, input_roads
+from .units import COUNTERS
 
 
 class CompiledStepper(dopri5.Stepper):
@@ -128,7 +129,7 @@ class LaneFailureWarning(RuntimeWarning):
 
 
 def simulate(model: str, road: Road | tuple, t_end: float, *, params: Mapping | None = None,
-             rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
+             strict: bool = True, rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
              max_step: float = math.inf, first_step: float | None = None,
              max_steps: int = MAX_STEPS, max_memory: float = MAX_MEMORY) -> Solution:
     """Simulate ``model`` from rest over ``road`` on [0, t_end].
@@ -147,9 +148,14 @@ def simulate(model: str, road: Road | tuple, t_end: float, *, params: Mapping | 
     t_end : float
         End time [s], > 0.
     params : dict, optional
-        Overrides of ``runner.default_params(model)`` by name.
+        Overrides of ``runner.default_params(model)`` by name. A name the
+        model does not use is a ValueError, unless ``strict`` is False.
+    strict : bool
+        False: names of ``params`` that other models use but ``model`` does
+        not are ignored (one dict can drive every model).
     rtol, atol, t_eval, max_step, first_step
-        As for :func:`runner.dopri5.solve`.
+        As for :func:`runner.dopri5.solve`. An ``atol`` not below the size
+        the states reach controls no error: a RuntimeWarning says so.
     max_steps : int
         Largest number of attempted steps (default 10^6, about 2500 s of
         an ISO 8608 road at 20 m/s); then ``status`` -2.
@@ -164,7 +170,7 @@ def simulate(model: str, road: Road | tuple, t_end: float, *, params: Mapping | 
     Solution
     """
     info = check_model(model)
-    values = merged(model, params)
+    values = merged(model, params, strict=strict)
     inputs = input_roads(info, road, behind(model, values))
     if inputs.n_lanes > 1:
         raise ValueError("road: expected numbers, not per-lane arrays (use sweep for many lanes)")
@@ -184,6 +190,7 @@ def simulate(model: str, road: Road | tuple, t_end: float, *, params: Mapping | 
                            atol=atol, first_step=first_step, max_step=max_step, t_eval=t_eval,
                            tstops=inputs.breakpoints(), max_steps=max_steps, keep_steps=True)
     base = dopri5.single_solution(out, 0.0)
+    _warn_loose_atol(atol, np.max(np.abs(base.y), initial=0.0))
     if base.status == EVENTS["NONFINITE"]:
         base.message += f"; the road {road!r} or the parameters overflow the model"
     return Solution(**vars(base), model=model, params=values, road=road, inputs=inputs,
@@ -193,20 +200,57 @@ def simulate(model: str, road: Road | tuple, t_end: float, *, params: Mapping | 
 
 # ---- sweeps ----
 
-def _grid_points(grid: Mapping[str, Sequence[float]]) -> tuple[dict[str, np.ndarray],
-                                                               dict[str, np.ndarray]]:
-    """The values of each grid name, and the points of the full product (flat, the last
-    name fastest)."""
+def _warn_loose_atol(atol: float, scale: np.ndarray | float) -> None:
+    """A RuntimeWarning when ``atol`` is not below ``scale``, the size [state units] the
+    states of a run (or of each lane) reach: no error was then controlled."""
+    scale = np.asarray(scale, dtype=float)
+    loose = (scale > 0) & (scale <= atol)
+    if np.any(loose):
+        warnings.warn(f"atol: {atol:g} is not below the size the states reach "
+                      f"({float(np.min(scale[loose])):g}), so it controls no error; expected "
+                      f"an atol well below the states' size", RuntimeWarning, stacklevel=3)
+
+
+def _grid_axes(grid: Mapping[str, Sequence[float]]) -> dict[str, np.ndarray]:
+    """The values of each grid name (checked: a non-empty 1-D sequence of numbers)."""
     if not isinstance(grid, Mapping) or not grid:
         raise ValueError("grid: expected a non-empty dict of name -> sequence of values")
     axes = {}
     for name, values in grid.items():
-        array = np.atleast_1d(np.asarray(values, dtype=float))
+        expected = "a non-empty 1-D sequence of numbers"
+        array = np.atleast_1d(floats(f"grid[{name!r}]", values, expected))
         if array.ndim != 1 or array.size == 0:
-            raise ValueError(f"grid[{name!r}]: expected a non-empty 1-D sequence of numbers")
+            raise ValueError(f"grid[{name!r}]: expected {expected}, got {values!r}")
         axes[name] = array
+    return axes
+
+
+def _grid_points(axes: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The points of the full product of ``axes`` (flat, the last name fastest)."""
     mesh = np.meshgrid(*axes.values(), indexing="ij")
-    return axes, {name: m.ravel() for name, m in zip(axes, mesh)}
+    return {name: m.ravel() for name, m in zip(axes, mesh)}
+
+
+def _point_bytes(model: str, n_names: int, metrics: bool) -> int:
+    """Memory [bytes] a sweep of ``model`` holds per point beside the states at ``t_eval``:
+    its grid values (twice: the grid's and the merged ones), its parameters, and its
+    columns of metrics and counters."""
+    n_columns = (len(peak_metrics(model)) + (len(sampled_metrics(model)) if metrics else 0)
+                 + len(COUNTERS))
+    return 8 * (2 * n_names + len(check_model(model)["parameters"]) + n_columns)
+
+
+def _check_grid_size(model: str, shape: Sequence[int], n_names: int, metrics: bool,
+                     limit: float) -> None:
+    """Refuse, by arithmetic, a grid of ``shape`` (points of ``n_names`` names) whose points
+    alone would not fit in ``limit`` [bytes] (:func:`_point_bytes`), before they are
+    built."""
+    n_points = math.prod(shape)
+    need = n_points * _point_bytes(model, n_names, metrics)
+    if need > limit:
+        raise ValueError(f"grid: {' x '.join(map(str, shape))} = {n_points} points need about "
+                         f"{need / 2**30:.3g} GiB (their values, parameters and metrics); "
+                         f"expected at most {limit / 2**30:.3g} GiB (max_memory)")
 
 
 def _sweep_batch(model: str, road: InputRoads, p: np.ndarray, t_end: float, rtol: float,
@@ -221,7 +265,8 @@ def _sweep_batch(model: str, road: InputRoads, p: np.ndarray, t_end: float, rtol
     to the model's :func:`runner.metrics.sampled_metrics` here, vectorised over the
     batch, so that only scalars leave it; ``others`` holds the other values they use
     (``x_def_max``), per lane. Lanes that failed get NaN metrics. ``stop``
-    (set by Ctrl-C) ends the integration between two steps.
+    (set by Ctrl-C) ends the integration between two steps, and the metrics between
+    two chunks of lanes (KeyboardInterrupt).
     """
     weights = peak_weights(model, p)
     out = dopri5.integrate(CompiledStepper(model, road, p), (0.0, t_end),
@@ -230,7 +275,7 @@ def _sweep_batch(model: str, road: InputRoads, p: np.ndarray, t_end: float, rtol
                            tstops=road.breakpoints(), peak_weights=weights, max_steps=max_steps,
                            max_step=max_step, stop=stop)
     result = {name: out.peaks[:, i] for i, name in enumerate(peak_metrics(model))}
-    result |= {c: getattr(out, c) for c in ("nfev", "naccept", "nreject", "nslide", "status")}
+    result |= {c: getattr(out, c) for c in COUNTERS}
     if samples is not None:
         ok = np.flatnonzero(out.status == dopri5.STATUS_SUCCESS)
         every = slice(None) if len(ok) == p.shape[0] else ok  # (a view, not a copy)
@@ -242,7 +287,7 @@ def _sweep_batch(model: str, road: InputRoads, p: np.ndarray, t_end: float, rtol
         if len(ok):
             lane_road = road.take(ok) if road.n_lanes > 1 and len(ok) < p.shape[0] else road
             reduced = lanes_metrics(model, values, lane_road, samples, out.y_eval[every],
-                                    out.mode_eval[every])
+                                    out.mode_eval[every], stop=stop)
             for name in sampled:
                 result[name][ok] = reduced[name]
     elif t_eval is not None:
@@ -278,9 +323,9 @@ class _Progress:
 
 
 def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Sequence[float]], *,
-          params: Mapping | None = None, rtol: float = 1e-6, atol: float = 1e-9,
-          t_eval: object = None, executor: Executor | None = None, batch_size: int = 8192,
-          threads: int | None = None, progress: bool | None = None,
+          params: Mapping | None = None, strict: bool = True, rtol: float = 1e-6,
+          atol: float = 1e-9, t_eval: object = None, executor: Executor | None = None,
+          batch_size: int = 8192, threads: int | None = None, progress: bool | None = None,
           metrics: bool = False, sample_rate: float = 1000.0, t_start: float | None = None,
           max_steps: int = MAX_STEPS, max_step: float = math.inf,
           max_memory: float = MAX_MEMORY) -> SweepResult:
@@ -288,13 +333,18 @@ def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Seque
 
     Parameters
     ----------
-    model, road, t_end, params, rtol, atol, t_eval, max_steps, max_step
+    model, road, t_end, params, strict, rtol, atol, t_eval, max_steps, max_step
         As for :func:`simulate`.
     grid : dict
-        Name -> values. Names are model parameters (``"Csky"``) or fields of
-        the road (``"height"``; ``"speed"``, ``"seed"`` of an ISO 8608 road:
-        Monte Carlo over realisations; ``"speed"``, ``"start"`` of a
-        profile); the last name varies fastest.
+        Name -> values. Names are parameters of the model (``"Csky"``) or
+        fields of the road (``"height"``; ``"speed"``, ``"seed"`` of an ISO
+        8608 road: Monte Carlo over realisations; ``"speed"``, ``"start"`` of
+        a profile); the last name varies fastest. A name that is both (a
+        user model's parameter ``height`` on a ``Step``) is a ValueError:
+        write ``"road.height"`` for the road's field, ``"params.height"`` for
+        the model's parameter (either prefix is accepted for any name). A
+        grid whose points would not fit in ``max_memory`` is refused before
+        they are built.
     executor : concurrent.futures.Executor, optional
         Spreads the batches (``ProcessPoolExecutor``, a Dask client's
         ``get_executor()``, ...); the results do not depend on it.
@@ -329,17 +379,19 @@ def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Seque
     SweepResult
     """
     check_model(model)
-    axes, points = _grid_points(grid)
-    return sweep_points(model, road, t_end, points, axes=axes, params=params, rtol=rtol,
-                        atol=atol, t_eval=t_eval, executor=executor, batch_size=batch_size,
-                        threads=threads, progress=progress, metrics=metrics,
+    axes = _grid_axes(grid)
+    _check_grid_size(model, [len(a) for a in axes.values()], len(axes), metrics,
+                     positive_number("max_memory", max_memory, "bytes"))
+    return sweep_points(model, road, t_end, _grid_points(axes), axes=axes, params=params,
+                        strict=strict, rtol=rtol, atol=atol, t_eval=t_eval, executor=executor,
+                        batch_size=batch_size, threads=threads, progress=progress, metrics=metrics,
                         sample_rate=sample_rate, t_start=t_start, max_steps=max_steps,
                         max_step=max_step, max_memory=max_memory)
 
 
 def sweep_points(model: str, road: Road | tuple, t_end: float, points: dict[str, np.ndarray], *,
                  axes: dict[str, np.ndarray] | None = None, params: Mapping | None = None,
-                 rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
+                 strict: bool = True, rtol: float = 1e-6, atol: float = 1e-9, t_eval: object = None,
                  executor: Executor | None = None, batch_size: int = 8192,
                  threads: int | None = None, progress: bool | None = None,
                  metrics: bool = False, sample_rate: float = 1000.0,
@@ -352,7 +404,7 @@ def sweep_points(model: str, road: Road | tuple, t_end: float, points: dict[str,
     t_end = positive_number("t_end", t_end, "s")
     batch_size = count("batch_size", batch_size)
     axes = dict(points) if axes is None else axes
-    values, inputs = _sweep_lanes(model, road, t_end, points, params)
+    values, inputs, swept = _sweep_lanes(model, road, t_end, points, params, strict)
     n_points = len(next(iter(points.values())))
     p = parameter_matrix(model, values, n_points)
     t_eval_array = None if t_eval is None else np.asarray(t_eval, dtype=float)
@@ -387,27 +439,75 @@ def sweep_points(model: str, road: Road | tuple, t_end: float, points: dict[str,
 
     results = _run_batches(batches, args, executor, threads, stop, _Progress(n_points, progress))
     columns = {name: points[name] for name in points}
-    for key in (*peak_metrics(model), *(sampled_metrics(model) if metrics else ()), "nfev",
-                "naccept", "nreject", "nslide", "status"):
+    for key in (*peak_metrics(model), *(sampled_metrics(model) if metrics else ()), *COUNTERS):
         columns[key] = np.concatenate([r[key] for r in results])
     y = np.concatenate([r["y"] for r in results]) if t_eval is not None else None
     mode = np.concatenate([r["mode"] for r in results]) if t_eval is not None else None
     _warn_failures(columns["status"], metrics)
-    fixed = {k: v for k, v in values.items() if k not in points}
+    positions = [f"peak_{q}" for q in check_model(model)["positions"]]
+    _warn_loose_atol(atol, np.max([columns[k] for k in positions], axis=0))
+    fixed = {k: v for k, v in values.items() if k not in swept}
     return SweepResult(model, tuple(points), columns, t_eval_array, y, mode, axes=axes, road=road,
                        rtol=rtol, atol=atol, params=fixed)
 
 
+#: the prefixes of a grid name that say what it varies: a road field, a model parameter
+ROAD_PREFIX, PARAMS_PREFIX = "road.", "params."
+
+
+def _grid_targets(model: str, road: Road | tuple, names: Sequence[str]
+                  ) -> tuple[dict[str, str], dict[str, str]]:
+    """What each grid name varies: (grid name -> road field, grid name -> parameter of
+    ``model``). A bare name that is both is refused, as is a name that is neither, or
+    two names of one thing."""
+    fields = road.field_names if isinstance(road, Road) else ()
+    own = parameter_info(model)
+    on_road, on_model = {}, {}
+    for name in names:
+        if not isinstance(name, str):
+            raise ValueError(f"grid: expected names (str), got {name!r}")
+        if name.startswith(ROAD_PREFIX) or (name in fields and name not in own):
+            on_road[name] = name.removeprefix(ROAD_PREFIX)
+        elif name.startswith(PARAMS_PREFIX) or (name in own and name not in fields):
+            on_model[name] = name.removeprefix(PARAMS_PREFIX)
+        elif name in own:
+            raise ValueError(
+                f"grid: {name!r} is both a parameter of {model!r} and a field of the road "
+                f"{type(road).__name__}; expected {ROAD_PREFIX + name!r} for the road's field "
+                f"or {PARAMS_PREFIX + name!r} for the model's parameter")
+        else:
+            on_model[name] = name
+    for targets, prefix, where, valid in (
+            (on_road, ROAD_PREFIX, "field of the road", fields),
+            (on_model, PARAMS_PREFIX, f"parameter of {model!r}", own)):
+        for name, target in targets.items():
+            if target in valid:
+                continue
+            if name.startswith(prefix):
+                raise ValueError(f"grid: {name!r}: expected a {where} after {prefix!r} "
+                                 f"({', '.join(valid) or 'none'})")
+            raise ValueError(f"grid: {name!r}: expected a parameter of {model!r} "
+                             f"({', '.join(own)}) or a field of the road "
+                             f"({', '.join(fields) or 'none'})")
+        if len(set(targets.values())) < len(targets):
+            twice = [n for n in targets if list(targets.values()).count(targets[n]) > 1]
+            raise ValueError(f"grid: {' and '.join(map(repr, twice))} name the same {where}; "
+                             f"expected each once")
+    return on_road, on_model
+
+
 def _sweep_lanes(model: str, road: Road | tuple, t_end: float, points: dict[str, np.ndarray],
-                 params: Mapping | None) -> tuple[dict[str, object], InputRoads]:
-    """The merged parameter values of every grid point (arrays where the grid varies them)
-    and the roads of the model's inputs (per point where the grid varies a road field)."""
-    road_names = set(road.field_names) if not isinstance(road, tuple | list) else set()
-    merged(model, params)  # (checked alone first: its errors name params)
-    values = merged(model, {**(params or {}),
-                            **{k: v for k, v in points.items() if k not in road_names}})
+                 params: Mapping | None, strict: bool
+                 ) -> tuple[dict[str, object], InputRoads, set[str]]:
+    """The merged parameter values of every grid point (arrays where the grid varies them),
+    the roads of the model's inputs (per point where the grid varies a road field), and
+    the parameters the grid varies."""
+    on_road, on_model = _grid_targets(model, road, list(points))
+    merged(model, params, strict=strict)  # (checked alone first: its errors name params)
+    values = merged(model, {**(params or {}), **{p: points[g] for g, p in on_model.items()}},
+                    strict=False)
     n_points = len(next(iter(points.values())))
-    road_points = {k: v for k, v in points.items() if k in road_names}
+    road_points = {field: points[g] for g, field in on_road.items()}
     try:
         lanes_road = dataclasses.replace(road, **road_points) if road_points else road
     except ValueError as error:
@@ -417,7 +517,7 @@ def _sweep_lanes(model: str, road: Road | tuple, t_end: float, points: dict[str,
         raise ValueError(f"road: per-lane fields must have one value per grid point "
                          f"({n_points}), got {inputs.n_lanes}; make them grid names")
     inputs.check_span(t_end)
-    return values, inputs
+    return values, inputs, set(on_model.values())
 
 
 def _batch_plan(model: str, inputs: InputRoads, n_points: int, n_names: int, n_out: int,
@@ -429,7 +529,9 @@ def _batch_plan(model: str, inputs: InputRoads, n_points: int, n_names: int, n_o
     per_lane = _LANE_BYTES + n_out * per_sample + inputs.bytes_per_lane()
     fixed = chunk_memory(model, n_out) if metrics else 0
     limit = positive_number("max_memory", max_memory, "bytes")
-    result_bytes = n_points * (8 * (n_names + 20) + (0 if metrics else n_out * (8 * n_x + 4)))
+    _check_grid_size(model, [n_points], n_names, metrics, limit)
+    result_bytes = n_points * (_point_bytes(model, n_names, metrics)
+                               + (0 if metrics else n_out * (8 * n_x + 4)))
     if result_bytes + fixed + per_lane > limit:
         what = (f"t_eval: the states of {n_points} points at {n_out} output times"
                 if not metrics else f"the metrics' {n_out} samples of each lane (t_end x "

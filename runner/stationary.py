@@ -20,8 +20,14 @@ the eigenbasis of F (``np.linalg.eig``), or by ``scipy.linalg.logm`` when the
 eigenvectors are ill-conditioned. Against adaptive quadrature of ``|H|^2 Gd``
 over the band the values agree to 1e-11 relative or better at speeds of
 1-100 m/s (tests/test_stationary.py). At walking speeds the Wk-weighted value
-loses digits, as the band then lies far below Wk's 0.4 Hz high-pass: 3e-9 at
-0.1 m/s, 2e-7 at 0.05 m/s (the others stay within 1e-10).
+loses digits, as the band then lies far below Wk's 0.4 Hz high-pass: 4e-9 at
+0.1 m/s, 2e-7 at 0.05 m/s, 4e-3 at 0.01 m/s (the others stay within 1e-8). Far
+above road speeds the band lies above the wheel hop, and the Wk-weighted value
+and the suspension deflection lose theirs: 3e-12 at 1000 m/s, 3e-8 at 10^4 m/s,
+1e-2 at 10^5 m/s; at 10^6 m/s their variances come out negative. So the band
+metrics refuse speeds outside :data:`SPEEDS`, and a variance lost to rounding
+(negative, as at parameters far from a vehicle's) is a ValueError, never a
+clamped 0.
 """
 
 from __future__ import annotations
@@ -37,6 +43,9 @@ from .metrics import _kinds, _suffix
 from .params import merged
 from .roads import ISO8608, ISO8608_BAND, ISO8608_GD0, ISO8608_N0
 
+#: the speeds [m/s] of the band metrics (see the module docstring)
+SPEEDS = (0.1, 1000.0)
+
 
 def stationary_metric_names(model: str) -> dict[str, str]:
     """``model``'s stationary metrics: name -> the output whose RMS it is (``<o>_wk``: the
@@ -49,6 +58,8 @@ def stationary_metric_names(model: str) -> dict[str, str]:
         out |= {f"rms_{o}": o for o in kinds.get(kind, [])}
     out |= {f"rms_dynamic_tire_load{_suffix(o)}": o for o in kinds.get("tire_force", [])}
     return out
+
+
 #: largest condition number of F's eigenvectors for the logarithm in their basis
 _MAX_EIGENVECTOR_CONDITION = 1e8
 
@@ -67,8 +78,8 @@ def _log_ratio(F: np.ndarray, w: float, eig: tuple[np.ndarray, np.ndarray] | Non
     return np.real(1j / (2 * np.pi) * log)
 
 
-def stationary_metrics(model: str, road: ISO8608, *,
-                       params: Mapping | None = None) -> dict[str, float]:
+def stationary_metrics(model: str, road: ISO8608, *, params: Mapping | None = None,
+                       strict: bool = True) -> dict[str, float]:
     """Exact stationary RMS values of a linear model on the continuous ISO 8608 PSD.
 
     Parameters
@@ -83,6 +94,9 @@ def stationary_metrics(model: str, road: ISO8608, *,
         0.011-2.83 cycles/m, which a long time-domain run approaches).
     params : dict, optional
         Overrides of ``runner.PAPER_PARAMS``.
+    strict : bool
+        As for :func:`runner.simulate`: False ignores the names of ``params``
+        the model does not use.
 
     Returns
     -------
@@ -94,6 +108,13 @@ def stationary_metrics(model: str, road: ISO8608, *,
         or better at 1-100 m/s, see the module docstring); inf when the model
         is not asymptotically stable (an undamped suspension). A call takes
         about 0.4 ms.
+
+    Raises
+    ------
+    ValueError
+        For a road speed outside :data:`SPEEDS` (0.1-1000 m/s), where the
+        values would lose their digits, and where a variance is lost to
+        rounding (negative).
     """
     info = check_linear(model)
     if len(info["inputs"]) != 1:
@@ -102,7 +123,7 @@ def stationary_metrics(model: str, road: ISO8608, *,
     if not isinstance(road, ISO8608) or road.n_lanes > 1:
         raise ValueError(f"road: expected an ISO8608 road of one lane (numbers for its "
                          f"fields), got {road!r}")
-    values = merged(model, params)
+    values = merged(model, params, strict=strict)
     A, B, C, D = state_space(model, values)
     G0 = np.linalg.solve(A, B)  # H(s) / s = C (s I - A)^-1 A^-1 B when H(0) = 0
     if np.any(np.abs(D - C @ G0) > 1e-9 * (np.abs(D) + np.abs(C) @ np.abs(G0) + 1e-300)):
@@ -110,7 +131,9 @@ def stationary_metrics(model: str, road: ISO8608, *,
     names = output_names(model)
     metrics = stationary_metric_names(model)
     comfort = [o.removesuffix("_wk") for o in metrics.values() if o.endswith("_wk")]
-    rms = band_rms(A, G0, {name: C[i] for i, name in enumerate(names)}, comfort, road)
+    used = {out.removesuffix("_wk") for out in metrics.values()}
+    rms = band_rms(A, G0, {name: C[i] for i, name in enumerate(names) if name in used}, comfort,
+                   road)
     return {metric: rms[out] for metric, out in metrics.items()}
 
 
@@ -131,14 +154,19 @@ def band_rms(A: np.ndarray, G: np.ndarray, rows: Mapping[str, np.ndarray],
     road : ISO8608
         Its class and speed set the intensity of the white road velocity.
     band : bool
-        The ISO 8608 band (0.011-2.83 cycles/m, as :func:`stationary_metrics`);
-        False: all frequencies.
+        The ISO 8608 band (0.011-2.83 cycles/m, as :func:`stationary_metrics`;
+        the road's speed within :data:`SPEEDS`); False: all frequencies.
 
     Returns
     -------
     dict of name -> float
         inf for every output when A is not asymptotically stable.
     """
+    v = float(road.speed)
+    if band and not SPEEDS[0] <= v <= SPEEDS[1]:
+        raise ValueError(f"road: expected a speed in [{SPEEDS[0]:g}, {SPEEDS[1]:g}] m/s for the "
+                         f"stationary band metrics (beyond, the ISO 8608 band lies so far from "
+                         f"the model's dynamics that the values lose their digits), got {v:g} m/s")
     # the system, then a Wk filter driven by each weighted acceleration: states (x, x_wk...)
     Aw, Bw, Cw, Dw = wk_state_space()
     n, m = A.shape[0], Aw.shape[0]
@@ -158,7 +186,6 @@ def band_rms(A: np.ndarray, G: np.ndarray, rows: Mapping[str, np.ndarray],
     lam, vectors = np.linalg.eig(F)
     if not np.all(lam.real < 0):
         return dict.fromkeys(out, np.inf)
-    v = road.speed
     q = 2 * np.pi**2 * ISO8608_GD0[road.road_class] * ISO8608_N0**2 * v  # Gv / 2
     from scipy.linalg import solve_continuous_lyapunov
 
@@ -168,4 +195,11 @@ def band_rms(A: np.ndarray, G: np.ndarray, rows: Mapping[str, np.ndarray],
         w1, w2 = (2 * np.pi * n_band * v for n_band in ISO8608_BAND)
         S = _log_ratio(F, w2, eig) - _log_ratio(F, w1, eig)
         P = S @ P + P @ S.T
-    return {name: float(np.sqrt(max(row @ P @ row, 0.0))) for name, row in out.items()}
+    variances = {name: float(row @ P @ row) for name, row in out.items()}
+    lost = [name for name, value in variances.items() if value < 0.0]
+    if lost:
+        raise ValueError(f"road, params: the stationary variance of {lost[0]} is lost to "
+                         f"rounding ({variances[lost[0]]:.3g}) at {v:g} m/s; expected "
+                         "parameters nearer a vehicle's (the model's dynamics far from the "
+                         "ISO 8608 band)")
+    return {name: float(np.sqrt(value)) for name, value in variances.items()}

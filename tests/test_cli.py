@@ -57,7 +57,7 @@ BAD = [
     (["--road", "iso8608", "--height", None, "--road-class", "Q", "--speed", "20", "--length",
       "100"], "road_class: expected one of A, B"),
     (["--road", "iso8608", "--height", None, "--road-class", "C", "--speed", "20", "--length",
-      "1e9"], "needs about 2.98e.03 GiB"),
+      "1e9"], "needs about 1.34e.03 GiB"),
     (["--road", "iso8608", "--height", None, "--road-class", "C", "--speed", "20", "--length",
       "100", "--seed", "-1"], "--seed: expected an integer >= 0"),
     (["--road", "profile", "--height", None, "--speed", "20"], "--road profile needs --profile"),

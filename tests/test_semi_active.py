@@ -44,9 +44,9 @@ def test_dissipativity_and_bounds_along_a_road(name, road):
 def test_with_cmin_equal_to_cmax_the_model_is_the_passive_one(name):
     params = {"cmin": 2500.0, "cmax": 2500.0, "Cs": 2500.0}
     sol = runner.simulate(name, Bump(0.05, 1.0, 10.0, t0=0.1), 2.0, params=params,
-                          t_eval=np.linspace(0.1, 2, 50), rtol=1e-10, atol=1e-13)
+                          strict=False, t_eval=np.linspace(0.1, 2, 50), rtol=1e-10, atol=1e-13)
     ref = runner.simulate("passive", Bump(0.05, 1.0, 10.0, t0=0.1), 2.0, params=params,
-                          t_eval=np.linspace(0.1, 2, 50), rtol=1e-10, atol=1e-13)
+                          strict=False, t_eval=np.linspace(0.1, 2, 50), rtol=1e-10, atol=1e-13)
     np.testing.assert_allclose(sol.y, ref.y, rtol=0, atol=1e-9)
 
 

@@ -140,8 +140,11 @@ def test_outputs_are_the_generated_output_function_at_the_solution():
         sol["nosuch"]
 
 
-def test_params_override_and_unused_names_are_accepted():
-    a = runner.simulate("passive", Step(0.1), 1.0, params={"Csky": 9999.0, "alpha": 0.1})
+def test_params_override_and_unused_names_are_refused_unless_not_strict():
+    with pytest.raises(ValueError, match="params: 'passive' does not use 'Csky', 'alpha'"):
+        runner.simulate("passive", Step(0.1), 1.0, params={"Csky": 9999.0, "alpha": 0.1})
+    a = runner.simulate("passive", Step(0.1), 1.0, params={"Csky": 9999.0, "alpha": 0.1},
+                        strict=False)
     b = runner.simulate("passive", Step(0.1), 1.0)
     np.testing.assert_array_equal(a.y, b.y)  # Csky and alpha are not passive parameters
     c = runner.simulate("passive", Step(0.1), 1.0, params={"Cs": 3000.0})
@@ -241,7 +244,7 @@ def test_sweep_table_and_csv(tmp_path):
          "params: unknown parameter 'nosuch'"),
         (lambda: runner.simulate("skyhook", Step(0.1), 1.0, rtol=0), "rtol: expected"),
         (lambda: runner.sweep("skyhook", Step(0.1), 1.0, {"nosuch": [1]}),
-         "unknown parameter 'nosuch'"),
+         "grid: 'nosuch': expected a parameter of 'skyhook'"),
         (lambda: runner.sweep("skyhook", Step(0.1), 1.0, {}), "grid: expected a non-empty dict"),
         (lambda: runner.sweep("skyhook", Step(0.1), 1.0, {"alpha": [0.5, 2.0]}), "alpha"),
         (lambda: runner.sweep("skyhook", Bump(0.1, 1.0, 10.0), 1.0, {"speed": [1.0, -1.0]}),

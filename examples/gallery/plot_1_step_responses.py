@@ -22,7 +22,7 @@ fig, axes = plt.subplots(2, 2, figsize=(9, 6), sharex=True, layout="constrained"
 for column, damping in enumerate((1500.0, 10000.0)):
     params = {"Cs": damping, "Csky": damping, "alpha": 0.5}
     for model, style in (("passive", {"color": "tab:red"}), ("skyhook", {"color": "black"})):
-        sol = runner.simulate(model, road, 3.0, params=params, t_eval=t)
+        sol = runner.simulate(model, road, 3.0, params=params, strict=False, t_eval=t)
         for row, name in enumerate(("xs", "xu")):
             ax = sol.plot([name], ax=axes[row, column])
             ax.lines[-1].set(label=model, **style)
@@ -37,7 +37,7 @@ for column, damping in enumerate((1500.0, 10000.0)):
 for damping in (1500.0, 10000.0):
     params = {"Cs": damping, "Csky": damping, "alpha": 0.5}
     for model in ("passive", "skyhook"):
-        m = runner.metrics(runner.simulate(model, road, 3.0, params=params))
+        m = runner.metrics(runner.simulate(model, road, 3.0, params=params, strict=False))
         print(f"{model:8s} at {damping:5.0f} N s/m: peak xs {m['peak_xs']:.4f} m, "
               f"peak xu {m['peak_xu']:.4f} m, settles after {m['settling_time']:.2f} s")
 

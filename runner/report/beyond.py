@@ -109,12 +109,12 @@ def _road_metrics(model: str, road: Road, t_end: float, base: dict, c: BeyondCon
     """The table's metrics of one model on one road: random roads through the fast path
     (a sweep's metrics, the start-up transient left out), the others from a run."""
     if isinstance(road, ISO8608):
-        res = sweep(model, road, t_end, {"seed": [road.seed]}, params=base, metrics=True,
-                    t_start=c.iso_t_start, progress=False)
+        res = sweep(model, road, t_end, {"seed": [road.seed]}, params=base, strict=False,
+                    metrics=True, t_start=c.iso_t_start, progress=False)
         if res["status"][0] != 0:
             raise RuntimeError(f"{model} on {road}: status {res['status'][0]}")
         return {k: float(res[k][0]) for k in (*TABLE_METRICS, "nreject")}
-    sol = simulate(model, road, t_end, params=base)
+    sol = simulate(model, road, t_end, params=base, strict=False)
     if not sol.success:
         raise RuntimeError(f"{model} on {road}: {sol.message}")
     return {k: metrics(sol)[k] for k in TABLE_METRICS} | {"nreject": sol.nreject}
@@ -126,8 +126,8 @@ def _convergence(c: BeyondConfig, base: dict) -> Convergence:
     t = metric_samples(0.0, t_end, 1000.0, c.iso_t_start)
     ratio, final = {}, {}
     for model in LINEAR_MODELS:
-        sol = simulate(model, road, t_end, params=base)
-        exact = stationary_metrics(model, road, params=base)
+        sol = simulate(model, road, t_end, params=base, strict=False)
+        exact = stationary_metrics(model, road, params=base, strict=False)
         measured = metrics(sol, t_start=c.iso_t_start)
         at = sol.outputs_at(t)
         for metric, output in CONVERGENCE:
@@ -147,20 +147,21 @@ def run_beyond(models: tuple[str, ...], config: BeyondConfig | None = None,
     c = config or BeyondConfig()
     base = merged_all(params)
     freqs = np.asarray(c.freqs)
-    bode = {(m, o): np.abs(frequency_response(m, freqs, params=base, output=o))
+    bode = {(m, o): np.abs(frequency_response(m, freqs, params=base, strict=False,
+                                          output=o))
             for m in LINEAR_MODELS for o in OUTPUTS}
     roads = _roads(c)
     table = {(model, name): _road_metrics(model, road, t_end, base, c)
              for model in models for name, (road, t_end) in roads.items()}
-    stationary = {(model, name): stationary_metrics(model, road, params=base)
+    stationary = {(model, name): stationary_metrics(model, road, params=base, strict=False)
                   for model in models if model in LINEAR_MODELS
                   for name, (road, _) in roads.items() if isinstance(road, ISO8608)}
     iso = ISO8608(c.trade_off_class, c.speed, c.iso_length, seed=1)
     t_end = c.iso_length / c.speed
     trade_off = {}
     for label, model, swept in TRADE_OFF_LAWS:
-        res = sweep(model, iso, t_end, {swept: c.trade_off_values}, params=base, metrics=True,
-                    t_start=c.iso_t_start, progress=False)
+        res = sweep(model, iso, t_end, {swept: c.trade_off_values}, params=base, strict=False,
+                    metrics=True, t_start=c.iso_t_start, progress=False)
         trade_off[label] = {"x": res["rms_body_acc_wk"], "y": res["rms_dynamic_tire_load"],
                             "values": np.asarray(c.trade_off_values), "swept": swept}
     seat = seat_study(c.trade_off_class, c.speed, c.seat_dampings, base)

@@ -75,6 +75,19 @@ def _environment() -> jinja2.Environment:
     return env
 
 
+#: columns of the report's CSVs that hold flags or counts: written as such, not as 1.0 or 0.0
+_FLAGS = frozenset({"travel_exceeded", "lift_off", "feasible"})
+_COUNTS = frozenset({"bump_stop_impacts", "nreject", "evaluations", "model_index",
+                     "road_index"})
+
+
+def _typed(name: str, value: object) -> object:
+    """A cell of the column ``name`` as what it is: a flag a bool, a count an int."""
+    if isinstance(value, float | np.floating) and not np.isfinite(value):
+        return value
+    return bool(value) if name in _FLAGS else int(value) if name in _COUNTS else value
+
+
 def _scenario_columns(scenarios: list[Scenario]) -> tuple[list[str], np.ndarray]:
     """One CSV table of a study: the varied value, then each model's metrics."""
     metrics = ("peak_xs", "peak_xu", "max_deflection", "overshoot_xs", "settling_xs",
@@ -100,7 +113,8 @@ def _write_data(studies: Studies, limits: Studies, folder: Path) -> None:
                                                          LIMIT_METRICS)):
         rows = validity_rows(runs)
         write_csv(folder / f"{name}.csv", [*header, *extra],
-                  np.array([[r[k] for k in (*header, *extra)] for r in rows], dtype=object))
+                  np.array([[_typed(k, r[k]) for k in (*header, *extra)] for r in rows],
+                           dtype=object))
     for name, scenarios in (("study1_height", studies.study1 + limits.study1),
                             ("study2_damping", studies.study2 + limits.study2),
                             ("study3_csky", [studies.study3_csky, limits.study3_csky]),
@@ -136,7 +150,9 @@ def _write_beyond(extra: Beyond, folder: Path) -> None:
              *(extra.table[(m, r)][k] for k in (*TABLE_METRICS, "nreject")),
              *(extra.stationary.get((m, r), {}).get(k, np.nan) for k in STATIONARY_COLUMNS)]
             for m in models for r in extra.roads]
-    write_csv(folder / "roads.csv", header, np.array(rows, dtype=float))
+    write_csv(folder / "roads.csv", header,
+              np.array([[_typed(k, v) for k, v in zip(header, row, strict=True)]
+                        for row in rows], dtype=object))
     conv = extra.convergence
     write_csv(folder / "convergence.csv", ["t", *(f"{m}_{k}_over_stationary"
                                                   for m, k in conv.ratio)],
@@ -166,8 +182,9 @@ def _write_design(study: DesignStudy, folder: Path) -> None:
     ``pareto.csv`` (each family's front, and the paper's choices)."""
     header = ["family", "model", "domain", "design", "feasible", "evaluations",
               *DESIGN_METRICS]
-    rows = [[r["label"], r["model"], r["domain"], _values_text(r["x"]), float(r["success"]),
+    rows = [[r["label"], r["model"], r["domain"], _values_text(r["x"]), r["success"],
              r["nsim"], *(r["metrics"][k] for k in DESIGN_METRICS)] for r in study.designs]
+    rows = [[_typed(k, v) for k, v in zip(header, row, strict=True)] for row in rows]
     write_csv(folder / "optimal_designs.csv", header, np.array(rows, dtype=object))
     rows = []
     for label, front in study.fronts.items():

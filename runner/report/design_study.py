@@ -28,6 +28,7 @@ import numpy as np
 
 from ..active import active_bound
 from ..design import non_dominated, optimize, pareto
+from ..params import used_params
 from ..roads import ISO8608
 from ..stationary import stationary_metrics
 
@@ -102,15 +103,16 @@ def run_design(config: DesignConfig | None = None,
     designs = [
         _row("passive", "passive", "stationary",
              optimize("passive", stationary_road, objective="rms_body_acc_wk",
-                      bounds={"Cs": (100.0, 10000.0)}, constraints=limit, params=params)),
+                      bounds={"Cs": (100.0, 10000.0)}, constraints=limit,
+                      params=used_params("passive", params))),
         _row("ideal sky-hook", "skyhook", "stationary",
              optimize("skyhook", stationary_road, objective="rms_body_acc_wk",
                       bounds={"Csky": (500.0, 10000.0), "alpha": (0.0, 1.0)},
-                      constraints=limit, params=params)),
+                      constraints=limit, params=used_params("skyhook", params))),
     ]
     designs += [_row(label, model, "time domain",
                      optimize(model, road, t_end, objective="rms_body_acc_wk", bounds=bounds,
-                              constraints=limit, params=params))
+                              constraints=limit, params=used_params(model, params)))
                 for label, model, bounds in SEMI_ACTIVE]
     objectives = (COMFORT, HOLDING)
     fronts = {}
@@ -120,11 +122,11 @@ def run_design(config: DesignConfig | None = None,
              stationary_road, None),
             *((label, model, bounds, road, t_end) for label, model, bounds in SEMI_ACTIVE)):
         front = pareto(model, domain_road, length, objectives=objectives, bounds=bounds,
-                       params=params, n=c.front_points)
+                       params=used_params(model, params), n=c.front_points)
         fronts[label] = {"x": front[COMFORT], "y": front[HOLDING],
                          "values": {k: front[k] for k in bounds}}
     # the bound in the figure's plane, whatever the travel: a negligible deflection weight
-    bound = active_bound(stationary_road, params=params,
+    bound = active_bound(stationary_road, params=used_params("passive", params),
                          weights=[(LQR_DEFLECTION_WEIGHT, q)
                                   for q in np.geomspace(*LQR_TIRE_WEIGHTS, c.lqr_points)])
     keep = non_dominated(bound[COMFORT], bound["rms_dynamic_tire_load"])
@@ -134,7 +136,8 @@ def run_design(config: DesignConfig | None = None,
                    "q_tire": bound["q_tire"][keep]}}
     paper = {}
     for label, model, values in PAPER_CHOICES:
-        m = stationary_metrics(model, stationary_road, params={**(params or {}), **values})
+        m = stationary_metrics(model, stationary_road, params={**(params or {}), **values},
+                               strict=False)
         paper[label] = (m[COMFORT], m[HOLDING])
     return DesignStudy(c, f"ISO 8608 class {c.road_class} at {c.speed:g} m/s", designs,
                        fronts, paper)

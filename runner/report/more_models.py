@@ -51,7 +51,8 @@ def seat_study(road_class: str, speed: float, dampings: tuple[float, ...],
                params: dict) -> SeatStudy:
     """:class:`SeatStudy` on ISO 8608 ``road_class`` at ``speed`` [m/s] (exact, stationary)."""
     road = ISO8608(road_class, speed, 1000.0)
-    rows = [stationary_metrics("quarter_seat", road, params={**params, "Ch": c})
+    rows = [stationary_metrics("quarter_seat", road, params={**params, "Ch": c},
+                               strict=False)
             for c in dampings]
     return SeatStudy(f"ISO 8608 class {road_class} at {speed:g} m/s",
                      np.asarray(dampings, dtype=float),
@@ -63,7 +64,7 @@ def half_car_study(height: float, length: float, speeds: tuple[float, ...], t_en
     """:class:`HalfCarStudy`: the bump ``height`` x ``length`` [m] at each of ``speeds``."""
     t = np.linspace(0.0, t_end, samples)
     res = sweep("half_car", Bump(height, length, speeds[0]), t_end, {"speed": speeds},
-                params=params, t_eval=t, progress=False)
+                params=params, strict=False, t_eval=t, progress=False)
     if np.any(res["status"] != 0):
         raise RuntimeError("half-car study: an integration failed")
     speeds = np.asarray(speeds, dtype=float)

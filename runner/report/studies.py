@@ -90,14 +90,15 @@ def _run(study: str, model: str, varied: str, values: np.ndarray, fixed: Mapping
     values = np.asarray(values, dtype=float)
     params = {**base, **fixed}
     r = sweep(model, Step(height), config.t_end, {varied: values}, params=params,
-              rtol=config.rtol, atol=config.atol, t_eval=t, progress=False)
+              strict=False, rtol=config.rtol, atol=config.atol, t_eval=t, progress=False)
     columns = {k: r[k] for k in r.names}
     y = r.y
     if np.any(columns["status"] != 0):
         raise RuntimeError(f"{study}: an integration failed")
     heights = columns["height"] if varied == "height" else np.full(len(values), height)
     values_all = merged_all(params)
-    lanes = merged(model, {**params, **({} if varied == "height" else {varied: values})})
+    lanes = merged(model, {**params, **({} if varied == "height" else {varied: values})},
+                   strict=False)
     road = input_roads(check_model(model), Step(heights if len(heights) > 1 else height),
                        behind(model, lanes))
     loads = lanes_metrics(model, lanes, road, t, y)

@@ -9,6 +9,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from ..checks import floats
 from .pieces import RoadPieces
 
 Value = float | np.ndarray
@@ -17,11 +18,7 @@ Value = float | np.ndarray
 def field_value(name: str, value: object, *, positive: bool = False) -> Value:
     """A validated road field: a finite float, or a finite 1-D float array of two or more
     lanes (a one-element array is a number)."""
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number or a 1-D array of numbers, got {value!r}") \
-            from None
+    array = floats(name, value, "a number or a 1-D array of numbers")
     if array.ndim > 1 or array.size == 0:
         raise ValueError(f"{name}: expected a number or a 1-D array of numbers, got {value!r}")
     if not np.all(np.isfinite(array)):
