@@ -34,6 +34,8 @@ from .stationary import band_rms
 #: the frontier's metrics, as runner.stationary_metrics names them
 METRICS = ("rms_body_acc", "rms_body_acc_wk", "rms_deflection", "rms_tire_deflection",
            "rms_dynamic_tire_load")
+#: the parameters of the bound's plant (the active force replaces the spring and damper)
+PLANT_PARAMETERS = ("Ms", "Mu", "Kt")
 #: default weight ranges [1/s^4 per m^2]: suspension deflection, tyre deflection
 DEFLECTION_WEIGHTS = (1e2, 1e7)
 TIRE_WEIGHTS = (1e2, 1e8)
@@ -115,7 +117,7 @@ def _weights(weights: object, n: object) -> list[tuple[float, float]]:
 
 def active_bound(road: ISO8608, *, params: Mapping | None = None, n: int = 9,
                  weights: Sequence[tuple[float, float]] | None = None,
-                 band: bool = True) -> ActiveBound:
+                 band: bool = True, strict: bool = True) -> ActiveBound:
     """The LQR-optimal active quarter car on ``road``, over weights (module docstring).
 
     Parameters
@@ -123,7 +125,7 @@ def active_bound(road: ISO8608, *, params: Mapping | None = None, n: int = 9,
     road : ISO8608
         Its class and speed (w = 2: a white road velocity).
     params : dict, optional
-        Ms, Mu, Kt over the paper values.
+        Ms, Mu, Kt over the paper values (the plant has no other parameter).
     n : int
         Weights per axis: ``q_deflection`` over 1e2-1e7 and ``q_tire`` over
         1e2-1e8 [1/s^4 per m^2], geometric, every pair (n^2 designs).
@@ -132,6 +134,8 @@ def active_bound(road: ISO8608, *, params: Mapping | None = None, n: int = 9,
     band : bool
         Metrics over the ISO 8608 band (as :func:`runner.stationary_metrics`);
         False: over all frequencies, where the LQR's optimality is exact.
+    strict : bool
+        Another name in ``params`` is a ValueError; False: it is ignored.
 
     Returns
     -------
@@ -145,7 +149,12 @@ def active_bound(road: ISO8608, *, params: Mapping | None = None, n: int = 9,
     """
     if not isinstance(road, ISO8608) or road.n_lanes > 1:
         raise ValueError(f"road: expected an ISO8608 road of one lane, got {road!r}")
-    values = merged("passive", params)
+    values = merged("passive", params, strict=False)
+    unused = [name for name in params or {} if name not in PLANT_PARAMETERS]
+    if strict and unused:
+        raise ValueError(f"params: the active bound's plant does not use "
+                         f"{', '.join(map(repr, unused))}; expected names among "
+                         f"{', '.join(PLANT_PARAMETERS)} (strict=False ignores the others)")
     pairs = _weights(weights, n)
     blame = "params" if weights is None else "weights, params"
     A, B, G = quarter_car_plant(values)

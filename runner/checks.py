@@ -8,11 +8,22 @@ from __future__ import annotations
 
 import math
 import operator
+import re
 
 import numpy as np
 
 #: the types that convert to numbers but are not numbers
 _NOT_NUMBERS = (str, bytes, bool, np.bool_)
+#: a number as a file or a command line writes it: decimal digits, an optional exponent,
+#: nan or inf (not Python's "1_0", nor digits of other scripts, which float() reads)
+_NUMBER_TEXT = re.compile(r"[+-]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|"
+                          r"(?i:nan|inf|infinity))")
+
+
+def number_text(text: str) -> float | None:
+    """The number ``text`` writes (spaces and tabs around it allowed), or None."""
+    text = text.strip(" \t")
+    return float(text) if _NUMBER_TEXT.fullmatch(text) else None
 
 
 def floats(name: str, value: object, expected: str = "a number") -> np.ndarray:

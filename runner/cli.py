@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from . import MODELS, roads
-from .checks import MAX_COUNT
+from .checks import MAX_COUNT, number_text
 from .compiled import check_model
 from .files import write_csv, write_rows
 from .params import known_parameters
@@ -55,10 +55,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _number(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {_shown(text)}") from None
+    value = number_text(text)
+    if value is None:
+        raise argparse.ArgumentTypeError(f"expected a number, got {_shown(text)}")
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"expected a finite number, got {_shown(text)}")
     return value

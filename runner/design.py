@@ -40,7 +40,7 @@ from .checks import floats, positive_number
 from .compiled import check_model
 from .files import column_blocks, write_csv
 from .metrics import peak_metrics, sampled_metrics
-from .params import merged, parameter_info, range_text
+from .params import merged, parameter_info, range_text, used_params
 from .roads import ISO8608
 from .simulation import sweep_points
 from .stationary import stationary_metric_names, stationary_metrics
@@ -171,15 +171,16 @@ def _check_bounds(model: str, bounds: object) -> dict[str, tuple[float, float]]:
     return out
 
 
-def _check_params(model: str, params: object, bounds: Mapping) -> dict:
+def _check_params(model: str, params: object, bounds: Mapping, strict: bool) -> dict:
     """``params`` (the values of the parameters not in ``bounds``), checked as
-    :func:`runner.params.merged` does."""
-    merged(model, params)
-    both = [name for name in params or {} if name in bounds]
+    :func:`runner.params.merged` does; not ``strict``: the names ``model`` uses."""
+    merged(model, params, strict=strict)
+    own = used_params(model, params)
+    both = [name for name in own if name in bounds]
     if both:
         raise ValueError(f"params: {both[0]!r} is also in bounds, which set its value; expected "
                          "each parameter in one of the two")
-    return dict(params or {})
+    return own
 
 
 def _check_t_end(model: str, road: object, t_end: object) -> float | None:
@@ -390,7 +391,8 @@ def _slsqp(search: _Search, d: int, step: float) -> str:
 def optimize(model: str, road: object, t_end: float | None = None, *, objective: str,
              bounds: Mapping[str, tuple[float, float]],
              constraints: Mapping[str, float] | None = None,
-             params: Mapping | None = None, method: str | None = None) -> OptimizeResult:
+             params: Mapping | None = None, method: str | None = None,
+             strict: bool = True) -> OptimizeResult:
     """The design in ``bounds`` with the smallest ``objective`` under ``constraints``.
 
     Parameters
@@ -416,6 +418,9 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
     method : {"SLSQP", "zoom", "grid"}, optional
         The local stage (see the module docstring); by default SLSQP for
         stationary metrics and zoom in the time domain.
+    strict : bool
+        A name in ``params`` that ``model`` does not use is a ValueError; False:
+        it is ignored (one dict can drive every model).
 
     Returns
     -------
@@ -424,7 +429,7 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
     check_model(model)
     bounds = _check_bounds(model, bounds)
     t_end = _check_t_end(model, road, t_end)
-    evaluate = _Evaluator(model, road, t_end, _check_params(model, params, bounds))
+    evaluate = _Evaluator(model, road, t_end, _check_params(model, params, bounds, strict))
     constraints = _check_metrics(objective, constraints, evaluate.names(), evaluate.source)
     if method is None:
         method = "SLSQP" if t_end is None else "zoom"
@@ -475,12 +480,12 @@ def non_dominated(first: np.ndarray, second: np.ndarray) -> np.ndarray:
 def pareto(model: str, road: object, t_end: float | None = None, *,
            objectives: tuple[str, str], bounds: Mapping[str, tuple[float, float]],
            constraints: Mapping[str, float] | None = None, params: Mapping | None = None,
-           n: int | None = None) -> ParetoResult:
+           n: int | None = None, strict: bool = True) -> ParetoResult:
     """The designs in ``bounds`` that no other beats in both ``objectives`` (minimised).
 
     Parameters
     ----------
-    model, road, t_end, bounds, constraints, params
+    model, road, t_end, bounds, constraints, params, strict
         As :func:`optimize` (``t_end=None``: stationary metrics).
     objectives : (str, str)
         Two metrics, both minimised (comfort against road holding:
@@ -500,7 +505,7 @@ def pareto(model: str, road: object, t_end: float | None = None, *,
     if not (isinstance(objectives, tuple | list) and len(objectives) == 2
             and objectives[0] != objectives[1]):
         raise ValueError(f"objectives: expected two different metrics, got {objectives!r}")
-    evaluate = _Evaluator(model, road, t_end, _check_params(model, params, bounds))
+    evaluate = _Evaluator(model, road, t_end, _check_params(model, params, bounds, strict))
     constraints = _check_metrics(objectives[0], constraints, evaluate.names(), evaluate.source)
     _check_metrics(objectives[1], None, evaluate.names(), evaluate.source)
     d = len(bounds)

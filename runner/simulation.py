@@ -33,7 +33,7 @@ from .params import behind, merged, parameter_info, parameter_matrix
 from .results import Solution, SweepResult, outputs_of
 from .roads import Road
 from .roads.inputs import InputRoads, input_roads
-from .units import COUNTERS
+from .units import COUNTERS, PARAMS_PREFIX, ROAD_PREFIX
 
 
 class CompiledStepper(dopri5.Stepper):
@@ -449,10 +449,6 @@ def sweep_points(model: str, road: Road | tuple, t_end: float, points: dict[str,
     fixed = {k: v for k, v in values.items() if k not in swept}
     return SweepResult(model, tuple(points), columns, t_eval_array, y, mode, axes=axes, road=road,
                        rtol=rtol, atol=atol, params=fixed)
-
-
-#: the prefixes of a grid name that say what it varies: a road field, a model parameter
-ROAD_PREFIX, PARAMS_PREFIX = "road.", "params."
 
 
 def _grid_targets(model: str, road: Road | tuple, names: Sequence[str]

@@ -10,6 +10,8 @@ from .roads import Road
 COUNTERS = ("nfev", "naccept", "nreject", "nslide", "status")
 _FIXED: dict[str, str] = {"travel_exceeded": "m", "lift_off": "-", "settling_time": "s",
                           **dict.fromkeys(COUNTERS, "-"), "t": "s"}
+#: the prefixes of a sweep's grid name that say what it varies: a road field, a parameter
+ROAD_PREFIX, PARAMS_PREFIX = "road.", "params."
 #: metric prefixes whose unit is that of the quantity after them
 _OF = ("peak_", "max_", "rms_")
 #: metric prefixes of tyre loads [N]
@@ -26,9 +28,15 @@ def _quantities() -> dict[str, str]:
 
 
 def unit(name: str, road: Road | None = None) -> str:
-    """The unit of ``name`` (a road field of ``road`` first); "" when it has none known."""
-    if road is not None and not isinstance(road, tuple) and name in type(road).units:
-        return type(road).units[name]
+    """The unit of ``name`` (a road field of ``road`` first, unless it is a grid name
+    prefixed ``params.``); "" when it has none known."""
+    fields = {} if road is None or isinstance(road, tuple) else type(road).units
+    if name.startswith(ROAD_PREFIX):
+        return fields.get(name.removeprefix(ROAD_PREFIX), "")
+    if name.startswith(PARAMS_PREFIX):
+        name = name.removeprefix(PARAMS_PREFIX)
+    elif name in fields:
+        return fields[name]
     if name in _FIXED:
         return _FIXED[name]
     if name.startswith(_LOADS):

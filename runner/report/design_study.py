@@ -21,14 +21,13 @@ that class and its front can dip below the bound.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..active import active_bound
 from ..design import non_dominated, optimize, pareto
-from ..params import used_params
 from ..roads import ISO8608
 from ..stationary import stationary_metrics
 
@@ -92,6 +91,11 @@ def _row(label: str, model: str, domain: str, result: object) -> dict:
             "nsim": result.nsim, "success": result.success}
 
 
+def _fixed(params: Mapping[str, float] | None, bounds: Iterable[str]) -> dict[str, float]:
+    """``params`` without the names a design study varies (its ``bounds``)."""
+    return {k: v for k, v in (params or {}).items() if k not in set(bounds)}
+
+
 def run_design(config: DesignConfig | None = None,
                params: Mapping[str, float] | None = None) -> DesignStudy:
     """Run the design study with ``params`` over the paper values."""
@@ -104,15 +108,16 @@ def run_design(config: DesignConfig | None = None,
         _row("passive", "passive", "stationary",
              optimize("passive", stationary_road, objective="rms_body_acc_wk",
                       bounds={"Cs": (100.0, 10000.0)}, constraints=limit,
-                      params=used_params("passive", params))),
+                      params=_fixed(params, {"Cs"}), strict=False)),
         _row("ideal sky-hook", "skyhook", "stationary",
              optimize("skyhook", stationary_road, objective="rms_body_acc_wk",
                       bounds={"Csky": (500.0, 10000.0), "alpha": (0.0, 1.0)},
-                      constraints=limit, params=used_params("skyhook", params))),
+                      constraints=limit, params=_fixed(params, {"Csky", "alpha"}),
+                      strict=False)),
     ]
     designs += [_row(label, model, "time domain",
                      optimize(model, road, t_end, objective="rms_body_acc_wk", bounds=bounds,
-                              constraints=limit, params=used_params(model, params)))
+                              constraints=limit, params=_fixed(params, bounds), strict=False))
                 for label, model, bounds in SEMI_ACTIVE]
     objectives = (COMFORT, HOLDING)
     fronts = {}
@@ -122,11 +127,11 @@ def run_design(config: DesignConfig | None = None,
              stationary_road, None),
             *((label, model, bounds, road, t_end) for label, model, bounds in SEMI_ACTIVE)):
         front = pareto(model, domain_road, length, objectives=objectives, bounds=bounds,
-                       params=used_params(model, params), n=c.front_points)
+                       params=_fixed(params, bounds), n=c.front_points, strict=False)
         fronts[label] = {"x": front[COMFORT], "y": front[HOLDING],
                          "values": {k: front[k] for k in bounds}}
     # the bound in the figure's plane, whatever the travel: a negligible deflection weight
-    bound = active_bound(stationary_road, params=used_params("passive", params),
+    bound = active_bound(stationary_road, params=params, strict=False,
                          weights=[(LQR_DEFLECTION_WEIGHT, q)
                                   for q in np.geomspace(*LQR_TIRE_WEIGHTS, c.lqr_points)])
     keep = non_dominated(bound[COMFORT], bound["rms_dynamic_tire_load"])

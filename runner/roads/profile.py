@@ -5,30 +5,18 @@ from __future__ import annotations
 import csv
 import dataclasses
 import os
-import re
 from dataclasses import dataclass
 from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
 
+from ..checks import number_text
 from .base import Road, Value, field_value
 from .pieces import RoadPieces, spline_table
 
 #: fewest samples of a profile (a cubic spline needs four)
 MIN_SAMPLES = 4
-
-
-#: a number as a CSV cell writes it: decimal, an optional exponent, or nan / inf (no
-#: underscores, hexadecimal or non-ASCII digits, which Python's float also reads)
-_NUMBER = re.compile(r"[+-]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|"
-                     r"(?i:nan|inf|infinity))")
-
-
-def _number(cell: str) -> float | None:
-    """The number a cell holds (spaces around it allowed), or None."""
-    cell = cell.strip(" \t")
-    return float(cell) if _NUMBER.fullmatch(cell) else None
 
 
 def _samples(name: str, value: object) -> np.ndarray:
@@ -136,7 +124,7 @@ class Profile(Road):
                 for number, row in enumerate(csv.reader(handle), start=1):
                     if all(not cell.strip() for cell in row):
                         continue
-                    cells = [_number(cell) for cell in row]
+                    cells = [number_text(cell) for cell in row]
                     header, first = first and all(c is None for c in cells), False
                     if header:
                         continue

@@ -162,3 +162,34 @@ def test_u8_a_300_digit_number_is_shortened_in_the_message(tmp_path, capsys, opt
     err = _one_error_line(capsys)
     shown = f"expected {expected}, got '1{'0' * 29}'... ({digits + 1} characters)"
     assert shown in err and len(err) < 150, err
+
+
+def test_item16_optimize_pareto_and_active_bound_refuse_unused_names_unless_not_strict():
+    road = ROAD
+    design = {"objective": "rms_body_acc_wk", "bounds": {"Cs": (500.0, 3000.0)}}
+    with pytest.raises(ValueError, match="params: 'passive' does not use 'Csky'"):
+        runner.optimize("passive", road, params={"Csky": 1000.0}, **design)
+    loose = runner.optimize("passive", road, params={"Csky": 1000.0, "Ms": 300.0},
+                            strict=False, **design)
+    assert loose.x == runner.optimize("passive", road, params={"Ms": 300.0}, **design).x
+    front = {"objectives": ("rms_body_acc_wk", "rms_dynamic_tire_load"),
+             "bounds": {"Cs": (500.0, 3000.0)}, "n": 5}
+    with pytest.raises(ValueError, match="does not use 'Csky'"):
+        runner.pareto("passive", road, params={"Csky": 1000.0}, **front)
+    np.testing.assert_array_equal(
+        runner.pareto("passive", road, params={"Csky": 1.0}, strict=False, **front)["Cs"],
+        runner.pareto("passive", road, **front)["Cs"])
+    with pytest.raises(ValueError, match="plant does not use 'Cs'"):
+        runner.active_bound(road, params={"Cs": 1000.0}, n=2)
+    np.testing.assert_array_equal(
+        runner.active_bound(road, params={"Cs": 1.0, "Ms": 300.0}, n=2,
+                            strict=False)["rms_body_acc_wk"],
+        runner.active_bound(road, params={"Ms": 300.0}, n=2)["rms_body_acc_wk"])
+
+
+@pytest.mark.parametrize("text", ["1_0", "0x10", "\u0661\u0660", "1e400"])
+def test_w5_command_line_numbers_are_read_strictly(text, capsys):
+    """As a CSV profile's cells (item 13): Python's float reads '1_0' as 10."""
+    assert main(["simulate", "--model", "passive", "--road", "step", "--height", "0.1",
+                 "--t-end", text, "-o", "-"]) == 2
+    assert "--t-end" in _one_error_line(capsys)

@@ -21,6 +21,7 @@ from derive.freebody import Body, Frame, LinearDamper, LinearSpring
 from derive.parameters import Parameter
 from derive.spec import Input, ModelDefinition, Output, acceleration
 from runner.roads import ISO8608, Profile, Step
+from runner.units import label, unit
 
 LINEAR = ISO8608("C", 20.0, 1000.0)
 
@@ -236,3 +237,10 @@ def test_u7_a_grid_value_that_is_no_number_names_the_grid():
     with pytest.raises(ValueError, match=r"grid\['seed'\]: expected a non-empty 1-D sequence "
                                          r"of numbers, got \['a'\]"):
         runner.sweep("passive", ISO8608("C", 20.0, 100.0), 1.0, {"seed": ["a"]})
+
+
+def test_w1_prefixed_grid_names_keep_their_units():
+    """Axis labels and xarray attributes of ``road.height`` and ``params.Cs``."""
+    assert unit("road.height", Step(0.1)) == "m" and unit("params.Cs", Step(0.1)) == "N s/m"
+    assert label("road.height", Step(0.1)) == "road.height [m]"
+    assert unit("road.Cs", Step(0.1)) == ""  # no such field of the road
