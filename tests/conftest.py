@@ -1,10 +1,20 @@
-"""Shared helpers: the exact solution of the linear models."""
+"""Shared helpers: the exact solution of the linear models; the hypothesis profiles."""
+
+import os
 
 import numpy as np
 import pytest
+from hypothesis import settings
 from scipy.linalg import expm
 
 import runner
+
+# Bounded example counts: "ci" (derandomised: a CI run is repeatable), "dev" (new
+# examples each run), "fuzz" (HYPOTHESIS_PROFILE=fuzz, for a long hunt).
+settings.register_profile("dev", max_examples=25, deadline=None)
+settings.register_profile("ci", max_examples=25, deadline=None, derandomize=True)
+settings.register_profile("fuzz", max_examples=2000, deadline=None)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "dev"))
 
 
 def paper_vector(model, params=None):
