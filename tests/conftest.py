@@ -1,5 +1,6 @@
 """Shared helpers: the exact solution of the linear models; the hypothesis profiles."""
 
+import contextlib
 import os
 
 import numpy as np
@@ -8,6 +9,7 @@ from hypothesis import settings
 from scipy.linalg import expm
 
 import runner
+from runner import _library, registry
 
 # Bounded example counts: "ci" (derandomised: a CI run is repeatable), "dev" (new
 # examples each run), "fuzz" (HYPOTHESIS_PROFILE=fuzz, for a long hunt).
@@ -15,6 +17,26 @@ settings.register_profile("dev", max_examples=25, deadline=None)
 settings.register_profile("ci", max_examples=25, deadline=None, derandomize=True)
 settings.register_profile("fuzz", max_examples=2000, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "dev"))
+
+
+@contextlib.contextmanager
+def registry_kept():
+    """The models registered inside the block are forgotten after it."""
+    known = [(d, dict(d)) for d in (_library.MODEL_INFO, _library._LIBRARIES,
+                                    registry._DEFINITIONS)]
+    try:
+        yield
+    finally:
+        for d, before in known:
+            d.clear()
+            d.update(before)
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _registered_models_forgotten():
+    """Each test module starts with the models that were known before it."""
+    with registry_kept():
+        yield
 
 
 def paper_vector(model, params=None):

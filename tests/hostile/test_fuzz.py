@@ -22,7 +22,12 @@ from hypothesis import strategies as st
 import runner
 from derive import ctext
 from runner import roads
+from runner._library import MODEL_INFO
 from runner.cli import main
+from tests.hostile.test_register import oscillator
+
+#: tiny roads are valid input, and runs on them rightly warn that atol is loose
+pytestmark = pytest.mark.filterwarnings("ignore:atol:RuntimeWarning")
 
 #: numbers, and the values that are not numbers
 NUMBERS = st.one_of(
@@ -216,3 +221,29 @@ def test_cli_fuzz_runs_as_a_program():
                          timeout=120)
     assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
     assert len(run.stderr) < 300 and run.stdout == ""
+
+
+#: free text as users write units and descriptions, with what C, XML and printf treat
+#: specially; register compiles a model per example, so a handful (more under "fuzz")
+TEXT = st.text(st.sampled_from('ab %"\'\\?<>&/*\n\t{}#;\u00b2\u03bc'), max_size=12)
+
+
+@pytest.mark.slow
+@settings(settings.default, max_examples=max(8, settings.default.max_examples // 50),
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(description=TEXT, unit=TEXT)
+def test_register_takes_free_text_to_the_manifest_unchanged(description, unit, cache):
+    """A description and a unit either are refused (text that would end a C comment) or
+    reach the compiled model's manifest byte for byte, and the model runs."""
+    try:
+        definition = oscillator(f"fuzz_{abs(hash((description, unit))) % 10**8}",
+                                description, unit=unit, input_unit=unit)
+    except ValueError as error:
+        assert "*/" in description + unit and "*/" in str(error)
+        return
+    name = runner.register(definition, progress=False)
+    info = MODEL_INFO[name]
+    assert info["description"] == description
+    assert info["outputs"][0]["unit"] == unit
+    assert info["inputs"][0]["unit"] == unit
+    assert runner.simulate(name, roads.Step(0.1), 0.5).status == 0

@@ -25,7 +25,7 @@ from derive import ctext
 from derive.freebody import Body, Frame, LinearDamper, LinearSpring, force_on
 from derive.parameters import Parameter
 from derive.spec import Input, ModelDefinition, Output, acceleration
-from runner import _library, registry
+from runner import registry
 from runner._library import MODEL_INFO
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -58,20 +58,6 @@ def _assert_is_the_oscillator(name: str) -> None:
     xdot = runner.rhs(name)(x, u, p)
     expected = np.column_stack([x[:, 1], (2e4 * (u[:, 0] - x[:, 0]) - 1e3 * x[:, 1]) / 300.0])
     np.testing.assert_allclose(xdot, expected, rtol=1e-14, atol=0)
-
-
-@pytest.fixture
-def cache(tmp_path, monkeypatch):
-    """A private, empty cache folder; the models registered meanwhile are forgotten after."""
-    root = tmp_path / "cache"
-    (root / "models").mkdir(parents=True, mode=0o700)
-    root.chmod(0o700)
-    monkeypatch.setenv("QUARTERCAR_CACHE", str(root))
-    known = [(d, dict(d)) for d in (MODEL_INFO, _library._LIBRARIES, registry._DEFINITIONS)]
-    yield root
-    for d, before in known:
-        d.clear()
-        d.update(before)
 
 
 @pytest.fixture
