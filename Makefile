@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 DOCS_STAMP := $(VENV)/.installed-docs
 GENERATED := $(wildcard generated/*.c generated/*.h)
 
-.PHONY: venv derive test report docs bench fmu example lint clean
+.PHONY: venv derive test report docs bench fmu example sanitize lint clean
 
 venv: $(STAMP)
 
@@ -51,6 +51,12 @@ fmu: venv
 # The plain-C example (examples/c): the generated C reused without Python
 example:
 	$(MAKE) -C examples/c
+
+# The C-level tests rebuilt with -fsanitize=address,undefined and run: the generated C
+# (tests/c/plain_c99.c, examples/c), the FMU wrappers (tests/c/fmu_host.c per model).
+# More runs, and the FMU tests in a sanitized Python: tests/c/sanitize.py --help.
+sanitize: venv
+	$(PY) tests/c/sanitize.py
 
 bench: venv
 	$(PY) bench/run.py

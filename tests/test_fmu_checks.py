@@ -371,12 +371,20 @@ def test_valid_serialized_state_round_trips_with_its_mode_and_state(instance):
     assert values[_serialized_index(inst, "state")] == 3  # continuous-time mode
     assert len(values) == _serialized_index(inst, "state") + 1
     inst.fmu.terminate()
-    inst.fmu.reset()
     restored = inst.fmu.deSerializeFMUstate(data)
     inst.fmu.setFMUState(restored)
     assert inst.fmu.getInteger([inst.vr["mode"]]) == [ABOVE]
     np.testing.assert_array_equal(inst.derivatives(), before)
     inst.fmu.completedIntegratorStep()  # continuous-time mode again, as when it was taken
+    inst.fmu.reset()  # set on an instantiated instance: its values, initialized from them
+    inst.fmu.setFMUState(restored)
+    inst.fmu.setupExperiment(startTime=0.25)
+    inst.fmu.enterInitializationMode()
+    inst.fmu.exitInitializationMode()
+    inst.fmu.newDiscreteStates()
+    inst.fmu.enterContinuousTimeMode()
+    assert inst.fmu.getInteger([inst.vr["mode"]]) == [ABOVE]
+    np.testing.assert_array_equal(inst.derivatives(), before)
     inst.fmu.fmi2GetFMUstate(inst.fmu.component, ctypes.byref(restored))  # reused
     assert inst.fmu.serializeFMUState(restored) == data
     inst.fmu.freeFMUState(restored)

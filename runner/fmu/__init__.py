@@ -10,26 +10,38 @@ The wrapper follows the FMI 2.0 Model Exchange state machine (a call out of
 order is an ``fmi2Error``), copies what it keeps of ``fmi2Instantiate``'s
 arguments, and checks the values as :mod:`runner.params` does (the manifest's
 parameter ranges, ``cmin <= cmax``, finite states and input) when
-initialization ends, before every evaluation and in deserialized FMU states.
+initialization ends, before every evaluation and in deserialized FMU states; an
+evaluation whose derivatives, outputs or event indicators are not finite is an
+``fmi2Error`` too.
+
+User text (names, descriptions, units) reaches the C wrapper only through
+:mod:`derive.ctext` (as string literals, never as a ``printf`` format, and as
+comments), and ``modelDescription.xml`` only as escaped attributes; the XML is
+parsed and checked to hold every text as it is before the FMU is written.
 """
 
 from __future__ import annotations
 
 import os
 import platform
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
 import uuid
 import zipfile
+from collections.abc import Iterator
 from pathlib import Path
+from xml.etree import ElementTree
 
 import jinja2
+import markupsafe
 import sympy as sp
 
 from derive import spec
 from derive.codegen import render_sources
+from derive.ctext import c_comment, c_string
 
 from .._library import MANIFEST, MODEL_INFO
 from ..compiled import check_model
@@ -172,10 +184,64 @@ def _description(model: str) -> dict:
     return context
 
 
-def _environment() -> jinja2.Environment:
-    return jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES),
-                              undefined=jinja2.StrictUndefined, trim_blocks=True,
-                              lstrip_blocks=True, keep_trailing_newline=True, autoescape=False)
+#: characters XML 1.0 cannot hold, even as a character reference
+_NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+
+
+def _xml_attribute(value: object) -> markupsafe.Markup:
+    """``value`` as the text of an XML attribute: ``& < > " '`` escaped, and tab, newline and
+    carriage return as character references (which the XML parser keeps as they are)."""
+    if isinstance(value, markupsafe.Markup):
+        return value
+    text = str(markupsafe.escape(str(value)))
+    return markupsafe.Markup(text.replace("\t", "&#9;").replace("\n", "&#10;")
+                             .replace("\r", "&#13;"))
+
+
+def _environment(xml: bool = False) -> jinja2.Environment:
+    """The templates' environment: for C, with the filters of :mod:`derive.ctext`
+    (``c_string``, ``c_comment``); for XML (``xml``), every value escaped."""
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATES),
+                             undefined=jinja2.StrictUndefined, trim_blocks=True,
+                             lstrip_blocks=True, keep_trailing_newline=True, autoescape=xml,
+                             finalize=_xml_attribute if xml else None)
+    env.filters.update(c_string=c_string, c_comment=c_comment)
+    return env
+
+
+def _xml_texts(context: dict) -> Iterator[tuple[str, str]]:
+    """``(what, text)`` of each text of ``modelDescription.xml`` that comes from the user."""
+    yield "the model's description", context["model"]["description"]
+    for v in context["variables"]:
+        yield f"the name of {v['name']!r}", v["name"]
+        yield f"the description of {v['name']}", v["description"]
+        if v["unit"]:
+            yield f"the unit of {v['name']}", v["unit"]
+
+
+def _check_xml_texts(context: dict) -> None:
+    """Raise ValueError for a text ``modelDescription.xml`` cannot hold (a control character)."""
+    for what, text in _xml_texts(context):
+        if _NOT_XML.search(text):
+            raise ValueError(f"{what}: expected text XML 1.0 can hold (no control characters "
+                             f"but tab, newline and carriage return), got {text!r}")
+
+
+def _check_model_description(text: str, context: dict) -> None:
+    """Parse the rendered ``modelDescription.xml`` and check that it holds each user text
+    as it is, in its place (RuntimeError otherwise: a defect of the template)."""
+    try:
+        root = ElementTree.fromstring(text.encode("utf-8"))
+    except ElementTree.ParseError as error:
+        raise RuntimeError(f"modelDescription.xml of {context['model']['name']} is not "
+                           f"well-formed XML: {error}") from None
+    found = [root.get("description")]
+    for variable in root.iter("ScalarVariable"):
+        found += [variable.get("name"), variable.get("description")]
+        found += [u for u in (variable[0].get("unit"),) if u is not None]
+    if found != [t for _, t in _xml_texts(context)]:
+        raise RuntimeError(f"modelDescription.xml of {context['model']['name']} does not "
+                           "hold the model's names, descriptions and units as they are")
 
 
 def _platform_folder() -> str:
@@ -203,6 +269,7 @@ def build_fmu(model: str, outdir: Path, compiler: str | None = None) -> Path:
         raise RuntimeError("no C compiler (cc or gcc) to build the FMU binaries")
     env = _environment()
     context = _description(model)
+    _check_xml_texts(context)
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp) / model
         sources = root / "sources"
@@ -211,13 +278,16 @@ def build_fmu(model: str, outdir: Path, compiler: str | None = None) -> Path:
         # it); not the runner's Dormand-Prince kernels (an FMU's solver is the tool's)
         for name, text in render_sources((definition(model),)).items():
             if name.endswith((".c", ".h")) and name not in {"quartercar_dopri5.c", "qc_dp5.c"}:
-                (sources / name).write_text(text)
+                (sources / name).write_text(text, encoding="utf-8")
         wrapper = f"{model}_fmi2.c"
-        (sources / wrapper).write_text(env.get_template("fmi2_model.c.j2").render(context))
+        (sources / wrapper).write_text(env.get_template("fmi2_model.c.j2").render(context),
+                                       encoding="utf-8")
         c_files = sorted(p.name for p in sources.glob("*.c"))
         context["sources"] = c_files
-        (root / "modelDescription.xml").write_text(
-            env.get_template("modelDescription.xml.j2").render(context))
+        description = _environment(xml=True).get_template("modelDescription.xml.j2").render(
+            context)
+        _check_model_description(description, context)
+        (root / "modelDescription.xml").write_text(description, encoding="utf-8")
         binary = root / "binaries" / _platform_folder() / f"{model}.so"
         binary.parent.mkdir(parents=True)
         subprocess.run([compiler, "-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden",

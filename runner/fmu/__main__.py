@@ -1,7 +1,8 @@
 """``python -m runner.fmu [OUTDIR]``: FMI 2.0 Model Exchange FMUs of every model.
 
 Exit status: 0 on success, 1 when the FMUs cannot be built (no C compiler, not
-linux64, a compiler error), 2 on a usage error (reported in one line on stderr).
+linux64, a compiler error), 2 on a usage error (reported in one line on stderr),
+the output folder's included: checked before any FMU is built.
 """
 
 from __future__ import annotations
@@ -9,6 +10,7 @@ from __future__ import annotations
 import argparse
 import subprocess
 import sys
+import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -51,18 +53,26 @@ def main(argv: Sequence[str] | None = None) -> int:
     -------
     int
         The exit status: 0 when the FMUs were written, 1 when they cannot be built
-        (no C compiler, not linux64, a compiler error).
+        (no C compiler, not linux64, a compiler error, a write that failed).
         A usage error (a bad option, more than one folder, an ``OUTDIR`` that is an
-        existing file) exits with status 2 instead.
+        existing file or a folder that cannot be made or written to) exits with status 2
+        instead, before any FMU is built.
     """
     parser = _parser()
     args = parser.parse_args(argv)
     outdir = Path(args.outdir)
     if outdir.exists() and not outdir.is_dir():
         parser.error(f"{args.outdir}: exists and is not a folder")
+    try:  # the folder first: made, and a file written in it, before the compiler runs
+        outdir.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=outdir):
+            pass
+    except OSError as error:
+        parser.error(f"{args.outdir}: expected a folder the FMUs can be written to "
+                     f"({error.strerror or error})")
     try:
         paths = build_all(outdir)
-    except RuntimeError as error:
+    except (OSError, RuntimeError) as error:  # OSError: a write that failed after all
         print(f"fmu: {error}", file=sys.stderr)
         return 1
     except subprocess.CalledProcessError as error:  # the C compiler's message

@@ -1,4 +1,5 @@
-/* fmu_host.c: a C host of an FMU that frees what it passed in, under AddressSanitizer (tests/test_fmu_checks.py). */
+/* fmu_host.c: a C host of an FMU that frees what it passed in, under AddressSanitizer
+ * (tests/test_fmu_checks.py; with UndefinedBehaviorSanitizer too, tests/c/sanitize.py). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -32,6 +33,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component, int, double, double, int, double);
 fmi2Status fmi2EnterInitializationMode(fmi2Component);
 fmi2Status fmi2ExitInitializationMode(fmi2Component);
 fmi2Status fmi2Terminate(fmi2Component);
+fmi2Status fmi2Reset(fmi2Component);
 fmi2Status fmi2GetReal(fmi2Component, const fmi2ValueReference *, size_t, double *);
 fmi2Status fmi2SetReal(fmi2Component, const fmi2ValueReference *, size_t, const double *);
 fmi2Status fmi2GetFMUstate(fmi2Component, fmi2FMUstate *);
@@ -84,7 +86,7 @@ int main(void) {
     fmi2CallbackFunctions *callbacks = (fmi2CallbackFunctions *)malloc(sizeof init);
     char *name = on_heap(NAME), *guid = on_heap(GUID);
     fmi2ValueReference xr = VR_XR, ms = VR_MS, outputs[2] = {VR_BODY_ACC, VR_DER_VS};
-    double value = 0.1, y[2], dx[4], z[3], x[4] = {0.01, 0.0, 0.5, 0.2};
+    double value = 0.1, y[2], dx[4], z[N_Z > 0 ? N_Z : 1], x[4] = {0.01, 0.0, 0.5, 0.2};
     double nan_x[4] = {0.0, 0.0, 0.0, 0.0};
     fmi2EventInfo info;
     fmi2FMUstate state = NULL, restored = NULL;
@@ -129,6 +131,16 @@ int main(void) {
     CHECK(fmi2GetDerivatives(c, dx, 4), fmi2Error);
     CHECK(fmi2SetTime(c, 0.02), fmi2Error);  /* logged: not allowed in the error state */
     CHECK(fmi2SetFMUstate(c, restored), fmi2OK);  /* back to continuous-time mode */
+    CHECK(fmi2GetContinuousStates(c, nan_x, 4), fmi2OK);
+    CHECK(memcmp(nan_x, x, sizeof x), 0);
+    CHECK(fmi2GetDerivatives(c, dx, 4), fmi2OK);
+    CHECK(fmi2Reset(c), fmi2OK);  /* set on an instantiated instance: the values, then */
+    CHECK(fmi2SetFMUstate(c, restored), fmi2OK);  /* initialized from them (as FMPy does) */
+    CHECK(fmi2SetupExperiment(c, 0, 0.0, 0.01, 1, 1.0), fmi2OK);
+    CHECK(fmi2EnterInitializationMode(c), fmi2OK);
+    CHECK(fmi2ExitInitializationMode(c), fmi2OK);
+    CHECK(fmi2NewDiscreteStates(c, &info), fmi2OK);
+    CHECK(fmi2EnterContinuousTimeMode(c), fmi2OK);
     CHECK(fmi2GetContinuousStates(c, nan_x, 4), fmi2OK);
     CHECK(memcmp(nan_x, x, sizeof x), 0);
     CHECK(fmi2GetDerivatives(c, dx, 4), fmi2OK);
