@@ -480,14 +480,18 @@ typedef struct {
 } qc_indicators;
 
 /* The smallest armed event indicator of lane i's mode at state x and time t
- * (1 when none is armed), each indicator's value in z; NaN and failures count
- * as crossed (-1). With start, the indicators below zero are disarmed first. */
+ * (1 when none is armed), each indicator's value in z (NaN where the
+ * evaluation fails); NaN and failures count as crossed (-1). With start, the
+ * indicators below zero are disarmed first. */
 static inline double lowest_indicator(qc_dp5_lanes *s, int64_t i, qc_indicators *ind,
                                       const double *x, double t, int start, double *z) {
     double u[QC_DP5_MAX_INPUTS], lowest = 1.0;
     int m, any = 0;
     road_inputs(s, i, t, u);
-    if (ind->fn(x, u, s->p + i * s->n_params, s->mode[i], z)) return -1.0;
+    if (ind->fn(x, u, s->p + i * s->n_params, s->mode[i], z)) {
+        for (m = 0; m < ind->n; ++m) z[m] = NAN;
+        return -1.0;
+    }
     for (m = 0; m < ind->n; ++m) {
         if (start && z[m] < 0.0) ind->armed &= ~(UINT32_C(1) << m);
         if (!((ind->armed >> m) & 1)) continue;
@@ -497,31 +501,57 @@ static inline double lowest_indicator(qc_dp5_lanes *s, int64_t i, qc_indicators 
     return lowest == lowest ? lowest : -1.0;
 }
 
+/* The first armed indicator in z that counts as crossed (below zero or NaN),
+ * or -1 when none does. */
+static inline int crossed_indicator(const qc_indicators *ind, const double *z) {
+    int m;
+    for (m = 0; m < ind->n; ++m)
+        if (((ind->armed >> m) & 1) && !(z[m] >= 0.0)) return m;
+    return -1;
+}
+
 /* Where on lane i's accepted step an indicator first crosses zero, given
- * that the armed ones are >= 0 at theta = lo (the smallest g_lo) and one is
- * negative at theta = hi (g_hi): Illinois regula falsi on the dense output,
- * to 1e-12 of the step. Returns the theta just past the crossing, with the
- * state there in x. */
-static QC_DP5_NOINLINE double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators *ind, double lo,
-                                  double g_lo, double hi, double g_hi, double *x) {
+ * the indicators z_lo at theta = lo (the armed ones >= 0) and z_hi at theta =
+ * hi (one crossed): Illinois regula falsi on the dense output, to 1e-12 of
+ * the step, on the crossed indicator alone, and on another one where that
+ * one is found crossed first. (Not on their smallest: the indicators have
+ * their own units, m for a stop and N for a tyre, and the smallest of them
+ * is flat on one side of the crossing, which regula falsi then nears by
+ * small fractions of the bracket.) Returns the theta just past the
+ * crossing, with the state there in x. */
+static QC_DP5_NOINLINE double locate_event(qc_dp5_lanes *s, int64_t i, qc_indicators *ind,
+                                           double lo, const double *z_lo, double hi,
+                                           const double *z_hi, double *x) {
     const int64_t n = s->n_states;
     const double t = s->t[i], h = s->h[i], *dense = s->dense + i * QC_DP5_DENSE_ROWS * n;
-    double mid, g, x_mid[QC_DP5_MAX_STATES], z[QC_DP5_MAX_INDICATORS];
-    int side = 0, it;
+    double mid, g_lo, g_hi, x_mid[QC_DP5_MAX_STATES], z[QC_DP5_MAX_INDICATORS];
+    double at_lo[QC_DP5_MAX_INDICATORS];
+    int side = 0, it, m = crossed_indicator(ind, z_hi), k;
+    if (m < 0) m = 0;  /* (a failure with none armed: z_hi is NaN, so bisection) */
+    memcpy(at_lo, z_lo, (size_t)ind->n * sizeof *at_lo);
+    g_lo = at_lo[m];
+    g_hi = z_hi[m];
     for (it = 0; it < 100 && hi - lo > 1e-12; ++it) {
         mid = g_lo > 0.0 ? (lo * g_hi - hi * g_lo) / (g_hi - g_lo) : 0.5 * (lo + hi);
         if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
         contd5(dense, n, mid, x_mid, 1);
-        g = lowest_indicator(s, i, ind, x_mid, t + mid * h, 0, z);
-        if (g < 0.0) {
+        if (lowest_indicator(s, i, ind, x_mid, t + mid * h, 0, z) < 0.0) {
             hi = mid;
-            g_hi = g;
             memcpy(x, x_mid, (size_t)n * sizeof *x);
-            if (side < 0) g_lo *= 0.5;
-            side = -1;
+            k = crossed_indicator(ind, z);
+            if (k >= 0 && z[m] >= 0.0) {  /* another one crossed before m: locate it */
+                m = k;
+                g_lo = at_lo[m];
+                side = 0;
+            } else {
+                if (side < 0) g_lo *= 0.5;
+                side = -1;
+            }
+            g_hi = z[m];
         } else {
             lo = mid;
-            g_lo = g;
+            memcpy(at_lo, z, (size_t)ind->n * sizeof *at_lo);
+            g_lo = z[m];
             if (side > 0) g_hi *= 0.5;
             side = 1;
         }
@@ -592,6 +622,7 @@ static QC_DP5_NOINLINE double first_crossing(qc_dp5_lanes *s, int64_t i, qc_indi
     const double t_end = s->flags[i] & QC_DP5_FLAG_LAST ? s->t_stop[i] : t + h;
     double *y_new = s->y_new + i * n, x[QC_DP5_MAX_STATES], theta, g[QC_DP5_CHECKS + 1];
     double z[QC_DP5_CHECKS + 1][QC_DP5_MAX_INDICATORS], v[QC_DP5_CHECKS + 1], at, g_at, lo;
+    double z_at[QC_DP5_MAX_INDICATORS];
     qc_indicators ind;
     int c, m, first;
     ind.fn = fn;
@@ -608,7 +639,7 @@ static QC_DP5_NOINLINE double first_crossing(qc_dp5_lanes *s, int64_t i, qc_indi
         }
         if (g[c] < 0.0) {
             if (c < QC_DP5_CHECKS) memcpy(y_new, x, (size_t)n * sizeof *x);
-            return locate_event(s, i, &ind, theta - 1.0 / QC_DP5_CHECKS, g[c - 1], theta, g[c],
+            return locate_event(s, i, &ind, theta - 1.0 / QC_DP5_CHECKS, z[c - 1], theta, z[c],
                                 y_new);
         }
     }
@@ -626,12 +657,12 @@ static QC_DP5_NOINLINE double first_crossing(qc_dp5_lanes *s, int64_t i, qc_indi
     }
     if (!first || !(at > 0.0 && at < 1.0)) return 1.0;
     contd5(dense, n, at, x, 1);
-    g_at = lowest_indicator(s, i, &ind, x, t + at * h, 0, z[0]);
+    g_at = lowest_indicator(s, i, &ind, x, t + at * h, 0, z_at);
     if (!(g_at < 0.0)) return 1.0;  /* (the quartic was not the indicator: no crossing) */
     c = (int)(at * QC_DP5_CHECKS);  /* the check point before it, all >= 0 there */
     lo = (double)c / QC_DP5_CHECKS;
     memcpy(y_new, x, (size_t)n * sizeof *x);
-    return locate_event(s, i, &ind, lo, g[c], at, g_at, y_new);
+    return locate_event(s, i, &ind, lo, z[c], at, z_at, y_new);
 }
 
 #endif /* QC_DP5_CORE_H */

@@ -71,7 +71,8 @@ def test_a_target_that_is_not_a_report_exits_2_and_loses_nothing(tmp_path, capsy
         target.chmod(0o755)
 
 
-def test_the_report_goes_into_a_missing_an_empty_or_a_previous_report_folder(tmp_path):
+def test_the_report_goes_into_a_missing_an_empty_or_a_previous_report_folder_by_the_umask(
+        tmp_path):
     empty = tmp_path / "empty"
     empty.mkdir()
     inode = empty.stat().st_ino
@@ -79,21 +80,18 @@ def test_the_report_goes_into_a_missing_an_empty_or_a_previous_report_folder(tmp
     assert empty.stat().st_ino == inode  # the user's folder, filled
     assert (empty / "report.md").exists() and (empty / MARKER).exists()
     assert main([*QUICK, str(empty)]) == 0  # over the previous report
-    assert main([*QUICK, str(tmp_path / "new" / "report")]) == 0
+    old = os.umask(0o022)  # (the files and folders of a new one follow the umask)
+    try:
+        assert main([*QUICK, str(tmp_path / "new" / "r")]) == 0
+    finally:
+        os.umask(old)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["empty", "new"]  # no leftovers
     listed = report_folder._listed(empty)
     on_disk = {p.relative_to(empty).as_posix() for p in empty.rglob("*") if p.is_file()}
     assert on_disk == listed | {MARKER}
-
-
-def test_files_and_folders_follow_the_umask(tmp_path):
-    old = os.umask(0o022)
-    try:
-        assert main([*QUICK, str(tmp_path / "r")]) == 0
-    finally:
-        os.umask(old)
-    modes = {p.relative_to(tmp_path).as_posix(): stat.S_IMODE(p.stat().st_mode)
-             for p in [tmp_path / "r", *(tmp_path / "r").rglob("*")]}
+    new = tmp_path / "new"
+    modes = {p.relative_to(new).as_posix(): stat.S_IMODE(p.stat().st_mode)
+             for p in [new / "r", *(new / "r").rglob("*")]}
     assert modes["r"] == modes["r/data"] == 0o755
     assert modes["r/report.md"] == modes["r/data/study1_height.csv"] == 0o644
     assert set(modes.values()) == {0o755, 0o644}

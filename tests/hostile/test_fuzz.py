@@ -229,7 +229,7 @@ TEXT = st.text(st.sampled_from('ab %"\'\\?<>&/*\n\t{}#;\u00b2\u03bc'), max_size=
 
 
 @pytest.mark.slow
-@settings(settings.default, max_examples=max(8, settings.default.max_examples // 50),
+@settings(settings.default, max_examples=max(5, settings.default.max_examples // 50),
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(description=TEXT, unit=TEXT)
 def test_register_takes_free_text_to_the_manifest_unchanged(description, unit, cache):

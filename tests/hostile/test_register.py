@@ -144,7 +144,9 @@ def test_s1_a_truncated_library_is_rebuilt_in_a_new_process(cache):
     (folder,) = (cache / "models").iterdir()
     library = folder / "model.so"
     whole = library.read_bytes()
-    library.write_bytes(whole[:len(whole) // 2])
+    cut = folder / "cut.so"  # (a new file: this process maps the old one, which must stay whole)
+    cut.write_bytes(whole[:len(whole) // 2])
+    os.replace(cut, library)
     script = ("from tests.hostile.test_register import oscillator, _assert_is_the_oscillator; "
               "import runner; runner.register(oscillator('my_truncated')); "
               "_assert_is_the_oscillator('my_truncated')")
