@@ -20,9 +20,8 @@ MIN_SAMPLES = 4
 
 
 def _samples(name: str, value: object) -> np.ndarray:
-    """``value`` as a read-only 1-D array of finite floats, or a ValueError naming ``name``."""
-    if isinstance(value, np.ndarray) and value.dtype == float and not value.flags.writeable:
-        return value  # (checked already: a profile's own samples, given to a copy of it)
+    """``value`` as a read-only 1-D array (a copy) of finite floats, or a ValueError naming
+    ``name``."""
     try:
         array = np.array(value, dtype=float)
     except (TypeError, ValueError):

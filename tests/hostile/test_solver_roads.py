@@ -186,3 +186,12 @@ def test_27_a_seed_is_shown_as_the_integer_it_is():
     assert repr(lanes).endswith("seed=array([1, 2]))")
     assert repr(lanes.take(np.array([1]))).endswith("seed=2)")
     np.testing.assert_array_equal(lanes(np.zeros((2, 1))), 0.0)
+
+
+def test_w2_read_only_samples_are_checked_like_any_others():
+    """A read-only array (np.load's memory map, a frozen DataFrame) is no profile's own."""
+    elevation = np.zeros(50)
+    elevation[10] = np.nan
+    elevation.flags.writeable = False
+    with pytest.raises(ValueError, match="elevation: expected finite values, got nan at index 10"):
+        Profile(np.linspace(0.0, 100.0, 50), elevation, 10.0)
