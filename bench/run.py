@@ -5,8 +5,11 @@ import limits
 import models
 import rhs
 import roads
+import startup
 
 if __name__ == "__main__":
+    startup.main()
+    print()
     rhs.main()
     print()
     dopri5_vs_scipy.main()

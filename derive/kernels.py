@@ -14,9 +14,20 @@ compute their stages together (:mod:`derive.blocks`); a hybrid model's lanes
 each step in their mode (:data:`MODES`). Python (:mod:`runner.dopri5`) builds a
 ``ctypes.Structure`` from :data:`LANES_FIELDS`, the same list
 ``qc_dp5_constants.h`` declares the C struct from.
+
+The output kinds of :mod:`derive.spec` live here too, beside the other
+constants the runner reads at import time, so that ``import runner`` needs no
+SymPy.
 """
 
 from __future__ import annotations
+
+#: the output kinds (see :mod:`derive.spec`)
+OUTPUT_KINDS = ("comfort", "acceleration", "deflection", "tire_deflection", "tire_force",
+                "contact", "stop_force")
+#: the name each output kind's names start with (its metrics are named after the rest)
+KIND_PREFIX = {"tire_force": "tire_force", "contact": "tire_contact",
+               "stop_force": "bump_stop_force"}
 
 #: (name, C type, meaning). Arrays are per active lane, row-major.
 LANES_FIELDS: tuple[tuple[str, str, str], ...] = (

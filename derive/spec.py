@@ -55,14 +55,9 @@ from .freebody import (
     derive,
     generalized_force,
 )
+from .kernels import KIND_PREFIX, OUTPUT_KINDS  # the output kinds (module docstring)
 from .parameters import METRIC_PARAMETERS, Parameter
 
-#: the output kinds (see the module docstring)
-OUTPUT_KINDS = ("comfort", "acceleration", "deflection", "tire_deflection", "tire_force",
-                "contact", "stop_force")
-#: the name each output kind's names start with (its metrics are named after the rest)
-KIND_PREFIX = {"tire_force": "tire_force", "contact": "tire_contact",
-               "stop_force": "bump_stop_force"}
 #: gravity [m/s^2] of the static loads, unless the model has a parameter ``g``
 GRAVITY = sp.Rational(981, 100)
 

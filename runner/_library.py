@@ -83,6 +83,20 @@ def add_library(lib: ctypes.CDLL, manifest: dict[str, Any]) -> list[str]:
     return names
 
 
+def model_info(model: object) -> dict[str, Any] | None:
+    """The specification of the model named ``model``: a shipped one, one registered in this
+    process, or one registered in an earlier one (loaded now from the cache's index, see
+    :func:`runner.registry.load_registered`); None if no model has that name."""
+    if not isinstance(model, str):
+        return None
+    if model not in MODEL_INFO:
+        from .registry import load_registered  # (registry imports this module)
+
+        if not load_registered(model):
+            return None
+    return MODEL_INFO[model]
+
+
 def model_library(model: str) -> ctypes.CDLL:
     """The library that holds ``model``'s functions."""
     return _LIBRARIES[model]

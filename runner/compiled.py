@@ -11,7 +11,8 @@ import ctypes
 
 import numpy as np
 
-from ._library import MODEL_INFO, STATUS_NONFINITE, c_function
+from ._library import SHIPPED, STATUS_NONFINITE, c_function, model_info
+from .registry import models
 
 _F64 = np.dtype(np.float64)
 _byref = ctypes.byref
@@ -19,13 +20,17 @@ _from_buffer = ctypes.c_char.from_buffer
 
 
 def check_model(model: str) -> dict:
-    """The manifest entry of ``model``; ValueError listing the models if unknown."""
-    try:
-        return MODEL_INFO[model]
-    except (KeyError, TypeError):
+    """The manifest entry of ``model`` (a model registered by an earlier process loaded from
+    the cache); ValueError listing the models, and how to register one, if unknown."""
+    info = model_info(model)
+    if info is None:
+        registered = ", ".join(models()[len(SHIPPED):]) or "none is registered"
         raise ValueError(
-            f"model: expected one of {', '.join(MODEL_INFO)}, got {model!r}"
-        ) from None
+            f"model: expected one of {', '.join(SHIPPED)}, got {model!r}; nor is it a "
+            f"registered model ({registered}; register one with runner.register(definition), "
+            "or --model-file PATH.py on the command line)"
+        )
+    return info
 
 
 def _lanes(name: str, value: object, width: int) -> np.ndarray:

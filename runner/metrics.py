@@ -7,7 +7,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from derive.spec import GRAVITY, KIND_PREFIX
+from derive.kernels import KIND_PREFIX
 
 from .checks import floats, positive_number
 from .comfort import weighted_rms
@@ -15,8 +15,6 @@ from .compiled import check_model, outputs_by_mode, static_loads
 from .params import parameter_matrix
 from .results import Solution
 from .roads.inputs import InputRoads
-
-G = float(GRAVITY)  # m/s^2, of the static tyre loads
 
 
 def settling_time(t: np.ndarray, excursion: np.ndarray, band: np.ndarray | float) -> np.ndarray:

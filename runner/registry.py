@@ -18,6 +18,13 @@ records the SHA-256 of its library, checked before the library is loaded: an
 entry that is truncated, half-written or not one of ours is rebuilt. A build
 works in a locked folder ``models/.<key>.<random>``; the next build removes
 those that killed builds left (unlocked, and older than a minute).
+
+:func:`register` records each model's name in the cache's index
+(``index.json``: name -> cache key and entry folder of ``models/``, replaced
+whole under the lock of ``index.lock``), so that any later process finds the
+model by name (:func:`load_registered`, through :func:`runner.compiled.check_model`)
+after the same checks; :func:`models` lists the shipped and the registered
+models.
 """
 
 from __future__ import annotations
@@ -38,17 +45,23 @@ import time
 from collections.abc import Iterator
 from contextlib import contextmanager, suppress
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from derive import models
-from derive.spec import ModelDefinition
+from ._library import MANIFEST, MODEL_INFO, SHIPPED, add_library, load
+from .files import write_text
+from .progress import enabled
 
-from ._library import SHIPPED, add_library, load
+if TYPE_CHECKING:
+    from derive.spec import ModelDefinition
 
 #: flags of the compiled user models (those of the package's library, setup.py)
 CFLAGS = ("-std=c99", "-O3", "-fno-math-errno", "-ffp-contract=off", "-fPIC", "-shared")
 _LIBRARY = "model.so"
 #: each entry's record of its key and its library's SHA-256
 _ENTRY = "entry.json"
+#: the cache's index of the registered models (name -> key and entry folder of ``models/``),
+#: and the file locked while the index is replaced, both in the cache folder
+_INDEX, _INDEX_LOCK = "index.json", "index.lock"
 #: the build folders (``.<key[:32]>.<random>``); one unlocked for _STALE_AGE seconds is a
 #: killed build's (a builder locks its folder as soon as it makes it)
 _STAGING = re.compile(r"\.[0-9a-f]{32}\.")
@@ -85,10 +98,17 @@ def cache_key(definition: ModelDefinition) -> str:
 
 
 def definition(model: str) -> ModelDefinition:
-    """The definition of a shipped or registered model."""
+    """The definition of a shipped or registered model; ValueError for a model registered in
+    another process (loaded by name: its library is cached, its equations are not)."""
     if model in _DEFINITIONS:
         return _DEFINITIONS[model]
-    return models.BY_NAME[model]
+    if model in MODEL_INFO and model not in SHIPPED:
+        raise ValueError(f"model: {model!r} was registered in another process; this needs its "
+                         "definition: register it in this one (runner.register(definition), "
+                         "or --model-file)")
+    from derive.models import BY_NAME  # SymPy only when a shipped model's definition is asked for
+
+    return BY_NAME[model]
 
 
 def _check_private(path: Path, status: os.stat_result) -> None:
@@ -240,8 +260,9 @@ def register(definition: ModelDefinition, *, progress: bool | None = None) -> st
     definition : derive.spec.ModelDefinition
         The model, written with the public derive API (see ``examples/user_model.py``).
     progress : bool, optional
-        Say on stderr that a model is being compiled (by default when stderr is a
-        terminal).
+        A one-line notice on stderr when the model is compiled (see
+        :mod:`runner.progress`): by default (None) when stderr is a terminal;
+        True always; False never.
 
     Returns
     -------
@@ -259,6 +280,8 @@ def register(definition: ModelDefinition, *, progress: bool | None = None) -> st
         A cache folder that others could write (see the module docstring), no C
         compiler, or a compiler that fails.
     """
+    from derive.spec import ModelDefinition
+
     if not isinstance(definition, ModelDefinition):
         raise ValueError(f"definition: expected a derive.spec.ModelDefinition, got "
                          f"{definition!r}")
@@ -277,7 +300,7 @@ def register(definition: ModelDefinition, *, progress: bool | None = None) -> st
     folder = models_folder / key[:32]
     library = _entry_library(folder, key)
     if library is None:
-        if progress if progress is not None else sys.stderr.isatty():
+        if enabled(progress):  # (a notice, not a bar: the compiler gives no count)
             print(f"register: compiling {name} into {folder}", file=sys.stderr)
         _build(definition, models_folder, key)
         library = _entry_library(folder, key)
@@ -288,6 +311,90 @@ def register(definition: ModelDefinition, *, progress: bool | None = None) -> st
     if entry["fingerprint"] != definition.fingerprint():
         raise RuntimeError(f"register: {folder} holds another model; remove it")
     add_library(lib, manifest)
+    _record(models_folder.parent, name, key)
     _DEFINITIONS[name] = definition
     return name
 
+
+def _read_index(path: Path) -> dict[str, dict[str, str]]:
+    """The index file ``path``: registered name -> {"key", "folder"}; entries that are not of
+    that form are left out (an index of no form at all is empty: :func:`_record` rewrites it)."""
+    try:
+        index = json.loads(path.read_text())
+    except (OSError, ValueError):  # (none yet, or unreadable)
+        return {}
+    if not isinstance(index, dict):
+        return {}
+    return {name: entry for name, entry in index.items()
+            if name.isidentifier() and name.isascii() and isinstance(entry, dict)
+            and isinstance(entry.get("key"), str) and isinstance(entry.get("folder"), str)}
+
+
+def _record(root: Path, name: str, key: str) -> None:
+    """Record in the index of the cache folder ``root`` that ``name`` is the model of cache key
+    ``key`` (replacing the index whole, under its lock: other processes may register at once)."""
+    try:
+        fd = os.open(root / _INDEX_LOCK, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o600)
+    except OSError as error:
+        raise RuntimeError(f"register: cannot lock the index of {root}: "
+                           f"{error.strerror}") from None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        path = root / _INDEX
+        index = _read_index(path) | {name: {"key": key, "folder": key[:32]}}
+        write_text(path, lambda handle: handle.write(json.dumps(dict(sorted(index.items())),
+                                                                indent=1) + "\n"))
+    except OSError as error:
+        raise RuntimeError(f"register: {error}") from None
+    finally:
+        os.close(fd)
+
+
+def models() -> tuple[str, ...]:
+    """The names of the models: the shipped ones (:data:`runner.MODELS`), then the registered
+    ones, in this process or an earlier one (the cache's index), sorted.
+
+    Returns
+    -------
+    tuple of str
+        Each usable wherever a model name is.
+    """
+    registered = {*_read_index(cache_root() / _INDEX), *MODEL_INFO} - set(SHIPPED)
+    return (*SHIPPED, *sorted(registered))
+
+
+def load_registered(name: str) -> bool:
+    """Load the model ``name`` registered by an earlier process, from the cache's index (the
+    folders' ownership and modes and the library's SHA-256 checked before it is loaded);
+    False if the index does not name it.
+
+    Raises
+    ------
+    ValueError
+        The index names it, but its library is gone, fails its check, or is not of this
+        version of the package: it must be registered again.
+    RuntimeError
+        A cache folder that others could write.
+    """
+    entry = _read_index(cache_root() / _INDEX).get(name)
+    if entry is None:
+        return False
+    key = entry["key"]
+    folder = _models_folder() / key[:32]
+    again = (f"model: {name!r} is in the index of {folder.parent.parent} but its library in "
+             f"{folder} is missing or fails its check; register it again "
+             "(runner.register(definition), or --model-file)")
+    if not re.fullmatch(r"[0-9a-f]{64}", key) or entry["folder"] != key[:32]:
+        raise ValueError(again)
+    library = _entry_library(folder, key)
+    if library is None:
+        raise ValueError(again)
+    try:
+        lib, manifest = load(library)
+    except (ImportError, OSError, AttributeError, ValueError):
+        raise ValueError(again) from None
+    if manifest.get("format") != MANIFEST["format"] or [
+            m.get("name") for m in manifest.get("models", ())] != [name]:
+        raise ValueError(again)
+    add_library(lib, manifest)
+    return True

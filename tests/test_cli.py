@@ -37,7 +37,7 @@ def test_output_interval(tmp_path):
 
 
 BAD = [
-    (["--model", "nosuch"], "invalid choice: 'nosuch'"),
+    (["--model", "nosuch"], "--model: expected one of passive, .*, got 'nosuch'; nor is it"),
     (["--height", "abc"], "--height: expected a number, got 'abc'"),
     (["--t-end", "0"], "--t-end: expected a value > 0"),
     (["--t-end", "-1"], "--t-end: expected a value > 0"),
