@@ -5,14 +5,18 @@ line on stderr, and writes no output file; a repeatable option that names
 the same parameter or metric twice is bad input. ``optimize`` exits with
 status 3 and one line on stderr when no candidate is feasible (it still prints
 the least violating one and writes the history). Warnings (a run longer than
-its repeating ISO 8608 profile) are one line each on stderr.
+its repeating ISO 8608 profile) are one line each on stderr. ``--model`` takes a
+shipped or a registered model's name (registered in any process), ``--model-file``
+a Python file whose ``definition()`` returns a model definition: registered, then used.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import inspect
 import math
+import os
 import sys
 import warnings
 from collections.abc import Callable, Iterator, Sequence
@@ -25,6 +29,7 @@ from .checks import MAX_COUNT, number_text
 from .compiled import check_model
 from .files import write_csv, write_rows
 from .params import known_parameters
+from .registry import register
 from .simulation import MAX_STEPS, simulate
 
 
@@ -52,6 +57,20 @@ def _shown(text: str) -> str:
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # argparse's usage errors, in one line
         raise UsageError(message)
+
+
+class _Version(argparse.Action):
+    """``--version``: print ``quartercar X.Y.Z`` and exit (the metadata read only then)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: object) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS,
+                         help="print the version and exit")
+
+    def __call__(self, parser: argparse.ArgumentParser, *_: object) -> None:
+        from . import __version__
+
+        print(f"quartercar {__version__}")
+        parser.exit()
 
 
 def _number(text: str) -> float:
@@ -137,9 +156,10 @@ _ROAD_ARGUMENTS = _road_arguments()
 
 def _parser() -> _Parser:
     parser = _Parser(prog="python -m runner", description="Quarter-car simulations.")
+    parser.add_argument("--version", action=_Version)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sim = commands.add_parser("simulate", help="simulate one model over one road, write CSV")
-    sim.add_argument("--model", required=True, choices=MODELS)
+    _add_model(sim)
     sim.add_argument("--road", required=True, choices=tuple(_ROAD_OPTIONS))
     for name, (kind, text) in _ROAD_ARGUMENTS.items():
         sim.add_argument(f"--{name.replace('_', '-')}", type=kind, help=text)
@@ -157,7 +177,7 @@ def _parser() -> _Parser:
     opt = commands.add_parser("optimize", help="the best design in bounds under constraints "
                                                 "(runner.optimize); print it, write the "
                                                 "candidates as CSV")
-    opt.add_argument("--model", required=True, choices=MODELS)
+    _add_model(opt)
     opt.add_argument("--road", required=True, choices=tuple(_ROAD_OPTIONS))
     for name, (kind, text) in _ROAD_ARGUMENTS.items():
         opt.add_argument(f"--{name.replace('_', '-')}", type=kind, help=text)
@@ -179,6 +199,62 @@ def _parser() -> _Parser:
     rep.add_argument("--quick", action="store_true", help="small grids (a fast preview)")
     rep.add_argument("--no-pdf", action="store_true", help="do not compile report.tex")
     return parser
+
+
+def _add_model(command: argparse.ArgumentParser) -> None:
+    """The options that choose the model: a name, or a Python file defining it."""
+    choice = command.add_mutually_exclusive_group(required=True)
+    choice.add_argument("--model", metavar="NAME",
+                        help=f"a shipped model ({', '.join(MODELS)}) or a registered one "
+                             "(runner.models())")
+    choice.add_argument("--model-file", metavar="PATH.py",
+                        help="a Python file defining definition(), which returns a "
+                             "derive.spec.ModelDefinition: registered, then used")
+
+
+def _model(args: argparse.Namespace) -> str:
+    """The name of the model of ``--model`` (checked: a registered one loaded) or of
+    ``--model-file`` (registered)."""
+    if args.model_file is not None:
+        return _register_file(args.model_file)
+    try:
+        check_model(args.model)
+    except ValueError as error:
+        raise UsageError(f"--{error}") from None  # ("--model: ...")
+    return args.model
+
+
+def _register_file(path: str) -> str:
+    """Register the model that the Python file ``path``'s ``definition()`` returns; its
+    name. Any error of the file is a UsageError of one line."""
+    option = f"--model-file {path!r}"
+    if not path.endswith(".py"):
+        raise UsageError(f"{option}: expected a Python file (.py)")
+    if not Path(path).is_file():
+        raise UsageError(f"{option}: no such file")
+    name = f"_quartercar_model_file_{Path(path).stem}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise UsageError(f"{option}: expected a Python file (.py)")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # (as an import does: dataclasses of the file look it up)
+    try:
+        spec.loader.exec_module(module)
+        make = getattr(module, "definition", None)
+        if not callable(make):
+            raise UsageError(f"{option}: expected a function definition() returning a "
+                             "derive.spec.ModelDefinition; the file defines none")
+        definition = make()
+    except UsageError:
+        raise
+    except Exception as error:  # (the user's code: whatever it raises, in one line)
+        first = str(error).strip().splitlines()[:1]
+        raise UsageError(f"{option}: {type(error).__name__}"
+                         + (f": {first[0]}" if first else "")) from None
+    try:
+        return register(definition)
+    except ValueError as error:
+        raise UsageError(f"{option}: {error}") from None
 
 
 def _range(text: str) -> tuple[str, tuple[float, float]]:
@@ -250,6 +326,7 @@ def _check_output(path: str) -> None:
 
 def _simulate(args: argparse.Namespace) -> None:
     _check_output(args.output)
+    args.model = _model(args)
     params = _unique(args.set, "--set")
     _check_used(args.model, list(params), "--set")
     road = _road(args)
@@ -314,6 +391,7 @@ def _optimize(args: argparse.Namespace) -> None:
             raise UsageError("-o: expected a file name (the optimum is printed on stdout)")
     if not args.bound:
         raise UsageError("--bound: expected at least one NAME=LO:HI")
+    args.model = _model(args)
     bounds = _unique(args.bound, "--bound")
     params = _unique(args.set, "--set")
     constraints = _unique(args.constraint, "--constraint")
@@ -351,7 +429,11 @@ def _report(args: argparse.Namespace) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status.
+
+    A reader that closes stdout early (``... -o - | head -1``) ends the run quietly with
+    status 0, as Unix tools do.
+    """
     try:
         args = _parser().parse_args(argv)
         if args.command == "simulate":
@@ -360,12 +442,17 @@ def main(argv: Sequence[str] | None = None) -> int:
             _optimize(args)
         elif args.command == "report":
             _report(args)
+        sys.stdout.flush()  # (a closed pipe shows here, not at exit)
     except (UsageError, ValueError) as error:
         print(f"python -m runner: error: {error}", file=sys.stderr)
         return 2
     except InfeasibleError as error:
         print(f"python -m runner: infeasible: {error}", file=sys.stderr)
         return INFEASIBLE_STATUS
+    except BrokenPipeError:
+        # the Python docs' recipe: what is left of stdout is written to /dev/null at exit
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except (RuntimeError, OSError) as error:
         print(f"python -m runner: failed: {error}", file=sys.stderr)
         return 1
