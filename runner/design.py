@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -41,9 +42,13 @@ from .compiled import check_model
 from .files import column_blocks, write_csv
 from .metrics import peak_metrics, sampled_metrics
 from .params import merged, parameter_info, range_text, used_params
+from .progress import bar as progress_bar
 from .roads import ISO8608
 from .simulation import sweep_points
 from .stationary import stationary_metric_names, stationary_metrics
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 #: grid points per parameter of the global stage, by the number of parameters
 GLOBAL_POINTS = {1: 17, 2: 9, 3: 5}
@@ -278,11 +283,12 @@ class _Evaluator:
 
 
 class _Search:
-    """The candidates evaluated so far, the best feasible one, and the history."""
+    """The candidates evaluated so far (counted by ``bar``), the best feasible one, and
+    the history."""
 
     def __init__(self, bounds: dict, evaluate: _Evaluator, objective: str,
-                 constraints: dict[str, float]) -> None:
-        self.bounds, self.evaluate = bounds, evaluate
+                 constraints: dict[str, float], bar: tqdm) -> None:
+        self.bounds, self.evaluate, self.bar = bounds, evaluate, bar
         self.objective, self.constraints = objective, constraints
         self.low = np.array([b[0] for b in bounds.values()])
         self.span = np.array([b[1] - b[0] for b in bounds.values()])
@@ -309,6 +315,7 @@ class _Search:
         if new:
             x = self.low + np.array(new) * self.span
             values = self.evaluate({name: x[:, j] for j, name in enumerate(self.bounds)})
+            self.bar.update(len(new))
             for i, key in enumerate(new):
                 row = {name: float(x[i, j]) for j, name in enumerate(self.bounds)}
                 row |= {k: float(v[i]) for k, v in values.items()}
@@ -392,7 +399,7 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
              bounds: Mapping[str, tuple[float, float]],
              constraints: Mapping[str, float] | None = None,
              params: Mapping | None = None, method: str | None = None,
-             strict: bool = True) -> OptimizeResult:
+             strict: bool = True, progress: bool | None = None) -> OptimizeResult:
     """The design in ``bounds`` with the smallest ``objective`` under ``constraints``.
 
     Parameters
@@ -421,6 +428,10 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
     strict : bool
         A name in ``params`` that ``model`` does not use is a ValueError; False:
         it is ignored (one dict can drive every model).
+    progress : bool, optional
+        A tqdm bar on stderr counting the candidates evaluated (their number is
+        not known in advance; :mod:`runner.progress`): by default (None) when
+        stderr is a terminal; True always; False never.
 
     Returns
     -------
@@ -437,13 +448,14 @@ def optimize(model: str, road: object, t_end: float | None = None, *, objective:
         raise ValueError(f"method: expected one of {', '.join(METHODS)} or None, got {method!r}")
     d = len(bounds)
     points = GLOBAL_POINTS.get(d, 3)
-    search = _Search(bounds, evaluate, objective, constraints)
-    search.run(_grid(d, points), stage=0)
-    message = f"the best of a {points}-point grid per parameter"
-    if method == "zoom":
-        message += "; " + _zoom(search, d, 1.0 / (points - 1))
-    elif method == "SLSQP":
-        message += "; " + _slsqp(search, d, FD_STEP[evaluate.kind])
+    with progress_bar(progress, None, "candidate", "optimize") as bar:
+        search = _Search(bounds, evaluate, objective, constraints, bar)
+        search.run(_grid(d, points), stage=0)
+        message = f"the best of a {points}-point grid per parameter"
+        if method == "zoom":
+            message += "; " + _zoom(search, d, 1.0 / (points - 1))
+        elif method == "SLSQP":
+            message += "; " + _slsqp(search, d, FD_STEP[evaluate.kind])
     best = search.best
     feasible = bool(best["feasible"])
     if evaluate.count == 0:
@@ -480,13 +492,16 @@ def non_dominated(first: np.ndarray, second: np.ndarray) -> np.ndarray:
 def pareto(model: str, road: object, t_end: float | None = None, *,
            objectives: tuple[str, str], bounds: Mapping[str, tuple[float, float]],
            constraints: Mapping[str, float] | None = None, params: Mapping | None = None,
-           n: int | None = None, strict: bool = True) -> ParetoResult:
+           n: int | None = None, strict: bool = True,
+           progress: bool | None = None) -> ParetoResult:
     """The designs in ``bounds`` that no other beats in both ``objectives`` (minimised).
 
     Parameters
     ----------
     model, road, t_end, bounds, constraints, params, strict
         As :func:`optimize` (``t_end=None``: stationary metrics).
+    progress : bool, optional
+        As :func:`optimize`; the bar's total is the grid's size.
     objectives : (str, str)
         Two metrics, both minimised (comfort against road holding:
         ``("rms_body_acc_wk", "rms_dynamic_tire_load")``).
@@ -513,8 +528,9 @@ def pareto(model: str, road: object, t_end: float | None = None, *,
     if not (isinstance(points, int | np.integer) and points >= 2) or points**d > MAX_CANDIDATES:
         raise ValueError(f"n: expected an integer >= 2 with n^{d} <= {MAX_CANDIDATES} "
                          f"candidates, got {n!r}")
-    search = _Search(bounds, evaluate, objectives[0], constraints)
-    rows = search.run(_grid(d, int(points)), stage=0)
+    with progress_bar(progress, int(points)**d, "candidate", "pareto") as bar:
+        search = _Search(bounds, evaluate, objectives[0], constraints, bar)
+        rows = search.run(_grid(d, int(points)), stage=0)
     names = (*bounds, *objectives, *[k for k in constraints if k not in objectives])
     ok = [r for r in rows if r["feasible"] and math.isfinite(r[objectives[1]])]
     columns = {k: np.array([r[k] for r in ok]) for k in names}

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import ctypes
 import dataclasses
+import functools
 import math
 import os
-import sys
 import threading
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import Executor, ThreadPoolExecutor
+from concurrent.futures import Executor, Future, ThreadPoolExecutor
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -30,10 +31,14 @@ from .metrics import (
     sampled_metrics,
 )
 from .params import behind, merged, parameter_info, parameter_matrix
+from .progress import bar as progress_bar
 from .results import Solution, SweepResult, outputs_of
 from .roads import Road
 from .roads.inputs import InputRoads, input_roads
 from .units import COUNTERS, PARAMS_PREFIX, ROAD_PREFIX
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 
 class CompiledStepper(dopri5.Stepper):
@@ -307,21 +312,6 @@ def _batch_size(n_points: int, per_lane: int, batch_size: int, workers: int,
     return math.ceil(n_points / n_batches)
 
 
-class _Progress:
-    """A one-line progress report on a terminal; silent otherwise."""
-
-    def __init__(self, total: int, enabled: bool | None) -> None:
-        self.total, self.done = total, 0
-        self.enabled = sys.stderr.isatty() if enabled is None else enabled
-
-    def advance(self, n: int) -> None:
-        self.done += n
-        if self.enabled:
-            end = "\n" if self.done >= self.total else ""
-            print(f"\rsweep: {self.done}/{self.total} points", end=end, file=sys.stderr,
-                  flush=True)
-
-
 def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Sequence[float]], *,
           params: Mapping | None = None, strict: bool = True, rtol: float = 1e-6,
           atol: float = 1e-9, t_eval: object = None, executor: Executor | None = None,
@@ -356,7 +346,9 @@ def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Seque
         Without an executor, batches run on this many threads (the C kernels
         release the GIL); default ``os.cpu_count()``. Use 1 for no threads.
     progress : bool, optional
-        Progress on stderr; by default only when stderr is a terminal.
+        A tqdm bar on stderr counting the points done, with its ETA
+        (:mod:`runner.progress`): by default (None) when stderr is a terminal;
+        True always; False never.
     metrics : bool
         Also the ride and road-holding metrics of :func:`runner.metrics`
         (:func:`runner.metrics.sampled_metrics`): each lane is sampled at ``sample_rate`` [Hz]
@@ -437,7 +429,8 @@ def sweep_points(model: str, road: Road | tuple, t_end: float, points: dict[str,
                 max_steps, max_step, samples, {k: v[ids] for k, v in others.items()},
                 stop if own_threads else None)
 
-    results = _run_batches(batches, args, executor, threads, stop, _Progress(n_points, progress))
+    with progress_bar(progress, n_points, "point", "sweep") as bar:
+        results = _run_batches(batches, args, executor, threads, stop, bar)
     columns = {name: points[name] for name in points}
     for key in (*peak_metrics(model), *(sampled_metrics(model) if metrics else ()), *COUNTERS):
         columns[key] = np.concatenate([r[key] for r in results])
@@ -538,22 +531,29 @@ def _batch_plan(model: str, inputs: InputRoads, n_points: int, n_names: int, n_o
 
 
 def _run_batches(batches: list[np.ndarray], args: Callable, executor: Executor | None,
-                 threads: int, stop: threading.Event, bar: _Progress) -> list[dict]:
+                 threads: int, stop: threading.Event, bar: tqdm) -> list[dict]:
     """Every batch's result, in order: here, on ``threads`` threads, or on ``executor``.
-    Ctrl-C (or a batch that fails) sets ``stop`` and cancels the batches not started."""
+    Ctrl-C (or a batch that fails) sets ``stop`` and cancels the batches not started.
+    ``bar`` counts the points of the batches done, as each ends."""
     results = []
     if executor is None and (threads == 1 or len(batches) == 1):
         for ids in batches:
             results.append(_sweep_batch(*args(ids, False)))
-            bar.advance(len(ids))
+            bar.update(len(ids))
         return results
+
+    def advance(future: Future, n: int) -> None:  # (on the thread that ends the batch)
+        if not future.cancelled() and future.exception() is None:
+            with bar.get_lock():
+                bar.update(n)
+
     pool = executor or ThreadPoolExecutor(max_workers=threads)
     futures = []
     try:
-        futures = [pool.submit(_sweep_batch, *args(ids, executor is None)) for ids in batches]
-        for ids, future in zip(batches, futures):
-            results.append(future.result())
-            bar.advance(len(ids))
+        for ids in batches:
+            futures.append(pool.submit(_sweep_batch, *args(ids, executor is None)))
+            futures[-1].add_done_callback(functools.partial(advance, n=len(ids)))
+        results = [future.result() for future in futures]
     except BaseException:  # Ctrl-C, or a batch that failed: stop the others
         stop.set()
         for future in futures:

@@ -2,8 +2,6 @@
 
 import csv
 import re
-import shutil
-import subprocess
 
 import numpy as np
 import pytest
@@ -109,19 +107,6 @@ def test_the_equations_shown_are_the_derived_ones():
     assert [str(c) for c, _ in laws["hybrid"]] == ["c", "q_1", "q_2"]
 
 
-def test_latex_has_no_overfull_box_wider_than_10_pt(report, tmp_path):
-    folder, _ = report
-    if shutil.which("pdflatex") is None:
-        pytest.skip("no pdflatex on this machine")
-    copy = tmp_path / "tex"
-    shutil.copytree(folder, copy)
-    subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "report.tex"],
-                   cwd=copy, capture_output=True, check=True)
-    log = (copy / "report.log").read_text(errors="replace")
-    widths = [float(w) for w in re.findall(r"Overfull \\hbox \(([\d.]+)pt too wide\)", log)]
-    assert all(w <= 10.0 for w in widths), widths
-
-
 def test_csvs_hold_the_plotted_numbers(report):
     folder, result = report
     studies = result.studies  # (what the build computed, drew and wrote)
@@ -174,6 +159,27 @@ def test_latex_compiles_to_pdf(report):
         pytest.skip("no LaTeX engine (latexmk or pdflatex) on this machine")
     assert result.pdf and (folder / "report.pdf").read_bytes().startswith(b"%PDF")
     assert not list(folder.glob("*.aux")) and not list(folder.glob("*.log"))
+    # the log of the last run: no box overfull by more than 1 pt, no undefined reference
+    assert result.latex_faults == (), "\n".join(result.latex_faults)
+    assert "LaTeX warns" not in result.pdf_note
+
+
+def test_latex_log_faults_are_the_wide_boxes_and_undefined_references():
+    log = """\
+Overfull \\hbox (0.61775pt too wide) in paragraph at lines 623--623
+[]|\\OT1/cmr/m/n/9 Conclusion|
+Overfull \\hbox (9.02754pt too wide) in alignment at lines 594--598
+Overfull \\hbox (12pt too wide) detected at line 4
+Underfull \\hbox (badness 10000) in paragraph at lines 20--21
+LaTeX Warning: Reference `sec:nowhere-to-be-found-at-all-in-this-document' on p
+age 1 undefined on input line 3.
+LaTeX Warning: Citation `knuth' on page 1 undefined on input line 3.
+LaTeX Warning: No \\author given.
+LaTeX Warning: There were undefined references.
+"""
+    lines = log.splitlines()
+    assert build_module.latex_log_faults(log) == tuple(lines[i] for i in (2, 3, 5, 7, 9))
+    assert build_module.latex_log_faults(lines[0] + "\n" + lines[8]) == ()
 
 
 def test_two_builds_are_byte_identical(report, tmp_path):

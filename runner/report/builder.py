@@ -8,13 +8,14 @@ target that holds anything but a previous report is refused before any work.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
-import sys
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import jinja2
 import numpy as np
@@ -22,6 +23,8 @@ import numpy as np
 from .. import MODELS
 from .._library import MODEL_INFO
 from ..files import write_csv
+from ..progress import bar as progress_bar
+from ..progress import enabled
 from .beyond import STATIONARY_COLUMNS, TABLE_METRICS, Beyond, BeyondConfig, run_beyond
 from .claims import Verdict, evaluate
 from .context import build_context, validity_rows
@@ -31,10 +34,16 @@ from .folder import commit, discard, stage
 from .more_models import HALF_CAR_METRICS, SEAT_METRICS
 from .studies import LIMIT_METRICS, Scenario, Studies, StudyConfig, run_studies
 
+if TYPE_CHECKING:
+    from tqdm import tqdm
+
 TEMPLATES = Path(__file__).resolve().parent / "templates"
 _TEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#",
                 "_": r"\_", "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}",
-                "^": r"\textasciicircum{}", "<": r"$<$", ">": r"$>$"}
+                "^": r"\textasciicircum{}", "<": r"$<$", ">": r"$>$",
+                # the plain-text arrows and relations, as symbols (not "- >" and "< =")
+                "->": r"$\to$", "<=": r"$\leq$", ">=": r"$\geq$", "+-": r"$\pm$"}
+_TEX_TOKEN = re.compile("|".join(map(re.escape, sorted(_TEX_SPECIAL, key=len, reverse=True))))
 
 #: the models of the quarter car's shape (the paper's and the semi-active laws), compared
 #: with one another on every road
@@ -44,7 +53,7 @@ QUARTER_CARS = tuple(m for m in MODELS
 
 def tex_escape(text: object) -> str:
     """Plain text made safe for LaTeX."""
-    return "".join(_TEX_SPECIAL.get(ch, ch) for ch in str(text))
+    return _TEX_TOKEN.sub(lambda m: _TEX_SPECIAL[m.group()], str(text))
 
 
 def md_escape(text: object) -> str:
@@ -64,6 +73,9 @@ class BuildResult:
     limits: Studies = field(repr=False)
     beyond: Beyond = field(repr=False)
     design: DesignStudy = field(repr=False)
+    #: the lines of the LaTeX log that show a fault (:func:`latex_log_faults`); none
+    #: when no PDF was compiled
+    latex_faults: tuple[str, ...] = ()
 
 
 def _environment() -> jinja2.Environment:
@@ -205,7 +217,35 @@ def latex_engine() -> list[str] | None:
     return None
 
 
-def _compile_pdf(folder: Path) -> None:
+#: the widest overfull box a report may have, in pt
+OVERFULL_LIMIT = 1.0
+_OVERFULL = re.compile(r"Overfull \\hbox \((\d+(?:\.\d+)?)pt too wide\)")
+_UNDEFINED = re.compile(r"Warning: (Reference|Citation) `"
+                        r"|There were undefined (references|citations)")
+
+
+def latex_log_faults(log: str) -> tuple[str, ...]:
+    """The lines of a LaTeX log that show a fault of the layout or of the references.
+
+    Parameters
+    ----------
+    log : str
+        The text of a ``.log`` file of the last LaTeX run.
+
+    Returns
+    -------
+    tuple of str
+        Each line that reports a box overfull by more than :data:`OVERFULL_LIMIT`,
+        an undefined reference or citation, or undefined references at the end.
+    """
+    return tuple(line for line in log.splitlines()
+                 if ((m := _OVERFULL.search(line)) and float(m.group(1)) > OVERFULL_LIMIT)
+                 or _UNDEFINED.search(line))
+
+
+def _compile_pdf(folder: Path) -> tuple[str, ...]:
+    """Compile ``folder/report.tex``; remove LaTeX's by-products; return the faults of its
+    log (:func:`latex_log_faults`)."""
     command = latex_engine()
     assert command is not None
     env = {**os.environ, "SOURCE_DATE_EPOCH": "0", "FORCE_SOURCE_DATE": "1"}
@@ -216,14 +256,20 @@ def _compile_pdf(folder: Path) -> None:
         if done.returncode != 0:
             log = (folder / "report.log").read_text(errors="replace")[-2000:]
             raise RuntimeError(f"LaTeX failed on report.tex:\n{log}")
+    faults = latex_log_faults((folder / "report.log").read_text(errors="replace"))
     for path in folder.iterdir():
         if path.suffix in {".aux", ".log", ".fls", ".fdb_latexmk", ".out", ".toc"}:
             path.unlink()
+    return faults
 
 
-def _say(message: str, progress: bool) -> None:
-    if progress:
-        print(f"report: {message}", file=sys.stderr, flush=True)
+def _say(bar: tqdm, message: str) -> None:
+    """Show ``message``, the build's next stage, on ``bar``; count the one before done."""
+    if bar.disable:  # (a disabled bar keeps no postfix)
+        return
+    if bar.postfix:
+        bar.update(1)
+    bar.set_postfix_str(message)
 
 
 def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = None,
@@ -249,30 +295,33 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
     pdf : bool
         Compile report.tex when a LaTeX engine is installed.
     progress : bool, optional
-        Stage messages on stderr; by default only on a terminal.
+        A tqdm bar on stderr over the build's stages, each named, with its ETA
+        (:mod:`runner.progress`): by default (None) when stderr is a terminal;
+        True always; False never.
 
     Returns
     -------
     BuildResult
     """
     start = time.perf_counter()
-    progress = sys.stderr.isatty() if progress is None else progress
     if not str(folder):
         raise ValueError("folder: expected a path, got ''")
     folder = Path(os.path.abspath(folder))  # (a link is refused, not followed)
+    progress = enabled(progress)  # (a ValueError before any work)
     work = stage(folder)
+    bar = progress_bar(progress, 5 + bool(pdf and latex_engine()), "stage", "report")
     try:
-        _say("running the studies", progress)
+        _say(bar, "running the studies")
         studies = run_studies(config, params)
         verdicts = evaluate(studies)
-        _say("the studies again with bump stops and a unilateral tyre", progress)
+        _say(bar, "the studies again with bump stops and a unilateral tyre")
         limits = run_studies(config, params, limits=True)
         verdicts_limits = evaluate(limits)
-        _say("beyond the paper: roads, semi-active laws, frequency responses", progress)
+        _say(bar, "beyond the paper: roads, semi-active laws, frequency responses")
         extra = run_beyond(QUARTER_CARS, beyond, params)
-        _say("design: optimal dampers and gains, Pareto fronts, the LQR bound", progress)
+        _say(bar, "design: optimal dampers and gains, Pareto fronts, the LQR bound")
         design_study = run_design(design, params)
-        _say("drawing the figures", progress)
+        _say(bar, "drawing the figures")
         figures = draw(studies, limits, work / "figures")
         extra_figures = draw_beyond(extra, work / "figures")
         design_figures = draw_design(design_study, work / "figures")
@@ -287,15 +336,21 @@ def build(folder: str | os.PathLike = "report", *, config: StudyConfig | None = 
             (work / name).write_text(env.get_template(name + ".j2").render(context))
         engine = latex_engine()
         if pdf and engine:
-            _say("compiling the PDF", progress)
-            _compile_pdf(work)
-            note = f"report.pdf written with {engine[0]}"
+            _say(bar, "compiling the PDF")
+            faults = _compile_pdf(work)
+            note = f"report.pdf written with {engine[0]}" + (
+                f"; LaTeX warns of {len(faults)} overfull boxes or undefined references"
+                if faults else "")
         else:
             note = "PDF skipped: " + ("not asked for" if not pdf else
                                       "no LaTeX engine (latexmk or pdflatex) on this machine")
+            faults = ()
         commit(work, folder)
+        bar.update(1)
     except BaseException:
         discard(work)
         raise
+    finally:
+        bar.close()
     return BuildResult(folder, pdf and engine is not None, note, time.perf_counter() - start,
-                       studies, limits, extra, design_study)
+                       studies, limits, extra, design_study, faults)

@@ -108,16 +108,17 @@ def run_design(config: DesignConfig | None = None,
         _row("passive", "passive", "stationary",
              optimize("passive", stationary_road, objective="rms_body_acc_wk",
                       bounds={"Cs": (100.0, 10000.0)}, constraints=limit,
-                      params=_fixed(params, {"Cs"}), strict=False)),
+                      params=_fixed(params, {"Cs"}), strict=False, progress=False)),
         _row("ideal sky-hook", "skyhook", "stationary",
              optimize("skyhook", stationary_road, objective="rms_body_acc_wk",
                       bounds={"Csky": (500.0, 10000.0), "alpha": (0.0, 1.0)},
                       constraints=limit, params=_fixed(params, {"Csky", "alpha"}),
-                      strict=False)),
+                      strict=False, progress=False)),
     ]
     designs += [_row(label, model, "time domain",
                      optimize(model, road, t_end, objective="rms_body_acc_wk", bounds=bounds,
-                              constraints=limit, params=_fixed(params, bounds), strict=False))
+                              constraints=limit, params=_fixed(params, bounds), strict=False,
+                              progress=False))
                 for label, model, bounds in SEMI_ACTIVE]
     objectives = (COMFORT, HOLDING)
     fronts = {}
@@ -127,7 +128,8 @@ def run_design(config: DesignConfig | None = None,
              stationary_road, None),
             *((label, model, bounds, road, t_end) for label, model, bounds in SEMI_ACTIVE)):
         front = pareto(model, domain_road, length, objectives=objectives, bounds=bounds,
-                       params=_fixed(params, bounds), n=c.front_points, strict=False)
+                       params=_fixed(params, bounds), n=c.front_points, strict=False,
+                       progress=False)
         fronts[label] = {"x": front[COMFORT], "y": front[HOLDING],
                          "values": {k: front[k] for k in bounds}}
     # the bound in the figure's plane, whatever the travel: a negligible deflection weight
