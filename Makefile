@@ -8,13 +8,16 @@ STAMP := $(VENV)/.installed
 DOCS_STAMP := $(VENV)/.installed-docs
 GENERATED := $(wildcard generated/*.c generated/*.h)
 
-.PHONY: venv derive test report docs bench fmu example sanitize lint clean
+.PHONY: venv derive test test-fast report docs docs-check bench fmu example sanitize lint clean
 
 venv: $(STAMP)
 
 # (Re)install when the project definition or the generated C changes: the
 # install compiles generated/*.c into runner/_quartercar*.so.
 $(STAMP): pyproject.toml setup.py constraints.txt $(GENERATED)
+	@echo "make: installing .venv: the pinned packages of constraints.txt (SymPy, CasADi,"
+	@echo "      NumPy, SciPy, matplotlib, Jinja, pytest, FMPy, Dask, pandas, xarray) and this"
+	@echo "      project, compiling generated/ (a few minutes the first time)"
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --disable-pip-version-check -c constraints.txt setuptools
 	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation \
@@ -23,6 +26,7 @@ $(STAMP): pyproject.toml setup.py constraints.txt $(GENERATED)
 
 # The documentation's tools, the optional extra docs, on top of the environment.
 $(DOCS_STAMP): $(STAMP)
+	@echo "make: installing the documentation's tools into .venv (Sphinx and its extensions)"
 	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation \
 		-c constraints.txt -e '.[docs]'
 	touch $(DOCS_STAMP)
@@ -35,6 +39,11 @@ derive: venv
 test: venv
 	$(PY) -m pytest -q
 
+# The suite without the slow tests (those that build FMUs, compile user models, build
+# reports or install the wheel)
+test-fast: venv
+	$(PY) -m pytest -q -m "not slow"
+
 # The paper's studies as a report in report/ (Markdown, LaTeX, PDF if LaTeX is installed).
 report: venv
 	$(PY) -m runner report -o report
@@ -43,6 +52,12 @@ report: venv
 # gallery (examples/gallery) and the API reference; Sphinx warnings are errors.
 docs: $(DOCS_STAMP)
 	$(VENV)/bin/sphinx-build -W --keep-going -b html docs docs/_build/html
+
+# The built pages in headless Chromium (Debian's chromium), offline: math typeset, every
+# image loaded, no stray reprs, no code wider than its block, every public name in the
+# API reference; screenshots in docs/_build/screenshots/ (docs/check.py).
+docs-check: docs
+	$(PY) docs/check.py docs/_build/html
 
 # FMI 2.0 Model Exchange FMUs, one per model, in fmu/<model>.fmu
 fmu: venv

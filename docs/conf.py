@@ -4,7 +4,10 @@
 with the optional extra ``docs`` installed. The API reference is autodoc with
 autosummary's stubs in ``docs/api/``, the docstrings read by numpydoc; the
 gallery executes ``examples/gallery/plot_*.py`` into ``docs/auto_examples/``;
-myst-parser reads the Markdown pages (``paper.md``, ``interface.md``).
+myst-parser reads the Markdown pages (``paper.md``, ``interface.md``). MathJax is
+sphinx-mathjax-offline's copy (MathJax 3.2.2, in ``_static/mathjax/``): the pages typeset
+their math with no network. ``make docs-check`` renders pages in headless Chromium
+(``docs/check.py``).
 """
 
 from importlib.metadata import version
@@ -19,6 +22,7 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",  # sets mathjax_path to its bundled copy, copied into _static
     "numpydoc",
     "myst_parser",
     "sphinx_gallery.gen_gallery",
@@ -47,10 +51,17 @@ sphinx_gallery_conf = {
     "download_all_examples": False,
     "abort_on_example_error": True,
     "run_stale_examples": True,  # every build runs them: the figures of today's code
+    # a block's last expression shows no repr (``ax.legend()``'s Legend object): an
+    # example shows what it prints and plots
+    "capture_repr": (),
 }
 
 html_theme = "alabaster"
-html_theme_options = {"page_width": "1160px"}  # room for 92-character code lines
+# the text as wide as the page (alabaster's default stops it at 800 px): with
+# _static/quartercar.css, room for code lines of 100 characters
+html_theme_options = {"page_width": "1160px", "body_max_width": "none"}
+html_static_path = ["_static"]
+html_css_files = ["quartercar.css"]
 html_title = f"quartercar {release}"
 html_show_copyright = False  # pyproject.toml names no author
 

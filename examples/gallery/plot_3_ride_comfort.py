@@ -60,10 +60,10 @@ QUARTER_CARS = ("passive", "skyhook", "skyhook_onoff", "skyhook_clipped", "groun
 for model in QUARTER_CARS:
     m = runner.metrics(runner.simulate(model, road, 60.0), t_start=5.0)
     line = (f"{model:16s} Wk-weighted body acc. {m['rms_body_acc_wk']:.3f} m/s^2, "
-            f"dynamic tyre load {m['rms_dynamic_tire_load']:6.0f} N")
+            f"tyre load {m['rms_dynamic_tire_load']:4.0f} N")
     if model in ("passive", "skyhook"):
         exact = runner.stationary_metrics(model, road)
-        line += f" (stationary: {exact['rms_body_acc_wk']:.3f} m/s^2)"
+        line += f" (stationary: {exact['rms_body_acc_wk']:.3f})"
     print(line)
 
 plt.show()

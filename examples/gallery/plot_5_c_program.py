@@ -30,12 +30,7 @@ from runner.roads import Step
 
 ROOT = Path(runner.__file__).resolve().parents[1]  # the repository (installed in place)
 compiler = shutil.which("cc") or shutil.which("gcc")
-sol = runner.simulate("passive", Step(0.1), 3.0, t_eval=np.linspace(0.0, 3.0, 301),
-                      rtol=1e-10, atol=1e-13)
-
-fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
-for name in ("xs", "xu"):
-    ax.plot(sol.t, sol[name], lw=3, alpha=0.4, label=f"{name}, runner.simulate")
+data = None  # the program's output, where it runs
 if compiler is None:
     print("no C compiler (cc or gcc): the program is not run")
 else:
@@ -51,6 +46,16 @@ else:
                              text=True).stdout
     print(out[:out.index("\n", 200)] + "\n...")
     data = np.genfromtxt(io.StringIO(out), delimiter=",", names=True)
+
+# %%
+# The same step in :func:`runner.simulate`, with the program's response over it:
+
+sol = runner.simulate("passive", Step(0.1), 3.0, t_eval=np.linspace(0.0, 3.0, 301),
+                      rtol=1e-10, atol=1e-13)
+fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+for name in ("xs", "xu"):
+    ax.plot(sol.t, sol[name], lw=3, alpha=0.4, label=f"{name}, runner.simulate")
+if data is not None:
     for name in ("xs", "xu"):
         ax.plot(data["t"], data[name], "k--", lw=1)
     ax.lines[-1].set_label("the C program (RK4, h = 1e-4 s)")
