@@ -22,6 +22,7 @@ from ._library import MANIFEST, OUTPUT_NAMES, STATE_NAMES
 from .active import ActiveBound, active_bound
 from .compiled import jacobian, outputs, rhs
 from .design import OptimizeResult, ParetoResult, optimize, pareto
+from .export import export_c
 from .frequency import frequency_response
 from .metrics import metrics
 from .params import PAPER_PARAMS, default_params
@@ -67,6 +68,7 @@ __all__ = [
     "active_bound",
     "default_params",
     "dopri5",
+    "export_c",
     "frequency_response",
     "jacobian",
     "metrics",
