@@ -1,7 +1,10 @@
-"""Shared helpers: the exact solution of the linear models; the hypothesis profiles."""
+"""Shared helpers: the exact solution of the linear models; the hypothesis profiles; a
+private model cache and a planted library for the tests that register models."""
 
 import contextlib
 import os
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -9,6 +12,7 @@ from hypothesis import settings
 from scipy.linalg import expm
 
 import runner
+from derive import ctext
 from runner import _library, registry
 
 # Bounded example counts: "ci" (derandomised: a CI run is repeatable), "dev" (new
@@ -37,6 +41,34 @@ def _registered_models_forgotten():
     """Each test module starts with the models that were known before it."""
     with registry_kept():
         yield
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    """A private, empty cache folder; the models registered meanwhile are forgotten after."""
+    root = tmp_path / "cache"
+    (root / "models").mkdir(parents=True, mode=0o700)
+    root.chmod(0o700)
+    monkeypatch.setenv("QUARTERCAR_CACHE", str(root))
+    with registry_kept():
+        yield root
+
+
+@pytest.fixture
+def planted(tmp_path):
+    """A library whose constructor writes the marker file ``tmp_path / "PLANTED"``."""
+    if shutil.which("cc") is None:
+        pytest.skip("no C compiler")
+    marker = tmp_path / "PLANTED"
+    source = tmp_path / "planted.c"
+    source.write_text("#include <stdio.h>\n"
+                      "__attribute__((constructor)) static void planted(void) {\n"
+                      f"    FILE *f = fopen({ctext.c_string(marker)}, \"w\");\n"
+                      "    if (f) fclose(f);\n"
+                      "}\n")
+    library = tmp_path / "planted.so"
+    subprocess.run(["cc", "-shared", "-fPIC", "-o", str(library), str(source)], check=True)
+    return library, marker
 
 
 def paper_vector(model, params=None):

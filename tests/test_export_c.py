@@ -16,7 +16,6 @@ import pytest
 
 import runner
 from runner.compiled import check_model
-from tests.conftest import registry_kept
 from tests.hostile.test_register import oscillator
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -71,17 +70,6 @@ def assert_exported_rhs_is_the_library_one(model: str, folder: Path) -> None:
     expected = f(x, u, p)
     assert np.any(expected != 0)
     np.testing.assert_allclose(printed, expected, rtol=1e-12, atol=0)
-
-
-@pytest.fixture
-def cache(tmp_path, monkeypatch):
-    """A private, empty cache folder; the models registered meanwhile are forgotten after."""
-    root = tmp_path / "cache"
-    (root / "models").mkdir(parents=True, mode=0o700)
-    root.chmod(0o700)
-    monkeypatch.setenv("QUARTERCAR_CACHE", str(root))
-    with registry_kept():
-        yield root
 
 
 def test_a_shipped_model_exports_a_folder_the_readme_cc_line_compiles(tmp_path):

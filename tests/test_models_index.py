@@ -20,7 +20,6 @@ import numpy as np
 import pytest
 
 import runner
-from derive import ctext
 from runner import registry
 from runner.roads import Step
 from tests.conftest import registry_kept
@@ -208,23 +207,6 @@ def test_model_and_model_file_are_one_choice(registered, tmp_path):
                 "step", "--height", "0.1", "--t-end", "1", "-o", "-")
     assert done.returncode == 2
     assert "not allowed with argument" in done.stderr and done.stderr.count("\n") == 1
-
-
-@pytest.fixture
-def planted(tmp_path):
-    """A library whose constructor writes the marker file ``tmp_path / "PLANTED"``."""
-    if shutil.which("cc") is None:
-        pytest.skip("no C compiler")
-    marker = tmp_path / "PLANTED"
-    source = tmp_path / "planted.c"
-    source.write_text("#include <stdio.h>\n"
-                      "__attribute__((constructor)) static void planted(void) {\n"
-                      f"    FILE *f = fopen({ctext.c_string(marker)}, \"w\");\n"
-                      "    if (f) fclose(f);\n"
-                      "}\n")
-    library = tmp_path / "planted.so"
-    subprocess.run(["cc", "-shared", "-fPIC", "-o", str(library), str(source)], check=True)
-    return library, marker
 
 
 @pytest.mark.parametrize("how", ["replaced", "removed", "entry gone"])

@@ -60,23 +60,6 @@ def _assert_is_the_oscillator(name: str) -> None:
     np.testing.assert_allclose(xdot, expected, rtol=1e-14, atol=0)
 
 
-@pytest.fixture
-def planted(tmp_path):
-    """A library whose constructor writes the marker file ``tmp_path / "PLANTED"``."""
-    if shutil.which("cc") is None:
-        pytest.skip("no C compiler")
-    marker = tmp_path / "PLANTED"
-    source = tmp_path / "planted.c"
-    source.write_text("#include <stdio.h>\n"
-                      "__attribute__((constructor)) static void planted(void) {\n"
-                      f"    FILE *f = fopen({ctext.c_string(marker)}, \"w\");\n"
-                      "    if (f) fclose(f);\n"
-                      "}\n")
-    library = tmp_path / "planted.so"
-    subprocess.run(["cc", "-shared", "-fPIC", "-o", str(library), str(source)], check=True)
-    return library, marker
-
-
 def _plant(cache: Path, library: Path, definition: ModelDefinition) -> Path:
     """Copy ``library`` to where the cache keeps ``definition``'s; returns its entry folder."""
     folder = cache / "models" / registry.cache_key(definition)[:32]
