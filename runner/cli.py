@@ -1,4 +1,5 @@
-"""Command line: ``python -m runner simulate ...``, ``optimize ...`` and ``report``.
+"""Command line: ``python -m runner simulate ...``, ``optimize ...``, ``sweep ...``,
+``fmu MODEL -o PATH`` and ``report`` (the console script ``quartercar`` is the same).
 
 Bad input (argparse's usage errors included) exits with status 2 and one
 line on stderr, and writes no output file; a repeatable option that names
@@ -17,7 +18,9 @@ import importlib.util
 import inspect
 import math
 import os
+import subprocess
 import sys
+import tempfile
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
@@ -27,10 +30,12 @@ import numpy as np
 from . import MODELS, roads
 from .checks import MAX_COUNT, number_text
 from .compiled import check_model
-from .files import write_csv, write_rows
+from .files import column_blocks, write_csv, write_rows, write_text
 from .params import known_parameters
 from .registry import register
-from .simulation import MAX_STEPS, simulate
+from .results import _optional
+from .simulation import MAX_MEMORY, MAX_STEPS, LaneFailureWarning, _check_grid_size, simulate, sweep
+from .units import PARAMS_PREFIX, ROAD_PREFIX
 
 
 class UsageError(Exception):
@@ -194,6 +199,38 @@ def _parser() -> _Parser:
     opt.add_argument("--method", choices=("SLSQP", "zoom", "grid"),
                      help="the local stage (default: SLSQP, stationary; zoom, time domain)")
     opt.add_argument("-o", "--output", help="CSV file of every candidate (the history)")
+    swp = commands.add_parser("sweep", help="simulate one model over a grid of parameters or "
+                                            "road fields (runner.sweep, with the metrics); "
+                                            "write CSV or netCDF")
+    _add_model(swp)
+    swp.add_argument("--road", required=True, choices=tuple(_ROAD_OPTIONS))
+    for name, (kind, text) in _ROAD_ARGUMENTS.items():
+        swp.add_argument(f"--{name.replace('_', '-')}", type=kind, help=text)
+    swp.add_argument("--t-end", required=True, type=_number, help="end time [s]")
+    swp.add_argument("--grid", action="append", type=_grid_axis, default=[],
+                     metavar="NAME=START:STOP:N",
+                     help="N values from START to STOP (linear) of a parameter or a road field "
+                          "(road.NAME, params.NAME where both have it); repeatable, the last "
+                          "varies fastest")
+    swp.add_argument("--geom", action="append", default=[], metavar="NAME",
+                     help="space the grid NAME geometrically instead (repeatable)")
+    swp.add_argument("--set", action="append", type=_assignment, default=[], metavar="NAME=VALUE",
+                     help="set a parameter of the model (repeatable)")
+    swp.add_argument("--rtol", type=_number, default=1e-6)
+    swp.add_argument("--atol", type=_number, default=1e-9)
+    swp.add_argument("-o", "--output", required=True,
+                     help="file to write: netCDF if it ends in .nc (needs xarray), else CSV; "
+                          "- for CSV on stdout")
+    fmu = commands.add_parser("fmu", help="build an FMI 2.0 Model Exchange FMU of one model "
+                                          "(runner.fmu.build)")
+    fmu.add_argument("model", nargs="?", metavar="MODEL",
+                     help=f"a shipped model ({', '.join(MODELS)}) or a registered one")
+    fmu.add_argument("--model-file", metavar="PATH.py",
+                     help="instead of MODEL: a Python file defining definition(), which "
+                          "returns a derive.spec.ModelDefinition: registered, then built")
+    fmu.add_argument("-o", "--output", required=True, metavar="PATH",
+                     help="the .fmu file to write, or a folder (created if missing) to write "
+                          "MODEL.fmu in")
     rep = commands.add_parser("report", help="run the paper's studies, write the report folder")
     rep.add_argument("-o", "--output", default="report", help="folder to write (default: report)")
     rep.add_argument("--quick", action="store_true", help="small grids (a fast preview)")
@@ -264,6 +301,20 @@ def _range(text: str) -> tuple[str, tuple[float, float]]:
     if not (sep and colon and name.isidentifier()):
         raise argparse.ArgumentTypeError(f"expected NAME=LO:HI, got {_shown(text)}")
     return name, (_number(low), _number(high))
+
+
+def _grid_axis(text: str) -> tuple[str, tuple[float, float, int]]:
+    """``NAME=START:STOP:N`` as (name, (start, stop, n)), n an integer >= 1."""
+    name, sep, value = text.partition("=")
+    parts = value.split(":")
+    name = name.strip()
+    if not (sep and name and len(parts) == 3):
+        raise argparse.ArgumentTypeError(f"expected NAME=START:STOP:N, got {_shown(text)}")
+    count = parts[2].strip(" \t")
+    if not (count.isascii() and count.isdigit()) or int(count) < 1:
+        raise argparse.ArgumentTypeError(f"{_shown(name)}: expected N an integer >= 1, got "
+                                         f"{_shown(parts[2])}")
+    return name, (_number(parts[0]), _number(parts[1]), int(count))
 
 
 def _road(args: argparse.Namespace) -> roads.Road:
@@ -419,6 +470,100 @@ def _optimize(args: argparse.Namespace) -> None:
         raise InfeasibleError("no feasible design in the bounds (the one printed is not)")
 
 
+def _sweep(args: argparse.Namespace) -> None:
+    _check_output(args.output)
+    netcdf = args.output.endswith(".nc")
+    if netcdf:
+        try:
+            _optional("xarray")
+        except ImportError as error:
+            raise UsageError(f"-o {_shown(args.output)}: netCDF: {error}") from None
+    if not args.grid:
+        raise UsageError("--grid: expected at least one NAME=START:STOP:N")
+    spans = _unique(args.grid, "--grid")
+    geometric = _unique([(name, None) for name in args.geom], "--geom")
+    for name in geometric:
+        if name not in spans:
+            raise UsageError(f"--geom {_shown(name)}: expected a --grid name "
+                             f"({', '.join(spans)})")
+    args.model = _model(args)
+    params = _unique(args.set, "--set")
+    _check_used(args.model, list(params), "--set")
+    if args.t_end <= 0:
+        raise UsageError(f"--t-end: expected a value > 0 [s], got {args.t_end:g}")
+    # refused by arithmetic before any axis is built (a ValueError naming grid)
+    _check_grid_size(args.model, [n for _, _, n in spans.values()], len(spans), True,
+                     MAX_MEMORY)
+    grid = {}
+    for name, (start, stop, n) in spans.items():
+        if name not in geometric:
+            grid[name] = np.linspace(start, stop, n)
+        elif start == 0 or stop == 0 or (start < 0) != (stop < 0):
+            raise UsageError(f"--geom {_shown(name)}: expected START and STOP of one sign, "
+                             f"neither 0, got {start:g}:{stop:g}")
+        else:
+            grid[name] = np.geomspace(start, stop, n)
+    # a road field the grid varies need not be given too: its first value stands in
+    fields = _ROAD_OPTIONS[args.road][0]
+    for name, values in grid.items():
+        field = name.removeprefix(ROAD_PREFIX)
+        if (not name.startswith(PARAMS_PREFIX) and field in fields
+                and _ROAD_ARGUMENTS[field][0] is _number and getattr(args, field) is None):
+            setattr(args, field, float(values[0]))
+    road = _road(args)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)
+        warnings.simplefilter("always", LaneFailureWarning)
+        result = sweep(args.model, road, args.t_end, grid, params=params, metrics=True,
+                       rtol=args.rtol, atol=args.atol)
+    for warning in caught:
+        print(f"python -m runner: warning: {warning.message}", file=sys.stderr)
+    if netcdf:  # netCDF3 through scipy's backend (no netCDF4 library needed)
+        data = bytes(result.to_xarray().to_netcdf(engine="scipy"))
+        write_text(args.output, lambda handle: handle.buffer.write(data))
+    elif args.output == "-":
+        write_rows(sys.stdout, result.names, column_blocks([result[n] for n in result.names]))
+    else:
+        result.to_csv(args.output)
+
+
+def _fmu(args: argparse.Namespace) -> None:
+    from . import fmu  # (jinja2 and the templates: only here)
+
+    if (args.model is None) == (args.model_file is None):
+        raise UsageError("expected MODEL or --model-file PATH.py (one of the two)")
+    if not args.output:
+        raise UsageError("-o: expected a .fmu file name or a folder")
+    target = Path(args.output)
+    as_file = args.output.endswith(".fmu")
+    if as_file and target.is_dir():
+        raise UsageError(f"-o {_shown(args.output)}: is a folder; expected a .fmu file name "
+                         "(or a folder name without .fmu)")
+    if not as_file and target.exists() and not target.is_dir():
+        raise UsageError(f"-o {_shown(args.output)}: exists and is not a folder")
+    folder = target.parent if as_file else target
+    try:  # the folder first: made, and a file written in it, before the compiler runs
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        raise UsageError(f"-o {_shown(args.output)}: expected a {'file' if as_file else 'folder'}"
+                         f" that can be written ({error.strerror or error})") from None
+    model = _model(args)
+    try:
+        if not as_file:
+            path = fmu.build(model, folder)
+        else:  # built beside it, then renamed: no partial file at PATH
+            with tempfile.TemporaryDirectory(dir=folder, prefix=f".{target.name}.") as tmp:
+                os.replace(fmu.build(model, tmp), target)
+            path = target
+    except subprocess.CalledProcessError as error:  # the C compiler's first line
+        first = (error.stderr or "").strip().splitlines()[:1]
+        raise RuntimeError(f"{error.cmd[0]} failed" + (f": {first[0]}" if first else "")
+                           ) from None
+    print(f"fmu: wrote {path}")
+
+
 def _report(args: argparse.Namespace) -> None:
     from .report import BeyondConfig, DesignConfig, StudyConfig, build  # (matplotlib, SymPy)
 
@@ -440,6 +585,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             _simulate(args)
         elif args.command == "optimize":
             _optimize(args)
+        elif args.command == "sweep":
+            _sweep(args)
+        elif args.command == "fmu":
+            _fmu(args)
         elif args.command == "report":
             _report(args)
         sys.stdout.flush()  # (a closed pipe shows here, not at exit)
