@@ -34,7 +34,7 @@ from .files import column_blocks, write_csv, write_rows, write_text
 from .params import known_parameters
 from .registry import register
 from .results import _optional
-from .simulation import MAX_MEMORY, MAX_STEPS, LaneFailureWarning, _check_grid_size, simulate, sweep
+from .simulation import MAX_MEMORY, MAX_STEPS, LaneFailureWarning, check_grid_size, simulate, sweep
 from .units import PARAMS_PREFIX, ROAD_PREFIX
 
 
@@ -492,7 +492,7 @@ def _sweep(args: argparse.Namespace) -> None:
     if args.t_end <= 0:
         raise UsageError(f"--t-end: expected a value > 0 [s], got {args.t_end:g}")
     # refused by arithmetic before any axis is built (a ValueError naming grid)
-    _check_grid_size(args.model, [n for _, _, n in spans.values()], len(spans), True,
+    check_grid_size(args.model, [n for _, _, n in spans.values()], len(spans), True,
                      MAX_MEMORY)
     grid = {}
     for name, (start, stop, n) in spans.items():

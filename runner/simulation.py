@@ -245,8 +245,8 @@ def _point_bytes(model: str, n_names: int, metrics: bool) -> int:
     return 8 * (2 * n_names + len(check_model(model)["parameters"]) + n_columns)
 
 
-def _check_grid_size(model: str, shape: Sequence[int], n_names: int, metrics: bool,
-                     limit: float) -> None:
+def check_grid_size(model: str, shape: Sequence[int], n_names: int, metrics: bool,
+                    limit: float) -> None:
     """Refuse, by arithmetic, a grid of ``shape`` (points of ``n_names`` names) whose points
     alone would not fit in ``limit`` [bytes] (:func:`_point_bytes`), before they are
     built."""
@@ -372,7 +372,7 @@ def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Seque
     """
     check_model(model)
     axes = _grid_axes(grid)
-    _check_grid_size(model, [len(a) for a in axes.values()], len(axes), metrics,
+    check_grid_size(model, [len(a) for a in axes.values()], len(axes), metrics,
                      positive_number("max_memory", max_memory, "bytes"))
     return sweep_points(model, road, t_end, _grid_points(axes), axes=axes, params=params,
                         strict=strict, rtol=rtol, atol=atol, t_eval=t_eval, executor=executor,
@@ -518,7 +518,7 @@ def _batch_plan(model: str, inputs: InputRoads, n_points: int, n_names: int, n_o
     per_lane = _LANE_BYTES + n_out * per_sample + inputs.bytes_per_lane()
     fixed = chunk_memory(model, n_out) if metrics else 0
     limit = positive_number("max_memory", max_memory, "bytes")
-    _check_grid_size(model, [n_points], n_names, metrics, limit)
+    check_grid_size(model, [n_points], n_names, metrics, limit)
     result_bytes = n_points * (_point_bytes(model, n_names, metrics)
                                + (0 if metrics else n_out * (8 * n_x + 4)))
     if result_bytes + fixed + per_lane > limit:
