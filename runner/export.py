@@ -31,8 +31,8 @@ def export_c(model: str, folder: str | os.PathLike) -> Path:
     Parameters
     ----------
     model : str
-        A shipped model (:data:`runner.MODELS`) or one registered in this process
-        (:func:`runner.register`).
+        A shipped model (:data:`runner.MODELS`) or a registered one
+        (:func:`runner.register`, in this process or an earlier one).
     folder : str or os.PathLike
         The folder to write: it must not exist, or be an empty folder. Missing
         parent folders are made.

@@ -47,7 +47,7 @@ from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ._library import MANIFEST, MODEL_INFO, SHIPPED, add_library, load
+from ._library import MANIFEST, MODEL_INFO, SHIPPED, add_library, load, model_info
 from .files import write_text
 from .progress import enabled
 
@@ -57,8 +57,10 @@ if TYPE_CHECKING:
 #: flags of the compiled user models (those of the package's library, setup.py)
 CFLAGS = ("-std=c99", "-O3", "-fno-math-errno", "-ffp-contract=off", "-fPIC", "-shared")
 _LIBRARY = "model.so"
-#: each entry's record of its key and its library's SHA-256
+#: each entry's record of its key and its library's SHA-256 (and its definition's)
 _ENTRY = "entry.json"
+#: each entry's definition (pickled), for what needs a model's equations in a later process
+_DEFINITION = "definition.pickle"
 #: the cache's index of the registered models (name -> key and entry folder of ``models/``),
 #: and the file locked while the index is replaced, both in the cache folder
 _INDEX, _INDEX_LOCK = "index.json", "index.lock"
@@ -98,17 +100,53 @@ def cache_key(definition: ModelDefinition) -> str:
 
 
 def definition(model: str) -> ModelDefinition:
-    """The definition of a shipped or registered model; ValueError for a model registered in
-    another process (loaded by name: its library is cached, its equations are not)."""
+    """The definition of a shipped or registered model. A model registered by an earlier
+    process has its definition read from its cache entry, after the same checks as its
+    library (the folders' ownership and modes, the SHA-256 the entry records); ValueError
+    where it has none that passes them (an entry of an earlier version: register again)."""
     if model in _DEFINITIONS:
         return _DEFINITIONS[model]
-    if model in MODEL_INFO and model not in SHIPPED:
-        raise ValueError(f"model: {model!r} was registered in another process; this needs its "
-                         "definition: register it in this one (runner.register(definition), "
-                         "or --model-file)")
+    if model not in SHIPPED and model_info(model) is not None:  # (loaded by name if need be)
+        _DEFINITIONS[model] = _cached_definition(model)
+        return _DEFINITIONS[model]
     from derive.models import BY_NAME  # SymPy only when a shipped model's definition is asked for
 
     return BY_NAME[model]
+
+
+def _cached_definition(model: str) -> ModelDefinition:
+    """The definition of ``model`` (registered by an earlier process) from its cache entry."""
+    import pickle
+
+    from derive.spec import ModelDefinition
+
+    again = (f"model: {model!r} was registered in another process and its cache entry holds "
+             "no definition that passes its checks; register it again "
+             "(runner.register(definition), or --model-file)")
+    entry = _read_index(cache_root() / _INDEX).get(model)
+    if entry is None or not re.fullmatch(r"[0-9a-f]{64}", entry["key"]):
+        raise ValueError(again)
+    key = entry["key"]
+    folder = _models_folder() / key[:32]
+    if _entry_library(folder, key) is None:  # (the folder and the entry checked)
+        raise ValueError(again)
+    path = folder / _DEFINITION
+    try:
+        recorded = json.loads((folder / _ENTRY).read_text()).get("definition_sha256")
+        status = path.lstat()
+        if not stat.S_ISREG(status.st_mode):
+            raise ValueError(again)
+        _check_private(path, status)
+        data = path.read_bytes()
+    except (OSError, ValueError, AttributeError):
+        raise ValueError(again) from None
+    if recorded is None or hashlib.sha256(data).hexdigest() != recorded:
+        raise ValueError(again)
+    loaded = pickle.loads(data)  # (written by _build, unchanged since: its SHA-256 matches)
+    if not isinstance(loaded, ModelDefinition) or loaded.name != model \
+            or cache_key(loaded) != key:
+        raise ValueError(again)
+    return loaded
 
 
 def _check_private(path: Path, status: os.stat_result) -> None:
@@ -228,7 +266,9 @@ def _install(built: Path, folder: Path, key: str) -> None:
 
 def _build(definition: ModelDefinition, models_folder: Path, key: str) -> None:
     """Generate and compile ``definition`` into its entry of ``models_folder`` (made whole or
-    not at all), its library's SHA-256 recorded."""
+    not at all), with the definition itself; the SHA-256 of both recorded."""
+    import pickle
+
     from derive.codegen import render_sources
 
     _remove_stale_builds(models_folder)
@@ -248,7 +288,11 @@ def _build(definition: ModelDefinition, models_folder: Path, key: str) -> None:
                                f"{done.stderr[-2000:]}")
         library.chmod(library.stat().st_mode & ~(stat.S_IWGRP | stat.S_IWOTH))
         digest = hashlib.sha256(library.read_bytes()).hexdigest()
-        (tmp / _ENTRY).write_text(json.dumps({"key": key, "sha256": digest}) + "\n")
+        pickled = pickle.dumps(definition, protocol=pickle.HIGHEST_PROTOCOL)
+        (tmp / _DEFINITION).write_bytes(pickled)
+        (tmp / _ENTRY).write_text(json.dumps({
+            "key": key, "sha256": digest,
+            "definition_sha256": hashlib.sha256(pickled).hexdigest()}) + "\n")
         _install(tmp, models_folder / key[:32], key)
 
 

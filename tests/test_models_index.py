@@ -247,3 +247,36 @@ def test_processes_registering_at_once_keep_every_name(tmp_path):
     assert [w.wait() for w in writers] == [0] * 4
     index = json.loads((cache / "index.json").read_text())
     assert sorted(index) == sorted(f"m{w}_{i}" for w in range(4) for i in range(40))
+
+
+def test_what_needs_the_equations_reads_them_from_the_entry_in_a_new_process(cache, tmp_path):
+    """An FMU, the C export and the definition of a model registered by another process:
+    its definition is read from its cache entry, after the entry's checks."""
+    assert runner.register(oscillator("my_equations")) == "my_equations"
+    script = (f"import runner; from runner import registry; "
+              f"d = registry.definition('my_equations'); print(d.fingerprint()); "
+              f"runner.fmu.build('my_equations', {str(tmp_path / 'fmu')!r}); "
+              f"runner.export_c('my_equations', {str(tmp_path / 'c')!r})")
+    done = _python(cache, script)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split() == [oscillator("my_equations").fingerprint()]
+    assert (tmp_path / "fmu" / "my_equations.fmu").is_file()
+    assert (tmp_path / "c" / "quartercar.h").is_file()
+
+
+def test_a_tampered_definition_is_refused_not_unpickled(cache, tmp_path):
+    assert runner.register(oscillator("my_tampered")) == "my_tampered"
+    (folder,) = (p for p in (cache / "models").iterdir() if (p / "definition.pickle").exists())
+    marker = tmp_path / "UNPICKLED"
+    evil = tmp_path / "evil.pickle"  # unpickling it would write the marker
+    subprocess.run([sys.executable, "-c",
+                    "import pickle, sys\n"
+                    "class E:\n"
+                    "    def __reduce__(self):\n"
+                    f"        return (open, ({str(marker)!r}, 'w'))\n"
+                    f"open({str(evil)!r}, 'wb').write(pickle.dumps(E()))"], check=True)
+    os.replace(evil, folder / "definition.pickle")
+    done = _python(cache, "from runner import registry; registry.definition('my_tampered')")
+    assert done.returncode == 1 and not marker.exists()
+    assert re.search(r"ValueError: model: 'my_tampered' was registered in another process and "
+                     r"its cache entry holds no definition that passes its checks", done.stderr)
