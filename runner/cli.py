@@ -165,9 +165,7 @@ def _parser() -> _Parser:
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sim = commands.add_parser("simulate", help="simulate one model over one road, write CSV")
     _add_model(sim)
-    sim.add_argument("--road", required=True, choices=tuple(_ROAD_OPTIONS))
-    for name, (kind, text) in _ROAD_ARGUMENTS.items():
-        sim.add_argument(f"--{name.replace('_', '-')}", type=kind, help=text)
+    _add_road(sim)
     sim.add_argument("--t-end", required=True, type=_number, help="end time [s]")
     sim.add_argument("--set", action="append", type=_assignment, default=[], metavar="NAME=VALUE",
                      help="set a parameter of the model (repeatable)")
@@ -183,9 +181,7 @@ def _parser() -> _Parser:
                                                 "(runner.optimize); print it, write the "
                                                 "candidates as CSV")
     _add_model(opt)
-    opt.add_argument("--road", required=True, choices=tuple(_ROAD_OPTIONS))
-    for name, (kind, text) in _ROAD_ARGUMENTS.items():
-        opt.add_argument(f"--{name.replace('_', '-')}", type=kind, help=text)
+    _add_road(opt)
     opt.add_argument("--t-end", type=_number,
                      help="simulate every candidate this long [s] (default: the exact "
                           "stationary metrics of a linear model on an ISO 8608 road)")
@@ -203,9 +199,7 @@ def _parser() -> _Parser:
                                             "road fields (runner.sweep, with the metrics); "
                                             "write CSV or netCDF")
     _add_model(swp)
-    swp.add_argument("--road", required=True, choices=tuple(_ROAD_OPTIONS))
-    for name, (kind, text) in _ROAD_ARGUMENTS.items():
-        swp.add_argument(f"--{name.replace('_', '-')}", type=kind, help=text)
+    _add_road(swp)
     swp.add_argument("--t-end", required=True, type=_number, help="end time [s]")
     swp.add_argument("--grid", action="append", type=_grid_axis, default=[],
                      metavar="NAME=START:STOP:N",
@@ -236,6 +230,13 @@ def _parser() -> _Parser:
     rep.add_argument("--quick", action="store_true", help="small grids (a fast preview)")
     rep.add_argument("--no-pdf", action="store_true", help="do not compile report.tex")
     return parser
+
+
+def _add_road(command: argparse.ArgumentParser) -> None:
+    """The options that make the road: ``--road`` and the numbers of each kind of road."""
+    command.add_argument("--road", required=True, choices=tuple(_ROAD_OPTIONS))
+    for name, (kind, text) in _ROAD_ARGUMENTS.items():
+        command.add_argument(f"--{name.replace('_', '-')}", type=kind, help=text)
 
 
 def _add_model(command: argparse.ArgumentParser) -> None:
