@@ -494,7 +494,7 @@ def _sweep(args: argparse.Namespace) -> None:
         raise UsageError(f"--t-end: expected a value > 0 [s], got {args.t_end:g}")
     # refused by arithmetic before any axis is built (a ValueError naming grid)
     check_grid_size(args.model, [n for _, _, n in spans.values()], len(spans), True,
-                     MAX_MEMORY)
+                    MAX_MEMORY)
     grid = {}
     for name, (start, stop, n) in spans.items():
         if name not in geometric:
@@ -543,10 +543,8 @@ def _fmu(args: argparse.Namespace) -> None:
     if not as_file and target.exists() and not target.is_dir():
         raise UsageError(f"-o {_shown(args.output)}: exists and is not a folder")
     folder = target.parent if as_file else target
-    try:  # the folder first: made, and a file written in it, before the compiler runs
-        folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=folder):
-            pass
+    try:  # the folder first, before the compiler runs
+        fmu.writable_folder(folder)
     except OSError as error:
         raise UsageError(f"-o {_shown(args.output)}: expected a {'file' if as_file else 'folder'}"
                          f" that can be written ({error.strerror or error})") from None

@@ -262,11 +262,21 @@ def _zip(folder: Path, archive: Path) -> None:
     os.replace(tmp, archive)
 
 
+def writable_folder(folder: Path) -> None:
+    """Make ``folder`` (and its parents) and write a temporary file in it: an OSError here,
+    before any compiler runs, where the FMUs could not be written there."""
+    folder.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryFile(dir=folder):
+        pass
+
+
 def build_fmu(model: str, outdir: Path, compiler: str | None = None) -> Path:
-    """Build ``outdir/<model>.fmu``; returns its path."""
+    """Build ``outdir/<model>.fmu``; returns its path (an OSError before the build where
+    ``outdir`` cannot be written)."""
     compiler = compiler or shutil.which("cc") or shutil.which("gcc")
     if compiler is None:
         raise RuntimeError("no C compiler (cc or gcc) to build the FMU binaries")
+    writable_folder(outdir)
     env = _environment()
     context = _description(model)
     _check_xml_texts(context)
@@ -293,7 +303,6 @@ def build_fmu(model: str, outdir: Path, compiler: str | None = None) -> Path:
         subprocess.run([compiler, "-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden",
                         "-I", str(sources), *(str(sources / c) for c in c_files), "-lm",
                         "-o", str(binary)], check=True, capture_output=True, text=True)
-        outdir.mkdir(parents=True, exist_ok=True)
         archive = outdir / f"{model}.fmu"
         _zip(root, archive)
     return archive

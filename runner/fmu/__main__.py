@@ -10,11 +10,10 @@ from __future__ import annotations
 import argparse
 import subprocess
 import sys
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
-from . import build_all
+from . import build_all, writable_folder
 
 PROG = "python -m runner.fmu"
 
@@ -63,10 +62,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     outdir = Path(args.outdir)
     if outdir.exists() and not outdir.is_dir():
         parser.error(f"{args.outdir}: exists and is not a folder")
-    try:  # the folder first: made, and a file written in it, before the compiler runs
-        outdir.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=outdir):
-            pass
+    try:  # the folder first, before the compiler runs
+        writable_folder(outdir)
     except OSError as error:
         parser.error(f"{args.outdir}: expected a folder the FMUs can be written to "
                      f"({error.strerror or error})")
