@@ -373,7 +373,7 @@ def sweep(model: str, road: Road | tuple, t_end: float, grid: Mapping[str, Seque
     check_model(model)
     axes = _grid_axes(grid)
     check_grid_size(model, [len(a) for a in axes.values()], len(axes), metrics,
-                     positive_number("max_memory", max_memory, "bytes"))
+                    positive_number("max_memory", max_memory, "bytes"))
     return sweep_points(model, road, t_end, _grid_points(axes), axes=axes, params=params,
                         strict=strict, rtol=rtol, atol=atol, t_eval=t_eval, executor=executor,
                         batch_size=batch_size, threads=threads, progress=progress, metrics=metrics,
