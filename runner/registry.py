@@ -71,6 +71,8 @@ _STALE_AGE = 60.0
 
 #: registered model name -> its definition
 _DEFINITIONS: dict[str, ModelDefinition] = {}
+#: model name -> cache key, of the models loaded by name from the index (load_registered)
+_LOADED_KEYS: dict[str, str] = {}
 
 
 def cache_root() -> Path:
@@ -106,7 +108,7 @@ def definition(model: str) -> ModelDefinition:
     where it has none that passes them (an entry of an earlier version: register again)."""
     if model in _DEFINITIONS:
         return _DEFINITIONS[model]
-    if model not in SHIPPED and model_info(model) is not None:  # (loaded by name if need be)
+    if model not in SHIPPED and model_info(model) is not None:  # (loaded by name: the index)
         _DEFINITIONS[model] = _cached_definition(model)
         return _DEFINITIONS[model]
     from derive.models import BY_NAME  # SymPy only when a shipped model's definition is asked for
@@ -123,12 +125,11 @@ def _cached_definition(model: str) -> ModelDefinition:
     again = (f"model: {model!r} was registered in another process and its cache entry holds "
              "no definition that passes its checks; register it again "
              "(runner.register(definition), or --model-file)")
-    entry = _read_index(cache_root() / _INDEX).get(model)
-    if entry is None or not re.fullmatch(r"[0-9a-f]{64}", entry["key"]):
+    key = _LOADED_KEYS.get(model)  # (model_info loaded it by name: its key is checked)
+    if key is None:
         raise ValueError(again)
-    key = entry["key"]
     folder = _models_folder() / key[:32]
-    if _entry_library(folder, key) is None:  # (the folder and the entry checked)
+    if _entry_library(folder, key) is None:  # (the folder and the entry checked again)
         raise ValueError(again)
     path = folder / _DEFINITION
     try:
@@ -441,4 +442,5 @@ def load_registered(name: str) -> bool:
             m.get("name") for m in manifest.get("models", ())] != [name]:
         raise ValueError(again)
     add_library(lib, manifest)
+    _LOADED_KEYS[name] = key
     return True
